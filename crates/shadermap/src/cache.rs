@@ -1,0 +1,398 @@
+//! The concurrent tile cache (DESIGN.md §6, after OpenImageIO's ImageCache).
+//!
+//! Tiles live in a sharded hash map keyed by [`TileId`]. A request that misses inserts a
+//! *pending* slot under the shard lock, releases the lock, and produces the tile itself; other
+//! threads that want the same tile find the pending slot and wait on it. With an optional memory
+//! budget, room for a new tile is made before it is produced by a clock (second-chance) sweep over
+//! the resident tiles, skipping tiles whose "used" bit is set (clearing it) and tiles in use
+//! (referenced outside the cache: by a sampler's micro-cache or a lookup in progress).
+//!
+//! Architecture invariant: each tile is produced at most once while it is resident; the only way
+//! a tile is produced again is after it was evicted, and that is counted as a re-production.
+//! Architecture invariant: no lock is held while a producer runs, and lock order is clock → shard
+//! (the request path takes a shard lock alone, then the clock lock alone).
+//! Architecture invariant: a producer that fails or panics poisons only its own request: waiters
+//! get the error, the pending slot is removed, and a later request tries again.
+
+use crate::error::Error;
+use crate::map::{Producer, ShadermapDesc, TileGrid};
+use crate::pyramid::TileId;
+use crate::sampler::Sampler;
+use crate::stats::{CacheStats, Stats};
+use crate::tile::Tile;
+use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
+use std::hash::{Hash, Hasher};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::Instant;
+
+const SHARDS: usize = 64;
+
+/// A handle to a registered shadermap; valid only for the cache that issued it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MapId(pub(crate) u32);
+
+impl MapId {
+    /// Registration index of the map.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Cache settings.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CacheConfig {
+    /// Most bytes of tile data to keep resident; `None` keeps every tile.
+    pub budget_bytes: Option<usize>,
+}
+
+pub(crate) struct MapEntry {
+    pub(crate) desc: ShadermapDesc,
+    producer: Box<dyn Producer>,
+}
+
+enum Slot {
+    Ready(Arc<Tile>),
+    Pending(Arc<Pending>),
+}
+
+/// A tile being produced by one thread, awaited by others.
+#[derive(Default)]
+struct Pending {
+    result: Mutex<Option<Result<Arc<Tile>, Error>>>,
+    done: Condvar,
+}
+
+impl Pending {
+    fn complete(&self, r: Result<Arc<Tile>, Error>) {
+        *lock(&self.result) = Some(r);
+        self.done.notify_all();
+    }
+
+    fn wait(&self) -> Result<Arc<Tile>, Error> {
+        let mut g = lock(&self.result);
+        loop {
+            if let Some(r) = g.as_ref() {
+                return r.clone();
+            }
+            g = self.done.wait(g).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// Completes a pending slot with an error if the producing thread leaves without completing it,
+/// so waiters never hang.
+struct PendingGuard<'a> {
+    cache: &'a TileCache,
+    id: TileId,
+    pending: Arc<Pending>,
+    armed: bool,
+}
+
+impl Drop for PendingGuard<'_> {
+    fn drop(&mut self) {
+        if self.armed {
+            lock(self.cache.shard(self.id)).remove(&self.id);
+            self.pending.complete(Err(Error::ProducerFailed {
+                map: self.cache.maps[self.id.map as usize].desc.name.clone(),
+                tile: self.id,
+                message: "the producing thread stopped before finishing the tile".into(),
+            }));
+        }
+    }
+}
+
+/// Resident tiles in clock order, and the clock hand.
+#[derive(Default)]
+struct Clock {
+    ring: Vec<TileId>,
+    hand: usize,
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The shared store of every shadermap's resident tiles.
+pub struct TileCache {
+    pub(crate) maps: Vec<MapEntry>,
+    names: FxHashMap<String, MapId>,
+    shards: Box<[Mutex<FxHashMap<TileId, Slot>>]>,
+    clock: Mutex<Clock>,
+    ever_produced: Mutex<FxHashSet<TileId>>,
+    bytes: AtomicUsize,
+    peak: AtomicUsize,
+    budget: Option<usize>,
+    frame: AtomicU32,
+    merged: Mutex<Vec<Stats>>,
+}
+
+impl TileCache {
+    /// An empty cache.
+    pub fn new(config: CacheConfig) -> Self {
+        TileCache {
+            maps: Vec::new(),
+            names: FxHashMap::default(),
+            shards: (0..SHARDS).map(|_| Mutex::default()).collect(),
+            clock: Mutex::default(),
+            ever_produced: Mutex::default(),
+            bytes: AtomicUsize::new(0),
+            peak: AtomicUsize::new(0),
+            budget: config.budget_bytes,
+            frame: AtomicU32::new(0),
+            merged: Mutex::default(),
+        }
+    }
+
+    /// Register a shadermap with the producer that fills its tiles (its static phase).
+    pub fn register(
+        &mut self,
+        desc: ShadermapDesc,
+        producer: impl Producer + 'static,
+    ) -> Result<MapId, Error> {
+        if self.names.contains_key(&desc.name) {
+            return Err(Error::DuplicateMap(desc.name));
+        }
+        let id = MapId(self.maps.len() as u32);
+        self.names.insert(desc.name.clone(), id);
+        self.maps.push(MapEntry {
+            desc,
+            producer: Box::new(producer),
+        });
+        lock(&self.merged).push(Stats::default());
+        Ok(id)
+    }
+
+    /// The handle of a map by name.
+    pub fn map_id(&self, name: &str) -> Result<MapId, Error> {
+        self.names
+            .get(name)
+            .copied()
+            .ok_or_else(|| Error::UnknownMap(name.to_string()))
+    }
+
+    /// The description of a map.
+    pub fn desc(&self, map: MapId) -> Result<&ShadermapDesc, Error> {
+        self.maps
+            .get(map.index())
+            .map(|m| &m.desc)
+            .ok_or(Error::InvalidMapId(map.0))
+    }
+
+    /// Number of registered maps.
+    pub fn map_count(&self) -> usize {
+        self.maps.len()
+    }
+
+    /// Set the current frame; tiles produced from now on record it.
+    pub fn set_frame(&self, frame: u32) {
+        self.frame.store(frame, Ordering::Relaxed);
+    }
+
+    /// The current frame.
+    pub fn frame(&self) -> u32 {
+        self.frame.load(Ordering::Relaxed)
+    }
+
+    /// A per-thread sampler with its own micro-cache and counters.
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler::new(self)
+    }
+
+    /// Bytes of tile data resident now.
+    pub fn current_bytes(&self) -> usize {
+        self.bytes.load(Ordering::Relaxed)
+    }
+
+    /// Whether a tile is resident (produced and not evicted).
+    pub fn is_resident(&self, id: TileId) -> bool {
+        matches!(lock(self.shard(id)).get(&id), Some(Slot::Ready(_)))
+    }
+
+    /// A snapshot of the merged statistics (samplers add theirs when dropped or flushed).
+    pub fn stats(&self) -> CacheStats {
+        let per_map = lock(&self.merged).clone();
+        let mut total = Stats::default();
+        per_map.iter().for_each(|s| total.merge(s));
+        CacheStats {
+            map_names: self.maps.iter().map(|m| m.desc.name.clone()).collect(),
+            per_map,
+            total,
+            current_bytes: self.current_bytes(),
+            peak_bytes: self.peak.load(Ordering::Relaxed),
+            resident_tiles: lock(&self.clock).ring.len(),
+            budget_bytes: self.budget,
+        }
+    }
+
+    pub(crate) fn merge_stats(&self, per_map: &[Stats]) {
+        let mut merged = lock(&self.merged);
+        for (m, s) in merged.iter_mut().zip(per_map) {
+            m.merge(s);
+        }
+    }
+
+    fn shard(&self, id: TileId) -> &Mutex<FxHashMap<TileId, Slot>> {
+        let mut h = FxHasher::default();
+        id.hash(&mut h);
+        &self.shards[(h.finish() >> 32) as usize % SHARDS]
+    }
+
+    /// The tile `id`, producing it on this thread if no thread has. `per_map` is the requesting
+    /// sampler's counters, indexed by map.
+    pub(crate) fn get(&self, id: TileId, per_map: &mut [Stats]) -> Result<Arc<Tile>, Error> {
+        let stats = &mut per_map[id.map as usize];
+        let pending = {
+            let mut shard = lock(self.shard(id));
+            match shard.get(&id) {
+                Some(Slot::Ready(t)) => {
+                    t.touch();
+                    stats.cache_hits += 1;
+                    return Ok(t.clone());
+                }
+                Some(Slot::Pending(p)) => {
+                    let p = p.clone();
+                    drop(shard);
+                    stats.waits += 1;
+                    return p.wait();
+                }
+                None => {
+                    let p = Arc::new(Pending::default());
+                    shard.insert(id, Slot::Pending(p.clone()));
+                    p
+                }
+            }
+        };
+        stats.misses += 1;
+        let mut guard = PendingGuard {
+            cache: self,
+            id,
+            pending,
+            armed: true,
+        };
+        let result = self.produce(id, per_map);
+        let mut shard = lock(self.shard(id));
+        match &result {
+            Ok(tile) => {
+                shard.insert(id, Slot::Ready(tile.clone()));
+                drop(shard);
+                lock(&self.clock).ring.push(id);
+            }
+            Err(_) => {
+                shard.remove(&id);
+                drop(shard);
+            }
+        }
+        guard.armed = false;
+        guard.pending.complete(result.clone());
+        result
+    }
+
+    /// Run the producer for one tile, outside any lock, after making room for it.
+    fn produce(&self, id: TileId, per_map: &mut [Stats]) -> Result<Arc<Tile>, Error> {
+        let entry = &self.maps[id.map as usize];
+        let pyr = entry.desc.pyramid;
+        let channels = entry.desc.channels.len();
+        let (nx, ny) = pyr.tile_extent(id.level);
+        let t = pyr.tile_size();
+        let grid = TileGrid {
+            level: id.level,
+            x0: id.tx * t,
+            y0: id.ty * t,
+            nx,
+            ny,
+            du: 1.0 / pyr.width(id.level) as f32,
+            dv: 1.0 / pyr.height(id.level) as f32,
+            channels,
+        };
+        let bytes = pyr.tile_bytes(id.level, channels);
+        self.reserve(bytes, per_map);
+        let stats = &mut per_map[id.map as usize];
+        let mut data = vec![0.0f32; grid.texels() * channels].into_boxed_slice();
+        let frame = self.frame();
+        let start = Instant::now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            entry.producer.produce(&grid, &mut data)
+        }));
+        stats.produce_ns += start.elapsed().as_nanos() as u64;
+        let message = match outcome {
+            Ok(Ok(())) => None,
+            Ok(Err(e)) => Some(e.to_string()),
+            Err(panic) => Some(
+                panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "the producer panicked".into()),
+            ),
+        };
+        if let Some(message) = message {
+            self.bytes.fetch_sub(bytes, Ordering::Relaxed);
+            stats.producer_failures += 1;
+            return Err(Error::ProducerFailed {
+                map: entry.desc.name.clone(),
+                tile: id,
+                message,
+            });
+        }
+        stats.tiles_produced[id.level as usize] += 1;
+        stats.texels_produced[id.level as usize] += grid.texels() as u64;
+        if !lock(&self.ever_produced).insert(id) {
+            stats.reproductions += 1;
+        }
+        Ok(Arc::new(Tile {
+            id,
+            nx,
+            channels,
+            frame,
+            used: Default::default(),
+            data,
+        }))
+    }
+
+    /// Account `bytes` for a tile about to be produced, evicting to stay within the budget.
+    fn reserve(&self, bytes: usize, per_map: &mut [Stats]) {
+        let now = self.bytes.fetch_add(bytes, Ordering::Relaxed) + bytes;
+        if let Some(budget) = self.budget {
+            if now > budget {
+                self.evict_until(budget, per_map);
+            }
+        }
+        self.peak.fetch_max(self.current_bytes(), Ordering::Relaxed);
+    }
+
+    /// Clock sweep: evict unused tiles not in use until resident bytes ≤ `target`, or until two
+    /// full turns found nothing more to evict.
+    fn evict_until(&self, target: usize, per_map: &mut [Stats]) {
+        let mut clock = lock(&self.clock);
+        let mut budget_steps = 2 * clock.ring.len();
+        while self.current_bytes() > target && budget_steps > 0 && !clock.ring.is_empty() {
+            budget_steps -= 1;
+            let hand = clock.hand % clock.ring.len();
+            let id = clock.ring[hand];
+            let mut shard = lock(self.shard(id));
+            let evict = match shard.get(&id) {
+                Some(Slot::Ready(t)) => {
+                    if t.used.swap(false, Ordering::Relaxed) {
+                        false
+                    } else {
+                        Arc::strong_count(t) == 1
+                    }
+                }
+                _ => false,
+            };
+            if evict {
+                if let Some(Slot::Ready(t)) = shard.remove(&id) {
+                    self.bytes.fetch_sub(t.bytes(), Ordering::Relaxed);
+                }
+                drop(shard);
+                clock.ring.swap_remove(hand);
+                clock.hand = hand;
+                per_map[id.map as usize].evictions += 1;
+            } else {
+                clock.hand = hand + 1;
+            }
+        }
+    }
+}

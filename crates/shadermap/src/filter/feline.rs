@@ -1,0 +1,246 @@
+//! FELINE: Fast Elliptical Lines (McCormack, Perry, Farkas, Jouppi 1999), exactly as DESIGN.md §5.
+//!
+//! Steps, in level-0 texels:
+//! 1. non-finite derivatives → one trilinear probe at the coarsest level;
+//! 2. the footprint ellipse ([`Ellipse`]): major radius `M`, minor `m`, major direction;
+//! 3. clamp `m = max(m, 1)`, `M = max(M, m)`;
+//! 4. probes `f = 2M/m − 1`, `n = clamp(round(f), 1, max_probes)`; if `n < f`, lengthen the
+//!    minor axis `m = 2M/(n+1)` (trading aliasing for blur);
+//! 5. level `LOD = log2(m)`; at or beyond the coarsest level, use it with `n = 1`;
+//! 6. probe `k` at `t = k − (n−1)/2` along the major axis, spacing `2(M−m)/(n−1)`, so the end
+//!    probes sit at `±(M−m)` and the spacing is one texel at `LOD`;
+//! 7. weights `exp(−α·d²)`, `d` = distance from the centre over `M`, normalized;
+//! 8. each probe is trilinear at `LOD` (done by the sampler).
+
+use super::{Ellipse, Footprint};
+use crate::error::Error;
+use crate::pyramid::Pyramid;
+
+/// Largest `max_probes` a FELINE filter accepts.
+pub const MAX_PROBES: usize = 64;
+
+/// FELINE's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FelineParams {
+    max_probes: u32,
+    alpha: f32,
+}
+
+impl Default for FelineParams {
+    /// 16 probes at most, Gaussian falloff α = 2.
+    fn default() -> Self {
+        FelineParams {
+            max_probes: 16,
+            alpha: 2.0,
+        }
+    }
+}
+
+impl FelineParams {
+    /// Parameters with at most `max_probes` probes (1 to [`MAX_PROBES`]) and Gaussian falloff
+    /// `alpha` (finite, ≥ 0).
+    pub fn new(max_probes: u32, alpha: f32) -> Result<Self, Error> {
+        if max_probes == 0 || max_probes as usize > MAX_PROBES {
+            return Err(Error::InvalidFilter(format!(
+                "FELINE max probes {max_probes} outside 1..={MAX_PROBES}"
+            )));
+        }
+        if !(alpha.is_finite() && alpha >= 0.0) {
+            return Err(Error::InvalidFilter(format!("FELINE alpha {alpha}")));
+        }
+        Ok(FelineParams { max_probes, alpha })
+    }
+
+    /// Most probes per lookup.
+    pub fn max_probes(&self) -> u32 {
+        self.max_probes
+    }
+
+    /// Gaussian falloff α.
+    pub fn alpha(&self) -> f32 {
+        self.alpha
+    }
+}
+
+/// Where FELINE's probes go and how much each weighs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FelinePlan {
+    /// Number of probes `n`.
+    pub probes: u32,
+    /// Level of detail `log2(m)` (clamped to the coarsest level).
+    pub lod: f32,
+    /// (u, v) of the ellipse centre.
+    pub centre: (f32, f32),
+    /// (u, v) offset from one probe to the next.
+    pub step: (f32, f32),
+    /// Probe spacing in level-0 texels (`2(M−m)/(n−1)`, 0 for one probe).
+    pub spacing: f32,
+    /// Normalized weights; only the first `probes` are meaningful.
+    pub weights: [f32; MAX_PROBES],
+}
+
+impl FelinePlan {
+    /// Plan the probes of one lookup.
+    #[inline]
+    pub fn new(pyr: &Pyramid, fp: &Footprint, params: &FelineParams) -> FelinePlan {
+        let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
+        let coarsest = pyr.coarsest() as f32;
+        let mut plan = FelinePlan {
+            probes: 1,
+            lod: coarsest,
+            centre: fp.finite_uv(),
+            step: (0.0, 0.0),
+            spacing: 0.0,
+            weights: [0.0; MAX_PROBES],
+        };
+        plan.weights[0] = 1.0;
+        // 1–2. Ellipse, or the coarsest level for non-finite derivatives.
+        let Some(e) = Ellipse::from_jacobian(fp.texel_jacobian(w0, h0)) else {
+            return plan;
+        };
+        // 3. Clamp.
+        let mut m = e.minor.max(1.0);
+        let major = e.major.max(m);
+        // 4. Probe count, lengthening the minor axis when clamped.
+        let f = 2.0 * major / m - 1.0;
+        let n = f.round().clamp(1.0, params.max_probes as f32);
+        if n < f {
+            m = 2.0 * major / (n + 1.0);
+        }
+        // 5. Level.
+        let lod = m.log2();
+        if lod.is_nan() || lod >= coarsest {
+            return plan;
+        }
+        plan.lod = lod;
+        let n = n as u32;
+        plan.probes = n;
+        if n == 1 {
+            return plan;
+        }
+        // 6. Positions along the major axis.
+        let spacing = 2.0 * (major - m) / (n - 1) as f32;
+        plan.spacing = spacing;
+        plan.step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
+        // 7. Gaussian weights on distance over M.
+        let mut sum = 0.0;
+        let half = 0.5 * (n - 1) as f32;
+        for k in 0..n as usize {
+            let d = (k as f32 - half) * spacing / major;
+            let w = (-params.alpha * d * d).exp();
+            plan.weights[k] = w;
+            sum += w;
+        }
+        let inv = 1.0 / sum;
+        plan.weights[..n as usize]
+            .iter_mut()
+            .for_each(|w| *w *= inv);
+        plan
+    }
+
+    /// (u, v) of probe `k`.
+    #[inline(always)]
+    pub fn position(&self, k: u32) -> (f32, f32) {
+        let t = k as f32 - 0.5 * (self.probes - 1) as f32;
+        (
+            self.centre.0 + t * self.step.0,
+            self.centre.1 + t * self.step.1,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pyramid::Wrap;
+    use proptest::prelude::*;
+
+    fn pyr() -> Pyramid {
+        Pyramid::new(1024, 512, 16, Wrap::Periodic, Wrap::Clamp).unwrap()
+    }
+
+    fn jacobian() -> impl Strategy<Value = [f32; 4]> {
+        prop::array::uniform4(-0.05f32..0.05)
+    }
+
+    proptest! {
+        #[test]
+        fn weights_non_negative_normalized_symmetric(j in jacobian(), probes in 1u32..=64, alpha in 0.0f32..8.0) {
+            let fp = Footprint::new(0.3, 0.6, j[0], j[1], j[2], j[3]);
+            let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(probes, alpha).unwrap());
+            let n = plan.probes as usize;
+            prop_assert!(n >= 1 && n <= probes as usize);
+            let w = &plan.weights[..n];
+            prop_assert!(w.iter().all(|&w| w >= 0.0 && w.is_finite()));
+            prop_assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+            for k in 0..n {
+                prop_assert!((w[k] - w[n - 1 - k]).abs() < 1e-6);
+            }
+            // Probes are symmetric about the centre.
+            let (a, b) = (plan.position(0), plan.position(plan.probes - 1));
+            prop_assert!(((a.0 + b.0) * 0.5 - 0.3).abs() < 1e-5 && ((a.1 + b.1) * 0.5 - 0.6).abs() < 1e-5);
+        }
+
+        #[test]
+        fn probe_spacing_is_one_texel_at_the_chosen_level(j in jacobian()) {
+            let fp = Footprint::new(0.5, 0.5, j[0], j[1], j[2], j[3]);
+            let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::default());
+            prop_assume!(plan.probes > 1);
+            let texel = plan.lod.exp2();
+            // Exact when n ≥ f was lengthened to n < f (minor axis grown to 2M/(n+1)); when f
+            // was rounded up to n, the spacing shrinks by the ratio (f−1)/(n−1).
+            let e = Ellipse::from_jacobian(fp.texel_jacobian(1024.0, 512.0)).unwrap();
+            let m = e.minor.max(1.0);
+            let f = 2.0 * e.major.max(m) / m - 1.0;
+            let n = plan.probes as f32;
+            let expect = if n < f { texel } else { texel * (f - 1.0) / (n - 1.0) };
+            prop_assert!((plan.spacing - expect).abs() < 1e-3 * texel, "{} vs {}", plan.spacing, expect);
+            prop_assert!(plan.spacing <= texel * (1.0 + 1e-5) && plan.spacing >= 0.5 * texel);
+        }
+    }
+
+    #[test]
+    fn isotropic_footprint_is_one_probe_at_log2_radius() {
+        let fp = Footprint::new(0.5, 0.5, 4.0 / 1024.0, 0.0, 0.0, 4.0 / 512.0);
+        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::default());
+        assert_eq!(plan.probes, 1);
+        assert!((plan.lod - 2.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn anisotropy_sets_probe_count() {
+        // M = 16, m = 2 level-0 texels: f = 15 probes, LOD 1.
+        let fp = Footprint::new(0.5, 0.5, 16.0 / 1024.0, 0.0, 0.0, 2.0 / 512.0);
+        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::default());
+        assert_eq!(plan.probes, 15);
+        assert!((plan.lod - 1.0).abs() < 1e-6);
+        assert!((plan.spacing - 2.0).abs() < 1e-5);
+        // Along u only.
+        assert!(plan.step.1.abs() < 1e-9 && plan.step.0 > 0.0);
+        // Clamped to 4 probes: the minor axis grows to 2M/5 = 6.4 texels.
+        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(4, 2.0).unwrap());
+        assert_eq!(plan.probes, 4);
+        assert!((plan.lod - 6.4f32.log2()).abs() < 1e-5);
+    }
+
+    #[test]
+    fn degenerate_derivatives_plan_finite_probes() {
+        let p = pyr();
+        for d in [
+            [0.0; 4],
+            [f32::NAN, 0.0, 0.0, 0.0],
+            [f32::INFINITY, 1.0, 0.0, 0.0],
+            [1e30, 1e30, -1e30, 1e30],
+            [0.01, 0.02, 0.02, 0.04], // parallel
+            [f32::MAX, f32::MAX, f32::MAX, f32::MAX],
+        ] {
+            let fp = Footprint::new(0.5, f32::NAN, d[0], d[1], d[2], d[3]);
+            let plan = FelinePlan::new(&p, &fp, &FelineParams::default());
+            assert!(plan.lod.is_finite() && plan.lod >= 0.0, "{d:?}: {plan:?}");
+            for k in 0..plan.probes {
+                let (u, v) = plan.position(k);
+                assert!(u.is_finite() && v.is_finite(), "{d:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,174 @@
+//! Shadermap registration: a name, a channel layout, a pyramid and a producer (paper §3.4).
+//!
+//! The producer is where a renderer plugs its static phase in. It fills one whole tile per call
+//! (a batch, never one call per texel), given the tile's texel-centre (u, v) grid and the texel
+//! spacing `du = 1/W_L`, `dv = 1/H_L` of its level, which the static phase uses to band-limit
+//! itself (paper §3.6). Output is texel-major with channels interleaved:
+//! `out[(y * nx + x) * channels + c]`.
+//!
+//! Architecture invariant: a tile's content is a pure function of (producer, level, tx, ty); the
+//! cache may call the producer for any tile at any time, on any thread, again after eviction.
+
+use crate::error::{Error, ProducerError};
+use crate::pyramid::Pyramid;
+
+/// Most channels one shadermap can carry.
+pub const MAX_CHANNELS: usize = 64;
+
+/// Names of a map's f32 channels, in storage order (e.g. `dist, Ci.r, Ci.g, Ci.b`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelLayout {
+    names: Vec<String>,
+}
+
+impl ChannelLayout {
+    /// A layout from channel names; names must be non-empty and distinct.
+    pub fn new<I, S>(names: I) -> Result<Self, Error>
+    where
+        I: IntoIterator<Item = S>,
+        S: Into<String>,
+    {
+        let names: Vec<String> = names.into_iter().map(Into::into).collect();
+        if names.is_empty() || names.len() > MAX_CHANNELS {
+            return Err(Error::InvalidChannels(format!(
+                "{} channels (1 to {MAX_CHANNELS} allowed)",
+                names.len()
+            )));
+        }
+        for (k, n) in names.iter().enumerate() {
+            if n.is_empty() {
+                return Err(Error::InvalidChannels(format!("channel {k} has no name")));
+            }
+            if names[..k].contains(n) {
+                return Err(Error::InvalidChannels(format!("channel `{n}` repeated")));
+            }
+        }
+        Ok(ChannelLayout { names })
+    }
+
+    /// Number of channels.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Never true: a layout has at least one channel.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// Channel names in storage order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Storage index of a channel by name.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+}
+
+/// Everything about a shadermap except its producer.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ShadermapDesc {
+    /// Name the dynamic phase refers to the map by.
+    pub name: String,
+    /// Channel layout.
+    pub channels: ChannelLayout,
+    /// Pyramid geometry.
+    pub pyramid: Pyramid,
+}
+
+/// The texel grid of one tile, handed to the producer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TileGrid {
+    /// Pyramid level.
+    pub level: u32,
+    /// Level texel index of the tile's first column.
+    pub x0: u32,
+    /// Level texel index of the tile's first row.
+    pub y0: u32,
+    /// Texels across.
+    pub nx: u32,
+    /// Texels down.
+    pub ny: u32,
+    /// Texel spacing in u at this level, `1/W_L`.
+    pub du: f32,
+    /// Texel spacing in v at this level, `1/H_L`.
+    pub dv: f32,
+    /// Channels per texel in the output buffer.
+    pub channels: usize,
+}
+
+impl TileGrid {
+    /// u of the centre of tile column `x`.
+    #[inline(always)]
+    pub fn u(&self, x: u32) -> f32 {
+        (self.x0 + x) as f32 * self.du + 0.5 * self.du
+    }
+
+    /// v of the centre of tile row `y`.
+    #[inline(always)]
+    pub fn v(&self, y: u32) -> f32 {
+        (self.y0 + y) as f32 * self.dv + 0.5 * self.dv
+    }
+
+    /// Number of texels in the tile.
+    pub fn texels(&self) -> usize {
+        self.nx as usize * self.ny as usize
+    }
+
+    /// Texel centres in storage order (row by row), for producers that batch over a list.
+    pub fn centres(&self) -> impl Iterator<Item = (f32, f32)> + '_ {
+        (0..self.ny).flat_map(move |y| (0..self.nx).map(move |x| (self.u(x), self.v(y))))
+    }
+}
+
+/// Fills one tile of a shadermap: the static phase, batched over a tile.
+pub trait Producer: Send + Sync {
+    /// Write `grid.texels() * grid.channels` values into `out` (texel-major, channels
+    /// interleaved). `out` arrives zeroed.
+    fn produce(&self, grid: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError>;
+}
+
+impl<F> Producer for F
+where
+    F: Fn(&TileGrid, &mut [f32]) -> Result<(), ProducerError> + Send + Sync,
+{
+    fn produce(&self, grid: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
+        self(grid, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_need_distinct_names() {
+        assert!(ChannelLayout::new(["dist", "r", "g", "b"]).is_ok());
+        assert!(ChannelLayout::new(Vec::<String>::new()).is_err());
+        assert!(ChannelLayout::new(["a", "a"]).is_err());
+        assert!(ChannelLayout::new(["a", ""]).is_err());
+        let l = ChannelLayout::new(["dist", "r"]).unwrap();
+        assert_eq!(l.index_of("r"), Some(1));
+        assert_eq!(l.index_of("x"), None);
+    }
+
+    #[test]
+    fn grid_centres_are_texel_centres() {
+        let g = TileGrid {
+            level: 2,
+            x0: 16,
+            y0: 8,
+            nx: 2,
+            ny: 2,
+            du: 1.0 / 64.0,
+            dv: 1.0 / 32.0,
+            channels: 1,
+        };
+        let c: Vec<_> = g.centres().collect();
+        assert_eq!(c.len(), 4);
+        assert_eq!(c[0], (16.5 / 64.0, 8.5 / 32.0));
+        assert_eq!(c[3], (17.5 / 64.0, 9.5 / 32.0));
+    }
+}

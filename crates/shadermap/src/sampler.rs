@@ -1,0 +1,410 @@
+//! The per-thread sampler: micro-cache, counters, texel reads across tile edges, and the filters'
+//! execution (DESIGN.md §5–6).
+//!
+//! Every thread that looks up shadermaps owns a [`Sampler`] (like OpenImageIO's `Perthread`). It
+//! keeps the last few tiles it touched (FELINE's probes along one line almost always hit), counts
+//! into its own plain counters, and adds them into the cache when dropped or flushed. Lookups
+//! return nothing: a failure is kept as a sticky error (see [`crate::Error`]) and the unreadable
+//! texels contribute zero.
+//!
+//! Architecture invariant: the lookup path allocates nothing and takes a lock only on a
+//! micro-cache miss. The tiles held by the micro-cache are "in use" and cannot be evicted.
+
+use crate::cache::{MapId, TileCache};
+use crate::error::Error;
+use crate::filter::ewa::EwaEllipse;
+use crate::filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint};
+use crate::map::MAX_CHANNELS;
+use crate::pyramid::{Pyramid, TileId};
+use crate::stats::Stats;
+use crate::tile::Tile;
+use std::sync::Arc;
+
+/// Tiles a sampler keeps at hand.
+pub const MICRO_CACHE_TILES: usize = 4;
+
+/// What one lookup reads into: the output channels and, optionally, the weighted data age.
+struct Accum<'o, const AGE: bool> {
+    out: &'o mut [f32],
+    age: f32,
+    now: u32,
+}
+
+impl<const AGE: bool> Accum<'_, AGE> {
+    #[inline(always)]
+    fn add(&mut self, tile: &Tile, x: u32, y: u32, w: f32) {
+        for (o, &t) in self.out.iter_mut().zip(tile.texel(x, y)) {
+            *o += w * t;
+        }
+        if AGE {
+            self.age += w * self.now.saturating_sub(tile.frame) as f32;
+        }
+    }
+}
+
+/// Geometry of the map being read, copied out of the cache once per lookup.
+#[derive(Clone, Copy)]
+struct MapGeom {
+    map: u32,
+    pyr: Pyramid,
+}
+
+/// A per-thread reader of a [`TileCache`].
+pub struct Sampler<'c> {
+    cache: &'c TileCache,
+    micro: [Option<Arc<Tile>>; MICRO_CACHE_TILES],
+    stats: Vec<Stats>,
+    error: Option<Error>,
+}
+
+impl Drop for Sampler<'_> {
+    fn drop(&mut self) {
+        self.flush_stats();
+    }
+}
+
+impl<'c> Sampler<'c> {
+    pub(crate) fn new(cache: &'c TileCache) -> Self {
+        Sampler {
+            cache,
+            micro: Default::default(),
+            stats: vec![Stats::default(); cache.map_count()],
+            error: None,
+        }
+    }
+
+    /// The cache this sampler reads.
+    pub fn cache(&self) -> &'c TileCache {
+        self.cache
+    }
+
+    /// This sampler's counters for `map` since the last flush.
+    pub fn stats(&self, map: MapId) -> Option<&Stats> {
+        self.stats.get(map.index())
+    }
+
+    /// Add this sampler's counters into the cache's and reset them.
+    pub fn flush_stats(&mut self) {
+        self.cache.merge_stats(&self.stats);
+        self.stats.iter_mut().for_each(|s| *s = Stats::default());
+    }
+
+    /// The first error since the last call, if any lookup failed.
+    pub fn take_error(&mut self) -> Option<Error> {
+        self.error.take()
+    }
+
+    /// Drop the tiles this sampler holds, so they can be evicted.
+    pub fn release_tiles(&mut self) {
+        self.micro = Default::default();
+    }
+
+    fn fail(&mut self, e: Error) {
+        self.error.get_or_insert(e);
+    }
+
+    /// Filter `map` over footprint `fp` into `out` (one value per channel).
+    #[inline]
+    pub fn lookup(&mut self, map: MapId, filter: &Filter, fp: &Footprint, out: &mut [f32]) {
+        self.lookup_impl::<false>(map, filter, fp, out);
+    }
+
+    /// As [`Sampler::lookup`], also returning the weighted mean age, in frames, of the data read.
+    #[inline]
+    pub fn lookup_with_age(
+        &mut self,
+        map: MapId,
+        filter: &Filter,
+        fp: &Footprint,
+        out: &mut [f32],
+    ) -> f32 {
+        self.lookup_impl::<true>(map, filter, fp, out)
+    }
+
+    #[inline]
+    fn lookup_impl<const AGE: bool>(
+        &mut self,
+        map: MapId,
+        filter: &Filter,
+        fp: &Footprint,
+        out: &mut [f32],
+    ) -> f32 {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        let Some(entry) = self.cache.maps.get(map.index()) else {
+            self.fail(Error::InvalidMapId(map.0));
+            return 0.0;
+        };
+        let channels = entry.desc.channels.len();
+        if out.len() != channels {
+            self.fail(Error::ChannelMismatch {
+                map: entry.desc.name.clone(),
+                expected: channels,
+                got: out.len(),
+            });
+            return 0.0;
+        }
+        let g = MapGeom {
+            map: map.0,
+            pyr: entry.desc.pyramid,
+        };
+        let now = self.cache.frame();
+        let mut acc = Accum::<AGE> { out, age: 0.0, now };
+        let probes = match filter {
+            Filter::Point => self.point(&g, fp, &mut acc),
+            Filter::Trilinear => self.trilinear(&g, fp, &mut acc),
+            Filter::Feline(p) => self.feline(&g, fp, p, &mut acc),
+            Filter::Ewa(p) => self.ewa(&g, fp, p, &mut acc),
+        };
+        let s = &mut self.stats[map.index()];
+        s.lookups += 1;
+        s.probes += probes as u64;
+        acc.age
+    }
+
+    /// The tile `id`, from the micro-cache or the shared cache.
+    #[inline(always)]
+    fn tile(&mut self, id: TileId) -> Option<&Tile> {
+        if self.micro[0].as_ref().is_some_and(|t| t.id == id) {
+            self.stats[id.map as usize].micro_hits += 1;
+        } else {
+            self.fetch(id)?;
+        }
+        self.micro[0].as_deref()
+    }
+
+    /// Bring tile `id` into micro-cache slot 0.
+    #[inline(never)]
+    fn fetch(&mut self, id: TileId) -> Option<()> {
+        if let Some(k) =
+            (1..MICRO_CACHE_TILES).find(|&k| self.micro[k].as_ref().is_some_and(|t| t.id == id))
+        {
+            self.micro[..=k].rotate_right(1);
+            self.stats[id.map as usize].micro_hits += 1;
+            return Some(());
+        }
+        match self.cache.get(id, &mut self.stats) {
+            Ok(t) => {
+                self.micro.rotate_right(1);
+                self.micro[0] = Some(t);
+                Some(())
+            }
+            Err(e) => {
+                self.fail(e);
+                None
+            }
+        }
+    }
+
+    /// Add texel (`i`, `j`) (already wrapped) of `level` with weight `w`.
+    #[inline(always)]
+    fn texel<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        level: u32,
+        i: u32,
+        j: u32,
+        w: f32,
+        acc: &mut Accum<AGE>,
+    ) {
+        let ((tx, ty), (x, y)) = g.pyr.tile_of(i, j);
+        let id = TileId {
+            map: g.map,
+            level,
+            tx,
+            ty,
+        };
+        if let Some(tile) = self.tile(id) {
+            acc.add(tile, x, y, w);
+        }
+    }
+
+    /// Bilinear read of `level` at (u, v) with weight `w`, across tile edges.
+    #[inline(always)]
+    fn bilinear<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        level: u32,
+        u: f32,
+        v: f32,
+        w: f32,
+        acc: &mut Accum<AGE>,
+    ) {
+        let (wl, hl) = (g.pyr.width(level), g.pyr.height(level));
+        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
+        let x = (u * wl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
+        let y = (v * hl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
+        let (xf, yf) = (x.floor(), y.floor());
+        let (fx, fy) = (x - xf, y - yf);
+        let (i0, j0) = (xf as i32, yf as i32);
+        let (ia, ib) = (g.pyr.wrap_u.apply(i0, wl), g.pyr.wrap_u.apply(i0 + 1, wl));
+        let (ja, jb) = (g.pyr.wrap_v.apply(j0, hl), g.pyr.wrap_v.apply(j0 + 1, hl));
+        let w00 = w * (1.0 - fx) * (1.0 - fy);
+        let w10 = w * fx * (1.0 - fy);
+        let w01 = w * (1.0 - fx) * fy;
+        let w11 = w * fx * fy;
+        let ((ta, xa), (tb, xb)) = (g.pyr.tile_of(ia, ja), g.pyr.tile_of(ib, jb));
+        if ta == tb {
+            // Fast path: all four texels in one tile.
+            let id = TileId {
+                map: g.map,
+                level,
+                tx: ta.0,
+                ty: ta.1,
+            };
+            if let Some(tile) = self.tile(id) {
+                acc.add(tile, xa.0, xa.1, w00);
+                acc.add(tile, xb.0, xa.1, w10);
+                acc.add(tile, xa.0, xb.1, w01);
+                acc.add(tile, xb.0, xb.1, w11);
+            }
+        } else {
+            self.texel(g, level, ia, ja, w00, acc);
+            self.texel(g, level, ib, ja, w10, acc);
+            self.texel(g, level, ia, jb, w01, acc);
+            self.texel(g, level, ib, jb, w11, acc);
+        }
+    }
+
+    /// One trilinear probe at `lod` (bilinear at ⌊lod⌋ and ⌊lod⌋+1, blended).
+    #[inline(always)]
+    fn probe<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        lod: f32,
+        (u, v): (f32, f32),
+        w: f32,
+        acc: &mut Accum<AGE>,
+    ) {
+        let coarsest = g.pyr.coarsest();
+        let l0 = lod.max(0.0).floor();
+        if l0 >= coarsest as f32 {
+            self.bilinear(g, coarsest, u, v, w, acc);
+            return;
+        }
+        let level = l0 as u32;
+        let f = lod.max(0.0) - l0;
+        self.bilinear(g, level, u, v, w * (1.0 - f), acc);
+        if f > 0.0 {
+            self.bilinear(g, level + 1, u, v, w * f, acc);
+        }
+    }
+
+    fn point<const AGE: bool>(&mut self, g: &MapGeom, fp: &Footprint, acc: &mut Accum<AGE>) -> u32 {
+        let (u, v) = fp.finite_uv();
+        let t = g
+            .pyr
+            .texel_at(0, u.clamp(-1.0e6, 1.0e6), v.clamp(-1.0e6, 1.0e6));
+        self.texel(g, 0, t.i, t.j, 1.0, acc);
+        1
+    }
+
+    fn trilinear<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        fp: &Footprint,
+        acc: &mut Accum<AGE>,
+    ) -> u32 {
+        let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
+        let lod = crate::filter::Ellipse::from_jacobian(fp.texel_jacobian(w0, h0))
+            .map(|e| e.major.max(1.0).log2())
+            .filter(|l| l.is_finite())
+            .unwrap_or(g.pyr.coarsest() as f32);
+        self.probe(g, lod, fp.finite_uv(), 1.0, acc);
+        1
+    }
+
+    #[inline]
+    fn feline<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        fp: &Footprint,
+        params: &FelineParams,
+        acc: &mut Accum<AGE>,
+    ) -> u32 {
+        let plan = FelinePlan::new(&g.pyr, fp, params);
+        for k in 0..plan.probes {
+            self.probe(g, plan.lod, plan.position(k), plan.weights[k as usize], acc);
+        }
+        plan.probes
+    }
+
+    fn ewa<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        fp: &Footprint,
+        params: &EwaParams,
+        acc: &mut Accum<AGE>,
+    ) -> u32 {
+        let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
+        let coarsest = g.pyr.coarsest();
+        let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
+            self.probe(g, coarsest as f32, fp.finite_uv(), 1.0, acc);
+            return 1;
+        };
+        let l0 = ellipse.lod.floor();
+        if l0 >= coarsest as f32 {
+            return self.ewa_level(g, &ellipse, coarsest, 1.0, fp, params.alpha(), acc);
+        }
+        let f = ellipse.lod - l0;
+        let level = l0 as u32;
+        let mut texels = self.ewa_level(g, &ellipse, level, 1.0 - f, fp, params.alpha(), acc);
+        if f > 0.0 {
+            texels += self.ewa_level(g, &ellipse, level + 1, f, fp, params.alpha(), acc);
+        }
+        texels
+    }
+
+    /// EWA over one level, normalized, added with weight `wl`; returns the texels read.
+    #[allow(clippy::too_many_arguments)]
+    fn ewa_level<const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        ellipse: &EwaEllipse,
+        level: u32,
+        wl: f32,
+        fp: &Footprint,
+        alpha: f32,
+        acc: &mut Accum<AGE>,
+    ) -> u32 {
+        let (wlv, hlv) = (g.pyr.width(level), g.pyr.height(level));
+        let sx = wlv as f64 / g.pyr.width0() as f64;
+        let sy = hlv as f64 / g.pyr.height0() as f64;
+        let ([qa, qb, qc], [ex, ey]) = ellipse.at_level(sx, sy);
+        let (u, v) = fp.finite_uv();
+        let xc = (u as f64 * wlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
+        let yc = (v as f64 * hlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
+        let channels = acc.out.len();
+        let mut local = [0.0f32; MAX_CHANNELS];
+        let mut level_acc = Accum::<AGE> {
+            out: &mut local[..channels],
+            age: 0.0,
+            now: acc.now,
+        };
+        let mut sum = 0.0f64;
+        let mut texels = 0;
+        for j in (yc - ey).ceil() as i32..=(yc + ey).floor() as i32 {
+            let dy = j as f64 - yc;
+            for i in (xc - ex).ceil() as i32..=(xc + ex).floor() as i32 {
+                let dx = i as f64 - xc;
+                let q = qa * dx * dx + 2.0 * qb * dx * dy + qc * dy * dy;
+                if q >= 1.0 {
+                    continue;
+                }
+                let w = (-(alpha as f64) * q).exp();
+                sum += w;
+                texels += 1;
+                let (wi, wj) = g.pyr.wrap(level, i, j);
+                self.texel(g, level, wi, wj, w as f32, &mut level_acc);
+            }
+        }
+        // The centre always lies inside its own ellipse, so sum > 0.
+        let scale = (wl as f64 / sum) as f32;
+        for (o, l) in acc.out.iter_mut().zip(level_acc.out.iter()) {
+            *o += scale * l;
+        }
+        if AGE {
+            acc.age += scale * level_acc.age;
+        }
+        texels
+    }
+}
