@@ -370,6 +370,9 @@ impl<'c> Sampler<'c> {
         let sx = wlv as f64 / g.pyr.width0() as f64;
         let sy = hlv as f64 / g.pyr.height0() as f64;
         let ([qa, qb, qc], [ex, ey]) = ellipse.at_level(sx, sy);
+        // A footprint larger than the whole level (beyond the coarsest LOD) reads each texel of
+        // the level about once instead of looping over its repeats.
+        let (ex, ey) = (ex.min(wlv as f64 + 1.0), ey.min(hlv as f64 + 1.0));
         let (u, v) = fp.finite_uv();
         let xc = (u as f64 * wlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
         let yc = (v as f64 * hlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);

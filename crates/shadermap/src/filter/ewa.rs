@@ -2,13 +2,18 @@
 //!
 //! The footprint ellipse (radii `M`, `m`, clamped like FELINE: `m ≥ 1`, anisotropy at most
 //! `max_anisotropy` by lengthening the minor axis) is evaluated at the two levels around
-//! `log2(m)` and blended. At level `L` the ellipse covariance `Σ = S·R·diag(M², m²)·Rᵀ·S`
-//! (`S` = level-0 → level-`L` texel scale) is widened by one texel (`Σ + I`, the reconstruction
-//! prefilter), and every texel centre `d` with `q = dᵀ·Σ⁻¹·d < 1` is weighted `exp(−α·q)` — the
-//! same Gaussian FELINE samples along its major axis. Weights are normalized per level.
+//! `log2(m) − 1` — one level finer than FELINE, so the minor axis spans 2–4 texels and the sum
+//! approaches the continuous integral — and blended. At level `L` the ellipse covariance
+//! `Σ = S·R·diag(M², m²)·Rᵀ·S` (`S` = level-0 → level-`L` texel scale) is widened by
+//! [`RECONSTRUCTION`] texels² (so a footprint smaller than a texel still covers one), and every
+//! texel centre `d` with `q = dᵀ·Σ⁻¹·d < 1` is weighted `exp(−α·q)` — the same Gaussian FELINE
+//! samples along its major axis. Weights are normalized per level.
 
 use super::Ellipse;
 use crate::error::Error;
+
+/// Variance, in texels², added to the ellipse at each level (the reconstruction prefilter).
+pub const RECONSTRUCTION: f64 = 0.5;
 
 /// EWA's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +59,7 @@ impl EwaParams {
 /// The clamped ellipse of one EWA lookup: its level of detail and level-0 covariance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EwaEllipse {
-    /// `log2(m)` after clamping.
+    /// `log2(m) − 1` after clamping, at least 0.
     pub lod: f32,
     /// Level-0 covariance `[Σxx, Σxy, Σyy]`.
     pub sigma: [f64; 3],
@@ -75,7 +80,7 @@ impl EwaEllipse {
             (mm - nn) * dx * dy,
             mm * dy * dy + nn * dx * dx,
         ];
-        let lod = m.log2() as f32;
+        let lod = (m.log2() - 1.0).max(0.0) as f32;
         lod.is_finite().then_some(EwaEllipse { lod, sigma })
     }
 
@@ -83,7 +88,11 @@ impl EwaEllipse {
     /// `(sx, sy)` level-0 texels' reciprocals (`W_L/W0`, `H_L/H0`).
     pub fn at_level(&self, sx: f64, sy: f64) -> ([f64; 3], [f64; 2]) {
         let [a, b, c] = self.sigma;
-        let (a, b, c) = (a * sx * sx + 1.0, b * sx * sy, c * sy * sy + 1.0);
+        let (a, b, c) = (
+            a * sx * sx + RECONSTRUCTION,
+            b * sx * sy,
+            c * sy * sy + RECONSTRUCTION,
+        );
         let det = a * c - b * b;
         ([c / det, -b / det, a / det], [a.sqrt(), c.sqrt()])
     }
