@@ -2,10 +2,15 @@
 //! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), the
 //! reference filters, and the cache's overhead per produced tile against the producer alone.
 
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use shadermap::*;
 
 const RES: u32 = 2048;
+
+/// A producer as a plain function.
+type ProducerFn = fn(&TileGrid, &mut [f32]) -> Result<(), ProducerError>;
 
 fn constant_producer(_: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
     out.fill(0.5);
@@ -20,10 +25,7 @@ fn gradient_producer(g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError>
     Ok(())
 }
 
-fn cache_with(
-    tile: u32,
-    producer: fn(&TileGrid, &mut [f32]) -> Result<(), ProducerError>,
-) -> (TileCache, MapId) {
+fn cache_with(tile: u32, producer: ProducerFn) -> (TileCache, MapId) {
     let mut cache = TileCache::new(CacheConfig::default());
     let desc = ShadermapDesc {
         name: "bench".into(),
@@ -96,7 +98,7 @@ fn lookups(c: &mut Criterion) {
 fn production(c: &mut Criterion) {
     // Throughput in texels, so both benches read as time per produced texel.
     let mut group = c.benchmark_group("produce_tile_T16_4ch");
-    let producers: [(&str, fn(&TileGrid, &mut [f32]) -> Result<(), ProducerError>); 2] = [
+    let producers: [(&str, ProducerFn); 2] = [
         ("constant", constant_producer),
         ("gradient", gradient_producer),
     ];
