@@ -23,23 +23,111 @@ use std::sync::Arc;
 /// Tiles a sampler keeps at hand.
 pub const MICRO_CACHE_TILES: usize = 4;
 
-/// What one lookup reads into: the output channels and, optionally, the weighted data age.
-struct Accum<'o, const AGE: bool> {
-    out: &'o mut [f32],
+/// A running weighted sum of texels. Fixed channel counts keep the sum in registers (the output
+/// slice may alias nothing, but the compiler cannot know that); other counts use a stack array.
+trait Sum: Copy {
+    fn zero(channels: usize) -> Self;
+    fn cleared(&self) -> Self;
+    fn add(&mut self, texel: &[f32], w: f32);
+    fn add_scaled(&mut self, other: &Self, scale: f32);
+    fn write(&self, out: &mut [f32]);
+}
+
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>([f32; N]);
+
+impl<const N: usize> Sum for Fixed<N> {
+    #[inline(always)]
+    fn zero(_: usize) -> Self {
+        Fixed([0.0; N])
+    }
+    #[inline(always)]
+    fn cleared(&self) -> Self {
+        Fixed([0.0; N])
+    }
+    #[inline(always)]
+    fn add(&mut self, texel: &[f32], w: f32) {
+        let t = &texel[..N];
+        for c in 0..N {
+            self.0[c] += w * t[c];
+        }
+    }
+    #[inline(always)]
+    fn add_scaled(&mut self, other: &Self, scale: f32) {
+        for c in 0..N {
+            self.0[c] += scale * other.0[c];
+        }
+    }
+    #[inline(always)]
+    fn write(&self, out: &mut [f32]) {
+        out.copy_from_slice(&self.0);
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Dynamic {
+    sum: [f32; MAX_CHANNELS],
+    channels: usize,
+}
+
+impl Sum for Dynamic {
+    fn zero(channels: usize) -> Self {
+        Dynamic {
+            sum: [0.0; MAX_CHANNELS],
+            channels,
+        }
+    }
+    fn cleared(&self) -> Self {
+        Dynamic::zero(self.channels)
+    }
+    #[inline(always)]
+    fn add(&mut self, texel: &[f32], w: f32) {
+        for (s, &t) in self.sum[..self.channels].iter_mut().zip(texel) {
+            *s += w * t;
+        }
+    }
+    fn add_scaled(&mut self, other: &Self, scale: f32) {
+        for (s, &o) in self.sum.iter_mut().zip(&other.sum) {
+            *s += scale * o;
+        }
+    }
+    fn write(&self, out: &mut [f32]) {
+        out.copy_from_slice(&self.sum[..self.channels]);
+    }
+}
+
+/// What one lookup accumulates: the channels and, if `AGE`, the weighted data age.
+#[derive(Clone, Copy)]
+struct Accum<S, const AGE: bool> {
+    sum: S,
     age: f32,
     now: u32,
 }
 
-impl<const AGE: bool> Accum<'_, AGE> {
+impl<S: Sum, const AGE: bool> Accum<S, AGE> {
+    #[inline(always)]
+    fn new(channels: usize, now: u32) -> Self {
+        Accum {
+            sum: S::zero(channels),
+            age: 0.0,
+            now,
+        }
+    }
+
     #[inline(always)]
     fn add(&mut self, tile: &Tile, x: u32, y: u32, w: f32) {
-        for (o, &t) in self.out.iter_mut().zip(tile.texel(x, y)) {
-            *o += w * t;
-        }
+        self.sum.add(tile.texel(x, y), w);
         if AGE {
             self.age += w * self.now.saturating_sub(tile.frame) as f32;
         }
     }
+}
+
+/// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    i - ((i as f32) > x) as i32
 }
 
 /// Geometry of the map being read, copied out of the cache once per lookup.
@@ -53,6 +141,9 @@ struct MapGeom {
 pub struct Sampler<'c> {
     cache: &'c TileCache,
     micro: [Option<Arc<Tile>>; MICRO_CACHE_TILES],
+    micro_ids: [Option<TileId>; MICRO_CACHE_TILES],
+    /// Next micro-cache slot to replace (round robin).
+    victim: usize,
     stats: Vec<Stats>,
     error: Option<Error>,
 }
@@ -68,6 +159,8 @@ impl<'c> Sampler<'c> {
         Sampler {
             cache,
             micro: Default::default(),
+            micro_ids: [None; MICRO_CACHE_TILES],
+            victim: 0,
             stats: vec![Stats::default(); cache.map_count()],
             error: None,
         }
@@ -97,6 +190,7 @@ impl<'c> Sampler<'c> {
     /// Drop the tiles this sampler holds, so they can be evicted.
     pub fn release_tiles(&mut self) {
         self.micro = Default::default();
+        self.micro_ids = [None; MICRO_CACHE_TILES];
     }
 
     fn fail(&mut self, e: Error) {
@@ -148,45 +242,64 @@ impl<'c> Sampler<'c> {
             pyr: entry.desc.pyramid,
         };
         let now = self.cache.frame();
-        let mut acc = Accum::<AGE> { out, age: 0.0, now };
-        let probes = match filter {
-            Filter::Point => self.point(&g, fp, &mut acc),
-            Filter::Trilinear => self.trilinear(&g, fp, &mut acc),
-            Filter::Feline(p) => self.feline(&g, fp, p, &mut acc),
-            Filter::Ewa(p) => self.ewa(&g, fp, p, &mut acc),
+        let (probes, age) = match channels {
+            1 => self.run::<Fixed<1>, AGE>(&g, filter, fp, now, out),
+            2 => self.run::<Fixed<2>, AGE>(&g, filter, fp, now, out),
+            3 => self.run::<Fixed<3>, AGE>(&g, filter, fp, now, out),
+            4 => self.run::<Fixed<4>, AGE>(&g, filter, fp, now, out),
+            _ => self.run::<Dynamic, AGE>(&g, filter, fp, now, out),
         };
         let s = &mut self.stats[map.index()];
         s.lookups += 1;
         s.probes += probes as u64;
-        acc.age
+        age
+    }
+
+    /// Run `filter` with accumulator `S`; returns (probes, age).
+    #[inline(always)]
+    fn run<S: Sum, const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        filter: &Filter,
+        fp: &Footprint,
+        now: u32,
+        out: &mut [f32],
+    ) -> (u32, f32) {
+        let mut acc = Accum::<S, AGE>::new(out.len(), now);
+        let probes = match filter {
+            Filter::Point => self.point(g, fp, &mut acc),
+            Filter::Trilinear => self.trilinear(g, fp, &mut acc),
+            Filter::Feline(p) => self.feline(g, fp, p, &mut acc),
+            Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
+        };
+        acc.sum.write(out);
+        (probes, acc.age)
     }
 
     /// The tile `id`, from the micro-cache or the shared cache.
     #[inline(always)]
     fn tile(&mut self, id: TileId) -> Option<&Tile> {
-        if self.micro[0].as_ref().is_some_and(|t| t.id == id) {
-            self.stats[id.map as usize].micro_hits += 1;
-        } else {
-            self.fetch(id)?;
-        }
-        self.micro[0].as_deref()
+        // Keys are kept beside the tiles so a hit compares without touching tile memory.
+        let slot = match self.micro_ids.iter().position(|&k| k == Some(id)) {
+            Some(k) => {
+                self.stats[id.map as usize].micro_hits += 1;
+                k
+            }
+            None => self.fetch(id)?,
+        };
+        self.micro[slot].as_deref()
     }
 
-    /// Bring tile `id` into micro-cache slot 0.
+    /// Bring tile `id` from the shared cache into the micro-cache; returns its slot.
     #[inline(never)]
-    fn fetch(&mut self, id: TileId) -> Option<()> {
-        if let Some(k) =
-            (1..MICRO_CACHE_TILES).find(|&k| self.micro[k].as_ref().is_some_and(|t| t.id == id))
-        {
-            self.micro[..=k].rotate_right(1);
-            self.stats[id.map as usize].micro_hits += 1;
-            return Some(());
-        }
+    fn fetch(&mut self, id: TileId) -> Option<usize> {
         match self.cache.get(id, &mut self.stats) {
             Ok(t) => {
-                self.micro.rotate_right(1);
-                self.micro[0] = Some(t);
-                Some(())
+                let slot = self.victim;
+                self.victim = (slot + 1) % MICRO_CACHE_TILES;
+                self.micro[slot] = Some(t);
+                self.micro_ids[slot] = Some(id);
+                Some(slot)
             }
             Err(e) => {
                 self.fail(e);
@@ -197,14 +310,14 @@ impl<'c> Sampler<'c> {
 
     /// Add texel (`i`, `j`) (already wrapped) of `level` with weight `w`.
     #[inline(always)]
-    fn texel<const AGE: bool>(
+    fn texel<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         level: u32,
         i: u32,
         j: u32,
         w: f32,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) {
         let ((tx, ty), (x, y)) = g.pyr.tile_of(i, j);
         let id = TileId {
@@ -220,22 +333,21 @@ impl<'c> Sampler<'c> {
 
     /// Bilinear read of `level` at (u, v) with weight `w`, across tile edges.
     #[inline(always)]
-    fn bilinear<const AGE: bool>(
+    fn bilinear<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         level: u32,
         u: f32,
         v: f32,
         w: f32,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) {
         let (wl, hl) = (g.pyr.width(level), g.pyr.height(level));
         // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
         let x = (u * wl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
         let y = (v * hl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
-        let (xf, yf) = (x.floor(), y.floor());
-        let (fx, fy) = (x - xf, y - yf);
-        let (i0, j0) = (xf as i32, yf as i32);
+        let (i0, j0) = (floor_i32(x), floor_i32(y));
+        let (fx, fy) = (x - i0 as f32, y - j0 as f32);
         let (ia, ib) = (g.pyr.wrap_u.apply(i0, wl), g.pyr.wrap_u.apply(i0 + 1, wl));
         let (ja, jb) = (g.pyr.wrap_v.apply(j0, hl), g.pyr.wrap_v.apply(j0 + 1, hl));
         let w00 = w * (1.0 - fx) * (1.0 - fy);
@@ -267,13 +379,13 @@ impl<'c> Sampler<'c> {
 
     /// One trilinear probe at `lod` (bilinear at ⌊lod⌋ and ⌊lod⌋+1, blended).
     #[inline(always)]
-    fn probe<const AGE: bool>(
+    fn probe<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         lod: f32,
         (u, v): (f32, f32),
         w: f32,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) {
         let coarsest = g.pyr.coarsest();
         let l0 = lod.max(0.0).floor();
@@ -289,7 +401,12 @@ impl<'c> Sampler<'c> {
         }
     }
 
-    fn point<const AGE: bool>(&mut self, g: &MapGeom, fp: &Footprint, acc: &mut Accum<AGE>) -> u32 {
+    fn point<S: Sum, const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        fp: &Footprint,
+        acc: &mut Accum<S, AGE>,
+    ) -> u32 {
         let (u, v) = fp.finite_uv();
         let t = g
             .pyr
@@ -298,11 +415,11 @@ impl<'c> Sampler<'c> {
         1
     }
 
-    fn trilinear<const AGE: bool>(
+    fn trilinear<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         fp: &Footprint,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
         let lod = crate::filter::Ellipse::from_jacobian(fp.texel_jacobian(w0, h0))
@@ -314,12 +431,12 @@ impl<'c> Sampler<'c> {
     }
 
     #[inline]
-    fn feline<const AGE: bool>(
+    fn feline<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         fp: &Footprint,
         params: &FelineParams,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let plan = FelinePlan::new(&g.pyr, fp, params);
         for k in 0..plan.probes {
@@ -328,12 +445,12 @@ impl<'c> Sampler<'c> {
         plan.probes
     }
 
-    fn ewa<const AGE: bool>(
+    fn ewa<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         fp: &Footprint,
         params: &EwaParams,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
         let coarsest = g.pyr.coarsest();
@@ -356,7 +473,7 @@ impl<'c> Sampler<'c> {
 
     /// EWA over one level, normalized, added with weight `wl`; returns the texels read.
     #[allow(clippy::too_many_arguments)]
-    fn ewa_level<const AGE: bool>(
+    fn ewa_level<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         ellipse: &EwaEllipse,
@@ -364,7 +481,7 @@ impl<'c> Sampler<'c> {
         wl: f32,
         fp: &Footprint,
         alpha: f32,
-        acc: &mut Accum<AGE>,
+        acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let (wlv, hlv) = (g.pyr.width(level), g.pyr.height(level));
         let sx = wlv as f64 / g.pyr.width0() as f64;
@@ -376,10 +493,8 @@ impl<'c> Sampler<'c> {
         let (u, v) = fp.finite_uv();
         let xc = (u as f64 * wlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
         let yc = (v as f64 * hlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
-        let channels = acc.out.len();
-        let mut local = [0.0f32; MAX_CHANNELS];
-        let mut level_acc = Accum::<AGE> {
-            out: &mut local[..channels],
+        let mut level_acc = Accum::<S, AGE> {
+            sum: acc.sum.cleared(),
             age: 0.0,
             now: acc.now,
         };
@@ -402,9 +517,7 @@ impl<'c> Sampler<'c> {
         }
         // The centre always lies inside its own ellipse, so sum > 0.
         let scale = (wl as f64 / sum) as f32;
-        for (o, l) in acc.out.iter_mut().zip(level_acc.out.iter()) {
-            *o += scale * l;
-        }
+        acc.sum.add_scaled(&level_acc.sum, scale);
         if AGE {
             acc.age += scale * level_acc.age;
         }
