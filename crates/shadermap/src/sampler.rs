@@ -47,15 +47,14 @@ impl<const N: usize> Sum for Fixed<N> {
     }
     #[inline(always)]
     fn add(&mut self, texel: &[f32], w: f32) {
-        let t = &texel[..N];
-        for c in 0..N {
-            self.0[c] += w * t[c];
+        for (s, &t) in self.0.iter_mut().zip(&texel[..N]) {
+            *s += w * t;
         }
     }
     #[inline(always)]
     fn add_scaled(&mut self, other: &Self, scale: f32) {
-        for c in 0..N {
-            self.0[c] += scale * other.0[c];
+        for (s, &o) in self.0.iter_mut().zip(&other.0) {
+            *s += scale * o;
         }
     }
     #[inline(always)]
