@@ -1,0 +1,5 @@
+//! tmp
+pub mod animation;
+pub mod camera;
+pub mod error;
+pub mod transform;
