@@ -2,4 +2,5 @@
 pub mod animation;
 pub mod camera;
 pub mod error;
+pub mod surface;
 pub mod transform;
