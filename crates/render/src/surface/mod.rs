@@ -181,8 +181,8 @@ const DEGENERATE_REL: f32 = 1e-6;
 ///    typical of the surface (so a vanishing derivative counts as degenerate).
 /// 2. Collapsed u-edge (`dpdu ≈ 0`, e.g. a patch row collapsed to a pole at v = 0): near the
 ///    edge `dpdu(u, v₀+ε) ≈ ε·d²P/dudv`, so the limit is `±normalize(d²P/dudv × dpdv)`, with
-///    + approaching from v > v₀ (v < ½) and − from v < v₀ (v ≥ ½). Symmetrically a collapsed
-///    v-edge uses `±normalize(dpdu × d²P/dudv)` with + for u < ½.
+///    the plus sign approaching from v > v₀ (v < ½) and minus from v < v₀ (v ≥ ½).
+///    Symmetrically a collapsed v-edge uses `±normalize(dpdu × d²P/dudv)`, plus for u < ½.
 /// 3. Otherwise `neighbour()` — typically the normal a little way into the patch interior.
 /// 4. Last resort: +z. The result is always finite and unit length.
 pub fn normal_from_partials(

@@ -1,0 +1,333 @@
+//! One frame's rasterization: transform and set up every object's triangles, bin them to screen
+//! tiles, and rasterize any tile independently into a visibility buffer.
+//!
+//! Owns [`FrameRaster`], [`RasterObject`], [`RasterConfig`] and [`FrameStats`].
+//!
+//! Pipeline: `FrameRaster::new` (serial, allocates) → `rasterize_tile` (per tile, allocation-free
+//! once the [`TileSamples`] buffer has grown, callable from many threads at once).
+//! 1. Each object's [`TriMesh`] is taken to world space by its `world_from_object`, then to camera
+//!    space; triangles are clipped against the near plane and set up ([`super::setup`]).
+//! 2. Screen triangles are binned to square tiles by bounding box, in global order (object order,
+//!    then triangle order).
+//! 3. `rasterize_tile` tests each sample of each binned triangle (coverage with the top-left
+//!    rule, z-test on inverse depth keeping the nearest; equal depth keeps the earlier triangle),
+//!    storing only (triangle, q) per sample — a visibility buffer. Then it resolves the winning
+//!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives.
+//!
+//! Invariant: the samples of a tile are a pure function of (scene, camera, config, tile): they
+//! never depend on which other tiles were rasterized, in what order, or on how many threads.
+
+use glam::{DVec2, Vec3};
+use rayon::prelude::*;
+
+use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
+use super::sampling::{sample_position, stratum_count};
+use super::setup::{setup_triangle, ScreenTriangle, SetupOutcome, SetupVertex};
+use crate::camera::CameraFrame;
+use crate::error::RasterError;
+use crate::surface::{Sidedness, TriMesh};
+use crate::transform::Transform;
+
+/// Sampling and tiling parameters of a frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RasterConfig {
+    /// Samples per pixel: a perfect square, 1..=256 (1, 4, 16, 64 typical).
+    pub spp: u32,
+    /// Frame seed for the jitter hash (vary per frame for temporally varying patterns).
+    pub seed: u64,
+    /// Jitter within strata (`false`: stratum centres, useful for tests).
+    pub jitter: bool,
+    /// Tile side in pixels, 4..=256 (16 or 32 typical).
+    pub tile_size: u32,
+}
+
+impl Default for RasterConfig {
+    fn default() -> Self {
+        Self {
+            spp: 4,
+            seed: 0,
+            jitter: true,
+            tile_size: 16,
+        }
+    }
+}
+
+impl RasterConfig {
+    /// The derivative scale `1/√spp` (one sample's share of a pixel's width).
+    pub fn footprint_scale(&self) -> f32 {
+        1.0 / stratum_count(self.spp).unwrap_or(1) as f32
+    }
+}
+
+/// An object to rasterize: a tessellation in object space and its pose this frame.
+#[derive(Debug, Clone, Copy)]
+pub struct RasterObject<'a> {
+    /// Tessellated surface (object space, reference pose).
+    pub mesh: &'a TriMesh,
+    /// Object pose at this frame's time.
+    pub world_from_object: Transform,
+    /// Back faces of closed objects are culled; two-sided ones get flipped normals.
+    pub sidedness: Sidedness,
+}
+
+/// Counts from frame setup.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Input triangles over all objects.
+    pub triangles_in: usize,
+    /// Back faces of closed objects culled.
+    pub culled_back: usize,
+    /// Input triangles cut by the near plane.
+    pub clipped_near: usize,
+    /// Input triangles rejected (behind the near plane, off screen, degenerate).
+    pub rejected: usize,
+    /// Screen triangles after clipping.
+    pub screen_triangles: usize,
+    /// Sum over tiles of triangles binned to them.
+    pub bin_entries: usize,
+}
+
+/// A frame prepared for tile-parallel rasterization.
+#[derive(Debug, Clone)]
+pub struct FrameRaster {
+    camera: CameraFrame,
+    config: RasterConfig,
+    strata: u32,
+    triangles: Vec<ScreenTriangle>,
+    tiles: Vec<TileRect>,
+    tiles_x: u32,
+    bins: Vec<Vec<u32>>,
+    stats: FrameStats,
+}
+
+const NO_TRIANGLE: u32 = u32::MAX;
+
+impl FrameRaster {
+    /// Sets up a frame: transforms, clips, projects and bins all objects' triangles.
+    pub fn new(
+        camera: &CameraFrame,
+        objects: &[RasterObject<'_>],
+        config: RasterConfig,
+    ) -> Result<Self, RasterError> {
+        let strata = stratum_count(config.spp).ok_or(RasterError::BadSpp(config.spp))?;
+        if !(4..=256).contains(&config.tile_size) {
+            return Err(RasterError::BadTileSize(config.tile_size));
+        }
+        let mut stats = FrameStats::default();
+        let mut triangles = Vec::new();
+        for (index, obj) in objects.iter().enumerate() {
+            obj.mesh
+                .validate()
+                .map_err(|message| RasterError::BadMesh {
+                    object: index,
+                    message,
+                })?;
+            let world: Vec<Vec3> = obj
+                .mesh
+                .positions
+                .iter()
+                .map(|&p| obj.world_from_object.transform_point(p))
+                .collect();
+            let cam: Vec<_> = world
+                .iter()
+                .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
+                .collect();
+            let cull = obj.sidedness == Sidedness::Closed;
+            for (t, tri) in obj.mesh.triangles.iter().enumerate() {
+                stats.triangles_in += 1;
+                let idx = tri.map(|i| i as usize);
+                let verts = idx.map(|i| SetupVertex {
+                    cam: cam[i],
+                    uv: obj.mesh.uvs[i],
+                    p: world[i],
+                    n: obj.world_from_object.transform_normal(obj.mesh.normals[i]),
+                });
+                let ng = (world[idx[1]] - world[idx[0]])
+                    .cross(world[idx[2]] - world[idx[0]])
+                    .normalize_or_zero();
+                match setup_triangle(
+                    camera,
+                    index as u32,
+                    t as u32,
+                    verts,
+                    ng,
+                    cull,
+                    &mut triangles,
+                ) {
+                    SetupOutcome::Emitted { clipped, .. } => {
+                        stats.clipped_near += usize::from(clipped)
+                    }
+                    SetupOutcome::Culled => stats.culled_back += 1,
+                    SetupOutcome::Rejected => stats.rejected += 1,
+                }
+            }
+        }
+        stats.screen_triangles = triangles.len();
+
+        let ts = config.tile_size;
+        let tiles_x = camera.width.div_ceil(ts);
+        let tiles_y = camera.height.div_ceil(ts);
+        let mut tiles = Vec::with_capacity((tiles_x * tiles_y) as usize);
+        for ty in 0..tiles_y {
+            for tx in 0..tiles_x {
+                tiles.push(TileRect {
+                    x0: tx * ts,
+                    y0: ty * ts,
+                    x1: ((tx + 1) * ts).min(camera.width),
+                    y1: ((ty + 1) * ts).min(camera.height),
+                });
+            }
+        }
+        let mut bins = vec![Vec::new(); tiles.len()];
+        for (k, t) in triangles.iter().enumerate() {
+            let [x0, y0, x1, y1] = t.bbox;
+            if x1 <= x0 || y1 <= y0 {
+                continue;
+            }
+            for ty in y0 / ts..=(y1 - 1) / ts {
+                for tx in x0 / ts..=(x1 - 1) / ts {
+                    bins[(ty * tiles_x + tx) as usize].push(k as u32);
+                    stats.bin_entries += 1;
+                }
+            }
+        }
+        Ok(Self {
+            camera: *camera,
+            config,
+            strata,
+            triangles,
+            tiles,
+            tiles_x,
+            bins,
+            stats,
+        })
+    }
+
+    /// The camera of this frame.
+    pub fn camera(&self) -> &CameraFrame {
+        &self.camera
+    }
+
+    /// The sampling configuration.
+    pub fn config(&self) -> &RasterConfig {
+        &self.config
+    }
+
+    /// Screen tiles, row-major (`index = ty·tiles_x + tx`).
+    pub fn tiles(&self) -> &[TileRect] {
+        &self.tiles
+    }
+
+    /// Number of tiles per row.
+    pub fn tiles_x(&self) -> u32 {
+        self.tiles_x
+    }
+
+    /// Setup counters.
+    pub fn stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// Rasterizes tile `tile` into `out` (resized as needed; reuse it across tiles to avoid
+    /// allocation). An out-of-range tile index leaves `out` empty with `rect == None`.
+    pub fn rasterize_tile(&self, tile: usize, out: &mut TileSamples) {
+        out.tile = tile;
+        out.spp = self.config.spp;
+        out.samples.clear();
+        out.best_q.clear();
+        out.best_tri.clear();
+        let Some(&rect) = self.tiles.get(tile) else {
+            out.rect = None;
+            return;
+        };
+        out.rect = Some(rect);
+        let spp = self.config.spp;
+        let slots = rect.pixel_count() * spp as usize;
+        out.best_q.resize(slots, 0.0);
+        out.best_tri.resize(slots, NO_TRIANGLE);
+        for y in rect.y0..rect.y1 {
+            for x in rect.x0..rect.x1 {
+                for k in 0..spp {
+                    let film =
+                        sample_position(x, y, k, self.strata, self.config.seed, self.config.jitter);
+                    out.samples.push(VisSample {
+                        x,
+                        y,
+                        index: k,
+                        film,
+                        hit: None,
+                    });
+                }
+            }
+        }
+
+        // Visibility: nearest triangle per sample.
+        let width = rect.width();
+        for &ti in &self.bins[tile] {
+            let t = &self.triangles[ti as usize];
+            let x0 = t.bbox[0].max(rect.x0);
+            let y0 = t.bbox[1].max(rect.y0);
+            let x1 = t.bbox[2].min(rect.x1);
+            let y1 = t.bbox[3].min(rect.y1);
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let base = (((y - rect.y0) * width + (x - rect.x0)) * spp) as usize;
+                    for slot in base..base + spp as usize {
+                        let pos = out.samples[slot].film.as_dvec2();
+                        if let Some(q) = t.cover(pos) {
+                            if q > out.best_q[slot] {
+                                out.best_q[slot] = q;
+                                out.best_tri[slot] = ti;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+
+        // Resolve: attributes of the visible triangle at each covered sample.
+        let scale = 1.0 / self.strata as f32;
+        let eye = self.camera.eye();
+        for (slot, sample) in out.samples.iter_mut().enumerate() {
+            let ti = out.best_tri[slot];
+            if ti == NO_TRIANGLE {
+                continue;
+            }
+            let t = &self.triangles[ti as usize];
+            sample.hit = Some(resolve(t, sample.film.as_dvec2(), scale, eye));
+        }
+    }
+
+    /// Rasterizes every tile in parallel (rayon), in tile order.
+    pub fn rasterize_all(&self) -> Vec<TileSamples> {
+        (0..self.tiles.len())
+            .into_par_iter()
+            .map(|tile| {
+                let mut out = TileSamples::new();
+                self.rasterize_tile(tile, &mut out);
+                out
+            })
+            .collect()
+    }
+}
+
+/// Builds the hit record of triangle `t` at raster position `pos`.
+fn resolve(t: &ScreenTriangle, pos: DVec2, scale: f32, eye: Vec3) -> SurfaceHit {
+    let a = t.interpolate(pos);
+    let flip = if t.back_facing { -1.0 } else { 1.0 };
+    SurfaceHit {
+        object: t.object,
+        triangle: t.triangle,
+        uv: a.uv,
+        duv_dx: a.duv_dx * scale,
+        duv_dy: a.duv_dy * scale,
+        p: a.p,
+        dpdx: a.dpdx * scale,
+        dpdy: a.dpdy * scale,
+        n: a.n * flip,
+        ng: t.ng * flip,
+        i: a.p - eye,
+        depth: a.depth as f32,
+        back_facing: t.back_facing,
+    }
+}
