@@ -1,0 +1,320 @@
+//! The film: shaded sample colours → filtered pixels.
+//!
+//! Owns [`Film`] and [`PixelFilter`]. The film keeps every sample slot of the frame (position and
+//! colour, `width·height·spp` slots, slot `(y·width + x)·spp + k`), initialized to the
+//! background colour at stratum centres, so a slot nobody shades shows background.
+//!
+//! Reconstruction ([`Film::resolve`]) is a *gather*: pixel (x, y) with centre `c = (x+½, y+½)`
+//! sums the samples of itself and of its neighbours within the filter radius,
+//! `pixel = Σ w(s − c)·colour(s) / Σ w(s − c)`, visiting neighbours and samples in a fixed order,
+//! so the result is deterministic and independent of how tiles were shaded or how many threads
+//! resolve. Filters:
+//! - [`PixelFilter::Box`]: weight 1 for the pixel's own samples only (the mean of its samples);
+//! - [`PixelFilter::Gaussian`]: separable, truncated and shifted to reach 0 at the radius:
+//!   `w(d) = g(dx)·g(dy)`, `g(t) = max(0, exp(−t²/2σ²) − exp(−r²/2σ²))` (pbrt's form);
+//!   default r = 1.5 px, σ = 0.5 px. Every pixel's own samples lie within ½ px < r, so Σ w > 0.
+//!
+//! Non-finite sample colours are replaced by black and counted ([`Film::nonfinite_samples`]).
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+use crate::error::FilmError;
+use crate::image::Image;
+use crate::raster::{sample_position, stratum_count, TileSamples, VisSample};
+
+/// The pixel reconstruction filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PixelFilter {
+    /// Mean of the pixel's own samples.
+    Box,
+    /// Truncated separable Gaussian across neighbouring pixels' samples.
+    Gaussian {
+        /// Support radius in pixels (0, 8].
+        radius: f32,
+        /// Standard deviation in pixels.
+        sigma: f32,
+    },
+}
+
+impl PixelFilter {
+    /// The default Gaussian: radius 1.5 px, σ = 0.5 px.
+    pub const GAUSSIAN: Self = Self::Gaussian {
+        radius: 1.5,
+        sigma: 0.5,
+    };
+
+    fn radius(&self) -> f32 {
+        match *self {
+            Self::Box => 0.5,
+            Self::Gaussian { radius, .. } => radius,
+        }
+    }
+}
+
+/// Accumulates shaded samples of one frame and resolves them to an image.
+#[derive(Debug, Clone)]
+pub struct Film {
+    width: u32,
+    height: u32,
+    spp: u32,
+    filter: PixelFilter,
+    background: Vec3,
+    positions: Vec<Vec2>,
+    colors: Vec<Vec3>,
+    nonfinite: usize,
+}
+
+impl Film {
+    /// A film of `width × height` pixels with `spp` samples each (a perfect square, 1..=256).
+    pub fn new(
+        width: u32,
+        height: u32,
+        spp: u32,
+        filter: PixelFilter,
+        background: Vec3,
+    ) -> Result<Self, FilmError> {
+        if width == 0 || height == 0 {
+            return Err(FilmError::EmptyImage { width, height });
+        }
+        let strata = stratum_count(spp).ok_or(FilmError::BadSpp(spp))?;
+        if let PixelFilter::Gaussian { radius, sigma } = filter {
+            if !(radius.is_finite() && radius > 0.0 && radius <= 8.0) {
+                return Err(FilmError::BadFilterRadius(radius));
+            }
+            if !(sigma.is_finite() && sigma > 0.0) {
+                return Err(FilmError::BadFilterRadius(sigma));
+            }
+        }
+        let background = if background.is_finite() {
+            background
+        } else {
+            Vec3::ZERO
+        };
+        let slots = (width as usize) * (height as usize) * spp as usize;
+        let mut positions = Vec::with_capacity(slots);
+        for y in 0..height {
+            for x in 0..width {
+                for k in 0..spp {
+                    positions.push(sample_position(x, y, k, strata, 0, false));
+                }
+            }
+        }
+        Ok(Self {
+            width,
+            height,
+            spp,
+            filter,
+            background,
+            positions,
+            colors: vec![background; slots],
+            nonfinite: 0,
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Samples per pixel.
+    pub fn spp(&self) -> u32 {
+        self.spp
+    }
+
+    /// The background colour.
+    pub fn background(&self) -> Vec3 {
+        self.background
+    }
+
+    /// Number of non-finite colours replaced by black so far.
+    pub fn nonfinite_samples(&self) -> usize {
+        self.nonfinite
+    }
+
+    /// Resets every slot to background at its stratum centre.
+    pub fn clear(&mut self) {
+        let bg = self.background;
+        self.colors.iter_mut().for_each(|c| *c = bg);
+        self.nonfinite = 0;
+    }
+
+    /// Stores the colour of sample `k` of pixel (x, y) at film position `film`.
+    /// Returns `false` (and stores nothing) if the slot does not exist.
+    #[inline]
+    pub fn set_sample(&mut self, x: u32, y: u32, k: u32, film: Vec2, color: Vec3) -> bool {
+        if x >= self.width || y >= self.height || k >= self.spp {
+            return false;
+        }
+        let slot = ((y * self.width + x) * self.spp + k) as usize;
+        self.positions[slot] = if film.is_finite() {
+            film
+        } else {
+            self.positions[slot]
+        };
+        self.colors[slot] = if color.is_finite() {
+            color
+        } else {
+            self.nonfinite += 1;
+            Vec3::ZERO
+        };
+        true
+    }
+
+    /// Stores a whole tile: `colors[i]` is the colour of `tile.samples[i]`. Uncovered samples
+    /// (`hit == None`) get the background regardless of `colors`. Extra colours are ignored;
+    /// missing ones leave their slots unchanged.
+    pub fn add_tile(&mut self, tile: &TileSamples, colors: &[Vec3]) {
+        for (s, &c) in tile.samples.iter().zip(colors) {
+            let c = if s.hit.is_some() { c } else { self.background };
+            self.set_sample(s.x, s.y, s.index, s.film, c);
+        }
+    }
+
+    /// Stores a whole tile, colouring covered samples with `shade` and the rest with background.
+    pub fn add_tile_with(&mut self, tile: &TileSamples, mut shade: impl FnMut(&VisSample) -> Vec3) {
+        for s in &tile.samples {
+            let c = if s.hit.is_some() {
+                shade(s)
+            } else {
+                self.background
+            };
+            self.set_sample(s.x, s.y, s.index, s.film, c);
+        }
+    }
+
+    /// Reconstructs the image with the pixel filter (deterministic gather, parallel over rows).
+    pub fn resolve(&self) -> Image {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let mut pixels = vec![Vec3::ZERO; w * h];
+        pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+            for (x, out) in row.iter_mut().enumerate() {
+                *out = self.filter_pixel(x as i64, y as i64);
+            }
+        });
+        // Length is width·height by construction.
+        Image::from_pixels(self.width, self.height, pixels)
+            .unwrap_or_else(|_| Image::filled(1, 1, self.background))
+    }
+
+    fn filter_pixel(&self, x: i64, y: i64) -> Vec3 {
+        let spp = self.spp as usize;
+        let own = |x: i64, y: i64| ((y as usize) * self.width as usize + x as usize) * spp;
+        match self.filter {
+            PixelFilter::Box => {
+                let base = own(x, y);
+                let sum: Vec3 = self.colors[base..base + spp].iter().copied().sum();
+                sum / spp as f32
+            }
+            PixelFilter::Gaussian { radius, sigma } => {
+                let inv = -0.5 / (sigma * sigma);
+                let floor = (radius * radius * inv).exp();
+                let g = |t: f32| ((t * t * inv).exp() - floor).max(0.0);
+                let reach = (self.filter.radius() - 0.5).ceil().max(0.0) as i64;
+                let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let mut sum = Vec3::ZERO;
+                let mut weight = 0.0f32;
+                for ny in (y - reach).max(0)..=(y + reach).min(self.height as i64 - 1) {
+                    for nx in (x - reach).max(0)..=(x + reach).min(self.width as i64 - 1) {
+                        let base = own(nx, ny);
+                        for slot in base..base + spp {
+                            let d = self.positions[slot] - centre;
+                            let wgt = g(d.x) * g(d.y);
+                            sum += self.colors[slot] * wgt;
+                            weight += wgt;
+                        }
+                    }
+                }
+                if weight > 0.0 {
+                    sum / weight
+                } else {
+                    self.background
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_samples_give_a_constant_image_for_every_filter() {
+        for filter in [
+            PixelFilter::Box,
+            PixelFilter::GAUSSIAN,
+            PixelFilter::Gaussian {
+                radius: 2.5,
+                sigma: 1.0,
+            },
+        ] {
+            let mut film = Film::new(9, 7, 4, filter, Vec3::new(0.2, 0.4, 0.6)).unwrap();
+            let img = film.resolve();
+            assert!(img
+                .pixels()
+                .iter()
+                .all(|c| (*c - Vec3::new(0.2, 0.4, 0.6)).length() < 1e-5));
+            for y in 0..7 {
+                for x in 0..9 {
+                    for k in 0..4 {
+                        let p = sample_position(x, y, k, 2, 3, true);
+                        assert!(film.set_sample(x, y, k, p, Vec3::ONE));
+                    }
+                }
+            }
+            assert!(film
+                .resolve()
+                .pixels()
+                .iter()
+                .all(|c| (*c - Vec3::ONE).length() < 1e-5));
+        }
+    }
+
+    #[test]
+    fn box_is_the_mean_and_gaussian_spreads_to_neighbours() {
+        let mut film = Film::new(5, 5, 4, PixelFilter::Box, Vec3::ZERO).unwrap();
+        film.set_sample(2, 2, 0, Vec2::new(2.25, 2.25), Vec3::ONE * 4.0);
+        let img = film.resolve();
+        assert!((img.get(2, 2) - Vec3::ONE).length() < 1e-6);
+        assert_eq!(img.get(1, 2), Vec3::ZERO);
+
+        let mut film = Film::new(5, 5, 4, PixelFilter::GAUSSIAN, Vec3::ZERO).unwrap();
+        film.set_sample(2, 2, 0, Vec2::new(2.25, 2.25), Vec3::ONE);
+        let img = film.resolve();
+        assert!(img.get(1, 2).x > 0.0 && img.get(1, 2).x < img.get(2, 2).x);
+        // Symmetric neighbours see the same weight (the sample is at (2.25, 2.25)).
+        assert!((img.get(1, 2) - img.get(2, 1)).length() < 1e-6);
+        assert_eq!(img.get(4, 2), Vec3::ZERO);
+    }
+
+    #[test]
+    fn invalid_input_is_rejected_or_ignored() {
+        assert!(Film::new(0, 4, 4, PixelFilter::Box, Vec3::ZERO).is_err());
+        assert!(Film::new(4, 4, 5, PixelFilter::Box, Vec3::ZERO).is_err());
+        assert!(Film::new(
+            4,
+            4,
+            4,
+            PixelFilter::Gaussian {
+                radius: 0.0,
+                sigma: 0.5
+            },
+            Vec3::ZERO
+        )
+        .is_err());
+        let mut film = Film::new(2, 2, 1, PixelFilter::Box, Vec3::ZERO).unwrap();
+        assert!(!film.set_sample(2, 0, 0, Vec2::ZERO, Vec3::ONE));
+        assert!(!film.set_sample(0, 0, 1, Vec2::ZERO, Vec3::ONE));
+        assert!(film.set_sample(0, 0, 0, Vec2::new(0.5, 0.5), Vec3::NAN));
+        assert_eq!(film.nonfinite_samples(), 1);
+        assert_eq!(film.resolve().get(0, 0), Vec3::ZERO);
+        film.clear();
+        assert_eq!(film.nonfinite_samples(), 0);
+    }
+}
