@@ -1,0 +1,10 @@
+//! `sl`: the shadermaps shading language and the shading stdlib.
+//!
+//! - [`stdlib`]: RSL built-in functions (noise, filtering, spline, colour, lighting, standard
+//!   lights) as pure f32 functions, shared by native shaders and the language.
+//!
+//! Invariant: no `unsafe`, no panics on bad input; fallible operations return typed errors.
+
+pub mod stdlib;
+
+pub use glam;
