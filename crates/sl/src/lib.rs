@@ -5,6 +5,9 @@
 //!
 //! Invariant: no `unsafe`, no panics on bad input; fallible operations return typed errors.
 
+pub mod diag;
+pub mod front;
+pub mod source;
 pub mod stdlib;
 
 pub use glam;
