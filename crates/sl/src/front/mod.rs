@@ -1,4 +1,8 @@
 //! Front end: source text to checked IR. Stages, each in its own file: [`preprocess`]
-//! (includes, macros, conditionals, source map), then lexing, parsing and lowering.
+//! (includes, macros, conditionals, source map), [`lexer`], [`parser`] (to the [`ast`]),
+//! then lowering with semantic checks.
 
+pub mod ast;
+pub mod lexer;
+pub mod parser;
 pub mod preprocess;
