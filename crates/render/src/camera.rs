@@ -107,6 +107,19 @@ impl Camera {
         Ok(self)
     }
 
+    /// The same camera for an image of `width × height` pixels (the field of view is kept
+    /// vertical, so a wider image sees more to the sides).
+    pub fn resized(&self, width: u32, height: u32) -> Result<Self, CameraError> {
+        if width == 0 || height == 0 {
+            return Err(CameraError::EmptyImage { width, height });
+        }
+        Ok(Self {
+            width,
+            height,
+            ..self.clone()
+        })
+    }
+
     /// Image width in pixels.
     pub fn width(&self) -> u32 {
         self.width

@@ -55,6 +55,10 @@ pub mod image;
 pub mod image_io;
 pub mod metrics;
 pub mod raster;
+pub mod renderer;
+pub mod scene;
+pub mod scenes;
+pub mod shading;
 pub mod surface;
 pub mod transform;
 

@@ -1,0 +1,261 @@
+//! Command-line flags of `shadermaps render`, and their validation into a [`RenderConfig`]
+//! before any work starts (ripgrep style: every bad value is a one-line error).
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use render::film::PixelFilter;
+use render::renderer::{Mode, RenderSettings};
+use render::scene::Scene;
+use shadermap::{EwaParams, FelineParams, Filter};
+use std::path::PathBuf;
+
+/// Shading mode flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ModeArg {
+    /// Static phase in shadermaps, read through the filter.
+    Shadermap,
+    /// Unfactored: static and dynamic phase at every sample.
+    Direct,
+}
+
+/// Reconstruction filter flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum FilterArg {
+    /// FELINE anisotropic probes (the paper's).
+    Feline,
+    /// One trilinear probe (isotropic).
+    Trilinear,
+    /// Elliptical weighted average (reference quality, slow).
+    Ewa,
+    /// Nearest level-0 texel (no filtering).
+    Point,
+}
+
+impl FilterArg {
+    /// The library filter.
+    pub fn filter(self) -> Filter {
+        match self {
+            FilterArg::Feline => Filter::Feline(FelineParams::default()),
+            FilterArg::Trilinear => Filter::Trilinear,
+            FilterArg::Ewa => Filter::Ewa(EwaParams::default()),
+            FilterArg::Point => Filter::Point,
+        }
+    }
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            FilterArg::Feline => "feline",
+            FilterArg::Trilinear => "trilinear",
+            FilterArg::Ewa => "ewa",
+            FilterArg::Point => "point",
+        }
+    }
+}
+
+/// Image format flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum FormatArg {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// Linear float OpenEXR.
+    Exr,
+}
+
+/// `shadermaps render` flags.
+#[derive(Args, Debug, Clone)]
+pub struct RenderArgs {
+    /// Built-in scene (see `shadermaps scenes`).
+    pub scene: String,
+    /// Frames to render: `A..B` (B excluded), or one frame `N` (default: all).
+    #[arg(long)]
+    pub frames: Option<String>,
+    /// Image size `WxH` (default: the scene's).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Samples per pixel: 1, 4, 16 or 64.
+    #[arg(long, default_value_t = 4)]
+    pub spp: u32,
+    /// Shading mode.
+    #[arg(long, value_enum, default_value_t = ModeArg::Shadermap)]
+    pub mode: ModeArg,
+    /// Shadermap tile size (8, 16, 32, 64; default: each object's own).
+    #[arg(long)]
+    pub tile_size: Option<u32>,
+    /// Shadermap memory budget in MiB (default: unlimited).
+    #[arg(long)]
+    pub cache_mb: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Shadermap reconstruction filter.
+    #[arg(long, value_enum, default_value_t = FilterArg::Feline)]
+    pub filter: FilterArg,
+    /// Output directory (default: out/SCENE).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Image format.
+    #[arg(long, value_enum, default_value_t = FormatArg::Png)]
+    pub format: FormatArg,
+}
+
+/// A validated render request.
+pub struct RenderConfig {
+    /// The scene.
+    pub scene: Scene,
+    /// First frame.
+    pub first: u32,
+    /// One past the last frame.
+    pub end: u32,
+    /// Renderer settings.
+    pub settings: RenderSettings,
+    /// Worker threads.
+    pub threads: usize,
+    /// Filter flag (for stats).
+    pub filter: FilterArg,
+    /// Output directory (exists and is writable).
+    pub out: PathBuf,
+    /// Image format.
+    pub format: FormatArg,
+}
+
+/// Parse `WxH`.
+pub fn parse_size(s: &str) -> Result<(u32, u32)> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .with_context(|| format!("bad --size `{s}`: expected WIDTHxHEIGHT, e.g. 640x360"))?;
+    let parse = |t: &str| -> Result<u32> {
+        let n: u32 = t
+            .trim()
+            .parse()
+            .with_context(|| format!("bad --size `{s}`: `{t}` is not a whole number"))?;
+        if n == 0 || n > 16384 {
+            bail!("bad --size `{s}`: each side must be between 1 and 16384");
+        }
+        Ok(n)
+    };
+    Ok((parse(w)?, parse(h)?))
+}
+
+/// Parse `A..B` or `N` against an animation of `frames` frames.
+pub fn parse_frames(s: &str, frames: u32) -> Result<(u32, u32)> {
+    let number = |t: &str| -> Result<u32> {
+        t.trim()
+            .parse()
+            .with_context(|| format!("bad --frames `{s}`: `{t}` is not a frame number"))
+    };
+    let (a, b) = match s.split_once("..") {
+        Some((a, b)) => (number(a)?, number(b)?),
+        None => {
+            let n = number(s)?;
+            (n, n.saturating_add(1))
+        }
+    };
+    if a >= b {
+        bail!("bad --frames `{s}`: the range is empty (write A..B with A < B)");
+    }
+    if b > frames {
+        bail!("bad --frames `{s}`: the scene has frames 0..{frames}");
+    }
+    Ok((a, b))
+}
+
+/// Make sure `dir` exists and a file can be written in it.
+pub fn writable_dir(dir: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create output directory `{}`", dir.display()))?;
+    let probe = dir.join(".shadermaps-write-test");
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("output directory `{}` is not writable", dir.display()))?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
+/// Look up a built-in scene, listing the known ones when it is unknown.
+pub fn builtin_scene(name: &str) -> Result<Scene> {
+    match render::scenes::find(name) {
+        Some(s) => Ok((s.build)()),
+        None => {
+            let known: Vec<&str> = render::scenes::SCENES.iter().map(|s| s.name).collect();
+            bail!("unknown scene `{name}`; known scenes: {}", known.join(", "))
+        }
+    }
+}
+
+impl RenderConfig {
+    /// Validate flags into a configuration.
+    pub fn from_args(a: RenderArgs) -> Result<Self> {
+        let scene = builtin_scene(&a.scene)?;
+        let (width, height) = match &a.size {
+            Some(s) => parse_size(s)?,
+            None => (scene.camera.width(), scene.camera.height()),
+        };
+        let (first, end) = match &a.frames {
+            Some(s) => parse_frames(s, scene.frames)?,
+            None => (0, scene.frames),
+        };
+        if !matches!(a.spp, 1 | 4 | 16 | 64) {
+            bail!("bad --spp {}: must be 1, 4, 16 or 64", a.spp);
+        }
+        if let Some(t) = a.tile_size {
+            if !matches!(t, 8 | 16 | 32 | 64) {
+                bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
+            }
+        }
+        let cache_budget_bytes = match a.cache_mb {
+            None => None,
+            Some(mb) if mb.is_finite() && mb > 0.0 => Some((mb * 1024.0 * 1024.0) as usize),
+            Some(mb) => bail!("bad --cache-mb {mb}: must be a positive number of MiB"),
+        };
+        let threads = match a.threads {
+            Some(0) => bail!("bad --threads 0: need at least one thread"),
+            Some(n) if n > 1024 => bail!("bad --threads {n}: at most 1024"),
+            Some(n) => n,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        let out = a
+            .out
+            .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
+        writable_dir(&out)?;
+        Ok(RenderConfig {
+            settings: RenderSettings {
+                width,
+                height,
+                spp: a.spp,
+                mode: match a.mode {
+                    ModeArg::Shadermap => Mode::Shadermap,
+                    ModeArg::Direct => Mode::Direct,
+                },
+                filter: a.filter.filter(),
+                tile_size: a.tile_size,
+                cache_budget_bytes,
+                pixel_filter: PixelFilter::GAUSSIAN,
+            },
+            scene,
+            first,
+            end,
+            threads,
+            filter: a.filter,
+            out,
+            format: a.format,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_and_frames_parse_or_explain() {
+        assert_eq!(parse_size("640x360").unwrap(), (640, 360));
+        assert!(parse_size("640").is_err());
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("axb").is_err());
+        assert_eq!(parse_frames("3..7", 48).unwrap(), (3, 7));
+        assert_eq!(parse_frames("5", 48).unwrap(), (5, 6));
+        assert!(parse_frames("7..3", 48).is_err());
+        assert!(parse_frames("0..49", 48).is_err());
+        assert!(parse_frames("x..3", 48).is_err());
+    }
+}

@@ -1,0 +1,59 @@
+//! `shadermaps` — render procedurally shaded animations with and without shadermaps.
+//!
+//! The binary turns raw flags into a validated [`config`] before any work, runs the command, and
+//! reports any error as one line on stderr with exit code 2 (never a panic or a backtrace).
+
+mod config;
+mod filtertest;
+mod render_cmd;
+mod report;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Render procedurally shaded animations with shadermaps (Jones, Perry, Callahan 2001).
+#[derive(Parser, Debug)]
+#[command(name = "shadermaps", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List the built-in scenes.
+    Scenes,
+    /// Render an animation (shadermap or direct shading) to images and stats.json.
+    Render(config::RenderArgs),
+    /// Render the texture-filter torture scene with each filter and print its error.
+    Filtertest(filtertest::FiltertestArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version are successes; usage errors exit 2 like every other error.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Scenes => {
+            for s in render::scenes::SCENES {
+                println!("{:10} {}", s.name, s.description);
+            }
+            Ok(())
+        }
+        Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
+        Command::Filtertest(args) => filtertest::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("shadermaps: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,173 @@
+//! Run statistics: `stats.json` and the paper's Table 1 printed at the end of a run.
+
+use render::renderer::{ObjectCounts, Renderer, Timing};
+use serde::Serialize;
+
+/// One row of Table 1 (a report group: an object, or all patches of the teapot).
+#[derive(Debug, Serialize)]
+pub struct ObjectRow {
+    /// Group name.
+    pub name: String,
+    /// Dynamic-phase ("shader") evaluations.
+    pub dynamic_evals: u64,
+    /// Static-phase evaluations.
+    pub static_evals: u64,
+    /// dynamic / static.
+    pub ratio: f64,
+    /// Shadermap tiles produced.
+    pub tiles_produced: u64,
+    /// Mean probes per lookup (A).
+    pub mean_probes: f64,
+}
+
+impl ObjectRow {
+    fn new(name: String, c: &ObjectCounts) -> Self {
+        ObjectRow {
+            name,
+            dynamic_evals: c.dynamic_evals,
+            static_evals: c.static_evals,
+            ratio: c.ratio(),
+            tiles_produced: c.tiles_produced,
+            mean_probes: c.mean_probes(),
+        }
+    }
+}
+
+/// Where the time went (seconds; shading parts summed over threads).
+#[derive(Debug, Serialize)]
+pub struct TimingJson {
+    /// Frame setup and rasterization.
+    pub raster_s: f64,
+    /// Static phase (G).
+    pub static_s: f64,
+    /// Factoring overhead (O).
+    pub overhead_s: f64,
+    /// Reconstruction (R·A).
+    pub reconstruct_s: f64,
+    /// Dynamic phase.
+    pub dynamic_s: f64,
+}
+
+/// Shadermap cache figures.
+#[derive(Debug, Serialize)]
+pub struct CacheJson {
+    /// Peak resident bytes.
+    pub peak_bytes: usize,
+    /// Resident bytes at the end.
+    pub current_bytes: usize,
+    /// Evictions.
+    pub evictions: u64,
+    /// Re-productions after eviction.
+    pub reproductions: u64,
+    /// Micro-cache hit rate over tile requests.
+    pub micro_hit_rate: f64,
+}
+
+/// `stats.json`.
+#[derive(Debug, Serialize)]
+pub struct Stats {
+    /// Scene name.
+    pub scene: String,
+    /// `shadermap` or `direct`.
+    pub mode: String,
+    /// Filter name.
+    pub filter: String,
+    /// Frames rendered.
+    pub frames: u32,
+    /// First frame.
+    pub first_frame: u32,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall-clock seconds for all frames.
+    pub wall_s: f64,
+    /// Shading seconds (static + overhead + reconstruction + dynamic, summed over threads).
+    pub shading_s: f64,
+    /// Breakdown.
+    pub timing: TimingJson,
+    /// Table 1, per object (report group).
+    pub objects: Vec<ObjectRow>,
+    /// Table 1 totals.
+    pub totals: ObjectRow,
+    /// Cache figures.
+    pub cache: CacheJson,
+}
+
+impl Stats {
+    /// Collect the statistics of a finished run.
+    pub fn collect(r: &Renderer, first_frame: u32, threads: usize, filter: &str) -> Self {
+        let groups = r.group_counts();
+        let mut total = ObjectCounts::default();
+        groups.iter().for_each(|(_, c)| total.merge(c));
+        let t: Timing = r.timing();
+        let cs = r.cache().stats();
+        let req = cs.total.tile_requests().max(1);
+        let s = r.settings();
+        Stats {
+            scene: r.scene().name.clone(),
+            mode: s.mode.name().into(),
+            filter: filter.into(),
+            frames: r.frames_rendered(),
+            first_frame,
+            width: s.width,
+            height: s.height,
+            spp: s.spp,
+            threads,
+            wall_s: t.wall_s,
+            shading_s: t.static_s + t.overhead_s + t.reconstruct_s + t.dynamic_s,
+            timing: TimingJson {
+                raster_s: t.raster_s,
+                static_s: t.static_s,
+                overhead_s: t.overhead_s,
+                reconstruct_s: t.reconstruct_s,
+                dynamic_s: t.dynamic_s,
+            },
+            objects: groups
+                .into_iter()
+                .map(|(name, c)| ObjectRow::new(name, &c))
+                .collect(),
+            totals: ObjectRow::new("total".into(), &total),
+            cache: CacheJson {
+                peak_bytes: cs.peak_bytes,
+                current_bytes: cs.current_bytes,
+                evictions: cs.total.evictions,
+                reproductions: cs.total.reproductions,
+                micro_hit_rate: cs.total.micro_hits as f64 / req as f64,
+            },
+        }
+    }
+
+    /// The paper's Table 1 for this run, as text.
+    pub fn table1(&self) -> String {
+        let mut s = format!(
+            "Table 1 — {} ({} mode, {} frames, {}x{}, {} spp)\n{:<12} {:>18} {:>22} {:>10} {:>8}\n",
+            self.scene,
+            self.mode,
+            self.frames,
+            self.width,
+            self.height,
+            self.spp,
+            "Object",
+            "Shader evaluations",
+            "Static phase evals",
+            "Ratio",
+            "A"
+        );
+        for row in self.objects.iter().chain(std::iter::once(&self.totals)) {
+            s += &format!(
+                "{:<12} {:>18.3e} {:>22.3e} {:>8.1}:1 {:>8.2}\n",
+                row.name,
+                row.dynamic_evals as f64,
+                row.static_evals as f64,
+                row.ratio,
+                row.mean_probes
+            );
+        }
+        s
+    }
+}

@@ -1,0 +1,108 @@
+//! The scene model, evaluated per frame at time t: an animated camera, lights, and objects that
+//! bind a surface, a rigid animated transform and a factored shader with its shadermap settings.
+//!
+//! Objects carry a `group` (e.g. all 32 teapot patches are group "teapot"): each object has its
+//! own shadermap (one per patch, as the paper does), and reports add objects up by group
+//! (paper Table 1 rows).
+
+use crate::animation::Animated;
+use crate::camera::Camera;
+use crate::shading::FactoredShader;
+use crate::surface::{Surface, TessQuality};
+use crate::transform::Transform;
+use glam::Vec3;
+use shadermap::Wrap;
+use sl::stdlib::StandardLight;
+use std::sync::Arc;
+
+/// How an object's static phase is stored: the shadermap's geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShadermapSettings {
+    /// Level-0 width (power of two).
+    pub width: u32,
+    /// Level-0 height (power of two).
+    pub height: u32,
+    /// Tile side in texels (8, 16, 32, 64).
+    pub tile_size: u32,
+    /// Wrap mode along u.
+    pub wrap_u: Wrap,
+    /// Wrap mode along v.
+    pub wrap_v: Wrap,
+}
+
+impl Default for ShadermapSettings {
+    fn default() -> Self {
+        ShadermapSettings {
+            width: 4096,
+            height: 4096,
+            tile_size: 16,
+            wrap_u: Wrap::Clamp,
+            wrap_v: Wrap::Clamp,
+        }
+    }
+}
+
+/// A factored shader bound to an object: the phases, where shader space is, and its shadermap.
+#[derive(Debug, Clone)]
+pub struct ShaderBinding {
+    /// Static and dynamic phases (their instance parameters live in them).
+    pub shader: FactoredShader,
+    /// `shader_from_object`: where the shader's coordinate system sits on the object.
+    pub shader_from_object: Transform,
+    /// The object's shadermap.
+    pub shadermap: ShadermapSettings,
+}
+
+/// One object: a surface in its reference pose, how it moves, how it is shaded.
+#[derive(Clone)]
+pub struct Object {
+    /// Unique name (also the shadermap's name).
+    pub name: String,
+    /// Report group (Table 1 row).
+    pub group: String,
+    /// The surface, in object space.
+    pub surface: Arc<dyn Surface>,
+    /// Tessellation quality for rasterization.
+    pub tessellation: TessQuality,
+    /// `world_from_object(t)`.
+    pub world_from_object: Animated<Transform>,
+    /// Its shader.
+    pub binding: ShaderBinding,
+}
+
+/// A whole animation.
+#[derive(Clone)]
+pub struct Scene {
+    /// Scene name.
+    pub name: String,
+    /// The camera (its image size is the default render size).
+    pub camera: Camera,
+    /// Lights in world space (static).
+    pub lights: Vec<StandardLight>,
+    /// The objects.
+    pub objects: Vec<Object>,
+    /// Frames in the animation.
+    pub frames: u32,
+    /// Frames per second (time of frame f is f / fps).
+    pub fps: f32,
+    /// Background colour.
+    pub background: Vec3,
+}
+
+impl Scene {
+    /// Time of frame `frame`, in seconds.
+    pub fn time(&self, frame: u32) -> f32 {
+        frame as f32 / self.fps
+    }
+
+    /// The report groups, in first-appearance order.
+    pub fn groups(&self) -> Vec<String> {
+        let mut groups: Vec<String> = Vec::new();
+        for o in &self.objects {
+            if !groups.contains(&o.group) {
+                groups.push(o.group.clone());
+            }
+        }
+        groups
+    }
+}

@@ -1,0 +1,120 @@
+//! Factored shaders: a static phase and a dynamic phase joined by a channel layout (paper §3.3–3.4,
+//! DESIGN.md §3).
+//!
+//! The **static phase** ([`StaticPhase`]) computes the intrinsic appearance from [`StaticInputs`]
+//! alone: (u, v), the surface in its reference pose in shader space (P, N, dPdu, dPdv) and the
+//! spacing du, dv it must band-limit itself to. In shadermap mode the spacing is the texel size of
+//! the level being produced; in direct mode it is the sample's screen footprint in (u, v).
+//! The **dynamic phase** ([`DynamicPhase`]) finishes the shading from [`DynamicInputs`] — the
+//! visible point in world space, the view vector and the light samples — and the static channels.
+//!
+//! Architecture invariant: [`StaticInputs`] holds no camera, light, time or screen-space quantity,
+//! and a [`StaticPhase`] is handed nothing else, so the static phase cannot depend on them: the
+//! type system enforces what the paper's factoring assumes.
+
+pub mod native;
+
+use glam::{Vec2, Vec3};
+use sl::stdlib::LightSample;
+
+/// Everything a static phase may read, for one point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StaticInputs {
+    /// Surface parameter u in [0, 1].
+    pub u: f32,
+    /// Surface parameter v in [0, 1].
+    pub v: f32,
+    /// Position in shader space, reference pose.
+    pub p: Vec3,
+    /// Unit surface normal in shader space.
+    pub n: Vec3,
+    /// ∂P/∂u in shader space.
+    pub dpdu: Vec3,
+    /// ∂P/∂v in shader space.
+    pub dpdv: Vec3,
+    /// Spacing in u to band-limit to (texel spacing, or the sample footprint).
+    pub du: f32,
+    /// Spacing in v to band-limit to.
+    pub dv: f32,
+}
+
+impl StaticInputs {
+    /// RSL `filterwidthp(P)`: `sqrt(area(P))` with `area = |dPdu·du × dPdv·dv|`, at least 1e-6.
+    #[inline]
+    pub fn filterwidth_p(&self) -> f32 {
+        ((self.dpdu * self.du).cross(self.dpdv * self.dv))
+            .length()
+            .sqrt()
+            .max(1e-6)
+    }
+}
+
+/// The part of a shader that depends only on static appearance parameters.
+pub trait StaticPhase: Send + Sync {
+    /// Shader name, for reports.
+    fn name(&self) -> &str;
+
+    /// Names of the channels it writes, in order.
+    fn channels(&self) -> &[&'static str];
+
+    /// Evaluate one point into `out` (`channels().len()` values).
+    fn eval(&self, x: &StaticInputs, out: &mut [f32]);
+
+    /// Evaluate a batch (one shadermap tile, or the samples of a screen tile) into `out`
+    /// (point-major, channels interleaved).
+    fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {
+        let c = self.channels().len();
+        for (x, o) in xs.iter().zip(out.chunks_exact_mut(c)) {
+            self.eval(x, o);
+        }
+    }
+}
+
+/// Everything a dynamic phase may read, for one visible sample (world space).
+#[derive(Debug, Clone, Copy)]
+pub struct DynamicInputs<'a> {
+    /// Surface position P.
+    pub p: Vec3,
+    /// Unit shading normal N (facing the viewer on two-sided back faces).
+    pub n: Vec3,
+    /// Unit geometric normal Ng.
+    pub ng: Vec3,
+    /// Incident vector I = P − E.
+    pub i: Vec3,
+    /// (u, v) of the sample.
+    pub uv: Vec2,
+    /// The lights' samples at P.
+    pub lights: &'a [LightSample],
+}
+
+/// The part of a shader that depends on lighting and view: it completes the shading.
+pub trait DynamicPhase: Send + Sync {
+    /// Shader name, for reports.
+    fn name(&self) -> &str;
+
+    /// How many static channels it reads.
+    fn static_channels(&self) -> usize;
+
+    /// The colour `Ci` at one sample, given the static phase's channels there.
+    fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3;
+}
+
+/// A factored shader: static and dynamic phases, with matching channel layouts.
+#[derive(Clone)]
+pub struct FactoredShader {
+    /// The static phase (a `shadermap_shader`).
+    pub static_phase: std::sync::Arc<dyn StaticPhase>,
+    /// The dynamic phase (a surface shader reading the shadermap).
+    pub dynamic_phase: std::sync::Arc<dyn DynamicPhase>,
+}
+
+impl std::fmt::Debug for FactoredShader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "FactoredShader({} → {})",
+            self.static_phase.name(),
+            self.dynamic_phase.name()
+        )
+    }
+}
