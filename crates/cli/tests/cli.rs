@@ -1,0 +1,148 @@
+//! The `shadermaps` binary end to end: a tiny render's files and stats, and every bad input is
+//! one line on stderr with exit code 2 (never a panic).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn shadermaps(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn scenes_lists_rings() {
+    let o = shadermaps(&["scenes"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("rings"));
+}
+
+#[test]
+fn a_tiny_render_writes_frames_ages_and_stats() {
+    let dir = scratch("render");
+    let d = dir.to_str().unwrap();
+    let o = shadermaps(&[
+        "render", "rings", "--frames", "3..5", "--size", "48x27", "--spp", "1", "--out", d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("Table 1") && table.contains("floor") && table.contains("total"),
+        "{table}"
+    );
+    for f in [
+        "frame_0003.png",
+        "frame_0004.png",
+        "age_0003.png",
+        "age_0004.png",
+        "stats.json",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["frames"], 2);
+    assert_eq!(stats["width"], 48);
+    assert_eq!(stats["mode"], "shadermap");
+    let objects = stats["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), 3);
+    for o in objects {
+        for key in [
+            "name",
+            "dynamic_evals",
+            "static_evals",
+            "ratio",
+            "tiles_produced",
+            "mean_probes",
+        ] {
+            assert!(!o[key].is_null(), "{key} missing in {o}");
+        }
+    }
+    let total: u64 = objects
+        .iter()
+        .map(|o| o["dynamic_evals"].as_u64().unwrap())
+        .sum();
+    assert_eq!(stats["totals"]["dynamic_evals"].as_u64().unwrap(), total);
+    assert!(stats["wall_s"].as_f64().unwrap() > 0.0 && stats["shading_s"].as_f64().unwrap() > 0.0);
+
+    // Direct mode, EXR: no data-age images.
+    let dir2 = scratch("direct");
+    let d2 = dir2.to_str().unwrap();
+    let o = shadermaps(&[
+        "render", "rings", "--frames", "0", "--size", "32x18", "--spp", "1", "--mode", "direct",
+        "--format", "exr", "--out", d2,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir2.join("frame_0000.exr").is_file());
+    assert!(!dir2.join("age_0000.png").exists());
+    let _ = std::fs::remove_dir_all(dir);
+    let _ = std::fs::remove_dir_all(dir2);
+}
+
+fn fails_cleanly(args: &[&str], needle: &str) {
+    let o = shadermaps(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_code_2() {
+    let dir = scratch("errors");
+    let d = dir.to_str().unwrap();
+    fails_cleanly(&["render", "nosuch", "--out", d], "known scenes: rings");
+    fails_cleanly(
+        &["render", "rings", "--frames", "5..2", "--out", d],
+        "empty",
+    );
+    fails_cleanly(
+        &["render", "rings", "--frames", "0..99", "--out", d],
+        "frames 0..48",
+    );
+    fails_cleanly(&["render", "rings", "--size", "0x20", "--out", d], "--size");
+    fails_cleanly(&["render", "rings", "--size", "big", "--out", d], "--size");
+    fails_cleanly(&["render", "rings", "--spp", "3", "--out", d], "--spp");
+    fails_cleanly(
+        &["render", "rings", "--tile-size", "12", "--out", d],
+        "--tile-size",
+    );
+    fails_cleanly(
+        &["render", "rings", "--cache-mb=-1", "--out", d],
+        "--cache-mb",
+    );
+    fails_cleanly(
+        &["render", "rings", "--cache-mb", "0", "--out", d],
+        "--cache-mb",
+    );
+    fails_cleanly(
+        &["render", "rings", "--threads", "0", "--out", d],
+        "--threads",
+    );
+    fails_cleanly(&["render", "rings", "--mode", "fast", "--out", d], "fast");
+    // An output "directory" that is a file.
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, b"x").unwrap();
+    fails_cleanly(
+        &["render", "rings", "--out", file.to_str().unwrap()],
+        "output directory",
+    );
+    fails_cleanly(&["frobnicate"], "frobnicate");
+    assert!(!Path::new(d).join("frame_0000.png").exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
