@@ -43,13 +43,6 @@ impl PixelFilter {
         radius: 1.5,
         sigma: 0.5,
     };
-
-    fn radius(&self) -> f32 {
-        match *self {
-            Self::Box => 0.5,
-            Self::Gaussian { radius, .. } => radius,
-        }
-    }
 }
 
 /// Accumulates shaded samples of one frame and resolves them to an image.
@@ -191,52 +184,70 @@ impl Film {
     /// Reconstructs the image with the pixel filter (deterministic gather, parallel over rows).
     pub fn resolve(&self) -> Image {
         let (w, h) = (self.width as usize, self.height as usize);
-        let mut pixels = vec![Vec3::ZERO; w * h];
-        pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-            for (x, out) in row.iter_mut().enumerate() {
-                *out = self.filter_pixel(x as i64, y as i64);
-            }
-        });
-        // Length is width·height by construction.
-        Image::from_pixels(self.width, self.height, pixels)
-            .unwrap_or_else(|_| Image::filled(1, 1, self.background))
-    }
-
-    fn filter_pixel(&self, x: i64, y: i64) -> Vec3 {
         let spp = self.spp as usize;
-        let own = |x: i64, y: i64| ((y as usize) * self.width as usize + x as usize) * spp;
+        let mut pixels = vec![Vec3::ZERO; w * h];
         match self.filter {
             PixelFilter::Box => {
-                let base = own(x, y);
-                let sum: Vec3 = self.colors[base..base + spp].iter().copied().sum();
-                sum / spp as f32
+                pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+                    for (x, out) in row.iter_mut().enumerate() {
+                        let base = (y * w + x) * spp;
+                        let sum: Vec3 = self.colors[base..base + spp].iter().copied().sum();
+                        *out = sum / spp as f32;
+                    }
+                });
             }
             PixelFilter::Gaussian { radius, sigma } => {
+                // Pass 1: each sample's separable weights towards the pixel columns and rows it
+                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp().
                 let inv = -0.5 / (sigma * sigma);
                 let floor = (radius * radius * inv).exp();
                 let g = |t: f32| ((t * t * inv).exp() - floor).max(0.0);
-                let reach = (self.filter.radius() - 0.5).ceil().max(0.0) as i64;
-                let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let mut sum = Vec3::ZERO;
-                let mut weight = 0.0f32;
-                for ny in (y - reach).max(0)..=(y + reach).min(self.height as i64 - 1) {
-                    for nx in (x - reach).max(0)..=(x + reach).min(self.width as i64 - 1) {
-                        let base = own(nx, ny);
-                        for slot in base..base + spp {
-                            let d = self.positions[slot] - centre;
-                            let wgt = g(d.x) * g(d.y);
-                            sum += self.colors[slot] * wgt;
-                            weight += wgt;
+                let reach = (radius - 0.5).ceil().max(0.0) as usize;
+                let taps = 2 * reach + 1;
+                let mut weights = vec![0.0f32; self.positions.len() * 2 * taps];
+                weights
+                    .par_chunks_mut(2 * taps)
+                    .enumerate()
+                    .for_each(|(slot, wts)| {
+                        let pixel = slot / spp;
+                        let (px, py) = ((pixel % w) as f32, (pixel / w) as f32);
+                        let p = self.positions[slot];
+                        for t in 0..taps {
+                            let offset = t as f32 - reach as f32 + 0.5;
+                            wts[t] = g(p.x - (px + offset));
+                            wts[taps + t] = g(p.y - (py + offset));
                         }
+                    });
+                // Pass 2: gather, neighbours and samples in a fixed order.
+                pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+                    for (x, out) in row.iter_mut().enumerate() {
+                        let mut sum = Vec3::ZERO;
+                        let mut weight = 0.0f32;
+                        for ny in y.saturating_sub(reach)..=(y + reach).min(h - 1) {
+                            for nx in x.saturating_sub(reach)..=(x + reach).min(w - 1) {
+                                // Tap of pixel (x, y) as seen from a sample of pixel (nx, ny).
+                                let (tx, ty) = (x + reach - nx, y + reach - ny);
+                                let base = (ny * w + nx) * spp;
+                                for slot in base..base + spp {
+                                    let wts = &weights[slot * 2 * taps..(slot + 1) * 2 * taps];
+                                    let wgt = wts[tx] * wts[taps + ty];
+                                    sum += self.colors[slot] * wgt;
+                                    weight += wgt;
+                                }
+                            }
+                        }
+                        *out = if weight > 0.0 {
+                            sum / weight
+                        } else {
+                            self.background
+                        };
                     }
-                }
-                if weight > 0.0 {
-                    sum / weight
-                } else {
-                    self.background
-                }
+                });
             }
         }
+        // Length is width·height by construction.
+        Image::from_pixels(self.width, self.height, pixels)
+            .unwrap_or_else(|_| Image::filled(1, 1, self.background))
     }
 }
 
@@ -316,5 +327,58 @@ mod tests {
         assert_eq!(film.resolve().get(0, 0), Vec3::ZERO);
         film.clear();
         assert_eq!(film.nonfinite_samples(), 0);
+    }
+
+    /// Direct evaluation of the filter formula for one pixel (the reference for `resolve`).
+    fn reference_pixel(film: &Film, x: u32, y: u32, radius: f32, sigma: f32) -> Vec3 {
+        let g = |t: f32| {
+            let e = |d: f32| (-d * d / (2.0 * sigma * sigma)).exp();
+            (e(t) - e(radius)).max(0.0)
+        };
+        let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
+        for (p, c) in film.positions.iter().zip(&film.colors) {
+            let d = *p - centre;
+            if d.x.abs() < radius && d.y.abs() < radius {
+                let w = g(d.x) * g(d.y);
+                sum += *c * w;
+                weight += w;
+            }
+        }
+        sum / weight
+    }
+
+    #[test]
+    fn gaussian_resolve_matches_the_direct_formula_and_ignores_threads() {
+        let (radius, sigma) = (2.2, 0.8);
+        let filter = PixelFilter::Gaussian { radius, sigma };
+        let mut film = Film::new(11, 9, 4, filter, Vec3::ZERO).unwrap();
+        for y in 0..9 {
+            for x in 0..11 {
+                for k in 0..4 {
+                    let p = sample_position(x, y, k, 2, 9, true);
+                    let c = Vec3::new(
+                        p.x.sin().abs(),
+                        (p.y * 0.7).cos().abs(),
+                        ((x + y + k) % 3) as f32,
+                    );
+                    film.set_sample(x, y, k, p, c);
+                }
+            }
+        }
+        let img = film.resolve();
+        for (x, y) in [(0, 0), (5, 4), (10, 8), (3, 7)] {
+            let r = reference_pixel(&film, x, y, radius, sigma);
+            assert!(
+                (img.get(x, y) - r).length() < 1e-5,
+                "({x},{y}): {} vs {r}",
+                img.get(x, y)
+            );
+        }
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        assert_eq!(one.install(|| film.resolve()), img);
     }
 }

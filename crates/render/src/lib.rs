@@ -23,7 +23,7 @@
 //! ```
 //! use glam::Vec3;
 //! use render::{raster::*, surface::*, Camera, Film, PixelFilter, Transform};
-//! let teapot: Vec<TriMesh> = teapot_patches()?.iter().map(|p| p.tessellate(TessQuality::default())).collect();
+//! let teapot: Vec<TriMesh> = tessellate_patch_set(&teapot_patches()?, TessQuality::default());
 //! let camera = Camera::look_at(Vec3::new(0.0, -8.0, 3.0), Vec3::new(0.0, 0.0, 1.2), Vec3::Z, 40.0, 64, 48)?;
 //! let t = 0.5; // time of this frame
 //! let pose = Transform::from_axis_angle(Vec3::Z, t); // world_from_object(t)

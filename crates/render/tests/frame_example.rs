@@ -5,7 +5,9 @@
 
 use glam::{DVec3, Quat, Vec2, Vec3};
 use render::raster::{FrameRaster, RasterConfig, RasterObject};
-use render::surface::{teapot_patches, Sphere, Surface, TessQuality, TriMesh};
+use render::surface::{
+    teapot_patches, tessellate_patch_set, Sphere, Surface, TessQuality, TriMesh,
+};
 use render::{Camera, CameraFrame, Film, PixelFilter, Transform};
 
 struct Scene {
@@ -21,16 +23,16 @@ fn scene() -> Scene {
     let mut surfaces: Vec<Box<dyn Surface>> = Vec::new();
     let mut poses = Vec::new();
     let teapot_pose = Transform::new(Quat::from_rotation_z(0.8), 0.6, Vec3::new(-0.4, 0.3, -0.9));
-    for patch in teapot_patches().unwrap() {
+    // Tessellated as a set, so shared patch edges match (no cracks).
+    let patches = teapot_patches().unwrap();
+    let mut meshes: Vec<TriMesh> = tessellate_patch_set(&patches, TessQuality::default());
+    for patch in patches {
         surfaces.push(Box::new(patch));
         poses.push(teapot_pose);
     }
     surfaces.push(Box::new(Sphere::new(0.7)));
     poses.push(Transform::from_translation(Vec3::new(1.6, -0.6, -0.2)));
-    let meshes: Vec<TriMesh> = surfaces
-        .iter()
-        .map(|s| s.tessellate(TessQuality::default()))
-        .collect();
+    meshes.push(surfaces[32].tessellate(TessQuality::default()));
     let mut world = Vec::new();
     let mut bounds = Vec::new();
     for (m, pose) in meshes.iter().zip(&poses) {

@@ -317,11 +317,10 @@ fn near_plane_clipping_keeps_the_visible_floor() {
 }
 
 fn teapot_and_sphere() -> (Vec<TriMesh>, Vec<Transform>) {
-    let mut meshes: Vec<TriMesh> = crate::surface::teapot_patches()
-        .unwrap()
-        .iter()
-        .map(|p| p.tessellate(TessQuality::default()))
-        .collect();
+    let mut meshes = crate::surface::tessellate_patch_set(
+        &crate::surface::teapot_patches().unwrap(),
+        TessQuality::default(),
+    );
     let mut poses = vec![
         Transform::new(Quat::from_rotation_z(0.6), 0.5, Vec3::new(0.0, 0.0, -0.8));
         meshes.len()

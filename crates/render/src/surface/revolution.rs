@@ -133,7 +133,12 @@ impl Surface for SurfaceOfRevolution {
     fn eval(&self, u: f32, v: f32) -> SurfacePoint {
         let (u, v) = (clamp01(u), clamp01(v));
         let (rz, d) = self.profile.eval(v);
-        let (sin_phi, cos_phi) = (TAU * u).sin_cos();
+        // Exact seam: u = 1 uses the trigonometry of u = 0 so seam vertices coincide bitwise.
+        let (sin_phi, cos_phi) = if u >= 1.0 {
+            (0.0, 1.0)
+        } else {
+            (TAU * u).sin_cos()
+        };
         let (r, z) = (rz.x, rz.y);
         let p = Vec3::new(r * cos_phi, r * sin_phi, z);
         let dpdu = Vec3::new(-r * sin_phi, r * cos_phi, 0.0) * TAU;

@@ -43,7 +43,12 @@ impl Sphere {
 impl Surface for Sphere {
     fn eval(&self, u: f32, v: f32) -> SurfacePoint {
         let (u, v) = (clamp01(u), clamp01(v));
-        let (sin_phi, cos_phi) = (TAU * u).sin_cos();
+        // Exact seam: u = 1 uses the trigonometry of u = 0 so seam vertices coincide bitwise.
+        let (sin_phi, cos_phi) = if u >= 1.0 {
+            (0.0, 1.0)
+        } else {
+            (TAU * u).sin_cos()
+        };
         // Exact poles: sin(π) in f32 is not 0, which would leave slivers at the top pole.
         let (sin_theta, cos_theta) = if v >= 1.0 {
             (0.0, -1.0)

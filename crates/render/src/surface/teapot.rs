@@ -12,6 +12,8 @@
 //! (0, 0, +1) at the apex and (0, 0, −1) at the bottom centre (tested below).
 //!
 //! The renderer gives each patch its own shadermap, so the loader returns the patches separately.
+//! Tessellate them together with [`super::tessellate_patch_set`] (not one by one) so the
+//! shared edges match and no cracks open between patches.
 
 use std::path::Path;
 
