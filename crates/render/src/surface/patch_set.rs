@@ -113,9 +113,9 @@ pub fn tessellate_patch_set(patches: &[BezierPatch], quality: TessQuality) -> Ve
         }
     }
     let mut class_max = vec![0u32; counts.len()];
-    for v in 0..counts.len() {
+    for (v, &count) in counts.iter().enumerate() {
         let r = find(&mut parent, v);
-        class_max[r] = class_max[r].max(counts[v]);
+        class_max[r] = class_max[r].max(count);
     }
     let unified: Vec<u32> = (0..counts.len())
         .map(|v| class_max[find(&mut parent, v)])
