@@ -262,6 +262,25 @@ mod tests {
     }
 
     #[test]
+    fn sixteen_bit_gray_alpha_png_is_decoded() {
+        let path = temp("g16.png");
+        {
+            let file = File::create(&path).unwrap();
+            let mut enc = png::Encoder::new(BufWriter::new(file), 2, 1);
+            enc.set_color(png::ColorType::GrayscaleAlpha);
+            enc.set_depth(png::BitDepth::Sixteen);
+            let mut w = enc.write_header().unwrap();
+            // Pixel 0: grey 65535 (white), alpha 0; pixel 1: grey 0x8000, alpha 65535.
+            w.write_image_data(&[0xff, 0xff, 0, 0, 0x80, 0x00, 0xff, 0xff])
+                .unwrap();
+        }
+        let img = read_png(&path).unwrap();
+        assert_eq!(img.get(0, 0), Vec3::ONE);
+        let expected = srgb_decode(32768.0 / 65535.0);
+        assert!((img.get(1, 0) - Vec3::splat(expected)).abs().max_element() < 1e-6);
+    }
+
+    #[test]
     fn exr_round_trip_is_exact() {
         let path = temp("rt.exr");
         let mut img = gradient();

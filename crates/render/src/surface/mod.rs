@@ -123,6 +123,15 @@ impl TriMesh {
                 self.uvs.len()
             ));
         }
+        if self
+            .positions
+            .iter()
+            .chain(&self.normals)
+            .any(|p| !p.is_finite())
+            || self.uvs.iter().any(|t| !t.is_finite())
+        {
+            return Err("mesh has non-finite vertex attributes".to_string());
+        }
         if let Some((t, _)) = self
             .triangles
             .iter()
@@ -134,13 +143,13 @@ impl TriMesh {
         Ok(())
     }
 
-    /// Sum of triangle areas.
+    /// Sum of triangle areas (triangles with out-of-range indices are skipped).
     pub fn area(&self) -> f32 {
         self.triangles
             .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|i| self.positions[i as usize]);
-                0.5 * (b - a).cross(c - a).length()
+            .filter_map(|t| {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| self.positions.get(i as usize).copied());
+                Some(0.5 * (b? - a?).cross(c? - a?).length())
             })
             .sum()
     }
