@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p render --example raster_timing [-- WIDTH HEIGHT SPP FRAMES OUT.png]`
 //! prints milliseconds per frame for tessellation (once), frame setup (transform, clip, project,
-//! bin), tile rasterization (serial and rayon-parallel) and film resolve; with OUT.png it writes
+//! bin), tile rasterization (serial and rayon-parallel), film sample writes and film resolve; with OUT.png it writes
 //! the last frame shaded by its normals.
 
 use std::time::Instant;
@@ -37,8 +37,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         width,
         height,
     )?;
-    let (mut setup, mut serial, mut parallel, mut resolve) = (0.0, 0.0, 0.0, 0.0);
+    let (mut setup, mut serial, mut parallel, mut add, mut resolve) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut covered = 0;
+    let mut film = Film::new(width, height, spp, PixelFilter::GAUSSIAN, Vec3::splat(0.05))?;
     let mut last = None;
     for f in 0..frames {
         let t = f as f32 / 24.0;
@@ -70,33 +71,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let frame = FrameRaster::new(&camera.at(t)?, &objects, config)?;
         setup += s0.elapsed().as_secs_f64();
 
-        let s1 = Instant::now();
+        // Serial: rasterize each tile into one reused buffer, then hand it to the film.
+        film.clear();
         let mut buf = TileSamples::new();
         for tile in 0..frame.tiles().len() {
+            let s1 = Instant::now();
             frame.rasterize_tile(tile, &mut buf);
+            let s2 = Instant::now();
+            film.add_tile_with(&buf, |s| {
+                s.hit.map_or(Vec3::ZERO, |h| h.n * 0.5 + Vec3::splat(0.5))
+            });
+            serial += (s2 - s1).as_secs_f64();
+            add += s2.elapsed().as_secs_f64();
             covered += buf.covered();
         }
-        serial += s1.elapsed().as_secs_f64();
 
-        let s2 = Instant::now();
-        let tiles: Vec<TileSamples> = (0..frame.tiles().len())
+        // Parallel: one reused buffer per rayon worker, nothing kept (as a shading loop would).
+        let s3 = Instant::now();
+        let parallel_covered: usize = (0..frame.tiles().len())
             .into_par_iter()
             .map_init(TileSamples::new, |buf, tile| {
                 frame.rasterize_tile(tile, buf);
-                buf.clone()
+                buf.covered()
             })
-            .collect();
-        parallel += s2.elapsed().as_secs_f64();
+            .sum();
+        parallel += s3.elapsed().as_secs_f64();
+        std::hint::black_box(parallel_covered);
 
-        let s3 = Instant::now();
-        let mut film = Film::new(width, height, spp, PixelFilter::GAUSSIAN, Vec3::splat(0.05))?;
-        for tile in &tiles {
-            film.add_tile_with(tile, |s| {
-                s.hit.map_or(Vec3::ZERO, |h| h.n * 0.5 + Vec3::splat(0.5))
-            });
-        }
+        let s4 = Instant::now();
         let img = film.resolve();
-        resolve += s3.elapsed().as_secs_f64();
+        resolve += s4.elapsed().as_secs_f64();
         last = Some(img);
     }
     let per = |s: f64| s * 1e3 / f64::from(frames);
@@ -107,11 +111,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("tessellation (once): {tess_ms:.2} ms");
     println!("frame setup:         {:.2} ms/frame", per(setup));
     println!("rasterize serial:    {:.2} ms/frame", per(serial));
+    println!("rasterize parallel:  {:.2} ms/frame", per(parallel));
+    println!("film add_tile:       {:.2} ms/frame", per(add));
     println!(
-        "rasterize parallel:  {:.2} ms/frame (includes copying tiles out)",
-        per(parallel)
+        "film resolve:        {:.2} ms/frame (Gaussian r = 1.5)",
+        per(resolve)
     );
-    println!("film add + resolve:  {:.2} ms/frame", per(resolve));
     println!(
         "covered samples:     {:.0} per frame",
         covered as f64 / f64::from(frames)

@@ -13,6 +13,7 @@
 //! - [`PixelFilter::Gaussian`]: separable, truncated and shifted to reach 0 at the radius:
 //!   `w(d) = g(dx)·g(dy)`, `g(t) = max(0, exp(−t²/2σ²) − exp(−r²/2σ²))` (pbrt's form);
 //!   default r = 1.5 px, σ = 0.5 px. Every pixel's own samples lie within ½ px < r, so Σ w > 0.
+//!   `g` is tabulated (1024 intervals over [0, r], linear interpolation, error ≈ 10⁻⁶).
 //!
 //! Non-finite sample colours are replaced by black and counted ([`Film::nonfinite_samples`]).
 
@@ -198,10 +199,27 @@ impl Film {
             }
             PixelFilter::Gaussian { radius, sigma } => {
                 // Pass 1: each sample's separable weights towards the pixel columns and rows it
-                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp().
+                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp(). g(|t|) comes
+                // from a table of 1024 intervals over [0, r], linearly interpolated (error ~1e-6).
+                const TABLE: usize = 1024;
                 let inv = -0.5 / (sigma * sigma);
                 let floor = (radius * radius * inv).exp();
-                let g = |t: f32| ((t * t * inv).exp() - floor).max(0.0);
+                let table: Vec<f32> = (0..=TABLE + 1)
+                    .map(|i| {
+                        let t = radius * i as f32 / TABLE as f32;
+                        ((t * t * inv).exp() - floor).max(0.0)
+                    })
+                    .collect();
+                let to_index = TABLE as f32 / radius;
+                let g = |t: f32| {
+                    let x = t.abs() * to_index;
+                    if !(x < TABLE as f32) {
+                        return 0.0;
+                    }
+                    let i = x as usize;
+                    let f = x - i as f32;
+                    table[i] + (table[i + 1] - table[i]) * f
+                };
                 let reach = (radius - 0.5).ceil().max(0.0) as usize;
                 let taps = 2 * reach + 1;
                 let mut weights = vec![0.0f32; self.positions.len() * 2 * taps];
