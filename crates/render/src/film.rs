@@ -213,7 +213,7 @@ impl Film {
                 let to_index = TABLE as f32 / radius;
                 let g = |t: f32| {
                     let x = t.abs() * to_index;
-                    if !(x < TABLE as f32) {
+                    if x.is_nan() || x >= TABLE as f32 {
                         return 0.0;
                     }
                     let i = x as usize;
