@@ -1,7 +1,7 @@
 //! Triangle setup: near-plane clipping, projection, and the affine planes that give coverage,
 //! depth and exact perspective-correct attribute derivatives at any raster position.
 //!
-//! Owns [`ScreenTriangle`] and [`setup_triangle`].
+//! Owns [`ScreenTriangle`] and the crate-private `setup_triangle`.
 //!
 //! Formulas. For a (clipped) triangle with raster vertices `(xₖ, yₖ)` and depths `wₖ`:
 //! - screen barycentrics are affine: `λₖ(x, y) = Aₖx + Bₖy + Cₖ` (edge function opposite vertex k

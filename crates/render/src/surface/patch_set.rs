@@ -71,7 +71,7 @@ fn find(parent: &mut [usize], mut x: usize) -> usize {
 }
 
 /// Tessellates patches so that shared edges match exactly (see the module doc). Returns one
-/// mesh per patch, in order; each is the same kind of grid as [`BezierPatch::tessellate`].
+/// mesh per patch, in order; each is the same kind of grid as `BezierPatch::tessellate` ([`super::Surface::tessellate`]).
 pub fn tessellate_patch_set(patches: &[BezierPatch], quality: TessQuality) -> Vec<TriMesh> {
     // Initial counts from each patch's own control net (as BezierPatch::tessellate).
     let mut counts: Vec<u32> = Vec::with_capacity(2 * patches.len());

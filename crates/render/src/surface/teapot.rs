@@ -8,7 +8,7 @@
 //! 20–27 lid, 28–31 bottom.
 //!
 //! Degeneracies: lid patches 20–23 and bottom patches 28–31 collapse their v = 0 row to one point
-//! (knob apex, bottom centre). There [`BezierPatch::eval`] returns the limit normal, which is
+//! (knob apex, bottom centre). There `BezierPatch::eval` ([`super::Surface::eval`]) returns the limit normal, which is
 //! (0, 0, +1) at the apex and (0, 0, −1) at the bottom centre (tested below).
 //!
 //! The renderer gives each patch its own shadermap, so the loader returns the patches separately.

@@ -1,6 +1,6 @@
 //! Uniform grid over triangles in (u, v) space: point location and nearest-triangle queries.
 //!
-//! Owns [`UvGrid`], the acceleration structure behind [`super::MeshSurface::eval`]. The grid
+//! Owns [`UvGrid`], the acceleration structure behind `MeshSurface::eval` ([`super::MeshSurface`]). The grid
 //! covers the bounding box of the triangles' uv coordinates with `res_u × res_v` cells
 //! (`res ≈ √(triangle count)` per axis, at most 1024), and stores for each cell the triangles
 //! whose uv bounding box overlaps it, in compressed rows (`cell_start`, `cell_tris`).
