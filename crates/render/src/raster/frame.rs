@@ -236,6 +236,7 @@ impl FrameRaster {
         out.samples.clear();
         out.best_q.clear();
         out.best_tri.clear();
+        out.positions.clear();
         let Some(&rect) = self.tiles.get(tile) else {
             out.rect = None;
             return;
@@ -245,18 +246,13 @@ impl FrameRaster {
         let slots = rect.pixel_count() * spp as usize;
         out.best_q.resize(slots, 0.0);
         out.best_tri.resize(slots, NO_TRIANGLE);
+        // Sample positions in a compact array (the coverage loop reads them many times).
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
                 for k in 0..spp {
                     let film =
                         sample_position(x, y, k, self.strata, self.config.seed, self.config.jitter);
-                    out.samples.push(VisSample {
-                        x,
-                        y,
-                        index: k,
-                        film,
-                        hit: None,
-                    });
+                    out.positions.push(film.as_dvec2());
                 }
             }
         }
@@ -270,15 +266,14 @@ impl FrameRaster {
             let x1 = t.bbox[2].min(rect.x1);
             let y1 = t.bbox[3].min(rect.y1);
             for y in y0..y1 {
-                for x in x0..x1 {
-                    let base = (((y - rect.y0) * width + (x - rect.x0)) * spp) as usize;
-                    for slot in base..base + spp as usize {
-                        let pos = out.samples[slot].film.as_dvec2();
-                        if let Some(q) = t.cover(pos) {
-                            if q > out.best_q[slot] {
-                                out.best_q[slot] = q;
-                                out.best_tri[slot] = ti;
-                            }
+                let row = ((y - rect.y0) * width) as usize;
+                let first = (row + (x0 - rect.x0) as usize) * spp as usize;
+                let last = (row + (x1 - rect.x0) as usize) * spp as usize;
+                for slot in first..last {
+                    if let Some(q) = t.cover(out.positions[slot]) {
+                        if q > out.best_q[slot] {
+                            out.best_q[slot] = q;
+                            out.best_tri[slot] = ti;
                         }
                     }
                 }
@@ -288,13 +283,24 @@ impl FrameRaster {
         // Resolve: attributes of the visible triangle at each covered sample.
         let scale = 1.0 / self.strata as f32;
         let eye = self.camera.eye();
-        for (slot, sample) in out.samples.iter_mut().enumerate() {
-            let ti = out.best_tri[slot];
-            if ti == NO_TRIANGLE {
-                continue;
+        let mut slot = 0;
+        for y in rect.y0..rect.y1 {
+            for x in rect.x0..rect.x1 {
+                for k in 0..spp {
+                    let pos = out.positions[slot];
+                    let ti = out.best_tri[slot];
+                    let hit = (ti != NO_TRIANGLE)
+                        .then(|| resolve(&self.triangles[ti as usize], pos, scale, eye));
+                    out.samples.push(VisSample {
+                        x,
+                        y,
+                        index: k,
+                        film: pos.as_vec2(),
+                        hit,
+                    });
+                    slot += 1;
+                }
             }
-            let t = &self.triangles[ti as usize];
-            sample.hit = Some(resolve(t, sample.film.as_dvec2(), scale, eye));
         }
     }
 

@@ -103,6 +103,7 @@ pub struct TileSamples {
     pub samples: Vec<VisSample>,
     pub(crate) best_q: Vec<f64>,
     pub(crate) best_tri: Vec<u32>,
+    pub(crate) positions: Vec<glam::DVec2>,
 }
 
 impl TileSamples {
