@@ -142,9 +142,13 @@ impl FrameRaster {
                     p: world[i],
                     n: obj.world_from_object.transform_normal(obj.mesh.normals[i]),
                 });
+                // Geometric normal; a sliver too thin for f32 falls back to the vertex normals
+                // so that every hit carries unit normals.
                 let ng = (world[idx[1]] - world[idx[0]])
                     .cross(world[idx[2]] - world[idx[0]])
-                    .normalize_or_zero();
+                    .try_normalize()
+                    .or_else(|| (verts[0].n + verts[1].n + verts[2].n).try_normalize())
+                    .unwrap_or(Vec3::Z);
                 match setup_triangle(
                     camera,
                     index as u32,
