@@ -230,6 +230,7 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
                 hit.ng.dot(hit.i) <= 0.0,
                 "geometric normal faces away from the eye"
             );
+            assert!((hit.n.length() - 1.0).abs() < 1e-4 && (hit.ng.length() - 1.0).abs() < 1e-4);
         }
     }
     eprintln!("samples {samples}, covered {covered}, sphere {sphere_hits}, object mismatches {object_mismatch}, triangle mismatches {triangle_mismatch}");
