@@ -18,7 +18,8 @@
 //! | [`metrics`] | PSNR, SSIM, mean absolute difference, difference images |
 //! | [`error`] | one typed error enum per concern |
 //!
-//! Driving one frame (the shading code does this; `shade` is its dynamic phase):
+//! Driving one frame (the shading code does this; the closure given to `add_tile_with` stands in
+//! for its dynamic phase):
 //!
 //! ```
 //! use glam::Vec3;
