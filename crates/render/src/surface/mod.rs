@@ -3,7 +3,7 @@
 //! Owns the [`Surface`] trait, [`SurfacePoint`], [`TriMesh`], [`TessQuality`], [`Sidedness`] and
 //! the helpers every surface shares: degenerate-normal handling ([`normal_from_partials`]) and
 //! regular-grid tessellation ([`tessellate_grid`]). One file per surface kind lives beside this
-//! one: [`bilinear`], [`sphere`], [`revolution`], [`bezier`], [`teapot`], [`mesh`] (with its uv-space index [`uv_grid`]).
+//! one: [`bilinear`], [`sphere`], [`revolution`], [`bezier`] (and crack-free sets of them, [`patch_set`]), [`teapot`], [`mesh`] (with its uv-space index [`uv_grid`]).
 //!
 //! Contract of [`Surface::eval`] (the static phase calls it once per shadermap texel, so it is a
 //! hot path: no allocation, no `Result`, no panic):
@@ -20,6 +20,7 @@
 pub mod bezier;
 pub mod bilinear;
 pub mod mesh;
+pub mod patch_set;
 pub mod revolution;
 pub mod sphere;
 pub mod teapot;
@@ -30,6 +31,7 @@ use glam::{Vec2, Vec3};
 pub use bezier::BezierPatch;
 pub use bilinear::BilinearPatch;
 pub use mesh::MeshSurface;
+pub use patch_set::tessellate_patch_set;
 pub use revolution::{Profile, ProfileKind, SurfaceOfRevolution};
 pub use sphere::Sphere;
 pub use teapot::{
@@ -121,6 +123,15 @@ impl TriMesh {
                 self.uvs.len()
             ));
         }
+        if self
+            .positions
+            .iter()
+            .chain(&self.normals)
+            .any(|p| !p.is_finite())
+            || self.uvs.iter().any(|t| !t.is_finite())
+        {
+            return Err("mesh has non-finite vertex attributes".to_string());
+        }
         if let Some((t, _)) = self
             .triangles
             .iter()
@@ -132,13 +143,13 @@ impl TriMesh {
         Ok(())
     }
 
-    /// Sum of triangle areas.
+    /// Sum of triangle areas (triangles with out-of-range indices are skipped).
     pub fn area(&self) -> f32 {
         self.triangles
             .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|i| self.positions[i as usize]);
-                0.5 * (b - a).cross(c - a).length()
+            .filter_map(|t| {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| self.positions.get(i as usize).copied());
+                Some(0.5 * (b? - a?).cross(c? - a?).length())
             })
             .sum()
     }
