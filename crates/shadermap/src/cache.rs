@@ -154,6 +154,9 @@ impl TileCache {
         if self.names.contains_key(&desc.name) {
             return Err(Error::DuplicateMap(desc.name));
         }
+        if self.maps.len() >= crate::pyramid::MAX_MAPS {
+            return Err(Error::TooManyMaps(crate::pyramid::MAX_MAPS));
+        }
         let id = MapId(self.maps.len() as u32);
         self.names.insert(desc.name.clone(), id);
         self.maps.push(MapEntry {

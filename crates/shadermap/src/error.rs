@@ -44,6 +44,9 @@ pub enum Error {
     /// A second map registered under an existing name.
     #[error("shadermap `{0}` is already registered")]
     DuplicateMap(String),
+    /// More maps than one cache can hold.
+    #[error("a tile cache holds at most {0} shadermaps")]
+    TooManyMaps(usize),
     /// A map handle that does not belong to this cache.
     #[error("shadermap handle {0} does not belong to this cache")]
     InvalidMapId(u32),

@@ -52,6 +52,21 @@ pub struct TileId {
     pub ty: u32,
 }
 
+/// Most maps one cache can hold (the map index takes 16 bits of [`TileId::packed`]).
+pub const MAX_MAPS: usize = 1 << 16;
+
+impl TileId {
+    /// The id in one integer: map (16 bits), level (5), tx (21), ty (21). Injective for every
+    /// valid id (levels ≤ 20, at most 2^20 / 8 tiles a side, fewer than [`MAX_MAPS`] maps).
+    #[inline(always)]
+    pub fn packed(&self) -> u64 {
+        ((self.map as u64) << 47)
+            | ((self.level as u64 & 31) << 42)
+            | ((self.tx as u64 & 0x1F_FFFF) << 21)
+            | (self.ty as u64 & 0x1F_FFFF)
+    }
+}
+
 impl std::fmt::Display for TileId {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "L{}({},{})", self.level, self.tx, self.ty)
@@ -285,6 +300,17 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn packed_tile_ids_are_injective(
+            a in (0u32..(1 << 16), 0u32..21, 0u32..(1 << 17), 0u32..(1 << 17)),
+            b in (0u32..(1 << 16), 0u32..21, 0u32..(1 << 17), 0u32..(1 << 17)),
+        ) {
+            let id = |(map, level, tx, ty)| TileId { map, level, tx, ty };
+            let (x, y) = (id(a), id(b));
+            prop_assert_eq!(x == y, x.packed() == y.packed());
+            prop_assert_ne!(x.packed(), u64::MAX);
+        }
+
         #[test]
         fn uv_level_tile_texel_round_trip(
             lw in 0u32..17, lh in 0u32..17, lt in 3u32..7,

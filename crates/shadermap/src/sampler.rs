@@ -21,7 +21,10 @@ use crate::tile::Tile;
 use std::sync::Arc;
 
 /// Tiles a sampler keeps at hand.
-pub const MICRO_CACHE_TILES: usize = 4;
+pub const MICRO_CACHE_TILES: usize = 8;
+
+/// Key of an empty micro-cache slot (no packed [`TileId`] has all bits set).
+const EMPTY: u64 = u64::MAX;
 
 /// A running weighted sum of texels. Fixed channel counts keep the sum in registers (the output
 /// slice may alias nothing, but the compiler cannot know that); other counts use a stack array.
@@ -113,9 +116,15 @@ impl<S: Sum, const AGE: bool> Accum<S, AGE> {
         }
     }
 
+    /// Add one texel with weight `w` (its age separately, see [`Accum::add_age`]).
     #[inline(always)]
     fn add(&mut self, tile: &Tile, x: u32, y: u32, w: f32) {
         self.sum.add(tile.texel(x, y), w);
+    }
+
+    /// Add weight `w` of data from `tile` to the age (once per tile read, not per texel).
+    #[inline(always)]
+    fn add_age(&mut self, tile: &Tile, w: f32) {
         if AGE {
             self.age += w * self.now.saturating_sub(tile.frame) as f32;
         }
@@ -140,9 +149,11 @@ struct MapGeom {
 pub struct Sampler<'c> {
     cache: &'c TileCache,
     micro: [Option<Arc<Tile>>; MICRO_CACHE_TILES],
-    micro_ids: [Option<TileId>; MICRO_CACHE_TILES],
+    micro_keys: [u64; MICRO_CACHE_TILES],
     /// Next micro-cache slot to replace (round robin).
     victim: usize,
+    /// Slot of the last tile read (checked first).
+    last: usize,
     stats: Vec<Stats>,
     error: Option<Error>,
 }
@@ -158,8 +169,9 @@ impl<'c> Sampler<'c> {
         Sampler {
             cache,
             micro: Default::default(),
-            micro_ids: [None; MICRO_CACHE_TILES],
+            micro_keys: [EMPTY; MICRO_CACHE_TILES],
             victim: 0,
+            last: 0,
             stats: vec![Stats::default(); cache.map_count()],
             error: None,
         }
@@ -189,7 +201,7 @@ impl<'c> Sampler<'c> {
     /// Drop the tiles this sampler holds, so they can be evicted.
     pub fn release_tiles(&mut self) {
         self.micro = Default::default();
-        self.micro_ids = [None; MICRO_CACHE_TILES];
+        self.micro_keys = [EMPTY; MICRO_CACHE_TILES];
     }
 
     fn fail(&mut self, e: Error) {
@@ -278,14 +290,22 @@ impl<'c> Sampler<'c> {
     /// The tile `id`, from the micro-cache or the shared cache.
     #[inline(always)]
     fn tile(&mut self, id: TileId) -> Option<&Tile> {
-        // Keys are kept beside the tiles so a hit compares without touching tile memory.
-        let slot = match self.micro_ids.iter().position(|&k| k == Some(id)) {
+        // Packed keys are kept beside the tiles so a hit compares integers without touching
+        // tile memory.
+        let key = id.packed();
+        let hit = if self.micro_keys[self.last] == key {
+            Some(self.last)
+        } else {
+            self.micro_keys.iter().position(|&k| k == key)
+        };
+        let slot = match hit {
             Some(k) => {
                 self.stats[id.map as usize].micro_hits += 1;
                 k
             }
             None => self.fetch(id)?,
         };
+        self.last = slot;
         self.micro[slot].as_deref()
     }
 
@@ -297,7 +317,7 @@ impl<'c> Sampler<'c> {
                 let slot = self.victim;
                 self.victim = (slot + 1) % MICRO_CACHE_TILES;
                 self.micro[slot] = Some(t);
-                self.micro_ids[slot] = Some(id);
+                self.micro_keys[slot] = id.packed();
                 Some(slot)
             }
             Err(e) => {
@@ -327,6 +347,7 @@ impl<'c> Sampler<'c> {
         };
         if let Some(tile) = self.tile(id) {
             acc.add(tile, x, y, w);
+            acc.add_age(tile, w);
         }
     }
 
@@ -367,6 +388,7 @@ impl<'c> Sampler<'c> {
                 acc.add(tile, xb.0, xa.1, w10);
                 acc.add(tile, xa.0, xb.1, w01);
                 acc.add(tile, xb.0, xb.1, w11);
+                acc.add_age(tile, w);
             }
         } else {
             self.texel(g, level, ia, ja, w00, acc);

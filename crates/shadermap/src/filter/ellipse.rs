@@ -30,7 +30,8 @@ impl Ellipse {
         let a = ux * ux + uy * uy; // Cnn
         let c = vx * vx + vy * vy; // Ann
         let b = ux * vx + uy * vy; // −Bnn/2
-        let r = (a - c).hypot(2.0 * b);
+                                   // f64 squares of f32 inputs cannot overflow, so plain sqrt replaces the slower hypot.
+        let r = ((a - c) * (a - c) + 4.0 * b * b).sqrt();
         let lambda = 0.5 * (a + c + r);
         let major = lambda.sqrt();
         let minor = if major > 0.0 {
@@ -44,7 +45,7 @@ impl Ellipse {
         } else {
             (b, lambda - a)
         };
-        let len = ex.hypot(ey);
+        let len = (ex * ex + ey * ey).sqrt();
         let dir = if len > 0.0 {
             [(ex / len) as f32, (ey / len) as f32]
         } else {

@@ -122,14 +122,19 @@ impl FelinePlan {
         let spacing = 2.0 * (major - m) / (n - 1) as f32;
         plan.spacing = spacing;
         plan.step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
-        // 7. Gaussian weights on distance over M.
-        let mut sum = 0.0;
+        // 7. Gaussian weights on distance over M: w(t) = q^(t²) with q = exp(−α·(spacing/M)²),
+        // by the recurrence w(t+1) = w(t)·r(t), r(t+1) = r(t)·q², so three exps serve n probes.
+        let c = spacing / major;
         let half = 0.5 * (n - 1) as f32;
-        for k in 0..n as usize {
-            let d = (k as f32 - half) * spacing / major;
-            let w = (-params.alpha * d * d).exp();
-            plan.weights[k] = w;
+        let (t0, q2) = (-half, (-2.0 * params.alpha * c * c).exp());
+        let mut w = (-params.alpha * (t0 * c) * (t0 * c)).exp();
+        let mut r = (-params.alpha * c * c * (2.0 * t0 + 1.0)).exp();
+        let mut sum = 0.0;
+        for weight in &mut plan.weights[..n as usize] {
+            *weight = w;
             sum += w;
+            w *= r;
+            r *= q2;
         }
         let inv = 1.0 / sum;
         plan.weights[..n as usize]
