@@ -43,6 +43,9 @@ pub fn run(cfg: RenderConfig) -> Result<()> {
     std::fs::write(&path, serde_json::to_string_pretty(&stats)? + "\n")
         .with_context(|| format!("cannot write `{}`", path.display()))?;
     print!("{}", stats.table1());
+    if cfg.settings.mode == render::renderer::Mode::Shadermap {
+        print!("{}", renderer.cache().stats());
+    }
     println!(
         "wall {:.2} s ({:.3} s/frame), shading {:.2} s, raster {:.2} s; wrote {}",
         stats.wall_s,

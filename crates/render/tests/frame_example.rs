@@ -93,7 +93,7 @@ fn ray_cast(scene: &Scene, o: DVec3, d: DVec3) -> Option<(usize, usize, f64)> {
             if let Some((dist, b)) = ray_plane_bary(o, d, t) {
                 if dist > 0.0
                     && b.iter().all(|&x| x >= 0.0)
-                    && best.map_or(true, |(_, _, bd)| dist < bd)
+                    && best.is_none_or(|(_, _, bd)| dist < bd)
                 {
                     best = Some((obj, ti, dist));
                 }
