@@ -3,6 +3,7 @@
 //! The binary turns raw flags into a validated [`config`] before any work, runs the command, and
 //! reports any error as one line on stderr with exit code 2 (never a panic or a backtrace).
 
+mod compare;
 mod config;
 mod filtertest;
 mod render_cmd;
@@ -25,6 +26,8 @@ enum Command {
     Scenes,
     /// Render an animation (shadermap or direct shading) to images and stats.json.
     Render(config::RenderArgs),
+    /// Render an animation with and without shadermaps and write report.html and summary.json.
+    Compare(compare::CompareArgs),
     /// Render the texture-filter torture scene with each filter and print its error.
     Filtertest(filtertest::FiltertestArgs),
 }
@@ -47,6 +50,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
+        Command::Compare(args) => compare::run(args),
         Command::Filtertest(args) => filtertest::run(args),
     };
     match result {

@@ -1,6 +1,7 @@
 //! Image files: 8-bit sRGB PNG (write, read) and linear f32 OpenEXR (write, read).
 //!
-//! Owns [`write_png`], [`write_png_gray`], [`read_png`], [`write_exr`], [`read_exr`].
+//! Owns [`write_png`], [`write_png_gray`], [`write_apng`], [`read_png`], [`write_exr`],
+//! [`read_exr`].
 //!
 //! Conventions: [`Image`] values are linear. PNG output applies the exact sRGB transfer function
 //! ([`srgb_encode`]) after clamping to [0, 1], rounds to 8 bits and tags the file sRGB. PNG input
@@ -312,4 +313,51 @@ mod tests {
         std::fs::write(&junk, b"not a png").unwrap();
         assert!(matches!(read_png(&junk), Err(ImageError::PngDecode { .. })));
     }
+}
+
+/// Write frames of equal size as an animated PNG (APNG, sRGB 8-bit) playing at `fps`, looping.
+pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<(), ImageError> {
+    let path = path.as_ref();
+    let Some(first) = frames.first() else {
+        return Err(ImageError::PngEncode {
+            path: path.to_path_buf(),
+            message: "an animation needs at least one frame".into(),
+        });
+    };
+    let (w, h) = (first.width(), first.height());
+    let enc_err = |e: png::EncodingError| match e {
+        png::EncodingError::IoError(source) => ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => ImageError::PngEncode {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    };
+    let file = File::create(path).map_err(io_err(path))?;
+    let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    encoder
+        .set_animated(frames.len() as u32, 0)
+        .map_err(enc_err)?;
+    encoder.set_frame_delay(1, fps.max(1)).map_err(enc_err)?;
+    let mut writer = encoder.write_header().map_err(enc_err)?;
+    for f in frames {
+        if (f.width(), f.height()) != (w, h) {
+            return Err(ImageError::PngEncode {
+                path: path.to_path_buf(),
+                message: "animation frames differ in size".into(),
+            });
+        }
+        let data: Vec<u8> = f
+            .pixels()
+            .iter()
+            .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
+            .collect();
+        writer.write_image_data(&data).map_err(enc_err)?;
+    }
+    writer.finish().map_err(enc_err)
 }

@@ -199,6 +199,30 @@ pub fn write_difference_png(
     Ok(())
 }
 
+/// NVIDIA's FLIP perceptual difference (mean of the error map, 0 = identical, 1 = maximal), via
+/// the maintained `nv-flip` bindings, on sRGB 8-bit versions of the images at the default
+/// viewing distance (67 pixels per degree).
+pub fn flip(reference: &Image, test: &Image) -> Result<f64, MetricsError> {
+    check_sizes(reference, test)?;
+    let to8 = |img: &Image| {
+        let data: Vec<u8> = img
+            .pixels()
+            .iter()
+            .flat_map(|c| {
+                c.to_array()
+                    .map(|v| (crate::image::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8)
+            })
+            .collect();
+        nv_flip::FlipImageRgb8::with_data(img.width(), img.height(), &data)
+    };
+    let map = nv_flip::flip(
+        to8(reference),
+        to8(test),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    Ok(nv_flip::FlipPool::from_image(&map).mean() as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,5 +309,16 @@ mod tests {
             write_difference_png("/nonexistent-dir/d.png", &a, &a, 1.0),
             Err(DifferenceError::Image(ImageError::Io { .. }))
         ));
+    }
+
+    #[test]
+    fn flip_is_zero_for_identical_images_and_grows_with_difference() {
+        let a = Image::filled(32, 32, glam::Vec3::splat(0.5));
+        let b = Image::filled(32, 32, glam::Vec3::splat(0.55));
+        let c = Image::filled(32, 32, glam::Vec3::new(0.9, 0.1, 0.1));
+        assert_eq!(flip(&a, &a).unwrap(), 0.0);
+        let (ab, ac) = (flip(&a, &b).unwrap(), flip(&a, &c).unwrap());
+        assert!(ab > 0.0 && ac > ab, "{ab} {ac}");
+        assert!(flip(&a, &Image::filled(8, 8, glam::Vec3::ZERO)).is_err());
     }
 }

@@ -364,6 +364,25 @@ impl Renderer {
         &self.cache
     }
 
+    /// Seconds each object's shadermap producer spent in the static phase (G) and in surface
+    /// evaluation (the factoring overhead O), in object order.
+    pub fn production_seconds(&self) -> Vec<(f64, f64)> {
+        self.clocks
+            .iter()
+            .map(|c| {
+                (
+                    c.static_ns.load(Ordering::Relaxed) as f64 * 1e-9,
+                    c.overhead_ns.load(Ordering::Relaxed) as f64 * 1e-9,
+                )
+            })
+            .collect()
+    }
+
+    /// Each object's shadermap, in object order.
+    pub fn maps(&self) -> &[MapId] {
+        &self.maps
+    }
+
     /// Frames rendered so far.
     pub fn frames_rendered(&self) -> u32 {
         self.frames_rendered

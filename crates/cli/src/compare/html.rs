@@ -1,0 +1,414 @@
+//! The comparison's outputs: `summary.json`, the self-contained `report.html` (tables, figures,
+//! inline SVG plots; images beside it), and the short text printed at the end.
+//!
+//! Table 2's R is the measured reconstruction time per trilinear probe over the whole run (an
+//! isotropic lookup is one probe), the same for every shader of a run since lookups of all objects
+//! are timed together per screen tile; G and O are measured per shader from its producer's clock.
+
+use super::svg::{line_chart, Series};
+use super::{Comparison, Run};
+use render::renderer::ObjectCounts;
+use serde_json::{json, Value};
+use std::fmt::Write;
+
+/// The paper's Table 1 ratios, by scene and group.
+fn paper_ratio(scene: &str, group: &str) -> Option<f64> {
+    match (scene, group) {
+        ("bowling", "floor") => Some(19.0),
+        ("bowling", "pins") => Some(13.0),
+        ("bowling", "ball") => Some(24.0),
+        ("spinning", "teapot") => Some(8.0),
+        ("spinning", "floor") => Some(36.0),
+        ("walking", "walls") => Some(8.0),
+        _ => None,
+    }
+}
+
+fn total(run: &Run) -> ObjectCounts {
+    run.groups
+        .iter()
+        .fold(ObjectCounts::default(), |mut a, (_, c)| {
+            a.merge(c);
+            a
+        })
+}
+
+fn sum(v: &[f64]) -> f64 {
+    v.iter().sum()
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n == 0 {
+        f64::NAN
+    } else {
+        s / n as f64
+    }
+}
+
+/// Table 2 and 3 figures of one report group.
+struct CostRow {
+    group: String,
+    shader: String,
+    channels: usize,
+    g: f64,
+    o: f64,
+    r: f64,
+    a: f64,
+    u: f64,
+    predicted: f64,
+}
+
+/// Per group: measured G, O, R (ns), A, U and the predicted C = R·A + (G+O)/U.
+fn cost_rows(c: &Comparison) -> Vec<CostRow> {
+    let sm = &c.shadermap;
+    let t = total(sm);
+    let r_ns = sm.timing.reconstruct_s * 1e9 / t.probes.max(1) as f64;
+    sm.groups
+        .iter()
+        .zip(&sm.shaders)
+        .map(|((g, counts), (shader, ch, gs, os))| {
+            let texels = counts.static_evals.max(1) as f64;
+            let (g_ns, o_ns) = (gs * 1e9 / texels, os * 1e9 / texels);
+            let (a, u) = (counts.mean_probes(), counts.ratio());
+            CostRow {
+                group: g.clone(),
+                shader: shader.clone(),
+                channels: *ch,
+                g: g_ns,
+                o: o_ns,
+                r: r_ns,
+                a,
+                u,
+                predicted: r_ns * a + (g_ns + o_ns) / u.max(1e-9),
+            }
+        })
+        .collect()
+}
+
+/// `summary.json`.
+pub fn summary_json(c: &Comparison) -> Value {
+    let sm_total = total(&c.shadermap);
+    let (direct_s, sm_s, warm_s) = (
+        sum(&c.direct.frame_s),
+        sum(&c.shadermap.frame_s),
+        sum(&c.warm_frame_s),
+    );
+    let objects: Vec<Value> = c
+        .shadermap
+        .groups
+        .iter()
+        .map(|(g, k)| {
+            json!({
+                "name": g,
+                "dynamic_evals": k.dynamic_evals,
+                "static_evals": k.static_evals,
+                "ratio": k.ratio(),
+                "tiles_produced": k.tiles_produced,
+                "mean_probes": k.mean_probes(),
+                "paper_ratio": paper_ratio(&c.scene, g),
+            })
+        })
+        .collect();
+    let q = |f: fn(&super::FrameQuality) -> f64| mean(c.quality.iter().map(f));
+    json!({
+        "scene": c.scene,
+        "frames": c.frames.len(),
+        "first_frame": c.frames.first(),
+        "width": c.width,
+        "height": c.height,
+        "spp": c.spp,
+        "reference_spp": c.reference_spp,
+        "objects": objects,
+        "totals": {
+            "dynamic_evals": sm_total.dynamic_evals,
+            "static_evals": sm_total.static_evals,
+            "ratio": sm_total.ratio(),
+            "tiles_produced": sm_total.tiles_produced,
+            "mean_probes": sm_total.mean_probes(),
+        },
+        "time": {
+            "direct_s": direct_s,
+            "shadermap_s": sm_s,
+            "warm_s": warm_s,
+            "speedup": direct_s / sm_s,
+            "cold_over_warm": sm_s / warm_s,
+            "direct_per_frame_s": c.direct.frame_s,
+            "shadermap_per_frame_s": c.shadermap.frame_s,
+            "warm_per_frame_s": c.warm_frame_s,
+            "direct_breakdown": timing_json(&c.direct),
+            "shadermap_breakdown": timing_json(&c.shadermap),
+        },
+        "quality": {
+            "psnr_shadermap_db": q(|f| f.psnr_shadermap_db),
+            "psnr_direct_db": q(|f| f.psnr_direct_db),
+            "ssim_shadermap": q(|f| f.ssim_shadermap),
+            "ssim_direct": q(|f| f.ssim_direct),
+            "flip_shadermap": q(|f| f.flip_shadermap),
+            "flip_direct": q(|f| f.flip_direct),
+            "per_frame": c.quality,
+        },
+        "costs_ns": cost_rows(c).iter().map(|r| json!({
+            "group": r.group, "static_phase": r.shader, "channels": r.channels, "G": r.g,
+            "O": r.o, "R": r.r, "A": r.a, "U": r.u, "C_predicted": r.predicted,
+        })).collect::<Vec<_>>(),
+        "tile_size_study": c.tiles,
+        "complexity_study": c.complexity,
+        "baking": c.baking,
+    })
+}
+
+fn timing_json(r: &Run) -> Value {
+    let t = &r.timing;
+    json!({
+        "raster_s": t.raster_s, "static_s": t.static_s, "overhead_s": t.overhead_s,
+        "reconstruct_s": t.reconstruct_s, "dynamic_s": t.dynamic_s, "wall_s": t.wall_s,
+    })
+}
+
+/// A few lines for the terminal.
+pub fn text_summary(c: &Comparison) -> String {
+    let (d, s, w) = (
+        sum(&c.direct.frame_s),
+        sum(&c.shadermap.frame_s),
+        sum(&c.warm_frame_s),
+    );
+    let mut o = format!(
+        "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x), warm {:.2} s (cold/warm {:.2})\n",
+        c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s, w, s / w
+    );
+    for (g, k) in &c.shadermap.groups {
+        let _ = writeln!(
+            o,
+            "  {g:<10} shader evals {:>12} static evals {:>12} ratio {:>6.1}:1 (paper {})  A {:.2}",
+            k.dynamic_evals,
+            k.static_evals,
+            k.ratio(),
+            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")),
+            k.mean_probes()
+        );
+    }
+    for q in &c.quality {
+        let _ = writeln!(
+            o,
+            "  frame {:4}: PSNR shadermap {:.2} dB, direct {:.2} dB; FLIP shadermap {:.4}, direct {:.4}",
+            q.frame, q.psnr_shadermap_db, q.psnr_direct_db, q.flip_shadermap, q.flip_direct
+        );
+    }
+    o
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// `report.html`.
+pub fn report(c: &Comparison) -> String {
+    let mut h = String::new();
+    let (d, s, w) = (
+        sum(&c.direct.frame_s),
+        sum(&c.shadermap.frame_s),
+        sum(&c.warm_frame_s),
+    );
+    let _ = write!(
+        h,
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>shadermaps — {0}</title><style>\
+body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}\
+td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}\
+img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;margin:4px}}figcaption{{font-size:12px;text-align:center}}\
+.note{{color:#666;font-size:13px}}</style></head><body><h1>shadermaps — {0}</h1>\
+<p>{1} frames at {2}×{3}, {4} spp; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
+warm {9:.2} s (cold/warm {10:.2}).</p>",
+        esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w
+    );
+
+    // Table 1.
+    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>static evaluations</th><th>ratio U</th><th>paper</th><th>tiles</th><th>mean probes A</th></tr>";
+    for (g, k) in &c.shadermap.groups {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>",
+            esc(g), k.dynamic_evals as f64, k.static_evals as f64, k.ratio(),
+            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")), k.tiles_produced, k.mean_probes()
+        );
+    }
+    h += "</table>";
+
+    // Tables 2 and 3.
+    let rows = cost_rows(c);
+    h += "<h2>Table 2 — measured costs (ns)</h2><p class=\"note\">G: static phase per texel; O: factoring overhead (surface evaluation) per texel; R: reconstruction per trilinear probe (an isotropic lookup), measured over the run. Paper (FLOPs): Floor 280/0/3/60, Pins 20/50/3/60, Ball 130/40/1/20.</p><table><tr><th>object</th><th>static phase</th><th>G</th><th>O</th><th>channels</th><th>R</th></tr>";
+    for r in &rows {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.1}</td><td>{}</td><td>{:.1}</td></tr>",
+            esc(&r.group),
+            esc(&r.shader),
+            r.g,
+            r.o,
+            r.channels,
+            r.r
+        );
+    }
+    h += "</table>";
+    let dt = &c.direct.timing;
+    let direct_static_ns = dt.static_s * 1e9 / total(&c.direct).static_evals.max(1) as f64;
+    let st = &c.shadermap.timing;
+    let smt = total(&c.shadermap);
+    let measured_c =
+        (st.reconstruct_s + st.static_s + st.overhead_s) * 1e9 / smt.dynamic_evals.max(1) as f64;
+    h += "<h2>Table 3 — unfactored static cost vs C = R·A + (G+O)/U (ns per shader evaluation)</h2><table><tr><th>object</th><th>unfactored (G)</th><th>A</th><th>U</th><th>C predicted</th></tr>";
+    for r in &rows {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.1}</td><td>{:.1}</td></tr>",
+            esc(&r.group),
+            r.g,
+            r.a,
+            r.u,
+            r.predicted
+        );
+    }
+    let _ = write!(
+        h,
+        "<tr><td><b>all objects</b></td><td>{direct_static_ns:.1} (direct run)</td><td>{:.2}</td><td>{:.1}</td><td>measured {measured_c:.1}</td></tr></table>",
+        smt.mean_probes(), smt.ratio()
+    );
+
+    // Figure 2.
+    h += "<h2>Figure 2 — with shadermaps, without, magnified difference (×8), reference</h2>";
+    for (f, sm, di, diff, rf) in &c.figures {
+        let _ = write!(h, "<div><b>frame {f}</b><br>");
+        for (img, cap) in [
+            (sm, "shadermap"),
+            (di, "direct"),
+            (diff, "|shadermap − direct| × 8"),
+            (rf, "reference"),
+        ] {
+            let _ = write!(
+                h,
+                "<figure><img src=\"{img}\"><figcaption>{cap}</figcaption></figure>"
+            );
+        }
+        h += "</div>";
+    }
+    // Figure 3.
+    h += "<h2>Figure 3 — data age (brighter = younger) and the animation</h2>";
+    for (f, img) in &c.ages {
+        let _ = write!(
+            h,
+            "<figure><img src=\"{img}\"><figcaption>age, frame {f}</figcaption></figure>"
+        );
+    }
+    let _ = write!(
+        h,
+        "<figure><img src=\"{}\"><figcaption>animated preview (APNG)</figcaption></figure>",
+        c.preview
+    );
+
+    // Quality.
+    h += "<h2>Quality against the reference</h2><table><tr><th>frame</th><th>PSNR shadermap</th><th>PSNR direct</th><th>SSIM shadermap</th><th>SSIM direct</th><th>FLIP shadermap</th><th>FLIP direct</th></tr>";
+    for q in &c.quality {
+        let _ = write!(h, "<tr><td>{}</td><td>{:.2}</td><td>{:.2}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4}</td></tr>",
+            q.frame, q.psnr_shadermap_db, q.psnr_direct_db, q.ssim_shadermap, q.ssim_direct, q.flip_shadermap, q.flip_direct);
+    }
+    h += "</table>";
+
+    // Time per frame.
+    let series = |name, color, v: &[f64]| Series {
+        name,
+        color,
+        points: c
+            .frames
+            .iter()
+            .zip(v)
+            .map(|(&f, &t)| (f as f64, t))
+            .collect(),
+    };
+    h += &line_chart(
+        "time per frame",
+        "frame",
+        "seconds",
+        &[
+            series("direct", "#c0392b", &c.direct.frame_s),
+            series("shadermap", "#2471a3", &c.shadermap.frame_s),
+            series("warm (limit)", "#27ae60", &c.warm_frame_s),
+        ],
+    );
+
+    // Studies.
+    if !c.tiles.is_empty() {
+        h += "<h2>Tile-size study</h2><table><tr><th>tile</th><th>static evaluations</th><th>tiles</th><th>peak MiB</th><th>wall s</th></tr>";
+        for t in &c.tiles {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{:.3e}</td><td>{}</td><td>{:.1}</td><td>{:.2}</td></tr>",
+                t.tile_size,
+                t.static_evals as f64,
+                t.tiles,
+                t.peak_bytes as f64 / 1048576.0,
+                t.wall_s
+            );
+        }
+        h += "</table>";
+        let pts = |f: fn(&super::TileStudy) -> f64| {
+            c.tiles.iter().map(|t| (t.tile_size as f64, f(t))).collect()
+        };
+        h += &line_chart(
+            "tile size: wall time",
+            "tile size",
+            "seconds",
+            &[Series {
+                name: "shadermap",
+                color: "#2471a3",
+                points: pts(|t| t.wall_s),
+            }],
+        );
+        h += &line_chart(
+            "tile size: static evaluations",
+            "tile size",
+            "evaluations",
+            &[Series {
+                name: "static",
+                color: "#8e44ad",
+                points: pts(|t| t.static_evals as f64),
+            }],
+        );
+    }
+    if !c.complexity.is_empty() {
+        h += "<h2>Complexity study — octaves of noise in the static phase</h2>";
+        let pts = |f: fn(&super::ComplexityStudy) -> f64| {
+            c.complexity
+                .iter()
+                .map(|k| (k.octaves as f64, f(k)))
+                .collect()
+        };
+        h += &line_chart(
+            "seconds per frame vs octaves",
+            "octaves",
+            "s / frame",
+            &[
+                Series {
+                    name: "direct",
+                    color: "#c0392b",
+                    points: pts(|k| k.direct_s_per_frame),
+                },
+                Series {
+                    name: "shadermap",
+                    color: "#2471a3",
+                    points: pts(|k| k.shadermap_s_per_frame),
+                },
+            ],
+        );
+    } else if !c.tiles.is_empty() {
+        h += "<p class=\"note\">No object in this scene has a complexity knob; no complexity study.</p>";
+    }
+    if let Some(b) = &c.baking {
+        let _ = write!(h, "<h2>Baking every level down to the finest used, vs on demand</h2><table><tr><th></th><th>static evaluations</th><th>memory MiB</th></tr>\
+<tr><td>baked (time estimated from measured G+O: {:.1} s)</td><td>{:.3e}</td><td>{:.1}</td></tr><tr><td>on demand</td><td>{:.3e}</td><td>{:.1} (peak)</td></tr></table>",
+            b.estimated_s, b.static_evals as f64, b.bytes as f64 / 1048576.0, b.on_demand_static_evals as f64, b.on_demand_bytes as f64 / 1048576.0);
+    }
+    h += "</body></html>\n";
+    h
+}

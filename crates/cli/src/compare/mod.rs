@@ -1,0 +1,529 @@
+//! `shadermaps compare SCENE`: the paper's measurements for one animation, in one run.
+//!
+//! Renders the animation in direct mode and in shadermap mode with the same samples, then again
+//! in shadermap mode with every tile already resident (warm: the floor on-demand production
+//! approaches), a high-spp direct reference on a few frames, and the studies the paper left open
+//! (tile size, static-phase complexity, baking). Writes `summary.json` and a self-contained
+//! `report.html` with its images beside it.
+
+mod html;
+mod svg;
+
+use crate::config::{builtin_scene, parse_frames, parse_size, writable_dir, FilterArg};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use render::film::PixelFilter;
+use render::image::{GrayImage, Image};
+use render::image_io;
+use render::metrics::{difference_image, flip, psnr, ssim, Space};
+use render::renderer::{Mode, ObjectCounts, RenderSettings, Renderer, Timing};
+use render::scene::Scene;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// `shadermaps compare` flags.
+#[derive(Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// Built-in scene.
+    pub scene: String,
+    /// Output directory (default: out/compare-SCENE).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Image size `WxH` (default: a quarter of the scene's size in each direction; see --full).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Render at the scene's full size (e.g. 1280x720).
+    #[arg(long)]
+    pub full: bool,
+    /// Frames `A..B` (default: all).
+    #[arg(long)]
+    pub frames: Option<String>,
+    /// Samples per pixel for both modes.
+    #[arg(long, default_value_t = 4)]
+    pub spp: u32,
+    /// Samples per pixel of the direct reference.
+    #[arg(long, default_value_t = 64)]
+    pub reference_spp: u32,
+    /// Number of frames rendered as reference (spread over the animation).
+    #[arg(long, default_value_t = 3)]
+    pub reference_frames: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Skip the tile-size, complexity and baking studies.
+    #[arg(long)]
+    pub no_studies: bool,
+}
+
+/// One run of the animation.
+pub struct Run {
+    /// Seconds per frame.
+    pub frame_s: Vec<f64>,
+    /// Counts per report group.
+    pub groups: Vec<(String, ObjectCounts)>,
+    /// Where the time went.
+    pub timing: Timing,
+    /// Peak shadermap bytes.
+    pub peak_bytes: usize,
+    /// Finest level produced per map, and the map's geometry (for baking).
+    pub finest: Vec<(Option<usize>, shadermap::Pyramid, usize)>,
+    /// Per report group: static-phase name, channels, production seconds (G, O).
+    pub shaders: Vec<(String, usize, f64, f64)>,
+}
+
+/// A frame kept from a run: its image and, in shadermap mode, per-pixel data age.
+type KeptFrame = (u32, Image, Option<Vec<f32>>);
+
+fn settings(base: &RenderSettings, mode: Mode, spp: u32, tile: Option<u32>) -> RenderSettings {
+    RenderSettings {
+        mode,
+        spp,
+        tile_size: tile.or(base.tile_size),
+        ..*base
+    }
+}
+
+/// Render `frames` with a fresh renderer; `keep` says which frames' images (and ages) to return.
+fn run_animation(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    s: RenderSettings,
+    frames: &[u32],
+    keep: &dyn Fn(u32) -> bool,
+) -> Result<(Run, Vec<KeptFrame>, Renderer)> {
+    let mut r = Renderer::new(scene.clone(), s)?;
+    let mut kept = Vec::new();
+    let mut frame_s = Vec::new();
+    for &f in frames {
+        let before = r.timing().wall_s;
+        let out = pool.install(|| r.render_frame(f))?;
+        frame_s.push(r.timing().wall_s - before);
+        if keep(f) {
+            kept.push((f, out.image, out.ages));
+        }
+    }
+    let run = summarize(&r, frame_s);
+    Ok((run, kept, r))
+}
+
+fn summarize(r: &Renderer, frame_s: Vec<f64>) -> Run {
+    let stats = r.cache().stats();
+    let finest = r
+        .scene()
+        .objects
+        .iter()
+        .zip(r.maps())
+        .filter_map(|(o, &map)| {
+            let s = &stats.per_map[map.index()];
+            let level = s.tiles_produced.iter().position(|&n| n > 0);
+            let pyr = r.cache().desc(map).ok()?.pyramid;
+            Some((level, pyr, o.binding.shader.static_phase.channels().len()))
+        })
+        .collect();
+    let production = r.production_seconds();
+    let shaders = r
+        .scene()
+        .groups()
+        .into_iter()
+        .map(|g| {
+            let mut entry = (String::new(), 0, 0.0, 0.0);
+            for (o, (gs, os)) in r.scene().objects.iter().zip(&production) {
+                if o.group == g {
+                    entry.0 = o.binding.shader.static_phase.name().to_string();
+                    entry.1 = o.binding.shader.static_phase.channels().len();
+                    entry.2 += gs;
+                    entry.3 += os;
+                }
+            }
+            entry
+        })
+        .collect();
+    Run {
+        frame_s,
+        shaders,
+        groups: r.group_counts(),
+        timing: r.timing(),
+        peak_bytes: stats.peak_bytes,
+        finest,
+    }
+}
+
+/// Quality of one reference frame.
+#[derive(Debug, Serialize)]
+pub struct FrameQuality {
+    /// Frame number.
+    pub frame: u32,
+    /// PSNR of shadermap mode against the reference (dB, sRGB).
+    pub psnr_shadermap_db: f64,
+    /// PSNR of direct mode at the same spp.
+    pub psnr_direct_db: f64,
+    /// SSIM of shadermap mode.
+    pub ssim_shadermap: f64,
+    /// SSIM of direct mode.
+    pub ssim_direct: f64,
+    /// Mean FLIP of shadermap mode.
+    pub flip_shadermap: f64,
+    /// Mean FLIP of direct mode.
+    pub flip_direct: f64,
+}
+
+/// One tile size of the tile-size study.
+#[derive(Debug, Serialize)]
+pub struct TileStudy {
+    /// Tile side.
+    pub tile_size: u32,
+    /// Static evaluations.
+    pub static_evals: u64,
+    /// Tiles produced.
+    pub tiles: u64,
+    /// Peak shadermap memory in bytes.
+    pub peak_bytes: usize,
+    /// Wall seconds for the animation.
+    pub wall_s: f64,
+}
+
+/// One point of the complexity study.
+#[derive(Debug, Serialize)]
+pub struct ComplexityStudy {
+    /// Noise octaves.
+    pub octaves: f32,
+    /// Direct seconds per frame.
+    pub direct_s_per_frame: f64,
+    /// Shadermap seconds per frame.
+    pub shadermap_s_per_frame: f64,
+}
+
+/// Baking every tile of every level down to the finest level used, against on demand.
+#[derive(Debug, Serialize)]
+pub struct Baking {
+    /// Texels baked (static evaluations).
+    pub static_evals: u64,
+    /// Bytes baked.
+    pub bytes: u64,
+    /// Seconds to bake, from the measured static cost per texel (G + O).
+    pub estimated_s: f64,
+    /// On-demand static evaluations, for comparison.
+    pub on_demand_static_evals: u64,
+    /// On-demand peak bytes.
+    pub on_demand_bytes: usize,
+}
+
+/// Everything `compare` measured.
+pub struct Comparison {
+    /// Scene name.
+    pub scene: String,
+    /// Frames rendered.
+    pub frames: Vec<u32>,
+    /// Image size.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Reference spp.
+    pub reference_spp: u32,
+    /// Direct run.
+    pub direct: Run,
+    /// Shadermap run, cold (tiles produced on demand).
+    pub shadermap: Run,
+    /// Shadermap run again with every tile resident.
+    pub warm_frame_s: Vec<f64>,
+    /// Quality per reference frame.
+    pub quality: Vec<FrameQuality>,
+    /// Tile-size study.
+    pub tiles: Vec<TileStudy>,
+    /// Complexity study.
+    pub complexity: Vec<ComplexityStudy>,
+    /// Baking.
+    pub baking: Option<Baking>,
+    /// Images written, relative to the report.
+    pub figures: Vec<(u32, String, String, String, String)>,
+    /// Data-age images.
+    pub ages: Vec<(u32, String)>,
+    /// Animated preview.
+    pub preview: String,
+}
+
+fn sum(v: &[f64]) -> f64 {
+    v.iter().sum()
+}
+
+/// Run the comparison.
+pub fn run(a: CompareArgs) -> Result<()> {
+    let scene = builtin_scene(&a.scene)?;
+    let (width, height) = match (&a.size, a.full) {
+        (Some(_), true) => bail!("--size and --full exclude each other"),
+        (Some(s), false) => parse_size(s)?,
+        (None, true) => (scene.camera.width(), scene.camera.height()),
+        (None, false) => (
+            (scene.camera.width() / 4).max(16),
+            (scene.camera.height() / 4).max(16),
+        ),
+    };
+    let (first, end) = match &a.frames {
+        Some(s) => parse_frames(s, scene.frames)?,
+        None => (0, scene.frames),
+    };
+    for (flag, spp) in [("--spp", a.spp), ("--reference-spp", a.reference_spp)] {
+        if !matches!(spp, 1 | 4 | 16 | 64) {
+            bail!("bad {flag} {spp}: must be 1, 4, 16 or 64");
+        }
+    }
+    if a.reference_frames == 0 {
+        bail!("bad --reference-frames 0: need at least one");
+    }
+    let threads = match a.threads {
+        Some(0) => bail!("bad --threads 0: need at least one thread"),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
+    writable_dir(&out)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start worker threads")?;
+    let frames: Vec<u32> = (first..end).collect();
+    let n_ref = a.reference_frames.min(frames.len() as u32) as usize;
+    let reference_frames: Vec<u32> = (0..n_ref)
+        .map(|k| frames[k * (frames.len() - 1) / (n_ref - 1).max(1)])
+        .collect();
+    let base = RenderSettings {
+        width,
+        height,
+        spp: a.spp,
+        mode: Mode::Shadermap,
+        filter: FilterArg::Feline.filter(),
+        tile_size: None,
+        cache_budget_bytes: None,
+        pixel_filter: PixelFilter::GAUSSIAN,
+    };
+    let is_ref = |f: u32| reference_frames.contains(&f);
+    let step = (frames.len() / 48).max(1) as u32;
+    let in_preview = |f: u32| (f - first) % step == 0;
+
+    eprintln!(
+        "compare {}: {width}x{height}, {} frames, {} spp",
+        scene.name,
+        frames.len(),
+        a.spp
+    );
+    eprintln!("  direct…");
+    let (direct, direct_imgs, _) = run_animation(
+        &pool,
+        &scene,
+        settings(&base, Mode::Direct, a.spp, None),
+        &frames,
+        &is_ref,
+    )?;
+    eprintln!("  shadermap (cold, then warm)…");
+    let (shadermap, sm_imgs, mut warm) = run_animation(
+        &pool,
+        &scene,
+        settings(&base, Mode::Shadermap, a.spp, None),
+        &frames,
+        &|f| is_ref(f) || in_preview(f),
+    )?;
+    let mut warm_frame_s = Vec::new();
+    for &f in &frames {
+        let before = warm.timing().wall_s;
+        pool.install(|| warm.render_frame(f))?;
+        warm_frame_s.push(warm.timing().wall_s - before);
+    }
+    eprintln!(
+        "  reference ({} spp on {} frames)…",
+        a.reference_spp,
+        reference_frames.len()
+    );
+    let (_, ref_imgs, _) = run_animation(
+        &pool,
+        &scene,
+        settings(&base, Mode::Direct, a.reference_spp, None),
+        &reference_frames,
+        &|_| true,
+    )?;
+
+    // Quality and Figure 2.
+    let mut quality = Vec::new();
+    let mut figures = Vec::new();
+    for (f, reference, _) in &ref_imgs {
+        let find = |v: &[KeptFrame]| v.iter().find(|(g, _, _)| g == f).map(|(_, i, _)| i.clone());
+        let (Some(sm), Some(di)) = (find(&sm_imgs), find(&direct_imgs)) else {
+            continue;
+        };
+        quality.push(FrameQuality {
+            frame: *f,
+            psnr_shadermap_db: psnr(&sm, reference, Space::Srgb)?,
+            psnr_direct_db: psnr(&di, reference, Space::Srgb)?,
+            ssim_shadermap: ssim(&sm, reference)?,
+            ssim_direct: ssim(&di, reference)?,
+            flip_shadermap: flip(reference, &sm)?,
+            flip_direct: flip(reference, &di)?,
+        });
+        let name = |kind: &str| format!("{kind}_{f:04}.png");
+        image_io::write_png(out.join(name("shadermap")), &sm)?;
+        image_io::write_png(out.join(name("direct")), &di)?;
+        image_io::write_png(out.join(name("reference")), reference)?;
+        image_io::write_png(out.join(name("diff8x")), &difference_image(&sm, &di, 8.0)?)?;
+        figures.push((
+            *f,
+            name("shadermap"),
+            name("direct"),
+            name("diff8x"),
+            name("reference"),
+        ));
+    }
+    let mut ages = Vec::new();
+    let mut preview = Vec::new();
+    for (f, img, age) in &sm_imgs {
+        if let (true, Some(age)) = (is_ref(*f), age) {
+            let g = GrayImage::from_ages(width, height, age, (f - first).max(1) as f32)?;
+            let name = format!("age_{f:04}.png");
+            image_io::write_png_gray(out.join(&name), &g)?;
+            ages.push((*f, name));
+        }
+        if in_preview(*f) {
+            preview.push(img.clone());
+        }
+    }
+    image_io::write_apng(
+        out.join("preview.png"),
+        &preview,
+        (scene.fps / step as f32).round() as u16,
+    )?;
+
+    let (mut tiles, mut complexity, mut baking) = (Vec::new(), Vec::new(), None);
+    if !a.no_studies {
+        eprintln!("  tile-size study…");
+        for t in [8, 16, 32, 64] {
+            let (run, _, _) = run_animation(
+                &pool,
+                &scene,
+                settings(&base, Mode::Shadermap, a.spp, Some(t)),
+                &frames,
+                &|_| false,
+            )?;
+            let total = run
+                .groups
+                .iter()
+                .fold(ObjectCounts::default(), |mut acc, (_, c)| {
+                    acc.merge(c);
+                    acc
+                });
+            tiles.push(TileStudy {
+                tile_size: t,
+                static_evals: total.static_evals,
+                tiles: total.tiles_produced,
+                peak_bytes: run.peak_bytes,
+                wall_s: sum(&run.frame_s),
+            });
+        }
+        complexity = complexity_study(&pool, &scene, &base, &frames)?;
+        baking = Some(bake_estimate(&shadermap));
+    }
+
+    let cmp = Comparison {
+        scene: scene.name.clone(),
+        frames,
+        width,
+        height,
+        spp: a.spp,
+        reference_spp: a.reference_spp,
+        direct,
+        shadermap,
+        warm_frame_s,
+        quality,
+        tiles,
+        complexity,
+        baking,
+        figures,
+        ages,
+        preview: "preview.png".into(),
+    };
+    let summary = html::summary_json(&cmp);
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)? + "\n",
+    )
+    .context("cannot write summary.json")?;
+    std::fs::write(out.join("report.html"), html::report(&cmp))
+        .context("cannot write report.html")?;
+    println!("{}", html::text_summary(&cmp));
+    println!("report: {}", out.join("report.html").display());
+    Ok(())
+}
+
+/// Direct and shadermap seconds per frame as the static phase's octaves grow, on objects whose
+/// shader has a complexity knob (a few frames).
+fn complexity_study(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    base: &RenderSettings,
+    frames: &[u32],
+) -> Result<Vec<ComplexityStudy>> {
+    let sample: Vec<u32> = frames.iter().copied().take(6).collect();
+    let mut out = Vec::new();
+    for octaves in [2.0f32, 4.0, 8.0, 12.0, 16.0] {
+        let mut s = scene.clone();
+        let mut any = false;
+        for o in &mut s.objects {
+            if let Some(p) = o.binding.shader.static_phase.with_complexity(octaves) {
+                o.binding.shader.static_phase = p;
+                any = true;
+            }
+        }
+        if !any {
+            return Ok(Vec::new());
+        }
+        eprintln!("  complexity study: {octaves} octaves…");
+        let per_frame = |mode| -> Result<f64> {
+            let (run, _, _) = run_animation(
+                pool,
+                &s,
+                settings(base, mode, base.spp, None),
+                &sample,
+                &|_| false,
+            )?;
+            Ok(sum(&run.frame_s) / sample.len() as f64)
+        };
+        out.push(ComplexityStudy {
+            octaves,
+            direct_s_per_frame: per_frame(Mode::Direct)?,
+            shadermap_s_per_frame: per_frame(Mode::Shadermap)?,
+        });
+    }
+    Ok(out)
+}
+
+/// What baking every tile down to the finest level each map used would cost.
+fn bake_estimate(sm: &Run) -> Baking {
+    let (mut texels, mut bytes) = (0u64, 0u64);
+    for (finest, pyr, channels) in &sm.finest {
+        let Some(finest) = finest else { continue };
+        for level in *finest as u32..pyr.levels() {
+            let (tx, ty) = pyr.tiles(level);
+            let (ex, ey) = pyr.tile_extent(level);
+            let n = tx as u64 * ty as u64 * ex as u64 * ey as u64;
+            texels += n;
+            bytes += n * *channels as u64 * 4;
+        }
+    }
+    let total = sm
+        .groups
+        .iter()
+        .fold(ObjectCounts::default(), |mut acc, (_, c)| {
+            acc.merge(c);
+            acc
+        });
+    let per_texel = (sm.timing.static_s + sm.timing.overhead_s) / total.static_evals.max(1) as f64;
+    Baking {
+        static_evals: texels,
+        bytes,
+        estimated_s: texels as f64 * per_texel,
+        on_demand_static_evals: total.static_evals,
+        on_demand_bytes: sm.peak_bytes,
+    }
+}
