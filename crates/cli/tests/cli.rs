@@ -146,3 +146,65 @@ fn bad_input_is_one_line_and_exit_code_2() {
     assert!(!Path::new(d).join("frame_0000.png").exists());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
+    let dir = scratch("compare");
+    let d = dir.to_str().unwrap();
+    let o = shadermaps(&[
+        "compare",
+        "rings",
+        "--size",
+        "32x18",
+        "--frames",
+        "0..3",
+        "--reference-spp",
+        "16",
+        "--out",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for path in [
+        "/scene",
+        "/frames",
+        "/width",
+        "/height",
+        "/spp",
+        "/totals/ratio",
+        "/time/direct_s",
+        "/time/shadermap_s",
+        "/time/warm_s",
+        "/time/speedup",
+        "/quality/psnr_shadermap_db",
+        "/quality/psnr_direct_db",
+        "/quality/ssim_shadermap",
+        "/quality/flip_shadermap",
+    ] {
+        assert!(
+            !s.pointer(path)
+                .unwrap_or(&serde_json::Value::Null)
+                .is_null(),
+            "{path} missing"
+        );
+    }
+    for obj in s["objects"].as_array().unwrap() {
+        for key in ["name", "dynamic_evals", "static_evals", "ratio"] {
+            assert!(!obj[key].is_null(), "{key}");
+        }
+    }
+    assert_eq!(s["tile_size_study"].as_array().unwrap().len(), 4);
+    // Every image the report shows is beside it.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("Table 1") && html.contains("Table 3") && html.contains("<svg"));
+    for src in html.split("src=\"").skip(1) {
+        let name = &src[..src.find('"').unwrap()];
+        assert!(dir.join(name).is_file(), "{name} missing");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    fails_cleanly(
+        &["compare", "rings", "--size", "32x18", "--full"],
+        "exclude",
+    );
+}
