@@ -204,6 +204,53 @@ pub fn read_exr(path: impl AsRef<Path>) -> Result<Image, ImageError> {
     Image::from_pixels(size.width() as u32, size.height() as u32, pixels)
 }
 
+/// Write frames of equal size as an animated PNG (APNG, sRGB 8-bit) playing at `fps`, looping.
+pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<(), ImageError> {
+    let path = path.as_ref();
+    let Some(first) = frames.first() else {
+        return Err(ImageError::PngEncode {
+            path: path.to_path_buf(),
+            message: "an animation needs at least one frame".into(),
+        });
+    };
+    let (w, h) = (first.width(), first.height());
+    let enc_err = |e: png::EncodingError| match e {
+        png::EncodingError::IoError(source) => ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => ImageError::PngEncode {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    };
+    let file = File::create(path).map_err(io_err(path))?;
+    let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    encoder
+        .set_animated(frames.len() as u32, 0)
+        .map_err(enc_err)?;
+    encoder.set_frame_delay(1, fps.max(1)).map_err(enc_err)?;
+    let mut writer = encoder.write_header().map_err(enc_err)?;
+    for f in frames {
+        if (f.width(), f.height()) != (w, h) {
+            return Err(ImageError::PngEncode {
+                path: path.to_path_buf(),
+                message: "animation frames differ in size".into(),
+            });
+        }
+        let data: Vec<u8> = f
+            .pixels()
+            .iter()
+            .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
+            .collect();
+        writer.write_image_data(&data).map_err(enc_err)?;
+    }
+    writer.finish().map_err(enc_err)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,51 +360,20 @@ mod tests {
         std::fs::write(&junk, b"not a png").unwrap();
         assert!(matches!(read_png(&junk), Err(ImageError::PngDecode { .. })));
     }
-}
 
-/// Write frames of equal size as an animated PNG (APNG, sRGB 8-bit) playing at `fps`, looping.
-pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<(), ImageError> {
-    let path = path.as_ref();
-    let Some(first) = frames.first() else {
-        return Err(ImageError::PngEncode {
-            path: path.to_path_buf(),
-            message: "an animation needs at least one frame".into(),
-        });
-    };
-    let (w, h) = (first.width(), first.height());
-    let enc_err = |e: png::EncodingError| match e {
-        png::EncodingError::IoError(source) => ImageError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        other => ImageError::PngEncode {
-            path: path.to_path_buf(),
-            message: other.to_string(),
-        },
-    };
-    let file = File::create(path).map_err(io_err(path))?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    encoder
-        .set_animated(frames.len() as u32, 0)
-        .map_err(enc_err)?;
-    encoder.set_frame_delay(1, fps.max(1)).map_err(enc_err)?;
-    let mut writer = encoder.write_header().map_err(enc_err)?;
-    for f in frames {
-        if (f.width(), f.height()) != (w, h) {
-            return Err(ImageError::PngEncode {
-                path: path.to_path_buf(),
-                message: "animation frames differ in size".into(),
-            });
-        }
-        let data: Vec<u8> = f
-            .pixels()
-            .iter()
-            .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
+    #[test]
+    fn apng_has_every_frame() {
+        let dir = std::env::temp_dir().join(format!("render-apng-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.png");
+        let frames: Vec<Image> = (0..3)
+            .map(|k| Image::filled(4, 3, Vec3::splat(k as f32 / 2.0)))
             .collect();
-        writer.write_image_data(&data).map_err(enc_err)?;
+        write_apng(&path, &frames, 24).unwrap();
+        let decoder = png::Decoder::new(BufReader::new(File::open(&path).unwrap()));
+        let reader = decoder.read_info().unwrap();
+        assert_eq!(reader.info().animation_control().unwrap().num_frames, 3);
+        assert!(write_apng(&path, &[], 24).is_err());
+        let _ = std::fs::remove_dir_all(dir);
     }
-    writer.finish().map_err(enc_err)
 }
