@@ -60,6 +60,7 @@ pub mod scene;
 pub mod scenes;
 pub mod shading;
 pub mod surface;
+pub mod texture;
 pub mod transform;
 
 pub use animation::{Animated, Interpolate, Keyframes};

@@ -1,12 +1,24 @@
 //! Native (Rust) shaders, factored into static and dynamic phases. They call the shading stdlib
 //! (`sl::stdlib`) for every built-in, so the shading language computes the same values.
 
+pub mod bowling_ball;
+pub mod bowling_pin;
 pub mod checker;
 pub mod constant;
+pub mod glossy;
+pub mod marble;
+pub mod oakplank;
 pub mod plastic;
 pub mod rings;
+pub mod tiles;
 
+pub use bowling_ball::{BowlingBallDynamic, BowlingBallStatic};
+pub use bowling_pin::{BowlingPinStatic, PinTextures};
 pub use checker::{CheckerStatic, ConstantStatic};
 pub use constant::ConstantDynamic;
+pub use glossy::GlossyDynamic;
+pub use marble::MarbleStatic;
+pub use oakplank::OakplankStatic;
 pub use plastic::PlasticDynamic;
 pub use rings::{RingsDynamic, RingsStatic};
+pub use tiles::TilesStatic;

@@ -1,0 +1,122 @@
+//! Generates the bowling pin's image textures, committed under `crates/render/data/textures/`:
+//!
+//! - `pin_label.png` (256×256 RGB): a red crown over two bars of "lettering" inside a thin red
+//!   frame, on white — what the pin shader multiplies onto the body inside its label box;
+//! - `pin_scratches.png` (256×256 grey): thin light scratches on black, seamlessly periodic in
+//!   both directions (segments are drawn with toroidal distance), tiled around the pin.
+//!
+//! Shapes are given as signed coverage tests and antialiased by 4×4 supersampling; the scratch
+//! layout comes from a fixed-seed linear congruential generator, so the files are reproducible.
+//! Run: `cargo run -p render --example make_textures [-- OUT_DIR]`.
+
+use glam::{Vec2, Vec3};
+use render::image::Image;
+use render::image_io::write_png;
+use std::path::PathBuf;
+
+const SIZE: u32 = 256;
+const SUPER: u32 = 4;
+
+/// Averages `f(x, y)` (x, y in [0, 1), y down) over SUPER² points per pixel.
+fn rasterize(f: impl Fn(f32, f32) -> Vec3) -> Image {
+    let mut px = Vec::with_capacity((SIZE * SIZE) as usize);
+    for j in 0..SIZE {
+        for i in 0..SIZE {
+            let mut sum = Vec3::ZERO;
+            for b in 0..SUPER {
+                for a in 0..SUPER {
+                    let x = (i as f32 + (a as f32 + 0.5) / SUPER as f32) / SIZE as f32;
+                    let y = (j as f32 + (b as f32 + 0.5) / SUPER as f32) / SIZE as f32;
+                    sum += f(x, y);
+                }
+            }
+            px.push(sum / (SUPER * SUPER) as f32);
+        }
+    }
+    Image::from_pixels(SIZE, SIZE, px).expect("SIZE² pixels")
+}
+
+/// Whether (x, y) is on the label's red ink. y runs down the image (row 0 is the top).
+fn label_ink(x: f32, y: f32) -> bool {
+    // Thin frame.
+    let frame = (0.04..0.96).contains(&x)
+        && (0.04..0.96).contains(&y)
+        && !((0.07..0.93).contains(&x) && (0.07..0.93).contains(&y));
+    // Crown: a band with three triangular points above it.
+    let (cx, cw) = (0.5, 0.26);
+    let in_crown_x = (cx - cw..cx + cw).contains(&x);
+    let band = in_crown_x && (0.36..0.44).contains(&y);
+    let t = ((x - (cx - cw)) / (2.0 * cw) * 3.0).fract(); // three points
+    let point_top = 0.14 + 0.22 * (2.0 * (t - 0.5)).abs();
+    let points = in_crown_x && y < 0.36 && y > point_top;
+    // Two bars of "lettering" with gaps between letters.
+    let letters = |y0: f32, y1: f32, n: f32| {
+        (y0..y1).contains(&y) && (0.15..0.85).contains(&x) && ((x - 0.15) / 0.7 * n).fract() < 0.72
+    };
+    frame || band || points || letters(0.55, 0.66, 7.0) || letters(0.74, 0.82, 10.0)
+}
+
+/// A tiny deterministic generator (Numerical Recipes LCG).
+struct Lcg(u32);
+
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (self.0 >> 8) as f32 / (1u32 << 24) as f32
+    }
+}
+
+/// Distance from p to segment a→b on the unit torus (nearest periodic image of p).
+fn torus_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let mut best = f32::INFINITY;
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            let q = p + Vec2::new(dx as f32, dy as f32);
+            let ab = b - a;
+            let t = ((q - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+            best = best.min((q - (a + ab * t)).length());
+        }
+    }
+    best
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dir = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/textures"));
+    std::fs::create_dir_all(&dir)?;
+
+    let red = Vec3::new(0.62, 0.02, 0.02);
+    let label = rasterize(|x, y| if label_ink(x, y) { red } else { Vec3::ONE });
+    write_png(dir.join("pin_label.png"), &label)?;
+
+    let mut rng = Lcg(20010812);
+    let scratches: Vec<(Vec2, Vec2, f32, f32)> = (0..70)
+        .map(|_| {
+            let a = Vec2::new(rng.next(), rng.next());
+            // Mostly horizontal (pins get scuffed going round), some random.
+            let angle = (rng.next() - 0.5) * if rng.next() < 0.7 { 0.6 } else { 3.1 };
+            let len = 0.03 + 0.15 * rng.next();
+            let b = a + Vec2::new(angle.cos(), angle.sin()) * len;
+            let width = 0.0015 + 0.003 * rng.next();
+            let strength = 0.3 + 0.7 * rng.next();
+            (a, b, width, strength)
+        })
+        .collect();
+    let scratch = rasterize(|x, y| {
+        let p = Vec2::new(x, y);
+        let v = scratches
+            .iter()
+            .filter(|(a, b, w, _)| torus_segment_distance(p, *a, *b) < *w)
+            .map(|s| s.3)
+            .fold(0.0f32, f32::max);
+        Vec3::splat(v)
+    });
+    write_png(dir.join("pin_scratches.png"), &scratch)?;
+    println!(
+        "wrote {}/pin_label.png and pin_scratches.png",
+        dir.display()
+    );
+    Ok(())
+}

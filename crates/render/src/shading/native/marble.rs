@@ -1,0 +1,132 @@
+//! `marble`: veined stone (or, with soft knots, plaster) from turbulence — a solid texture on
+//! shader-space P, for the hallway's walls and ceiling and the spinning teapot (DESIGN.md §8).
+//!
+//! With `fw = filterwidthp(P)` and `q = freq·P`:
+//! `t = turbulence(q, freq·fw, octaves, 2, ½)` (frequency-clamped; `octaves` is the complexity
+//! knob), the vein phase `x = vein_dir·q·vein_scale + distortion·t`, and the vein index
+//! `index = ½ − ½·cos(2π·x)·sinc(wx)` with `wx = freq·fw·(vein_scale + distortion)` (the box
+//! filter of the cosine, [`sinc_box`]); `Cs = spline(index; knots…)` (Catmull-Rom).
+//!
+//! Channels `Cs.r, Cs.g, Cs.b, spec` with `spec = polish` (uniform); the dynamic phase is
+//! [`GlossyDynamic`](super::GlossyDynamic). The colour spline is static here (the whole colour is
+//! intrinsic), unlike the bowling ball, which filters its spline index instead.
+
+use super::super::{StaticInputs, StaticPhase};
+use super::oakplank::sinc_box;
+use glam::Vec3;
+use sl::stdlib::{spline_vec3, turbulence, OctaveSchedule};
+use std::f32::consts::TAU;
+
+/// The marble static phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarbleStatic {
+    /// Base frequency (per shader unit).
+    pub freq: f32,
+    /// Direction the veins run across (unnormalized is fine).
+    pub vein_dir: Vec3,
+    /// Veins per base period along `vein_dir`.
+    pub vein_scale: f32,
+    /// How much turbulence bends the veins (in vein periods).
+    pub distortion: f32,
+    /// Colour knots, index 0 (stone) … 1 (vein); at least 4.
+    pub knots: Vec<Vec3>,
+    /// Specular weight.
+    pub polish: f32,
+    /// Complexity knob: turbulence octaves.
+    pub octaves: f32,
+}
+
+impl Default for MarbleStatic {
+    /// White marble with grey-green veins.
+    fn default() -> Self {
+        MarbleStatic {
+            freq: 2.0,
+            vein_dir: Vec3::new(1.0, 0.3, 0.6),
+            vein_scale: 0.6,
+            distortion: 2.5,
+            knots: vec![
+                Vec3::new(0.80, 0.79, 0.75),
+                Vec3::new(0.80, 0.79, 0.75),
+                Vec3::new(0.72, 0.72, 0.68),
+                Vec3::new(0.62, 0.64, 0.60),
+                Vec3::new(0.35, 0.38, 0.36),
+                Vec3::new(0.15, 0.17, 0.16),
+                Vec3::new(0.15, 0.17, 0.16),
+            ],
+            polish: 0.6,
+            octaves: 6.0,
+        }
+    }
+}
+
+impl MarbleStatic {
+    /// Warm, low-contrast, matte plaster.
+    pub fn plaster() -> Self {
+        MarbleStatic {
+            freq: 3.0,
+            vein_scale: 0.3,
+            distortion: 1.2,
+            knots: vec![
+                Vec3::new(0.78, 0.74, 0.66),
+                Vec3::new(0.78, 0.74, 0.66),
+                Vec3::new(0.74, 0.70, 0.62),
+                Vec3::new(0.70, 0.66, 0.58),
+                Vec3::new(0.66, 0.62, 0.55),
+                Vec3::new(0.66, 0.62, 0.55),
+            ],
+            polish: 0.05,
+            octaves: 5.0,
+            ..MarbleStatic::default()
+        }
+    }
+
+    /// Blue-and-white "china" for the teapot.
+    pub fn china() -> Self {
+        MarbleStatic {
+            freq: 1.5,
+            vein_scale: 1.0,
+            distortion: 2.0,
+            knots: vec![
+                Vec3::new(0.85, 0.86, 0.90),
+                Vec3::new(0.85, 0.86, 0.90),
+                Vec3::new(0.70, 0.75, 0.88),
+                Vec3::new(0.25, 0.35, 0.75),
+                Vec3::new(0.08, 0.12, 0.45),
+                Vec3::new(0.08, 0.12, 0.45),
+            ],
+            polish: 1.0,
+            octaves: 6.0,
+            ..MarbleStatic::default()
+        }
+    }
+
+    /// Noise evaluations one [`StaticPhase::eval`] at `x` makes.
+    pub fn noise_evals(&self, x: &StaticInputs) -> u32 {
+        OctaveSchedule::new(x.filterwidth_p() * self.freq, self.octaves, 2.0, 0.5).count() as u32
+    }
+}
+
+impl StaticPhase for MarbleStatic {
+    fn name(&self) -> &str {
+        "marble_static"
+    }
+
+    fn channels(&self) -> &[&'static str] {
+        &["Cs.r", "Cs.g", "Cs.b", "spec"]
+    }
+
+    #[inline]
+    fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
+        let fw = x.filterwidth_p() * self.freq;
+        let q = x.p * self.freq;
+        let t = turbulence(q, fw, self.octaves, 2.0, 0.5);
+        let phase =
+            self.vein_dir.normalize_or_zero().dot(q) * self.vein_scale + self.distortion * t;
+        let wx = fw * (self.vein_scale + self.distortion);
+        let index = (0.5 - 0.5 * (TAU * phase).cos() * sinc_box(wx)).clamp(0.0, 1.0);
+        let cs = spline_vec3(index, &self.knots).unwrap_or(Vec3::splat(0.5));
+        if let Some(o) = out.get_mut(..4) {
+            o.copy_from_slice(&[cs.x, cs.y, cs.z, self.polish]);
+        }
+    }
+}
