@@ -1,7 +1,10 @@
 //! The built-in scenes, by name.
 
+pub mod bowling;
 pub mod filtertest;
 pub mod rings;
+pub mod spinning;
+pub mod walking;
 
 use crate::scene::Scene;
 
@@ -16,11 +19,16 @@ pub struct BuiltinScene {
 }
 
 /// Every built-in scene.
-pub const SCENES: &[BuiltinScene] = &[BuiltinScene {
-    name: "rings",
-    description: "the paper's rings shader on a sphere, a cylinder and a floor; the camera moves and turns over 48 frames",
-    build: rings::scene,
-}];
+pub const SCENES: &[BuiltinScene] = &[
+    BuiltinScene {
+        name: "rings",
+        description: "the paper's rings shader on a sphere, a cylinder and a floor; the camera moves and turns over 48 frames",
+        build: rings::scene,
+    },
+    BuiltinScene { name: "bowling", description: "camera down an oak-plank lane; a swirled ball rolls into ten textured pins and knocks them over (96 frames)", build: bowling::scene },
+    BuiltinScene { name: "spinning", description: "the Utah teapot (32 patches, blue-and-white marble) turning on a tiled floor (72 frames)", build: spinning::scene },
+    BuiltinScene { name: "walking", description: "first-person walk down a hallway: tiled floor, oak wainscot, marble walls, plaster ceiling (96 frames)", build: walking::scene },
+];
 
 /// The built-in scene called `name`.
 pub fn find(name: &str) -> Option<&'static BuiltinScene> {

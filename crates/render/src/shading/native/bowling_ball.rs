@@ -16,6 +16,7 @@
 //! single channel), not colour.
 
 use super::super::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
+use super::domain::clamp_domain;
 use glam::Vec3;
 use sl::stdlib::{
     ambient, diffuse, faceforward, filteredsnoise, specular, spline_vec3, turbulence,
@@ -68,7 +69,7 @@ impl StaticPhase for BowlingBallStatic {
     #[inline]
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         let fw = x.filterwidth_p() * self.freq;
-        let p = x.p * self.freq;
+        let p = clamp_domain(x.p) * self.freq;
         let t = turbulence(p, fw, self.octaves, 2.0, 0.5);
         let swirl = 0.25 * filteredsnoise(p * 0.7 + Vec3::splat(5.3), fw * 0.7);
         let index = (0.5 + self.gain * (t - 0.35) + swirl).clamp(0.0, 1.0);

@@ -12,6 +12,7 @@
 //! intrinsic), unlike the bowling ball, which filters its spline index instead.
 
 use super::super::{StaticInputs, StaticPhase};
+use super::domain::clamp_domain;
 use super::oakplank::sinc_box;
 use glam::Vec3;
 use sl::stdlib::{spline_vec3, turbulence, OctaveSchedule};
@@ -118,7 +119,7 @@ impl StaticPhase for MarbleStatic {
     #[inline]
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         let fw = x.filterwidth_p() * self.freq;
-        let q = x.p * self.freq;
+        let q = clamp_domain(x.p) * self.freq;
         let t = turbulence(q, fw, self.octaves, 2.0, 0.5);
         let phase =
             self.vein_dir.normalize_or_zero().dot(q) * self.vein_scale + self.distortion * t;

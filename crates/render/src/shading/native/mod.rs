@@ -5,6 +5,7 @@ pub mod bowling_ball;
 pub mod bowling_pin;
 pub mod checker;
 pub mod constant;
+pub mod domain;
 pub mod glossy;
 pub mod marble;
 pub mod oakplank;

@@ -37,6 +37,7 @@
 //! `rings`; grooves are matte). The dynamic phase is [`GlossyDynamic`](super::GlossyDynamic).
 
 use super::super::{StaticInputs, StaticPhase};
+use super::domain::clamp_domain;
 use glam::Vec3;
 use sl::stdlib::{
     cellnoise2, fbm, filteredpulsetrain, filteredsnoise, hsl_to_rgb, mix_vec3, rgb_to_hsl,
@@ -190,7 +191,7 @@ impl StaticPhase for OakplankStatic {
     }
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
-        let p = x.p;
+        let p = clamp_domain(x.p);
         let fw = x.filterwidth_p();
         let (w, l, g) = (
             self.plankwidth.max(1e-4),

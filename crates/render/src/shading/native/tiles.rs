@@ -16,6 +16,7 @@
 //! [`GlossyDynamic`](super::GlossyDynamic).
 
 use super::super::{StaticInputs, StaticPhase};
+use super::domain::clamp_domain;
 use glam::Vec3;
 use sl::stdlib::{cellnoise2, fbm, filteredpulsetrain, mix_vec3, smoothstep};
 
@@ -73,7 +74,7 @@ impl StaticPhase for TilesStatic {
 
     #[inline]
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
-        let p = x.p;
+        let p = clamp_domain(x.p);
         let fw = x.filterwidth_p();
         let (s, g) = (self.size.max(1e-4), self.groutwidth);
         let grout = filteredpulsetrain(g, s, p.x + 0.5 * g, fw)
