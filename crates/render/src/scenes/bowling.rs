@@ -171,6 +171,9 @@ pub fn scene() -> Scene {
         groovewidth: 0.0015,
         lightwood: Vec3::new(0.70, 0.48, 0.26),
         darkwood: Vec3::new(0.42, 0.24, 0.10),
+        hue_var: 0.012,
+        sat_var: 0.15,
+        light_var: 0.15,
         ..OakplankStatic::default()
     };
     let side_wood = OakplankStatic {
@@ -179,8 +182,8 @@ pub fn scene() -> Scene {
         ..lane_wood
     };
     let varnish = GlossyDynamic {
-        ks: 0.7,
-        roughness: 0.03,
+        ks: 0.9,
+        roughness: 0.05,
         ..GlossyDynamic::default()
     };
     let glossy = |st: OakplankStatic| FactoredShader {
@@ -253,7 +256,7 @@ pub fn scene() -> Scene {
         Arc::new(BilinearPatch::parallelogram(
             Vec3::new(-0.5 * backdrop_w, lane_y0 + lane_len, 0.0),
             Vec3::new(backdrop_w, 0.0, 0.0),
-            Vec3::new(0.0, 0.0, 2.2),
+            Vec3::new(0.0, 0.0, 3.3),
         )),
         Animated::Constant(Transform::IDENTITY),
         FactoredShader {
@@ -314,7 +317,7 @@ pub fn scene() -> Scene {
             map(512, 512, Wrap::Periodic),
         ));
     }
-    let eye = Animated::from_fn(|t: f32| Vec3::new(0.15, -2.2 + 2.6 * t, 1.25 - 0.12 * t));
+    let eye = Animated::from_fn(|t: f32| Vec3::new(0.15, -2.2 + 3.4 * t, 1.25 - 0.15 * t));
     let target = Animated::from_fn(|t: f32| Vec3::new(0.0, HEAD_PIN_Y + 0.4, 0.25 - 0.02 * t));
     let camera = Camera::new(
         CameraPose::LookAt {

@@ -175,14 +175,14 @@ pub fn scene() -> Scene {
     )
     .expect("the walking camera is valid");
     let mut lights = vec![StandardLight::Ambient(AmbientLight {
-        intensity: 0.12,
+        intensity: 0.15,
         lightcolor: Vec3::ONE,
     })];
     for k in 0..7 {
         lights.push(StandardLight::Point(PointLight {
-            intensity: 2.2,
+            intensity: 2.0,
             lightcolor: Vec3::new(1.0, 0.93, 0.82),
-            from: Vec3::new(0.0, 1.0 + 3.0 * k as f32, HEIGHT - 0.25),
+            from: Vec3::new(0.0, 1.0 + 3.0 * k as f32, HEIGHT - 0.5),
         }));
     }
     Scene {

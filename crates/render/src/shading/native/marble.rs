@@ -38,21 +38,23 @@ pub struct MarbleStatic {
 }
 
 impl Default for MarbleStatic {
-    /// White marble with grey-green veins.
+    /// White marble with thin grey-green veins (the vein colours sit at the top of the spline,
+    /// where the cosine lingers least, so veins are narrow).
     fn default() -> Self {
         MarbleStatic {
-            freq: 2.0,
+            freq: 0.9,
             vein_dir: Vec3::new(1.0, 0.3, 0.6),
-            vein_scale: 0.6,
-            distortion: 2.5,
+            vein_scale: 0.5,
+            distortion: 3.0,
             knots: vec![
-                Vec3::new(0.80, 0.79, 0.75),
-                Vec3::new(0.80, 0.79, 0.75),
-                Vec3::new(0.72, 0.72, 0.68),
-                Vec3::new(0.62, 0.64, 0.60),
-                Vec3::new(0.35, 0.38, 0.36),
-                Vec3::new(0.15, 0.17, 0.16),
-                Vec3::new(0.15, 0.17, 0.16),
+                Vec3::new(0.82, 0.81, 0.78),
+                Vec3::new(0.82, 0.81, 0.78),
+                Vec3::new(0.80, 0.80, 0.77),
+                Vec3::new(0.78, 0.78, 0.75),
+                Vec3::new(0.74, 0.75, 0.72),
+                Vec3::new(0.62, 0.65, 0.62),
+                Vec3::new(0.30, 0.34, 0.32),
+                Vec3::new(0.30, 0.34, 0.32),
             ],
             polish: 0.6,
             octaves: 6.0,
