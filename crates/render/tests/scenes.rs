@@ -17,12 +17,14 @@ use render::shading::{StaticInputs, StaticPhase};
 use shadermap::{FelineParams, Filter};
 use std::sync::Arc;
 
-/// How much worse (dB) shadermap shading may be than direct shading at the same spp, both
-/// against a 16-spp direct reference. Shadermap mode reads level-L texels produced with the
-/// texel spacing as the filter width, direct mode filters to the sample footprint: the two
-/// band-limit slightly differently (FELINE's blur along the minor axis vs the shader's box),
-/// which at 64×36 (every texel spans many plank grooves) costs up to about a decibel.
-const PSNR_TOLERANCE_DB: f64 = 1.5;
+/// How much worse (dB) shadermap shading may be than direct shading at the same spp (4), both
+/// against a 16-spp direct reference at 64×36. Measured when this test was written: bowling
+/// 37.2 (direct) / 38.5 (shadermap), spinning 31.9 / 35.3, walking 35.0 / 38.1 — shadermaps are
+/// *better* here, because FELINE integrates each sample's whole footprint while direct shading
+/// band-limits to it but still point-samples. The tolerance only guards against regressions
+/// that make shadermap mode blur or alias beyond direct shading; 0.5 dB is well above the
+/// run-to-run noise (none: rendering is deterministic) and below any visible change.
+const PSNR_TOLERANCE_DB: f64 = 0.5;
 
 const NEW_SCENES: [&str; 3] = ["bowling", "spinning", "walking"];
 
@@ -133,6 +135,7 @@ fn shadermap_quality_is_within_tolerance_of_direct() {
         let (shadermap, _) = render(name, settings(Mode::Shadermap, 64, 36, 4), &frame);
         let d = psnr(&reference[0], &direct[0], Space::Srgb).unwrap();
         let s = psnr(&reference[0], &shadermap[0], Space::Srgb).unwrap();
+        eprintln!("{name}: PSNR vs 16-spp direct: direct {d:.2} dB, shadermap {s:.2} dB");
         assert!(
             s >= d - PSNR_TOLERANCE_DB,
             "{name}: shadermap {s:.2} dB vs direct {d:.2} dB"
