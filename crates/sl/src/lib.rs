@@ -5,9 +5,13 @@
 //!
 //! Invariant: no `unsafe`, no panics on bad input; fallible operations return typed errors.
 
+pub mod compile;
 pub mod diag;
 pub mod front;
+pub mod ir;
 pub mod source;
 pub mod stdlib;
 
+pub use compile::{compile, compile_with_loader, CompiledShader, Input};
+pub use diag::{Diagnostic, Diagnostics};
 pub use glam;

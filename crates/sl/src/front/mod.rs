@@ -4,5 +4,7 @@
 
 pub mod ast;
 pub mod lexer;
+pub mod lower;
 pub mod parser;
 pub mod preprocess;
+pub mod scope;
