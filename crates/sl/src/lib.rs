@@ -8,6 +8,7 @@
 pub mod compile;
 pub mod diag;
 pub mod front;
+pub mod interp;
 pub mod ir;
 pub mod source;
 pub mod stdlib;

@@ -59,6 +59,7 @@ pub fn lower_shader(
             loops: 0,
         }],
         inlining: Vec::new(),
+        quiet_errors: Vec::new(),
     };
     if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
         l.error(
@@ -126,6 +127,9 @@ struct Lowerer<'a> {
     frames: Vec<Frame>,
     /// Names of functions being inlined (recursion check).
     inlining: Vec<String>,
+    /// Errors found while inlining quietly; they depend on the call site (e.g. a uniform
+    /// variable assigned under the caller's varying condition) and are reported there.
+    quiet_errors: Vec<(String, Span)>,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {
@@ -151,6 +155,8 @@ impl Lowerer<'_> {
     fn error(&mut self, msg: impl Into<String>, span: Span) {
         if self.quiet == 0 {
             self.diags.push(Diagnostic::error_at(msg, self.map, span));
+        } else {
+            self.quiet_errors.push((msg.into(), span));
         }
     }
 
@@ -158,6 +164,8 @@ impl Lowerer<'_> {
         if self.quiet == 0 {
             self.diags
                 .push(Diagnostic::error_at(msg, self.map, span).with_label_message(label));
+        } else {
+            self.quiet_errors.push((msg.into(), span));
         }
     }
 
@@ -589,8 +597,20 @@ impl Lowerer<'_> {
                 }
             } else {
                 let v = self.coerce(h, ty, a.span)?;
-                let uniform =
-                    p.detail == Some(Detail::Uniform) || (p.detail.is_none() && self.uniform(v));
+                // A uniform argument gives a uniform parameter only where the call itself is
+                // not under varying control flow (the parameter is stored at the call).
+                let uniform = self.varying_depth == 0
+                    && (p.detail == Some(Detail::Uniform)
+                        || (p.detail.is_none() && self.uniform(v)));
+                if p.detail == Some(Detail::Uniform) && !uniform {
+                    self.error(
+                        format!(
+                            "uniform parameter `{}` of `{}` called under a varying condition",
+                            p.name.name, f.name.name
+                        ),
+                        a.span,
+                    );
+                }
                 let l = self.new_local(
                     &p.name.name,
                     ty,
@@ -628,6 +648,21 @@ impl Lowerer<'_> {
             }
         });
         self.quiet -= 1;
+        if self.quiet == 0 && !self.quiet_errors.is_empty() {
+            let (msg, at) = self.quiet_errors.remove(0);
+            let more = self.quiet_errors.len();
+            self.quiet_errors.clear();
+            let mut d = Diagnostic::error_at(
+                format!("in this call of `{}`: {msg}", f.name.name),
+                self.map,
+                span,
+            )
+            .with_secondary(self.map, at, "inside the function");
+            if more > 0 {
+                d = d.with_note(format!("{more} more error(s) in this call"));
+            }
+            self.diags.push(d);
+        }
         self.frames.pop();
         self.inlining.pop();
         self.scopes.pop();

@@ -1,0 +1,898 @@
+//! The batched interpreter: runs a shader over a [`ShadingBatch`] of lanes at once.
+//!
+//! Values are [`Reg`]s: uniform ones are stored and computed once, varying ones per lane
+//! (structure of arrays). Divergent control flow runs under a *mask* of active lanes: `if`
+//! runs each side with the lanes that take it, loops iterate while any lane is active, and
+//! `break`/`continue`/`return` park lanes in the frame they target until it completes (the
+//! usual SIMD mask-stack scheme). Lanes outside the mask are never written and never call the
+//! host.
+//!
+//! Invariants: verified IR never panics; every statement and loop iteration costs one unit of
+//! fuel, and running out is [`RuntimeError::OutOfFuel`] at that statement's source line; FLOPs
+//! are counted per active lane (uniform work is counted as if done per lane, so the count is a
+//! property of the shader, equal to the scalar interpreter's).
+
+// Lane loops index several parallel per-lane arrays (mask, frames, values) at once.
+#![allow(clippy::needless_range_loop)]
+
+use glam::{Mat4, Vec3};
+
+use crate::compile::CompiledShader;
+use crate::ir::{
+    BinaryOp, Block, Builtin, Const, Expr, Global, Handle, LocalOrigin, Stmt, Ty, UnaryOp,
+};
+use crate::source::Span;
+use crate::stdlib::LightSample;
+
+use super::builtins::{eval_fresnel, eval_lane, Arg, LaneCtx, Out};
+use super::host::ShadingHost;
+use super::lanes::{zip, Lanes, Reg};
+use super::{RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
+
+/// Batched SoA interpreter for one compiled shader and one set of parameter values.
+pub struct BatchInterpreter<'s> {
+    shader: &'s CompiledShader,
+    overrides: Vec<Option<Value>>,
+    /// Fuel per run.
+    pub fuel: u64,
+}
+
+struct Frame {
+    is_loop: bool,
+    exit: Vec<bool>,
+    cont: Vec<bool>,
+}
+
+struct Run<'a, 'h> {
+    shader: &'a CompiledShader,
+    host: &'h mut dyn ShadingHost,
+    n: usize,
+    vars: Vec<Vec<Reg>>,
+    mask: Vec<bool>,
+    frames: Vec<Frame>,
+    fuel: u64,
+    p: Vec<Vec3>,
+    lights: Vec<LightSample>,
+    stats: RunStats,
+}
+
+/// Resolves parameter overrides by name, checking types.
+pub(crate) fn resolve_overrides(
+    shader: &CompiledShader,
+    params: &[(&str, Value)],
+) -> Result<Vec<Option<Value>>, RuntimeError> {
+    let ir = &shader.ir;
+    let mut out = vec![None; ir.params.len()];
+    for (name, v) in params {
+        let idx = ir
+            .params
+            .iter()
+            .position(|p| ir.locals.get(p.local).is_some_and(|l| l.name == *name))
+            .ok_or_else(|| RuntimeError::UnknownParameter {
+                shader: ir.name.clone(),
+                name: (*name).to_owned(),
+            })?;
+        let ty = ir
+            .locals
+            .get(ir.params[idx].local)
+            .map_or(Ty::Float, |l| l.ty);
+        out[idx] = Some(v.convert(ty).ok_or_else(|| RuntimeError::ParameterType {
+            shader: ir.name.clone(),
+            name: (*name).to_owned(),
+            expected: ty.name(),
+        })?);
+    }
+    Ok(out)
+}
+
+fn zero_reg(ty: Ty) -> Reg {
+    Reg::from_value(&Value::zero(ty))
+}
+
+/// FLOPs of a binary operation on one lane.
+pub(crate) fn binary_flops(op: BinaryOp, ty: Ty) -> u64 {
+    match (op, ty) {
+        (BinaryOp::Dot, _) => 5,
+        (BinaryOp::Cross, _) => 9,
+        (BinaryOp::Mul, Ty::Matrix) => 112,
+        (BinaryOp::Div, Ty::Matrix) => 250,
+        (_, Ty::Matrix) => 16,
+        (_, t) if t.is_triple() => 3,
+        _ => 1,
+    }
+}
+
+/// Cone test of illuminance/illuminate: `dir` within `angle` of `axis`.
+pub(crate) fn in_cone(dir: Vec3, axis: Vec3, angle: f32) -> bool {
+    let d = dir.normalize_or_zero();
+    let a = axis.normalize_or_zero();
+    d.dot(a) >= angle.cos() - 1e-6
+}
+
+impl<'s> BatchInterpreter<'s> {
+    /// An interpreter for `shader` with parameter overrides by name (others use defaults).
+    pub fn new(shader: &'s CompiledShader, params: &[(&str, Value)]) -> Result<Self, RuntimeError> {
+        Ok(Self {
+            shader,
+            overrides: resolve_overrides(shader, params)?,
+            fuel: DEFAULT_FUEL,
+        })
+    }
+
+    /// Runs the shader over every lane of `batch`, writing its outputs back into `batch`.
+    pub fn run(
+        &self,
+        batch: &mut ShadingBatch,
+        host: &mut dyn ShadingHost,
+    ) -> Result<RunStats, RuntimeError> {
+        batch.check()?;
+        let ir = &self.shader.ir;
+        let n = batch.len;
+        let mut run = Run {
+            shader: self.shader,
+            host,
+            n,
+            vars: Vec::with_capacity(ir.locals.len()),
+            mask: vec![true; n],
+            frames: Vec::new(),
+            fuel: self.fuel,
+            p: batch.p.clone(),
+            lights: Vec::new(),
+            stats: RunStats {
+                evaluations: n as u64,
+                ..RunStats::default()
+            },
+        };
+        for (_, l) in ir.locals.iter() {
+            let init = match l.origin {
+                LocalOrigin::Global(Global::E) => Reg::V(Lanes::U(batch.e)),
+                LocalOrigin::Global(Global::Time) => Reg::F(Lanes::U(batch.time)),
+                LocalOrigin::Global(g) => match (batch.triple(g), batch.float(g)) {
+                    (Some(v), _) => Reg::V(Lanes::V(v.clone())),
+                    (_, Some(f)) => Reg::F(Lanes::V(f.clone())),
+                    _ => zero_reg(l.ty),
+                },
+                _ => zero_reg(l.ty),
+            };
+            run.vars.push(vec![init; l.array.unwrap_or(1) as usize]);
+        }
+        if n == 0 {
+            return Ok(run.stats);
+        }
+        for (i, p) in ir.params.iter().enumerate() {
+            let reg = match (&self.overrides[i], p.default) {
+                (Some(v), _) => Reg::from_value(v),
+                (None, Some(d)) => run.eval(d)?,
+                (None, None) => continue,
+            };
+            if let Some(slot) = run
+                .vars
+                .get_mut(p.local.index())
+                .and_then(|v| v.first_mut())
+            {
+                *slot = reg;
+            }
+        }
+        run.frames.push(Frame {
+            is_loop: false,
+            exit: vec![false; n],
+            cont: vec![false; n],
+        });
+        run.block(&ir.body)?;
+        run.frames.pop();
+        // Write back the outputs.
+        for (h, l) in ir.locals.iter() {
+            let LocalOrigin::Global(g) = l.origin else {
+                continue;
+            };
+            if !matches!(
+                g,
+                Global::Ci
+                    | Global::Oi
+                    | Global::P
+                    | Global::N
+                    | Global::Cl
+                    | Global::Ol
+                    | Global::L
+            ) {
+                continue;
+            }
+            if let (Some(Reg::V(v)), Some(dst)) = (run.vars[h.index()].first(), batch.triple_mut(g))
+            {
+                for (i, d) in dst.iter_mut().enumerate() {
+                    *d = v.at(i);
+                }
+            }
+        }
+        Ok(run.stats)
+    }
+}
+
+impl Run<'_, '_> {
+    fn location(&self, span: Span) -> String {
+        self.shader.describe(span)
+    }
+
+    fn active(&self) -> usize {
+        self.mask.iter().filter(|&&m| m).count()
+    }
+
+    fn pending(&self, lane: usize) -> bool {
+        self.frames.iter().any(|f| f.exit[lane] || f.cont[lane])
+    }
+
+    /// `mask = saved & !pending`.
+    fn restore(&mut self, saved: &[bool]) {
+        for i in 0..self.n {
+            self.mask[i] = saved[i] && !self.pending(i);
+        }
+    }
+
+    fn burn(&mut self, span: Span) -> Result<(), RuntimeError> {
+        self.stats.statements += 1;
+        if self.fuel == 0 {
+            return Err(RuntimeError::OutOfFuel {
+                shader: self.shader.ir.name.clone(),
+                location: self.location(span),
+            });
+        }
+        self.fuel -= 1;
+        Ok(())
+    }
+
+    fn block(&mut self, b: &Block) -> Result<(), RuntimeError> {
+        for st in b {
+            if !self.mask.iter().any(|&m| m) {
+                return Ok(());
+            }
+            self.burn(st.span)?;
+            self.stmt(&st.kind, st.span)?;
+        }
+        Ok(())
+    }
+
+    fn store(&mut self, local: Handle<crate::ir::Local>, index: Option<&Reg>, value: &Reg) {
+        let uniform = self.shader.ir.locals.get(local).is_some_and(|l| l.uniform);
+        let Some(slots) = self.vars.get_mut(local.index()) else {
+            return;
+        };
+        let len = slots.len();
+        match index {
+            None => {
+                if let Some(s) = slots.first_mut() {
+                    if uniform {
+                        *s = value.clone();
+                    } else {
+                        s.store(value, &self.mask);
+                    }
+                }
+            }
+            Some(Reg::F(idx)) => {
+                let clampi = |x: f32| (x.max(0.0) as usize).min(len.saturating_sub(1));
+                match idx {
+                    Lanes::U(i) => {
+                        let s = &mut slots[clampi(*i)];
+                        if uniform {
+                            *s = value.clone();
+                        } else {
+                            s.store(value, &self.mask);
+                        }
+                    }
+                    Lanes::V(_) => {
+                        for k in 0..len {
+                            let sub: Vec<bool> = (0..self.n)
+                                .map(|lane| self.mask[lane] && clampi(idx.at(lane)) == k)
+                                .collect();
+                            if sub.iter().any(|&m| m) {
+                                slots[k].store(value, &sub);
+                            }
+                        }
+                    }
+                }
+            }
+            Some(_) => {}
+        }
+    }
+
+    fn stmt(&mut self, s: &Stmt, span: Span) -> Result<(), RuntimeError> {
+        match s {
+            Stmt::Store {
+                local,
+                index,
+                value,
+            } => {
+                let v = self.eval(*value)?;
+                let i = index.map(|i| self.eval(i)).transpose()?;
+                self.store(*local, i.as_ref(), &v);
+            }
+            Stmt::Eval(e) => {
+                self.eval(*e)?;
+            }
+            Stmt::CallOut { args, outputs, .. } => {
+                // Fresnel is the only built-in with outputs.
+                let regs = args
+                    .iter()
+                    .map(|&a| self.eval(a))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let mut outs: Vec<Vec<Out>> = vec![Vec::with_capacity(self.n); outputs.len()];
+                for lane in 0..self.n {
+                    let vals = if self.mask[lane] {
+                        let a: Vec<Arg<'_>> = regs.iter().map(|r| r.arg(lane)).collect();
+                        eval_fresnel(&a, &mut self.stats.flops)
+                    } else {
+                        [
+                            Out::F(0.0),
+                            Out::F(0.0),
+                            Out::V(Vec3::ZERO),
+                            Out::V(Vec3::ZERO),
+                        ]
+                    };
+                    for (k, o) in outs.iter_mut().enumerate() {
+                        o.push(vals[k]);
+                    }
+                }
+                for (k, &dst) in outputs.iter().enumerate() {
+                    let reg = match outs[k].first() {
+                        Some(Out::V(_)) => Reg::V(Lanes::V(
+                            outs[k]
+                                .iter()
+                                .map(|o| if let Out::V(v) = o { *v } else { Vec3::ZERO })
+                                .collect(),
+                        )),
+                        _ => Reg::F(Lanes::V(
+                            outs[k]
+                                .iter()
+                                .map(|o| if let Out::F(f) = o { *f } else { 0.0 })
+                                .collect(),
+                        )),
+                    };
+                    self.store(dst, None, &reg);
+                }
+            }
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => {
+                let c = self.eval(*cond)?;
+                let Reg::B(c) = c else { return Ok(()) };
+                match c {
+                    Lanes::U(true) => self.block(accept)?,
+                    Lanes::U(false) => self.block(reject)?,
+                    Lanes::V(c) => {
+                        let saved = self.mask.clone();
+                        for i in 0..self.n {
+                            self.mask[i] = saved[i] && c[i];
+                        }
+                        self.block(accept)?;
+                        for i in 0..self.n {
+                            self.mask[i] = saved[i] && !c[i] && !self.pending(i);
+                        }
+                        self.block(reject)?;
+                        self.restore(&saved);
+                    }
+                }
+            }
+            Stmt::Loop {
+                header,
+                cond,
+                body,
+                step,
+            } => {
+                let saved = self.mask.clone();
+                self.frames.push(Frame {
+                    is_loop: true,
+                    exit: vec![false; self.n],
+                    cont: vec![false; self.n],
+                });
+                loop {
+                    self.burn(span)?;
+                    self.restore(&saved);
+                    if self.active() == 0 {
+                        break;
+                    }
+                    self.block(header)?;
+                    let Reg::B(c) = self.eval(*cond)? else { break };
+                    let top = self.frames.len() - 1;
+                    for i in 0..self.n {
+                        if self.mask[i] && !c.at(i) {
+                            self.frames[top].exit[i] = true;
+                            self.mask[i] = false;
+                        }
+                    }
+                    if self.active() == 0 {
+                        break;
+                    }
+                    self.block(body)?;
+                    let top = self.frames.len() - 1;
+                    self.frames[top].cont.iter_mut().for_each(|c| *c = false);
+                    self.restore(&saved);
+                    self.block(step)?;
+                }
+                self.frames.pop();
+                self.restore(&saved);
+            }
+            Stmt::Break(k) | Stmt::Continue(k) => {
+                let is_break = matches!(s, Stmt::Break(_));
+                let mut seen = 0;
+                let target = self.frames.iter().rposition(|f| {
+                    if f.is_loop {
+                        seen += 1;
+                    }
+                    f.is_loop && seen == *k
+                });
+                if let Some(t) = target {
+                    for i in 0..self.n {
+                        if self.mask[i] {
+                            if is_break {
+                                self.frames[t].exit[i] = true;
+                            } else {
+                                self.frames[t].cont[i] = true;
+                            }
+                            self.mask[i] = false;
+                        }
+                    }
+                }
+            }
+            Stmt::Scope(b) => {
+                let saved = self.mask.clone();
+                self.frames.push(Frame {
+                    is_loop: false,
+                    exit: vec![false; self.n],
+                    cont: vec![false; self.n],
+                });
+                self.block(b)?;
+                self.frames.pop();
+                self.restore(&saved);
+            }
+            Stmt::Return => {
+                if let Some(t) = self.frames.iter().rposition(|f| !f.is_loop) {
+                    for i in 0..self.n {
+                        if self.mask[i] {
+                            self.frames[t].exit[i] = true;
+                            self.mask[i] = false;
+                        }
+                    }
+                }
+            }
+            Stmt::Illuminance {
+                category: _,
+                position,
+                cone,
+                body,
+            } => {
+                let pos = self.eval(*position)?;
+                let cone = match cone {
+                    Some((a, b)) => Some((self.eval(*a)?, self.eval(*b)?)),
+                    None => None,
+                };
+                let mut per_lane: Vec<Vec<LightSample>> = vec![Vec::new(); self.n];
+                for (lane, lights) in per_lane.iter_mut().enumerate() {
+                    if self.mask[lane] {
+                        let p = match pos.arg(lane) {
+                            Arg::V(p) => p,
+                            _ => Vec3::ZERO,
+                        };
+                        self.host.light_samples(lane, p, lights);
+                        lights.retain(|l| !l.ambient);
+                    }
+                }
+                let max = per_lane.iter().map(Vec::len).max().unwrap_or(0);
+                let l_local = self.shader.ir.global_local(Global::L);
+                let cl_local = self.shader.ir.global_local(Global::Cl);
+                let saved = self.mask.clone();
+                for k in 0..max {
+                    self.burn(span)?;
+                    for lane in 0..self.n {
+                        let ok = saved[lane]
+                            && !self.pending(lane)
+                            && per_lane[lane]
+                                .get(k)
+                                .is_some_and(|s| cone.as_ref().is_none_or_cone(lane, s.l));
+                        self.mask[lane] = ok;
+                    }
+                    self.stats.flops += 10 * self.active() as u64;
+                    if self.active() == 0 {
+                        continue;
+                    }
+                    let lv = Reg::V(Lanes::V(
+                        (0..self.n)
+                            .map(|i| per_lane[i].get(k).map_or(Vec3::ZERO, |s| s.l))
+                            .collect(),
+                    ));
+                    let cv = Reg::V(Lanes::V(
+                        (0..self.n)
+                            .map(|i| per_lane[i].get(k).map_or(Vec3::ZERO, |s| s.cl))
+                            .collect(),
+                    ));
+                    if let Some(l) = l_local {
+                        self.store(l, None, &lv);
+                    }
+                    if let Some(c) = cl_local {
+                        self.store(c, None, &cv);
+                    }
+                    self.block(body)?;
+                }
+                self.restore(&saved);
+            }
+            Stmt::Illuminate {
+                position,
+                cone,
+                body,
+            } => {
+                let pos = self.eval(*position)?;
+                let cone = match cone {
+                    Some((a, b)) => Some((self.eval(*a)?, self.eval(*b)?)),
+                    None => None,
+                };
+                let ps_local = self.shader.ir.global_local(Global::Ps);
+                let l_local = self.shader.ir.global_local(Global::L);
+                let ps: Vec<Vec3> = (0..self.n)
+                    .map(|i| {
+                        match ps_local
+                            .and_then(|h| self.vars[h.index()].first())
+                            .map(|r| r.arg(i))
+                        {
+                            Some(Arg::V(v)) => v,
+                            _ => Vec3::ZERO,
+                        }
+                    })
+                    .collect();
+                let lvec: Vec<Vec3> = (0..self.n)
+                    .map(|i| {
+                        ps[i]
+                            - match pos.arg(i) {
+                                Arg::V(v) => v,
+                                _ => Vec3::ZERO,
+                            }
+                    })
+                    .collect();
+                let saved = self.mask.clone();
+                for i in 0..self.n {
+                    // `L` of a light shader points from the light to the surface; the cone
+                    // (around the emission axis) is tested on that direction.
+                    self.mask[i] = saved[i] && cone.as_ref().is_none_or_cone(i, lvec[i]);
+                }
+                if let Some(l) = l_local {
+                    self.store(l, None, &Reg::V(Lanes::V(lvec)));
+                }
+                self.block(body)?;
+                self.restore(&saved);
+            }
+            Stmt::Solar { cone, body } => {
+                let axis = match cone {
+                    Some((a, _)) => Some(self.eval(*a)?),
+                    None => None,
+                };
+                if let (Some(l), Some(Reg::V(a))) = (self.shader.ir.global_local(Global::L), axis) {
+                    self.store(l, None, &Reg::V(a));
+                }
+                let saved = self.mask.clone();
+                self.block(body)?;
+                self.restore(&saved);
+            }
+        }
+        Ok(())
+    }
+
+    fn eval(&mut self, h: Handle<Expr>) -> Result<Reg, RuntimeError> {
+        let ir = &self.shader.ir;
+        let Some(e) = ir.exprs.get(h) else {
+            return Ok(Reg::F(Lanes::U(0.0)));
+        };
+        let info = ir.info(h);
+        let n = self.n;
+        let active = self.active() as u64;
+        Ok(match e {
+            Expr::Const(c) => match c {
+                Const::Float(f) => Reg::F(Lanes::U(*f)),
+                Const::Triple(v) => Reg::V(Lanes::U(*v)),
+                Const::Matrix(m) => Reg::M(Lanes::U(*m)),
+                Const::Str(s) => Reg::S(s.clone()),
+                Const::Bool(b) => Reg::B(Lanes::U(*b)),
+            },
+            Expr::Load(l) => self
+                .vars
+                .get(l.index())
+                .and_then(|v| v.first())
+                .cloned()
+                .unwrap_or_else(|| zero_reg(info.ty)),
+            Expr::LoadIndex(l, i) => {
+                let idx = self.eval(*i)?;
+                let slots = self.vars.get(l.index()).map_or(&[][..], |v| &v[..]);
+                let len = slots.len();
+                let clampi = |x: f32| (x.max(0.0) as usize).min(len.saturating_sub(1));
+                match idx {
+                    Reg::F(Lanes::U(x)) => slots
+                        .get(clampi(x))
+                        .cloned()
+                        .unwrap_or_else(|| zero_reg(info.ty)),
+                    Reg::F(idx) => {
+                        let pick = |lane: usize| slots.get(clampi(idx.at(lane)));
+                        match info.ty {
+                            Ty::Float => Reg::F(Lanes::V(
+                                (0..n)
+                                    .map(|i| match pick(i) {
+                                        Some(Reg::F(l)) => l.at(i),
+                                        _ => 0.0,
+                                    })
+                                    .collect(),
+                            )),
+                            Ty::Matrix => Reg::M(Lanes::V(
+                                (0..n)
+                                    .map(|i| match pick(i) {
+                                        Some(Reg::M(l)) => l.at(i),
+                                        _ => Mat4::ZERO,
+                                    })
+                                    .collect(),
+                            )),
+                            Ty::String => pick(0).cloned().unwrap_or_else(|| zero_reg(Ty::String)),
+                            _ => Reg::V(Lanes::V(
+                                (0..n)
+                                    .map(|i| match pick(i) {
+                                        Some(Reg::V(l)) => l.at(i),
+                                        _ => Vec3::ZERO,
+                                    })
+                                    .collect(),
+                            )),
+                        }
+                    }
+                    _ => zero_reg(info.ty),
+                }
+            }
+            Expr::Unary(op, a) => {
+                let a = self.eval(*a)?;
+                let flops = if info.ty.is_triple() {
+                    3
+                } else if info.ty == Ty::Matrix {
+                    16
+                } else {
+                    1
+                };
+                self.stats.flops += flops * active;
+                match (op, a) {
+                    (UnaryOp::Neg, Reg::F(x)) => Reg::F(x.map(|v| -v)),
+                    (UnaryOp::Neg, Reg::V(x)) => Reg::V(x.map(|v| -v)),
+                    (UnaryOp::Neg, Reg::M(x)) => Reg::M(x.map(|v| -v)),
+                    (UnaryOp::Not, Reg::B(x)) => Reg::B(x.map(|v| !v)),
+                    (_, other) => other,
+                }
+            }
+            Expr::Binary(op, a, b) => {
+                let operand_ty = ir.info(*a).ty;
+                let a = self.eval(*a)?;
+                let b = self.eval(*b)?;
+                self.stats.flops += binary_flops(*op, operand_ty) * active;
+                binary(*op, &a, &b, n)
+            }
+            Expr::Select(c, a, b) => {
+                let c = self.eval(*c)?;
+                let a = self.eval(*a)?;
+                let b = self.eval(*b)?;
+                let Reg::B(c) = c else { return Ok(a) };
+                match (c, a, b) {
+                    (Lanes::U(true), a, _) => a,
+                    (Lanes::U(false), _, b) => b,
+                    (c, Reg::F(x), Reg::F(y)) => Reg::F(Lanes::V(
+                        (0..n)
+                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
+                            .collect(),
+                    )),
+                    (c, Reg::V(x), Reg::V(y)) => Reg::V(Lanes::V(
+                        (0..n)
+                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
+                            .collect(),
+                    )),
+                    (c, Reg::M(x), Reg::M(y)) => Reg::M(Lanes::V(
+                        (0..n)
+                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
+                            .collect(),
+                    )),
+                    (c, Reg::B(x), Reg::B(y)) => Reg::B(Lanes::V(
+                        (0..n)
+                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
+                            .collect(),
+                    )),
+                    (_, a, _) => a,
+                }
+            }
+            Expr::Splat(a) => match self.eval(*a)? {
+                Reg::F(x) if info.ty == Ty::Matrix => Reg::M(x.map(|f| Mat4::IDENTITY * f)),
+                Reg::F(x) => Reg::V(x.map(Vec3::splat)),
+                other => other,
+            },
+            Expr::Retag(a) => self.eval(*a)?,
+            Expr::Construct(parts) => {
+                let regs = parts
+                    .iter()
+                    .map(|&p| self.eval(p))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let comp = |r: &Reg, i: usize| match r {
+                    Reg::F(l) => l.at(i),
+                    _ => 0.0,
+                };
+                let uniform = regs.iter().all(Reg::is_uniform);
+                let lanes = if uniform { 1 } else { n };
+                if regs.len() == 16 {
+                    let ms: Vec<Mat4> = (0..lanes)
+                        .map(|i| {
+                            let mut a = [0.0f32; 16];
+                            for (k, r) in regs.iter().enumerate() {
+                                a[k] = comp(r, i);
+                            }
+                            Mat4::from_cols_array(&a).transpose()
+                        })
+                        .collect();
+                    if uniform {
+                        Reg::M(Lanes::U(ms[0]))
+                    } else {
+                        Reg::M(Lanes::V(ms))
+                    }
+                } else {
+                    let vs: Vec<Vec3> = (0..lanes)
+                        .map(|i| Vec3::new(comp(&regs[0], i), comp(&regs[1], i), comp(&regs[2], i)))
+                        .collect();
+                    if uniform {
+                        Reg::V(Lanes::U(vs[0]))
+                    } else {
+                        Reg::V(Lanes::V(vs))
+                    }
+                }
+            }
+            Expr::Call(b, args) => {
+                let regs = args
+                    .iter()
+                    .map(|&a| self.eval(a))
+                    .collect::<Result<Vec<_>, _>>()?;
+                self.call(*b, &regs, info.ty, info.span)?
+            }
+        })
+    }
+
+    fn call(&mut self, b: Builtin, regs: &[Reg], ty: Ty, span: Span) -> Result<Reg, RuntimeError> {
+        let n = self.n;
+        let once =
+            regs.iter().all(Reg::is_uniform) && !b.is_always_varying() && !b.is_shadermap_store();
+        let mut floats = Vec::new();
+        let mut triples = Vec::new();
+        let mut mats = Vec::new();
+        let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
+        let lanes: Vec<usize> = if once {
+            self.mask.iter().position(|&m| m).into_iter().collect()
+        } else {
+            (0..n).collect()
+        };
+        let active = self.active() as u64;
+        for &lane in &lanes {
+            let out = if once || self.mask[lane] {
+                args.clear();
+                args.extend(regs.iter().map(|r| r.arg(lane)));
+                let mut flops = 0u64;
+                let mut ctx = LaneCtx {
+                    host: &mut *self.host,
+                    lane,
+                    p: self.p.get(lane).copied().unwrap_or(Vec3::ZERO),
+                    lights: &mut self.lights,
+                    flops: &mut flops,
+                };
+                let r = eval_lane(b, &args, &mut ctx);
+                self.stats.flops += if once { flops * active } else { flops };
+                r.map_err(|m| RuntimeError::Host {
+                    shader: self.shader.ir.name.clone(),
+                    location: self.shader.describe(span),
+                    message: m,
+                })?
+            } else {
+                Out::Void
+            };
+            match out {
+                Out::F(f) => floats.push(f),
+                Out::V(v) => triples.push(v),
+                Out::M(m) => mats.push(m),
+                Out::Void => {
+                    floats.push(0.0);
+                    triples.push(Vec3::ZERO);
+                    mats.push(Mat4::ZERO);
+                }
+            }
+        }
+        let wrap_f = |v: Vec<f32>| {
+            if once {
+                Lanes::U(v.first().copied().unwrap_or(0.0))
+            } else {
+                Lanes::V(v)
+            }
+        };
+        let wrap_v = |v: Vec<Vec3>| {
+            if once {
+                Lanes::U(v.first().copied().unwrap_or(Vec3::ZERO))
+            } else {
+                Lanes::V(v)
+            }
+        };
+        Ok(match ty {
+            Ty::Float => Reg::F(wrap_f(floats)),
+            Ty::Matrix => Reg::M(if once {
+                Lanes::U(mats.first().copied().unwrap_or(Mat4::ZERO))
+            } else {
+                Lanes::V(mats)
+            }),
+            t if t.is_triple() => Reg::V(wrap_v(triples)),
+            _ => Reg::F(Lanes::U(0.0)),
+        })
+    }
+}
+
+trait ConeTest {
+    fn is_none_or_cone(&self, lane: usize, dir: Vec3) -> bool;
+}
+
+impl ConeTest for Option<&(Reg, Reg)> {
+    fn is_none_or_cone(&self, lane: usize, dir: Vec3) -> bool {
+        match self {
+            None => true,
+            Some((axis, angle)) => {
+                let a = match axis.arg(lane) {
+                    Arg::V(v) => v,
+                    _ => Vec3::ZERO,
+                };
+                let ang = match angle.arg(lane) {
+                    Arg::F(f) => f,
+                    _ => 0.0,
+                };
+                in_cone(dir, a, ang)
+            }
+        }
+    }
+}
+
+/// Lane-wise binary operation on registers (types verified).
+pub(crate) fn binary(op: BinaryOp, a: &Reg, b: &Reg, n: usize) -> Reg {
+    use BinaryOp as O;
+    match (a, b) {
+        (Reg::F(x), Reg::F(y)) => match op {
+            O::Add => Reg::F(zip(x, y, n, |a, b| a + b)),
+            O::Sub => Reg::F(zip(x, y, n, |a, b| a - b)),
+            O::Mul => Reg::F(zip(x, y, n, |a, b| a * b)),
+            O::Div => Reg::F(zip(x, y, n, |a, b| a / b)),
+            O::Lt => Reg::B(zip(x, y, n, |a, b| a < b)),
+            O::Le => Reg::B(zip(x, y, n, |a, b| a <= b)),
+            O::Gt => Reg::B(zip(x, y, n, |a, b| a > b)),
+            O::Ge => Reg::B(zip(x, y, n, |a, b| a >= b)),
+            O::Eq => Reg::B(zip(x, y, n, |a, b| a == b)),
+            O::Ne => Reg::B(zip(x, y, n, |a, b| a != b)),
+            _ => Reg::F(x.clone()),
+        },
+        (Reg::V(x), Reg::V(y)) => match op {
+            O::Add => Reg::V(zip(x, y, n, |a, b| a + b)),
+            O::Sub => Reg::V(zip(x, y, n, |a, b| a - b)),
+            O::Mul => Reg::V(zip(x, y, n, |a, b| a * b)),
+            O::Div => Reg::V(zip(x, y, n, |a, b| a / b)),
+            O::Dot => Reg::F(zip(x, y, n, |a, b| a.dot(b))),
+            O::Cross => Reg::V(zip(x, y, n, |a, b| a.cross(b))),
+            O::Eq => Reg::B(zip(x, y, n, |a, b| a == b)),
+            O::Ne => Reg::B(zip(x, y, n, |a, b| a != b)),
+            _ => Reg::V(x.clone()),
+        },
+        (Reg::M(x), Reg::M(y)) => match op {
+            O::Add => Reg::M(zip(x, y, n, |a, b| a + b)),
+            O::Sub => Reg::M(zip(x, y, n, |a, b| a - b)),
+            O::Mul => Reg::M(zip(x, y, n, |a, b| a * b)),
+            O::Div => Reg::M(zip(x, y, n, |a, b| a * b.inverse())),
+            O::Eq => Reg::B(zip(x, y, n, |a, b| a == b)),
+            O::Ne => Reg::B(zip(x, y, n, |a, b| a != b)),
+            _ => Reg::M(x.clone()),
+        },
+        (Reg::B(x), Reg::B(y)) => match op {
+            O::And => Reg::B(zip(x, y, n, |a, b| a && b)),
+            O::Or => Reg::B(zip(x, y, n, |a, b| a || b)),
+            _ => Reg::B(x.clone()),
+        },
+        (Reg::S(x), Reg::S(y)) => match op {
+            O::Eq => Reg::B(Lanes::U(x == y)),
+            O::Ne => Reg::B(Lanes::U(x != y)),
+            _ => Reg::S(x.clone()),
+        },
+        (a, _) => a.clone(),
+    }
+}

@@ -1,0 +1,161 @@
+//! The host interface: what the interpreter asks the renderer for because it does not own it —
+//! light samples, shadermap lookups and stores, textures, and named-space transforms.
+//!
+//! Lanes are identified by their index in the [`ShadingBatch`](super::ShadingBatch); the host
+//! knows what each lane is (its (u,v), screen derivatives, surface), so a `shadermap()` lookup
+//! gets only the map name and channel, exactly as in the paper's Appendix A (the (u,v) of the
+//! point is an implicit argument).
+//!
+//! [`StandardHost`] is a small complete host for tests and command-line tools: standard lights,
+//! identity or given space matrices, in-memory shadermap channels per lane.
+//!
+//! Invariant: host methods report failures as [`HostError`]; the interpreter turns them into a
+//! runtime error naming the shader and source line, never a panic.
+
+use std::collections::HashMap;
+
+use glam::{Mat4, Vec3};
+use thiserror::Error;
+
+use crate::stdlib::{LightSample, StandardLight};
+
+/// A failure inside the host.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error("{0}")]
+pub struct HostError(pub String);
+
+/// Services the renderer provides to shaders.
+pub trait ShadingHost {
+    /// Appends the light samples reaching surface point `p` of `lane` (ambient ones included,
+    /// flagged) to `out`.
+    fn light_samples(&mut self, lane: usize, p: Vec3, out: &mut Vec<LightSample>);
+
+    /// Reconstructs channel `channel` of shadermap `name` at the lane's point into `out`
+    /// (1 value for a float channel, 3 for a triple).
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        out: &mut [f32],
+    ) -> Result<(), HostError>;
+
+    /// Stores channel `channel` of shadermap `name` at the lane's texel (static phase).
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        values: &[f32],
+    ) -> Result<(), HostError>;
+
+    /// Filtered texture lookup of `name` at (s, t) for the lane into `out` (1 or 3 values).
+    fn texture(
+        &mut self,
+        lane: usize,
+        name: &str,
+        s: f32,
+        t: f32,
+        out: &mut [f32],
+    ) -> Result<(), HostError>;
+
+    /// The matrix taking points from space `from` to space `to` ("current", "shader",
+    /// "object", "world", "camera", …).
+    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError>;
+}
+
+/// A self-contained host: standard lights, fixed space matrices, shadermap channels stored per
+/// (name, channel, lane), textures absent.
+#[derive(Clone, Debug, Default)]
+pub struct StandardHost {
+    /// Lights, positions in "current" space.
+    pub lights: Vec<StandardLight>,
+    /// `current_from_space` matrices by space name ("current" is always the identity; a space
+    /// not listed is an error).
+    pub spaces: HashMap<String, Mat4>,
+    /// Shadermap channel data: `(name, channel) → per-lane values`.
+    pub maps: HashMap<(String, u32), Vec<Vec<f32>>>,
+}
+
+impl StandardHost {
+    /// A host whose named spaces are all the identity.
+    pub fn identity_spaces(lights: Vec<StandardLight>) -> Self {
+        let mut spaces = HashMap::new();
+        for s in ["current", "shader", "object", "world", "camera"] {
+            spaces.insert(s.to_owned(), Mat4::IDENTITY);
+        }
+        Self {
+            lights,
+            spaces,
+            maps: HashMap::new(),
+        }
+    }
+
+    fn current_from(&self, space: &str) -> Result<Mat4, HostError> {
+        if space == "current" {
+            return Ok(Mat4::IDENTITY);
+        }
+        self.spaces
+            .get(space)
+            .copied()
+            .ok_or_else(|| HostError(format!("unknown space \"{space}\"")))
+    }
+}
+
+impl ShadingHost for StandardHost {
+    fn light_samples(&mut self, _lane: usize, p: Vec3, out: &mut Vec<LightSample>) {
+        out.extend(self.lights.iter().map(|l| l.sample(p)));
+    }
+
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        let data = self
+            .maps
+            .get(&(name.to_owned(), channel))
+            .ok_or_else(|| HostError(format!("no shadermap \"{name}\" channel {channel}")))?;
+        let v = data
+            .get(lane)
+            .ok_or_else(|| HostError(format!("shadermap \"{name}\" has no lane {lane}")))?;
+        for (o, x) in out.iter_mut().zip(v.iter().chain(std::iter::repeat(&0.0))) {
+            *o = *x;
+        }
+        Ok(())
+    }
+
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        values: &[f32],
+    ) -> Result<(), HostError> {
+        let data = self.maps.entry((name.to_owned(), channel)).or_default();
+        if data.len() <= lane {
+            data.resize(lane + 1, Vec::new());
+        }
+        data[lane] = values.to_vec();
+        Ok(())
+    }
+
+    fn texture(
+        &mut self,
+        _lane: usize,
+        name: &str,
+        _s: f32,
+        _t: f32,
+        _out: &mut [f32],
+    ) -> Result<(), HostError> {
+        Err(HostError(format!("no texture \"{name}\" in this host")))
+    }
+
+    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
+        let current_from_from = self.current_from(from)?;
+        let current_from_to = self.current_from(to)?;
+        Ok(current_from_to.inverse() * current_from_from)
+    }
+}

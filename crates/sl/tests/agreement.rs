@@ -1,0 +1,184 @@
+//! The batched interpreter agrees with the scalar reference, lane by lane, on randomly
+//! generated shaders with divergent control flow (nested if/else, loops with conditional
+//! break/continue, early return from inlined functions, varying array indices, ternaries,
+//! illuminance loops) and random inputs; FLOP counts agree too.
+
+use proptest::prelude::*;
+use sl::glam::Vec3;
+use sl::interp::{BatchInterpreter, ScalarInterpreter, ShadingBatch, StandardHost};
+use sl::stdlib::{DistantLight, PointLight, StandardLight};
+
+fn expr() -> impl Strategy<Value = String> {
+    let leaf = prop_oneof![
+        Just("s".to_string()),
+        Just("t".to_string()),
+        Just("a".to_string()),
+        Just("b".to_string()),
+        Just("i".to_string()),
+        Just("j".to_string()),
+        Just("arr[i]".to_string()),
+        Just("arr[floor(s * 3)]".to_string()),
+        (-3i32..4).prop_map(|k| format!("{k}")),
+    ];
+    leaf.prop_recursive(3, 12, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("({x} + {y})")),
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("({x} * {y})")),
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("({x} - {y})")),
+            inner.clone().prop_map(|x| format!("sin({x})")),
+            inner.clone().prop_map(|x| format!("noise({x} * 2.5)")),
+            inner.clone().prop_map(|x| format!("clampit({x})")),
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("mod({x}, 1 + abs({y}))")),
+            (inner.clone(), inner.clone(), inner.clone())
+                .prop_map(|(c, x, y)| format!("(({c}) > 0.3 ? {x} : {y})")),
+        ]
+    })
+}
+
+fn cond() -> impl Strategy<Value = String> {
+    (
+        expr(),
+        expr(),
+        prop_oneof![Just("<"), Just(">"), Just("<="), Just("!=")],
+    )
+        .prop_map(|(x, y, op)| format!("{x} {op} {y}"))
+}
+
+fn stmts(depth: u32, in_loop: bool) -> BoxedStrategy<String> {
+    let simple = prop_oneof![
+        expr().prop_map(|e| format!("a = {e};")),
+        expr().prop_map(|e| format!("b += {e};")),
+        expr().prop_map(|e| format!("arr[mod(i, 3)] = {e};")),
+    ]
+    .boxed();
+    let stmt = if depth == 0 {
+        simple
+    } else {
+        let mut options = vec![
+            simple.clone(),
+            (cond(), stmts(depth - 1, in_loop), stmts(depth - 1, in_loop))
+                .prop_map(|(c, a, b)| format!("if ({c}) {{ {a} }} else {{ {b} }}"))
+                .boxed(),
+            // Each nesting depth has its own counter, so generated loops always terminate.
+            (1u32..5, stmts(depth - 1, true))
+                .prop_map(move |(n, body)| {
+                    let v = ["k", "j", "i"][depth.min(2) as usize];
+                    format!("for ({v} = 0; {v} < {n}; {v} += 1) {{ {body} }}")
+                })
+                .boxed(),
+        ];
+        if in_loop {
+            options.push(cond().prop_map(|c| format!("if ({c}) break;")).boxed());
+            options.push(cond().prop_map(|c| format!("if ({c}) continue;")).boxed());
+        }
+        proptest::strategy::Union::new(options).boxed()
+    };
+    proptest::collection::vec(stmt, 1..4)
+        .prop_map(|v| v.join("\n"))
+        .boxed()
+}
+
+fn shader(body: String) -> String {
+    format!(
+        "float clampit(float x) {{\n  if (x > 2) return 2;\n  if (x < -2) return -2;\n  return x;\n}}\n\
+         surface gen(float k = 0.5) {{\n  float a = 0, b = 1, i = 0, j = 0, k = 0;\n  float arr[3] = {{0, 1, 2}};\n\
+         {body}\n  color c = 0;\n  illuminance (P, N, 1.2) {{ if (a > 0) c += Cl * (N . normalize(L)); }}\n\
+         Ci = color(a, b, i) + c * k;\n  Oi = arr[1];\n}}\n"
+    )
+}
+
+fn batch(inputs: &[(f32, f32)]) -> ShadingBatch {
+    let mut b = ShadingBatch::new(inputs.len());
+    for (i, &(s, t)) in inputs.iter().enumerate() {
+        b.s[i] = s;
+        b.t[i] = t;
+        b.p[i] = Vec3::new(s, t, 0.0);
+        b.n[i] = Vec3::new(s - 0.5, t - 0.5, 1.0).normalize();
+    }
+    b
+}
+
+fn host() -> StandardHost {
+    StandardHost::identity_spaces(vec![
+        StandardLight::Point(PointLight {
+            from: Vec3::new(0.5, 0.5, 2.0),
+            ..Default::default()
+        }),
+        StandardLight::Distant(DistantLight {
+            to: Vec3::new(1.0, 0.0, -1.0),
+            ..Default::default()
+        }),
+    ])
+}
+
+fn same(a: f32, b: f32) -> bool {
+    a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-5 * (1.0 + a.abs())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #[test]
+    fn batched_agrees_with_scalar(body in stmts(2, false),
+                                  inputs in proptest::collection::vec((0.0f32..1.0, 0.0f32..1.0), 1..9)) {
+        let src = shader(body);
+        let c = match sl::compile(sl::Input::Source { name: "gen.sl", text: &src }, &[]) {
+            Ok(c) => c,
+            Err(d) => panic!("generated shader does not compile:\n{src}\n{}", d.render_to_string()),
+        };
+        let mut b1 = batch(&inputs);
+        let mut b2 = b1.clone();
+        let mut batched = BatchInterpreter::new(&c, &[]).unwrap();
+        batched.fuel = 100_000;
+        let mut scalar = ScalarInterpreter::new(&c, &[]).unwrap();
+        scalar.fuel = 100_000;
+        let s1 = batched.run(&mut b1, &mut host());
+        let s2 = scalar.run(&mut b2, &mut host());
+        let (s1, s2) = match (s1, s2) {
+            (Ok(a), Ok(b)) => (a, b),
+            (a, b) => panic!("runs failed: {a:?} / {b:?}\n{src}"),
+        };
+        for lane in 0..inputs.len() {
+            for k in 0..3 {
+                prop_assert!(same(b1.ci[lane][k], b2.ci[lane][k]),
+                    "lane {} Ci {:?} vs {:?}\n{}", lane, b1.ci[lane], b2.ci[lane], src);
+                prop_assert!(same(b1.oi[lane][k], b2.oi[lane][k]), "lane {} Oi\n{}", lane, src);
+            }
+        }
+        prop_assert_eq!(s1.flops, s2.flops, "FLOP counts differ\n{}", src);
+    }
+}
+
+#[test]
+fn divergent_return_and_break_levels() {
+    let src = "float f(float x) { if (x > 0.5) return 1; float j; for (j = 0; j < 3; j += 1) { if (x < 0.25) return 2; } return 3; }\n\
+               surface d() { float a = f(s); float i, j, n = 0;\n\
+               for (i = 0; i < 4; i += 1) { for (j = 0; j < 4; j += 1) { if (j > t * 4) break 2; if (j == 1) continue 2; n += 1; } }\n\
+               Ci = color(a, n, i); }";
+    let c = sl::compile(
+        sl::Input::Source {
+            name: "d.sl",
+            text: src,
+        },
+        &[],
+    )
+    .unwrap_or_else(|d| panic!("{}", d.render_to_string()));
+    let inputs: Vec<(f32, f32)> = (0..16)
+        .map(|k| (k as f32 / 16.0, (k % 5) as f32 / 5.0))
+        .collect();
+    let mut b1 = batch(&inputs);
+    let mut b2 = b1.clone();
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b1, &mut host())
+        .unwrap();
+    ScalarInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b2, &mut host())
+        .unwrap();
+    assert_eq!(b1.ci, b2.ci);
+    // Hand check of lane 0 (s = 0, t = 0): f returns 2; at i = 0, j = 0 counts once, then
+    // j = 1 > 0 breaks both loops with i still 0.
+    assert_eq!(b1.ci[0], Vec3::new(2.0, 1.0, 0.0));
+    // Lane 15 (s = 15/16 > 0.5): f returns 1.
+    assert_eq!(b1.ci[15].x, 1.0);
+}

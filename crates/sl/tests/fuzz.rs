@@ -1,0 +1,118 @@
+//! Fuzz-style property tests: the preprocessor, lexer, parser and the whole compiler never
+//! panic (or hang) on arbitrary input; they answer with IR or diagnostics.
+
+use proptest::prelude::*;
+
+fn compile(text: &str) {
+    let r = sl::compile(
+        sl::Input::Source {
+            name: "fuzz.sl",
+            text,
+        },
+        &[],
+    );
+    if let Err(d) = r {
+        // Rendering must not panic either.
+        let _ = d.render_to_string();
+    }
+}
+
+const SOUP: &[&str] = &[
+    "surface",
+    "shadermap_shader",
+    "light",
+    "float",
+    "color",
+    "point",
+    "normal",
+    "uniform",
+    "varying",
+    "output",
+    "extern",
+    "if",
+    "else",
+    "for",
+    "while",
+    "break",
+    "continue",
+    "return",
+    "illuminance",
+    "illuminate",
+    "solar",
+    "(",
+    ")",
+    "{",
+    "}",
+    "[",
+    "]",
+    ";",
+    ",",
+    "=",
+    "+=",
+    "*",
+    "/",
+    "+",
+    "-",
+    ".",
+    "^",
+    "?",
+    ":",
+    "<",
+    ">=",
+    "==",
+    "&&",
+    "||",
+    "!",
+    "P",
+    "N",
+    "Ci",
+    "Cl",
+    "L",
+    "I",
+    "s",
+    "x",
+    "y",
+    "f",
+    "1",
+    ".5",
+    "1e3",
+    "\"shader\"",
+    "noise",
+    "spline",
+    "mix",
+    "diffuse",
+    "shadermap",
+    "shadermap_store",
+    "transform",
+    "#define",
+    "#if",
+    "#endif",
+    "#include",
+    "\n",
+    " ",
+    "/*",
+    "*/",
+    "//",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+        compile(&text);
+    }
+
+    #[test]
+    fn token_soup_never_panics(words in proptest::collection::vec(proptest::sample::select(SOUP), 0..80)) {
+        compile(&words.join(" "));
+    }
+
+    #[test]
+    fn mutated_shaders_never_panic(cut in 0usize..1200, insert in proptest::sample::select(SOUP)) {
+        let base = include_str!("../shaders/rings.sl");
+        let at = cut.min(base.len());
+        let at = (0..=at).rev().find(|&i| base.is_char_boundary(i)).unwrap_or(0);
+        let text = format!("{}{}{}", &base[..at], insert, &base[at..]);
+        compile(&text);
+    }
+}

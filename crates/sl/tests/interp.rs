@@ -1,0 +1,197 @@
+//! Interpreter behaviour on whole shaders: the paper's factored rings (static + dynamic phase
+//! through a shadermap) reproduce the unfactored rings exactly at the same points; runaway
+//! loops stop with an error naming shader and line; FLOPs are counted per evaluation.
+
+use std::path::Path;
+
+use sl::glam::Vec3;
+use sl::interp::{
+    BatchInterpreter, RuntimeError, ScalarInterpreter, ShadingBatch, StandardHost, Value,
+};
+use sl::stdlib::{PointLight, StandardLight};
+
+fn compile_shader(name: &str) -> sl::CompiledShader {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let p = dir.join(name);
+    sl::compile(sl::Input::Path(&p), &[dir]).unwrap_or_else(|d| panic!("{}", d.render_to_string()))
+}
+
+fn compile_text(text: &str) -> sl::CompiledShader {
+    sl::compile(
+        sl::Input::Source {
+            name: "test.sl",
+            text,
+        },
+        &[],
+    )
+    .unwrap_or_else(|d| panic!("{}", d.render_to_string()))
+}
+
+fn grid_batch(n: usize) -> ShadingBatch {
+    let mut b = ShadingBatch::new(n);
+    for i in 0..n {
+        let x = i as f32 / n as f32;
+        b.p[i] = Vec3::new(3.0 * x - 1.2, 0.7 * x + 0.3, 0.5);
+        b.n[i] = Vec3::new(0.1 * x, 0.2, 1.0).normalize();
+        b.ng[i] = Vec3::Z;
+        b.i[i] = Vec3::new(x - 0.5, 0.1, -1.0);
+        b.s[i] = x;
+        b.t[i] = 1.0 - x;
+        b.u[i] = x;
+        b.v[i] = 1.0 - x;
+    }
+    b
+}
+
+fn host() -> StandardHost {
+    StandardHost::identity_spaces(vec![
+        StandardLight::Point(PointLight {
+            intensity: 4.0,
+            from: Vec3::new(1.0, 2.0, 3.0),
+            ..Default::default()
+        }),
+        StandardLight::Ambient(Default::default()),
+    ])
+}
+
+#[test]
+fn factored_rings_equal_unfactored_rings() {
+    let rings = compile_shader("rings.sl");
+    let stat = compile_shader("rings_static.sl");
+    let dynamic = compile_shader("rings_dynamic.sl");
+    let name = [("shadermap_name", Value::Str("wood".into()))];
+    let mut h = host();
+
+    let mut direct = grid_batch(64);
+    let stats = BatchInterpreter::new(&rings, &[])
+        .unwrap()
+        .run(&mut direct, &mut h)
+        .unwrap();
+    assert!(stats.flops_per_evaluation() > 20.0);
+
+    let mut texels = grid_batch(64);
+    BatchInterpreter::new(&stat, &name)
+        .unwrap()
+        .run(&mut texels, &mut h)
+        .unwrap();
+    assert_eq!(h.maps.len(), 2, "dist and Ci channels stored");
+
+    let mut shaded = grid_batch(64);
+    BatchInterpreter::new(&dynamic, &name)
+        .unwrap()
+        .run(&mut shaded, &mut h)
+        .unwrap();
+    for i in 0..64 {
+        let d = (direct.ci[i] - shaded.ci[i]).abs().max_element();
+        assert!(
+            d < 1e-6,
+            "lane {i}: {:?} vs {:?}",
+            direct.ci[i],
+            shaded.ci[i]
+        );
+    }
+    // The wood is not black: lighting reached it.
+    assert!(direct.ci.iter().any(|c| c.max_element() > 0.05));
+}
+
+#[test]
+fn rings_color_matches_a_hand_computation() {
+    let stat = compile_shader("rings_static.sl");
+    let mut h = host();
+    let mut b = grid_batch(8);
+    BatchInterpreter::new(&stat, &[("shadermap_name", Value::Str("m".into()))])
+        .unwrap()
+        .run(&mut b, &mut h)
+        .unwrap();
+    let light = Vec3::new(0.69, 0.44, 0.25);
+    let dark = Vec3::new(0.35, 0.22, 0.08);
+    for i in 0..8 {
+        let p = b.p[i];
+        let mut dist = (p.x * p.x + p.y * p.y).sqrt();
+        dist -= dist.floor();
+        let want = light * (1.0 - dist) + dark * dist;
+        assert!((b.ci[i] - want).abs().max_element() < 1e-5);
+        assert!((h.maps[&("m".to_string(), 0)][i][0] - dist).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn runaway_loop_runs_out_of_fuel_with_location() {
+    let c = compile_text(
+        "surface spin() {\n  float x = 0;\n  while (x < 1) {\n    x = x * 1;\n  }\n}\n",
+    );
+    let mut interp = BatchInterpreter::new(&c, &[]).unwrap();
+    interp.fuel = 10_000;
+    let err = interp
+        .run(&mut ShadingBatch::new(4), &mut host())
+        .unwrap_err();
+    match &err {
+        RuntimeError::OutOfFuel { shader, location } => {
+            assert_eq!(shader, "spin");
+            assert!(location.starts_with("test.sl:"), "{location}");
+            let line: u32 = location.split(':').nth(1).unwrap().parse().unwrap();
+            assert!((3..=4).contains(&line), "{location}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut scalar = ScalarInterpreter::new(&c, &[]).unwrap();
+    scalar.fuel = 10_000;
+    assert!(matches!(
+        scalar.run(&mut ShadingBatch::new(1), &mut host()),
+        Err(RuntimeError::OutOfFuel { .. })
+    ));
+}
+
+#[test]
+fn flop_count_grows_with_octaves() {
+    let src =
+        |oct: u32| format!("surface f() {{ float v = fbm(P * 4, 1e-4, {oct}, 2, 0.5); Ci = v; }}");
+    let run = |oct| {
+        let c = compile_text(&src(oct));
+        BatchInterpreter::new(&c, &[])
+            .unwrap()
+            .run(&mut grid_batch(4), &mut host())
+            .unwrap()
+            .flops_per_evaluation()
+    };
+    let (a, b) = (run(2), run(6));
+    assert!(b > a + 3.0 * 50.0, "{a} {b}");
+}
+
+#[test]
+fn parameter_overrides_are_checked() {
+    let c = compile_shader("rings.sl");
+    assert!(matches!(
+        BatchInterpreter::new(&c, &[("nope", Value::Float(1.0))]),
+        Err(RuntimeError::UnknownParameter { .. })
+    ));
+    assert!(matches!(
+        BatchInterpreter::new(&c, &[("Ks", Value::Str("x".into()))]),
+        Err(RuntimeError::ParameterType { .. })
+    ));
+    let mut b = ShadingBatch::new(3);
+    b.s.pop();
+    assert!(matches!(
+        BatchInterpreter::new(&c, &[])
+            .unwrap()
+            .run(&mut b, &mut host()),
+        Err(RuntimeError::BatchShape { .. })
+    ));
+}
+
+#[test]
+fn missing_shadermap_is_a_runtime_error_with_location() {
+    let c = compile_shader("rings_dynamic.sl");
+    let err = BatchInterpreter::new(&c, &[("shadermap_name", Value::Str("absent".into()))])
+        .unwrap()
+        .run(&mut grid_batch(2), &mut host())
+        .unwrap_err();
+    let RuntimeError::Host {
+        location, message, ..
+    } = err
+    else {
+        panic!()
+    };
+    assert!(location.contains("rings_dynamic.sl:"), "{location}");
+    assert!(message.contains("absent"));
+}
