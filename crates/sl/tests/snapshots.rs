@@ -1,6 +1,7 @@
-//! Snapshot tests: every `tests/in/*.sl` is compiled; a shader that compiles is compared with
-//! `tests/out/<name>.ir` (the IR printer's text), one that fails with `tests/out/<name>.diag`
-//! (the rendered diagnostics). Run with `SL_BLESS=1` to regenerate the expectations; never
+//! Snapshot tests: every `tests/in/*.sl` and every shipped `shaders/*.sl` is compiled; a
+//! shader that compiles is compared with `tests/out/<name>.ir` (the IR printer's text), one
+//! that fails with `tests/out/<name>.diag` (the rendered diagnostics); shipped shaders are
+//! named `shaders_<name>`. Run with `SL_BLESS=1` to regenerate the expectations; never
 //! edit them by hand.
 
 use std::path::{Path, PathBuf};
@@ -22,9 +23,8 @@ fn check_snapshot(name: &str, actual: &str) {
     );
 }
 
-#[test]
-fn snapshots() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in");
+fn run_dir(sub: &str, prefix: &str) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(sub);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -32,11 +32,11 @@ fn snapshots() {
         .collect();
     files.sort();
     assert!(!files.is_empty());
-    let include = vec![dir.join("include")];
+    let include = vec![dir.join("include"), dir.clone()];
     for f in files {
         let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(&f).unwrap();
-        let name = format!("tests/in/{stem}.sl");
+        let name = format!("{sub}/{stem}.sl");
         // Display names are relative so snapshots do not depend on the checkout path.
         let result = sl::compile(
             sl::Input::Source {
@@ -46,8 +46,18 @@ fn snapshots() {
             &include,
         );
         match result {
-            Ok(c) => check_snapshot(&format!("{stem}.ir"), &c.ir_text()),
-            Err(d) => check_snapshot(&format!("{stem}.diag"), &d.render_to_string()),
+            Ok(c) => check_snapshot(&format!("{prefix}{stem}.ir"), &c.ir_text()),
+            Err(d) => check_snapshot(&format!("{prefix}{stem}.diag"), &d.render_to_string()),
         }
     }
+}
+
+#[test]
+fn test_inputs() {
+    run_dir("tests/in", "");
+}
+
+#[test]
+fn shipped_shaders() {
+    run_dir("shaders", "shaders_");
 }

@@ -75,6 +75,20 @@ pub fn lower_shader(
         l.check_function(f);
     }
     let params = l.params(&shader.params);
+    if shader.kind == ShaderKind::Light {
+        // A light's outputs exist even when its source never names them (`solar` sets `L`
+        // implicitly), so the interpreters always have somewhere to put them.
+        for g in [Global::L, Global::Cl, Global::Ol] {
+            l.new_local(
+                g.name(),
+                g.ty(),
+                None,
+                false,
+                LocalOrigin::Global(g),
+                Span::default(),
+            );
+        }
+    }
     l.scopes.push(false);
     for s in &shader.body {
         l.stmt(s);

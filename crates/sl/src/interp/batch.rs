@@ -52,6 +52,8 @@ struct Run<'a, 'h> {
     frames: Vec<Frame>,
     fuel: u64,
     p: Vec<Vec3>,
+    /// Surface points of a light shader (RSL `Ps`), whether or not the shader names `Ps`.
+    ps: Vec<Vec3>,
     lights: Vec<LightSample>,
     stats: RunStats,
 }
@@ -119,6 +121,11 @@ impl<'s> BatchInterpreter<'s> {
         })
     }
 
+    /// The shader it runs.
+    pub fn shader(&self) -> &'s CompiledShader {
+        self.shader
+    }
+
     /// Runs the shader over every lane of `batch`, writing its outputs back into `batch`.
     pub fn run(
         &self,
@@ -137,6 +144,7 @@ impl<'s> BatchInterpreter<'s> {
             frames: Vec::new(),
             fuel: self.fuel,
             p: batch.p.clone(),
+            ps: batch.ps.clone(),
             lights: Vec::new(),
             stats: RunStats {
                 evaluations: n as u64,
@@ -525,19 +533,8 @@ impl Run<'_, '_> {
                     Some((a, b)) => Some((self.eval(*a)?, self.eval(*b)?)),
                     None => None,
                 };
-                let ps_local = self.shader.ir.global_local(Global::Ps);
                 let l_local = self.shader.ir.global_local(Global::L);
-                let ps: Vec<Vec3> = (0..self.n)
-                    .map(|i| {
-                        match ps_local
-                            .and_then(|h| self.vars[h.index()].first())
-                            .map(|r| r.arg(i))
-                        {
-                            Some(Arg::V(v)) => v,
-                            _ => Vec3::ZERO,
-                        }
-                    })
-                    .collect();
+                let ps = &self.ps;
                 let lvec: Vec<Vec3> = (0..self.n)
                     .map(|i| {
                         ps[i]

@@ -18,6 +18,7 @@ pub mod batch;
 pub mod builtins;
 pub mod host;
 pub mod lanes;
+pub mod light;
 pub mod scalar;
 
 use glam::{Mat4, Vec3};

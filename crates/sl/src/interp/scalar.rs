@@ -40,6 +40,7 @@ struct Lane<'a, 'h> {
     vars: Vec<Vec<Value>>,
     fuel: u64,
     p: Vec3,
+    ps: Vec3,
     lights: Vec<LightSample>,
     stats: RunStats,
 }
@@ -102,6 +103,7 @@ impl<'s> ScalarInterpreter<'s> {
             vars: Vec::with_capacity(ir.locals.len()),
             fuel: self.fuel,
             p: batch.p[lane],
+            ps: batch.ps[lane],
             lights: Vec::new(),
             stats: RunStats::default(),
         };
@@ -315,12 +317,7 @@ impl Lane<'_, '_> {
                     Some((a, b)) => Some((triple(&self.eval(*a)?), self.eval(*b)?)),
                     None => None,
                 };
-                let ps = self
-                    .shader
-                    .ir
-                    .global_local(Global::Ps)
-                    .map_or(Vec3::ZERO, |h| triple(&self.vars[h.index()][0]));
-                let lvec = ps - pos;
+                let lvec = self.ps - pos;
                 if let Some(l) = self.shader.ir.global_local(Global::L) {
                     self.set(l, 0, Value::Triple(lvec));
                 }

@@ -1,0 +1,9 @@
+/* RISpec 3.2 standard surface shader `metal`: ambient plus specular tinted by the surface. */
+surface
+metal(float Ka = 1, Ks = 1, roughness = .1;)
+{
+    normal Nf = faceforward(normalize(N), I);
+    vector V = -normalize(I);
+    Oi = Os;
+    Ci = Os * Cs * (Ka * ambient() + Ks * specular(Nf, V, roughness));
+}
