@@ -12,7 +12,7 @@ use sl::stdlib::{self, AmbientLight, DistantLight, PointLight, SpotLight, Standa
 
 fn shader(name: &str) -> sl::CompiledShader {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    sl::compile(sl::Input::Path(&dir.join(name)), &[dir.clone()])
+    sl::compile(sl::Input::Path(&dir.join(name)), std::slice::from_ref(&dir))
         .unwrap_or_else(|d| panic!("{}", d.render_to_string()))
 }
 
