@@ -195,3 +195,68 @@ fn missing_shadermap_is_a_runtime_error_with_location() {
     assert!(location.contains("rings_dynamic.sl:"), "{location}");
     assert!(message.contains("absent"));
 }
+
+#[test]
+fn derivatives_difference_neighbouring_grid_lanes() {
+    let c = compile_text(
+        "shadermap_shader d() {\n  Ci = color(Du(u * u), Dv(3 * v), filterwidth(u * 4));\n  \
+         Oi = color(area(P), Deriv(u * u, u), filterstep(0.5, u));\n}\n",
+    );
+    let (nu, nv) = (8usize, 4usize);
+    let mut b = ShadingBatch::grid(nu, nv);
+    for k in 0..b.len {
+        b.p[k] = Vec3::new(2.0 * b.u[k], b.v[k], 0.0);
+    }
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    let du = 1.0 / nu as f32;
+    for j in 0..nv {
+        for i in 0..nu {
+            let k = j * nu + i;
+            let u = b.u[k];
+            // Forward difference of u² is 2u + du; backward in the last column: 2u − du.
+            let want = if i + 1 < nu {
+                2.0 * u + du
+            } else {
+                2.0 * u - du
+            };
+            assert!(
+                (b.ci[k].x - want).abs() < 1e-4,
+                "Du at ({i},{j}): {} vs {want}",
+                b.ci[k].x
+            );
+            assert!((b.ci[k].y - 3.0).abs() < 1e-4);
+            // filterwidth(4u) = |4·du| + 0.
+            assert!((b.ci[k].z - 4.0 * du).abs() < 1e-5);
+            // P = (2u, v, 0): area = |(2du, 0, 0) × (0, dv, 0)| = 2·du·dv.
+            assert!((b.oi[k].x - 2.0 * du * (1.0 / nv as f32)).abs() < 1e-6);
+            assert!((b.oi[k].y - want).abs() < 1e-4);
+            // The box-filtered step is a ramp of width du around u = 0.5.
+            let ramp = ((u + 0.5 * du - 0.5) / du).clamp(0.0, 1.0);
+            assert!((b.oi[k].z - ramp).abs() < 1e-5);
+        }
+    }
+    // Without a grid, derivatives are zero and filterwidth is its floor.
+    let mut flat = ShadingBatch::new(4);
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut flat, &mut host())
+        .unwrap();
+    assert!(flat.ci.iter().all(|c| c.x == 0.0 && c.z == 1e-6));
+    // The scalar oracle cannot difference lanes and says so.
+    let err = ScalarInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut ShadingBatch::grid(2, 2), &mut host());
+    assert!(matches!(err, Err(RuntimeError::Host { .. })));
+    // A grid that does not match the batch length is rejected.
+    let mut bad = ShadingBatch::new(3);
+    bad.grid = Some((2, 2));
+    assert!(matches!(
+        BatchInterpreter::new(&c, &[])
+            .unwrap()
+            .run(&mut bad, &mut host()),
+        Err(RuntimeError::BatchShape { .. })
+    ));
+}

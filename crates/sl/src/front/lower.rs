@@ -1467,10 +1467,9 @@ impl Lowerer<'_> {
             return self.call_user(&f, args, &lowered, span);
         }
         match n {
-            "Du" | "Dv" | "Deriv" | "area" | "calculatenormal" | "environment" | "shadow"
-            | "printf" | "random" | "filterwidth" | "ptlined" | "rotate" | "depth" | "bump"
-            | "textureinfo" | "lightsource" | "attribute" | "option" | "incident" | "opposite"
-            | "surface" | "displacement" | "atmosphere" => {
+            "environment" | "shadow" | "printf" | "random" | "ptlined" | "rotate" | "depth"
+            | "bump" | "textureinfo" | "lightsource" | "attribute" | "option" | "incident"
+            | "opposite" | "surface" | "displacement" | "atmosphere" => {
                 self.error(format!("built-in `{n}` is not supported yet"), name.span);
                 return None;
             }

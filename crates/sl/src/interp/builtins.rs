@@ -213,6 +213,20 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             knots,
             triple,
         } => spline(basis, usize::from(knots), triple, a)?,
+        B::DuF
+        | B::DuV
+        | B::DvF
+        | B::DvV
+        | B::Deriv
+        | B::Area
+        | B::CalculateNormal
+        | B::FilterWidth
+        | B::FilterWidthP
+        | B::FilterStepAuto => {
+            return Err(format!(
+                "{b:?} needs neighbouring lanes: derivatives are only available in the batched interpreter"
+            ))
+        }
         B::Ambient | B::Diffuse | B::Specular | B::Phong => {
             ctx.lights.clear();
             let p = ctx.p;

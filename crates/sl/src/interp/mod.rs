@@ -5,10 +5,15 @@
 //! A [`ShadingBatch`] holds the shader globals of `len` shading points (one *lane* each) as
 //! arrays, and receives the outputs (Ci, Oi; P, N for displacement; Cl, Ol, L for lights).
 //!
-//! Derivative semantics: derivative built-ins (`Du`, `Dv`, `Deriv`, `area`,
-//! `calculatenormal`) are not implemented yet and are rejected at compile time; filter widths
-//! are passed explicitly (`filterstep(edge, x, width)`, `fbm(p, width, …)`), with `du`/`dv`
-//! the texel spacing in the static phase.
+//! Derivative semantics (`Du`, `Dv`, `Deriv`, `area`, `calculatenormal`, `filterwidth`,
+//! `filterwidthp`, two-argument `filterstep`): *grid differencing* over the batch, as in Reyes.
+//! A batch may declare itself a `nu × nv` grid of lanes ([`ShadingBatch::grid`], lane
+//! `j·nu + i`, u varying fastest) — a shadermap tile is exactly that, with `du`, `dv` the texel
+//! spacing. `Du(x)` at lane (i, j) is `(x[i+1, j] − x[i, j]) / (u[i+1, j] − u[i, j])` (backward
+//! difference in the last column), `Dv` likewise along rows; differences use the current values
+//! of *all* lanes, also those masked off by divergent control flow (Reyes semantics). Without a
+//! grid, or along an axis of one lane, derivatives are 0 (so `filterwidth` is its 1e-6 floor).
+//! Only the batched interpreter can difference lanes; the scalar oracle reports an error.
 //!
 //! Invariants: running verified IR never panics; a runaway loop ends with
 //! [`RuntimeError::OutOfFuel`] naming the shader and source line; FLOPs are counted per active
@@ -173,6 +178,9 @@ pub struct ShadingBatch {
     pub v: Vec<f32>,
     pub du: Vec<f32>,
     pub dv: Vec<f32>,
+    /// `Some((nu, nv))` when the lanes form a grid (`nu·nv == len`, lane `j·nu + i`):
+    /// enables derivatives.
+    pub grid: Option<(usize, usize)>,
     /// Eye position (uniform).
     pub e: Vec3,
     /// Shutter time (uniform).
@@ -206,6 +214,7 @@ impl ShadingBatch {
             v: f.clone(),
             du: f.clone(),
             dv: f,
+            grid: None,
             e: Vec3::ZERO,
             time: 0.0,
         }
@@ -266,8 +275,37 @@ impl ShadingBatch {
         })
     }
 
-    /// Checks that every array has `len` entries.
+    /// A grid batch of `nu × nv` lanes with u, v at texel centres `((i+½)/nu, (j+½)/nv)`,
+    /// `du = 1/nu`, `dv = 1/nv`, and `s = u`, `t = v` (the layout of a shadermap tile spanning
+    /// the unit square; callers offset and scale for a real tile).
+    pub fn grid(nu: usize, nv: usize) -> Self {
+        let mut b = Self::new(nu * nv);
+        b.grid = Some((nu, nv));
+        for j in 0..nv {
+            for i in 0..nu {
+                let k = j * nu + i;
+                b.u[k] = (i as f32 + 0.5) / nu as f32;
+                b.v[k] = (j as f32 + 0.5) / nv as f32;
+                b.du[k] = 1.0 / nu as f32;
+                b.dv[k] = 1.0 / nv as f32;
+                b.s[k] = b.u[k];
+                b.t[k] = b.v[k];
+            }
+        }
+        b
+    }
+
+    /// Checks that every array has `len` entries (and the grid, if any, `len` lanes).
     pub fn check(&self) -> Result<(), RuntimeError> {
+        if let Some((nu, nv)) = self.grid {
+            if nu.checked_mul(nv) != Some(self.len) {
+                return Err(RuntimeError::BatchShape {
+                    field: "grid",
+                    got: nu.saturating_mul(nv),
+                    expected: self.len,
+                });
+            }
+        }
         for g in Global::ALL {
             let got = self
                 .triple(g)

@@ -121,6 +121,18 @@ pub enum Builtin {
         knots: u16,
         triple: bool,
     },
+    // Derivatives by differencing neighbouring lanes of a grid batch (batched interpreter).
+    DuF,
+    DuV,
+    DvF,
+    DvV,
+    Deriv,
+    Area,
+    CalculateNormal,
+    FilterWidth,
+    FilterWidthP,
+    /// `filterstep(edge, x)` with the width `filterwidth(x)`.
+    FilterStepAuto,
     // Lighting (dynamic phase only).
     Ambient,
     Diffuse,
@@ -267,6 +279,16 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "fbm"(P, F, F, F, F) -> F = B::Fbm;
     "turbulence"(P, F, F, F, F) -> F = B::Turbulence;
     "filteredpulsetrain"(F, F, F, F) -> F = B::FilteredPulseTrain;
+    "Du"(F) -> F = B::DuF;
+    "Du"(T) -> SameAsTriple = B::DuV;
+    "Dv"(F) -> F = B::DvF;
+    "Dv"(T) -> SameAsTriple = B::DvV;
+    "Deriv"(F, F) -> F = B::Deriv;
+    "area"(P) -> F = B::Area;
+    "calculatenormal"(P) -> V = B::CalculateNormal;
+    "filterwidth"(F) -> F = B::FilterWidth;
+    "filterwidthp"(P) -> F = B::FilterWidthP;
+    "filterstep"(F, F) -> F = B::FilterStepAuto;
     "ambient"() -> C = B::Ambient;
     "diffuse"(P) -> C = B::Diffuse;
     "specular"(P, P, F) -> C = B::Specular;
@@ -316,6 +338,14 @@ impl Builtin {
                     per + u64::from(knots)
                 }
             }
+            B::DuF | B::DvF => 2,
+            B::DuV | B::DvV => 6,
+            B::Deriv => 6,
+            B::Area => 20,
+            B::CalculateNormal => 18,
+            B::FilterWidth => 8,
+            B::FilterWidthP => 22,
+            B::FilterStepAuto => 13,
             B::Ambient => 3,
             B::Diffuse | B::Specular | B::Phong => 0, // counted per light at run time
             B::Shadermap | B::ShadermapV | B::Texture | B::TextureV => 0, // host reports cost
@@ -353,6 +383,23 @@ impl Builtin {
     /// Result differs per lane even for uniform arguments (host lookups, lighting).
     pub fn is_always_varying(self) -> bool {
         self.is_lighting() || self.is_shadermap_lookup() || matches!(self, B::Texture | B::TextureV)
+    }
+
+    /// Needs the values of neighbouring lanes (derivatives): evaluated over the whole batch.
+    pub fn is_grid_op(self) -> bool {
+        matches!(
+            self,
+            B::DuF
+                | B::DuV
+                | B::DvF
+                | B::DvV
+                | B::Deriv
+                | B::Area
+                | B::CalculateNormal
+                | B::FilterWidth
+                | B::FilterWidthP
+                | B::FilterStepAuto
+        )
     }
 
     /// Number of values a `CallOut` of this built-in stores.
