@@ -1,9 +1,44 @@
 //! `sl`: the shadermaps shading language and the shading stdlib.
 //!
-//! - [`stdlib`]: RSL built-in functions (noise, filtering, spline, colour, lighting, standard
-//!   lights) as pure f32 functions, shared by native shaders and the language.
+//! # Layout (one stage per module, naga style)
+//! - [`stdlib`]: RSL built-ins (noise, filtering, spline, colour, lighting, standard lights) as
+//!   pure f32 functions shared by native Rust shaders and the language.
+//! - [`front`]: [`front::preprocess`] (includes, macros, conditionals, source map) →
+//!   [`front::lexer`] → [`front::parser`] ([`front::ast`]) → [`front::lower`] (name resolution,
+//!   types, uniform/varying, per-shader-type rules, inlining) → IR.
+//! - [`ir`]: arenas with typed handles, the [`ir::verify`] contract, the [`ir::print`] text.
+//! - [`interp`]: the batched SoA interpreter, the scalar oracle, the [`interp::ShadingHost`]
+//!   trait through which shaders reach the renderer, light-shader evaluation.
+//! - [`compile()`]: the pipeline; [`Diagnostics`] render with codespan-reporting.
 //!
-//! Invariant: no `unsafe`, no panics on bad input; fallible operations return typed errors.
+//! # Using it
+//! ```
+//! use sl::interp::{BatchInterpreter, ShadingBatch, StandardHost, Value};
+//! let src = "surface red(float k = 1) { Ci = k * color(1, 0, 0); }";
+//! let shader = sl::compile(sl::Input::Source { name: "red.sl", text: src }, &[]).unwrap();
+//! println!("{}", shader.ir_text()); // `shadermaps sl ir`
+//! let interp = BatchInterpreter::new(&shader, &[("k", Value::Float(0.5))]).unwrap();
+//! let mut batch = ShadingBatch::new(16);
+//! let stats = interp.run(&mut batch, &mut StandardHost::default()).unwrap();
+//! assert_eq!(batch.ci[3].x, 0.5);
+//! assert!(stats.flops_per_evaluation() > 0.0);
+//! let err = sl::compile(sl::Input::Source { name: "bad.sl", text: "surface b() { Ci = Nf; }" }, &[])
+//!     .unwrap_err();
+//! assert!(err.render_to_string().contains("undefined variable `Nf`")); // `shadermaps sl check`
+//! ```
+//!
+//! # Architecture invariants
+//! - Architecture invariant: no stage panics on any input; problems are typed errors
+//!   ([`Diagnostics`] at compile time, [`interp::RuntimeError`] at run time). No `unsafe`.
+//! - Architecture invariant: IR returned by [`compile()`] has passed [`ir::verify::verify`], and
+//!   verified IR never makes an interpreter panic.
+//! - Architecture invariant: a `shadermap_shader` (the static phase) can read only P, N, dPdu,
+//!   dPdv, s, t, u, v, du, dv (Ci, Oi are scratch): camera, lights and time are compile errors,
+//!   so its output is a pure function of surface, texel and parameters (DESIGN §3).
+//! - Architecture invariant: the batched interpreter and the scalar reference agree lane by lane
+//!   and in FLOP count (property-tested on generated shaders with divergent control flow).
+//! - Architecture invariant: SL and native shaders share one implementation of every built-in
+//!   ([`stdlib`]); the standard SL shaders are tested against the stdlib formulas.
 
 pub mod compile;
 pub mod diag;

@@ -260,3 +260,27 @@ fn derivatives_difference_neighbouring_grid_lanes() {
         Err(RuntimeError::BatchShape { .. })
     ));
 }
+
+#[test]
+fn displacement_writes_p_and_n_back() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in");
+    let c = sl::compile(sl::Input::Path(&dir.join("displace.sl")), &[]).unwrap();
+    let mut b = ShadingBatch::grid(4, 4);
+    for k in 0..b.len {
+        b.p[k] = Vec3::new(b.u[k], b.v[k], 0.0);
+    }
+    let before = b.p.clone();
+    BatchInterpreter::new(&c, &[("Km", Value::Float(0.5))])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    for (k, p0) in before.iter().enumerate() {
+        // Moved along +z only, by 0.5·noise.
+        let d = b.p[k] - *p0;
+        assert!(d.x.abs() < 1e-6 && d.y.abs() < 1e-6);
+        assert!(d.z > 0.0 && d.z <= 0.5 + 1e-4, "{d:?}");
+        // The recomputed normal is the cross product of the grid derivatives of P: it still
+        // points mostly along +z.
+        assert!(b.n[k].z > 0.0, "{:?}", b.n[k]);
+    }
+}

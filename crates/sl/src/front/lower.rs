@@ -60,6 +60,7 @@ pub fn lower_shader(
         }],
         inlining: Vec::new(),
         quiet_errors: Vec::new(),
+        void_results: Vec::new(),
     };
     if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
         l.error(
@@ -144,6 +145,8 @@ struct Lowerer<'a> {
     /// Errors found while inlining quietly; they depend on the call site (e.g. a uniform
     /// variable assigned under the caller's varying condition) and are reported there.
     quiet_errors: Vec<(String, Span)>,
+    /// Stand-ins for the results of void function calls.
+    void_results: Vec<H>,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {
@@ -264,8 +267,19 @@ impl Lowerer<'_> {
 
     // ----- conversions ----------------------------------------------------------------------
 
+    /// Reports the use of a void call's result as a value.
+    fn check_value(&mut self, h: H) -> Option<H> {
+        if self.void_results.contains(&h) {
+            let span = self.span_of(h);
+            self.error_label("a void function has no value", span, "used as a value here");
+            return None;
+        }
+        Some(h)
+    }
+
     /// Implicit conversion (assignment, arguments).
     fn coerce(&mut self, h: H, to: Ty, span: Span) -> Option<H> {
+        let h = self.check_value(h)?;
         let from = self.ty(h);
         let u = self.uniform(h);
         if from == to {
@@ -310,6 +324,7 @@ impl Lowerer<'_> {
 
     fn condition(&mut self, e: &ast::Expr) -> Option<H> {
         let h = self.expr(e, None)?;
+        let h = self.check_value(h)?;
         match self.ty(h) {
             Ty::Bool => Some(h),
             Ty::Float => Some(self.truth(h, e.span)),
@@ -554,6 +569,7 @@ impl Lowerer<'_> {
         self.locals.truncate(nl);
         self.exprs.truncate(ne);
         self.info.truncate(ne);
+        self.void_results.retain(|h| h.index() < ne);
     }
 
     /// Inlines a call of a user function.
@@ -683,8 +699,13 @@ impl Lowerer<'_> {
         self.emit(Stmt::Scope(body), span);
         match result {
             Some(r) => Some(self.load(r, span)),
-            // A void call has no value; a float 0 stands in (only used as a statement).
-            None => Some(self.const_f(0.0, span)),
+            // A void call has no value; a float 0 stands in, marked so that using it as a
+            // value is an error.
+            None => {
+                let h = self.const_f(0.0, span);
+                self.void_results.push(h);
+                Some(h)
+            }
         }
     }
 
@@ -1175,6 +1196,7 @@ impl Lowerer<'_> {
 
     /// Brings two operands to a common type for arithmetic/selection.
     fn unify(&mut self, a: H, b: H, span: Span) -> Option<(H, H, Ty)> {
+        let (a, b) = (self.check_value(a)?, self.check_value(b)?);
         let (ta, tb) = (self.ty(a), self.ty(b));
         if ta == tb {
             return Some((a, b, ta));
@@ -1205,6 +1227,7 @@ impl Lowerer<'_> {
     }
 
     fn binary(&mut self, op: ast::BinaryOp, a: H, b: H, span: Span) -> Option<H> {
+        let (a, b) = (self.check_value(a)?, self.check_value(b)?);
         use ast::BinaryOp as A;
         use ir::BinaryOp as O;
         let (ta, tb) = (self.ty(a), self.ty(b));
