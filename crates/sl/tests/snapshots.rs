@@ -32,7 +32,9 @@ fn run_dir(sub: &str, prefix: &str) {
         .collect();
     files.sort();
     assert!(!files.is_empty());
-    let include = vec![dir.join("include"), dir.clone()];
+    // Relative include paths (cargo runs tests in the crate root) keep snapshot file names
+    // independent of the checkout location.
+    let include = vec![Path::new(sub).join("include"), PathBuf::from(sub)];
     for f in files {
         let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(&f).unwrap();

@@ -12,8 +12,9 @@
 //! - `illuminance` only in surface shaders, `illuminate`/`solar` only in light shaders.
 //!
 //! Errors poison the expression (`None`) so one mistake does not cascade into many.
-//! User functions are checked once where they are defined (with their own diagnostics) and
-//! inlined quietly at each call. Invariant: when no error was reported, the produced IR passes
+//! Nested functions are checked where they are defined; top-level functions (libraries) at
+//! their first call, so an unused library function that reads `I` does not break a static
+//! shader. Later inlinings are quiet and report call-site-dependent problems at the call. Invariant: when no error was reported, the produced IR passes
 //! [`crate::ir::verify::verify`].
 
 use std::rc::Rc;
@@ -61,6 +62,7 @@ pub fn lower_shader(
         inlining: Vec::new(),
         quiet_errors: Vec::new(),
         void_results: Vec::new(),
+        checked: Vec::new(),
     };
     if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
         l.error(
@@ -72,9 +74,9 @@ pub fn lower_shader(
     for f in functions {
         l.scopes.bind_function(f.clone());
     }
-    for f in functions {
-        l.check_function(f);
-    }
+    // Top-level functions (often from `#include`d libraries) are checked where they are first
+    // called, not where defined: a library function that reads `I` must not break a static
+    // shader that never calls it.
     let params = l.params(&shader.params);
     if shader.kind == ShaderKind::Light {
         // A light's outputs exist even when its source never names them (`solar` sets `L`
@@ -147,6 +149,8 @@ struct Lowerer<'a> {
     quiet_errors: Vec<(String, Span)>,
     /// Stand-ins for the results of void function calls.
     void_results: Vec<H>,
+    /// Functions whose body has been checked with diagnostics on.
+    checked: Vec<*const FunctionDef>,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {
@@ -671,14 +675,26 @@ impl Lowerer<'_> {
             result,
             loops: 0,
         });
-        self.quiet += 1;
+        // The first inlining reports errors where they are in the function body; later ones
+        // are quiet and report call-site-dependent problems at the call.
+        let first = !self.checked.contains(&Rc::as_ptr(f));
+        self.checked.push(Rc::as_ptr(f));
+        let quiet = u32::from(!first);
+        self.quiet += quiet;
+        let before = self.diags.len();
         let body = self.sub_block(|l| {
             for s in &f.body {
                 l.stmt(s);
             }
         });
-        self.quiet -= 1;
-        if self.quiet == 0 && !self.quiet_errors.is_empty() {
+        self.quiet -= quiet;
+        // Errors found inside the body also point at the call that brought them in.
+        for i in before..self.diags.len() {
+            let d = self.diags[i].clone();
+            self.diags[i] =
+                d.with_secondary(self.map, span, format!("in this call of `{}`", f.name.name));
+        }
+        if quiet > 0 && self.quiet == 0 && !self.quiet_errors.is_empty() {
             let (msg, at) = self.quiet_errors.remove(0);
             let more = self.quiet_errors.len();
             self.quiet_errors.clear();
@@ -1011,6 +1027,7 @@ impl Lowerer<'_> {
                 let f = Rc::new((**f).clone());
                 self.scopes.bind_function(f.clone());
                 self.check_function(&f);
+                self.checked.push(Rc::as_ptr(&f));
             }
             StmtKind::Empty => {}
         }
