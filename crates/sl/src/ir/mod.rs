@@ -11,6 +11,7 @@
 //! parent in the arena; every operation is applied to operand types it is defined for; stores
 //! match the local's type; uniform locals never receive varying values.
 
+pub mod analysis;
 pub mod arena;
 pub mod builtin;
 pub mod print;
