@@ -284,3 +284,21 @@ fn displacement_writes_p_and_n_back() {
         assert!(b.n[k].z > 0.0, "{:?}", b.n[k]);
     }
 }
+
+#[test]
+fn matrix_builtins_follow_rsl_row_vector_order() {
+    // A row-major RSL matrix with translation (1, 2, 3) in its last row.
+    let c = compile_text(
+        "surface m() {\n  matrix T = (1,0,0,0, 0,1,0,0, 0,0,1,0, 1,2,3,1);\n  \
+         matrix S = scale(T, point(2, 2, 2));\n  point p = transform(S, point(1, 1, 1));\n  \
+         Ci = color(comp(T, 3, 0), comp(T, 3, 2), determinant(S));\n  Oi = color p;\n}\n",
+    );
+    let mut b = ShadingBatch::new(1);
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    assert_eq!(b.ci[0], Vec3::new(1.0, 3.0, 8.0));
+    // scale(T, s) applies the scale first, then T's translation: (1,1,1)·2 + (1,2,3).
+    assert_eq!(b.oi[0], Vec3::new(3.0, 4.0, 5.0));
+}

@@ -19,8 +19,6 @@
 
 use std::rc::Rc;
 
-use glam::{Mat4, Vec3};
-
 use crate::diag::Diagnostic;
 use crate::ir::builtin::{ParamKind, RetKind, SIGNATURES};
 use crate::ir::{
@@ -1507,9 +1505,9 @@ impl Lowerer<'_> {
             return self.call_user(&f, args, &lowered, span);
         }
         match n {
-            "environment" | "shadow" | "printf" | "random" | "ptlined" | "rotate" | "depth"
-            | "bump" | "textureinfo" | "lightsource" | "attribute" | "option" | "incident"
-            | "opposite" | "surface" | "displacement" | "atmosphere" => {
+            "environment" | "shadow" | "printf" | "random" | "ptlined" | "depth" | "bump"
+            | "textureinfo" | "lightsource" | "attribute" | "option" | "incident" | "opposite"
+            | "surface" | "displacement" | "atmosphere" => {
                 self.error(format!("built-in `{n}` is not supported yet"), name.span);
                 return None;
             }
@@ -1677,6 +1675,7 @@ impl Lowerer<'_> {
             RetKind::P => Ty::Point,
             RetKind::SameAsTriple => first_triple.unwrap_or(Ty::Vector),
             RetKind::Triple => hint.filter(|h| h.is_triple()).unwrap_or(Ty::Point),
+            RetKind::M => Ty::Matrix,
             RetKind::Void => Ty::Float,
         };
         Some(self.call(b, conv, ret, span))
@@ -1844,14 +1843,4 @@ impl Lowerer<'_> {
             span,
         ))
     }
-}
-
-/// A matrix constant from RSL's row-major 16-tuple.
-pub fn matrix_from_rows(v: &[f32; 16]) -> Mat4 {
-    Mat4::from_cols_array(v).transpose()
-}
-
-/// A triple constant.
-pub fn triple(x: f32, y: f32, z: f32) -> Vec3 {
-    Vec3::new(x, y, z)
 }

@@ -724,7 +724,7 @@ impl Run<'_, '_> {
                             for (k, r) in regs.iter().enumerate() {
                                 a[k] = comp(r, i);
                             }
-                            Mat4::from_cols_array(&a).transpose()
+                            Mat4::from_cols_array(&a)
                         })
                         .collect();
                     if uniform {

@@ -110,6 +110,11 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
     let f = |i: usize| a.get(i).map_or(0.0, |x| x.f());
     let v = |i: usize| a.get(i).map_or(Vec3::ZERO, |x| x.v());
     let s = |i: usize| a.get(i).map_or("", |x| as_str(*x));
+    let m = |i: usize| match a.get(i) {
+        Some(Arg::M(m)) => *m,
+        Some(Arg::F(x)) => Mat4::IDENTITY * *x,
+        _ => Mat4::IDENTITY,
+    };
     use Builtin as B;
     Ok(match b {
         B::Sin => Out::F(f(0).sin()),
@@ -174,6 +179,16 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 },
             };
             Out::V(transform_apply(kind, m, x))
+        }
+        B::Determinant => Out::F(m(0).determinant()),
+        B::Translate => Out::M(m(0) * Mat4::from_translation(v(1))),
+        B::Rotate => Out::M(m(0) * Mat4::from_axis_angle(v(2).normalize_or_zero(), f(1))),
+        B::Scale => Out::M(m(0) * Mat4::from_scale(v(1))),
+        B::MatrixComp => {
+            // RSL comp(m, row, column) of the row-major matrix; glam stores it transposed.
+            let (r, c) = (f(1), f(2));
+            let idx = |x: f32| (x.max(0.0) as usize).min(3);
+            Out::F(m(0).col(idx(r))[idx(c)])
         }
         B::CTransformTo => {
             let to = ColorSpace::from_name(s(0)).map_err(|e| e.to_string())?;

@@ -414,7 +414,7 @@ impl Lane<'_, '_> {
                 if fs.len() == 16 {
                     let mut a = [0.0f32; 16];
                     a.copy_from_slice(&fs);
-                    Value::Matrix(Mat4::from_cols_array(&a).transpose())
+                    Value::Matrix(Mat4::from_cols_array(&a))
                 } else {
                     Value::Triple(Vec3::new(fs[0], fs[1], fs[2]))
                 }

@@ -96,6 +96,12 @@ pub enum Builtin {
     CTransformTo,
     /// `ctransform(fromspace, tospace, c)`.
     CTransformFromTo,
+    // Matrices (RSL row-vector order: `translate(m, t)` applies `t` before `m`).
+    Determinant,
+    Translate,
+    Rotate,
+    Scale,
+    MatrixComp,
     // Noise.
     Noise1,
     Noise2,
@@ -179,6 +185,8 @@ pub enum RetKind {
     SameAsTriple,
     /// A triple whose type a cast chooses (point when none).
     Triple,
+    /// matrix
+    M,
     /// No value.
     Void,
 }
@@ -262,6 +270,11 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "ntransform"(M, P) -> SameAsTriple = B::Transform(Tk::Normal, Tf::Matrix);
     "ctransform"(S, C) -> C = B::CTransformTo;
     "ctransform"(S, S, C) -> C = B::CTransformFromTo;
+    "determinant"(M) -> F = B::Determinant;
+    "translate"(M, P) -> M = B::Translate;
+    "rotate"(M, F, P) -> M = B::Rotate;
+    "scale"(M, P) -> M = B::Scale;
+    "comp"(M, F, F) -> F = B::MatrixComp;
     "noise"(F) -> F = B::Noise1;
     "noise"(F, F) -> F = B::Noise2;
     "noise"(P) -> F = B::Noise3;
@@ -321,6 +334,10 @@ impl Builtin {
             B::Refract => 20,
             B::Fresnel | B::FresnelRt => 40,
             B::Transform(..) => 20,
+            B::Determinant => 40,
+            B::Translate | B::Scale => 64,
+            B::Rotate => 90,
+            B::MatrixComp => 1,
             B::CTransformTo | B::CTransformFromTo => 20,
             B::Noise1 | B::Noise2 | B::Noise3 | B::SNoise3 | B::PNoise1 | B::PNoise3 => 50,
             B::Noise1V | B::Noise3V => 150,

@@ -291,7 +291,9 @@ pub enum Expr {
     Splat(Handle<Expr>),
     /// A triple reinterpreted as another triple type (no value change).
     Retag(Handle<Expr>),
-    /// Three floats to a triple, or sixteen to a matrix (row-major as written in RSL).
+    /// Three floats to a triple, or sixteen to a matrix. RSL writes matrices row-major for
+    /// row vectors (`p' = p·M`, translation in the last row); the glam matrix is built from the
+    /// sixteen values as columns, so glam's `M * p` equals RSL's `p·M`.
     Construct(Vec<Handle<Expr>>),
     /// A built-in function.
     Call(Builtin, Vec<Handle<Expr>>),
