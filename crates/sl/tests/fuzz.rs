@@ -1,5 +1,6 @@
 //! Fuzz-style property tests: the preprocessor, lexer, parser and the whole compiler never
-//! panic (or hang) on arbitrary input; they answer with IR or diagnostics.
+//! panic (or hang) on arbitrary input; they answer with IR or diagnostics, and lowering never
+//! produces IR the verifier rejects (no "internal compiler error").
 
 use proptest::prelude::*;
 
@@ -13,7 +14,8 @@ fn compile(text: &str) {
     );
     if let Err(d) = r {
         // Rendering must not panic either.
-        let _ = d.render_to_string();
+        let text = d.render_to_string();
+        assert!(!text.contains("internal compiler error"), "{text}");
     }
 }
 
