@@ -302,3 +302,22 @@ fn matrix_builtins_follow_rsl_row_vector_order() {
     // scale(T, s) applies the scale first, then T's translation: (1,1,1)·2 + (1,2,3).
     assert_eq!(b.oi[0], Vec3::new(3.0, 4.0, 5.0));
 }
+
+#[test]
+fn output_parameters_are_returned_per_lane() {
+    let c = compile_text(
+        "surface o(output varying float ring = 0; output color base = 0) {\n  \
+         ring = s * 2;\n  base = color(1, 0, 0);\n  Ci = base;\n}\n",
+    );
+    let mut b = grid_batch(3);
+    let (_, outs) = BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run_with_outputs(&mut b, &mut host())
+        .unwrap();
+    assert_eq!(outs.len(), 2);
+    assert_eq!(outs[0].0, "ring");
+    for (i, v) in outs[0].1.iter().enumerate() {
+        assert_eq!(*v, Value::Float(b.s[i] * 2.0));
+    }
+    assert_eq!(outs[1].1[2], Value::Triple(Vec3::X));
+}

@@ -136,6 +136,27 @@ impl<'s> BatchInterpreter<'s> {
         batch: &mut ShadingBatch,
         host: &mut dyn ShadingHost,
     ) -> Result<RunStats, RuntimeError> {
+        self.execute(batch, host, None)
+    }
+
+    /// Like [`run`](Self::run), and also returns the shader's `output` parameters: for each,
+    /// its name and one value per lane (for AOVs and tests).
+    pub fn run_with_outputs(
+        &self,
+        batch: &mut ShadingBatch,
+        host: &mut dyn ShadingHost,
+    ) -> Result<(RunStats, Vec<(String, Vec<Value>)>), RuntimeError> {
+        let mut outputs = Vec::new();
+        let stats = self.execute(batch, host, Some(&mut outputs))?;
+        Ok((stats, outputs))
+    }
+
+    fn execute(
+        &self,
+        batch: &mut ShadingBatch,
+        host: &mut dyn ShadingHost,
+        outputs: Option<&mut Vec<(String, Vec<Value>)>>,
+    ) -> Result<RunStats, RuntimeError> {
         batch.check()?;
         let ir = &self.shader.ir;
         let n = batch.len;
@@ -172,6 +193,13 @@ impl<'s> BatchInterpreter<'s> {
             run.vars.push(vec![init; l.array.unwrap_or(1) as usize]);
         }
         if n == 0 {
+            if let Some(out) = outputs {
+                out.extend(
+                    ir.params.iter().filter(|p| p.output).filter_map(|p| {
+                        ir.locals.get(p.local).map(|l| (l.name.clone(), Vec::new()))
+                    }),
+                );
+            }
             return Ok(run.stats);
         }
         for (i, p) in ir.params.iter().enumerate() {
@@ -217,6 +245,17 @@ impl<'s> BatchInterpreter<'s> {
                 for (i, d) in dst.iter_mut().enumerate() {
                     *d = v.at(i);
                 }
+            }
+        }
+        if let Some(out) = outputs {
+            for p in ir.params.iter().filter(|p| p.output) {
+                let (Some(l), Some(reg)) = (
+                    ir.locals.get(p.local),
+                    run.vars.get(p.local.index()).and_then(|v| v.first()),
+                ) else {
+                    continue;
+                };
+                out.push((l.name.clone(), (0..n).map(|i| reg.value(i)).collect()));
             }
         }
         Ok(run.stats)
