@@ -29,6 +29,9 @@ use super::host::ShadingHost;
 use super::lanes::{zip, Lanes, Reg};
 use super::{RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
+/// A shader's `output` parameters after a run: name and one value per lane.
+pub type OutputParams = Vec<(String, Vec<Value>)>;
+
 /// Batched SoA interpreter for one compiled shader and one set of parameter values.
 pub struct BatchInterpreter<'s> {
     shader: &'s CompiledShader,
@@ -145,7 +148,7 @@ impl<'s> BatchInterpreter<'s> {
         &self,
         batch: &mut ShadingBatch,
         host: &mut dyn ShadingHost,
-    ) -> Result<(RunStats, Vec<(String, Vec<Value>)>), RuntimeError> {
+    ) -> Result<(RunStats, OutputParams), RuntimeError> {
         let mut outputs = Vec::new();
         let stats = self.execute(batch, host, Some(&mut outputs))?;
         Ok((stats, outputs))
@@ -155,7 +158,7 @@ impl<'s> BatchInterpreter<'s> {
         &self,
         batch: &mut ShadingBatch,
         host: &mut dyn ShadingHost,
-        outputs: Option<&mut Vec<(String, Vec<Value>)>>,
+        outputs: Option<&mut OutputParams>,
     ) -> Result<RunStats, RuntimeError> {
         batch.check()?;
         let ir = &self.shader.ir;
