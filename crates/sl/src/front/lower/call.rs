@@ -1,0 +1,598 @@
+//! Lowering of calls: user functions (checked at first use, inlined at every call with
+//! output parameters bound to the caller's variables), built-in overload resolution against
+//! [`SIGNATURES`], the static/dynamic phase rules for lighting and shadermaps, and the
+//! special forms (`setxcomp`, `setcomp`, `fresnel`, `spline`, implicit `texture` and
+//! `faceforward` arguments).
+//!
+//! Invariant: a call lowered without error has exactly the built-in's arity with arguments
+//! converted to its parameter kinds.
+
+use std::rc::Rc;
+
+use crate::diag::Diagnostic;
+use crate::ir::builtin::{ParamKind, RetKind, SIGNATURES};
+use crate::ir::{self, Builtin, Global, Handle, Local, LocalOrigin, Stmt, Ty};
+use crate::source::Span;
+use crate::stdlib::SplineBasis;
+
+use super::super::ast::{self, Detail, ExprKind, FunctionDef, ShaderKind};
+use super::super::scope::{global_access, Access};
+use super::{base_ty, names_of, Frame, Lowerer, H};
+
+impl Lowerer<'_> {
+    // ----- functions ------------------------------------------------------------------------
+
+    /// Type-checks a function body once, with fresh parameters, and discards the IR.
+    pub(super) fn check_function(&mut self, f: &Rc<FunctionDef>) {
+        let (nl, ne) = (self.locals.len(), self.exprs.len());
+        self.scopes.push(true);
+        let mut ok = true;
+        for p in &f.params {
+            let Some(ty) = base_ty(p.ty) else {
+                self.error("parameters cannot be void", p.ty_span);
+                ok = false;
+                continue;
+            };
+            let uniform = p.detail == Some(Detail::Uniform);
+            let l = self.new_local(
+                &p.name.name,
+                ty,
+                p.array,
+                uniform,
+                LocalOrigin::Var,
+                p.name.span,
+            );
+            self.scopes.bind(&p.name.name, l);
+        }
+        let ret = base_ty(f.ret);
+        let result =
+            ret.map(|t| self.new_local("result", t, None, false, LocalOrigin::Temp, f.name.span));
+        if ok {
+            self.inlining.push(f.name.name.clone());
+            self.frames.push(Frame {
+                ret,
+                result,
+                loops: 0,
+            });
+            let saved = self.varying_depth;
+            let saved_light = self.light_loop;
+            self.varying_depth = 0;
+            let _ = self.sub_block(|l| {
+                for s in &f.body {
+                    l.stmt(s);
+                }
+            });
+            self.varying_depth = saved;
+            self.light_loop = saved_light;
+            self.frames.pop();
+            self.inlining.pop();
+        }
+        self.scopes.pop();
+        self.locals.truncate(nl);
+        self.exprs.truncate(ne);
+        self.info.truncate(ne);
+        self.void_results.retain(|h| h.index() < ne);
+    }
+
+    /// Inlines a call of a user function.
+    pub(super) fn call_user(
+        &mut self,
+        f: &Rc<FunctionDef>,
+        args: &[ast::Expr],
+        lowered: &[H],
+        span: Span,
+    ) -> Option<H> {
+        if self.inlining.iter().any(|n| n == &f.name.name) {
+            self.error(
+                format!(
+                    "recursive call of `{}` (RSL functions cannot recurse)",
+                    f.name.name
+                ),
+                span,
+            );
+            return None;
+        }
+        // Output arguments are resolved in the caller's scope, before the boundary opens.
+        let targets: Vec<Option<Handle<Local>>> = f
+            .params
+            .iter()
+            .zip(args)
+            .map(|(p, a)| match (&a.kind, p.output) {
+                (ExprKind::Ident(id), true) => self.scopes.lookup(&id.name),
+                _ => None,
+            })
+            .collect();
+        self.scopes.push(true);
+        for (((p, a), &h), &target) in f.params.iter().zip(args).zip(lowered).zip(&targets) {
+            let ty = base_ty(p.ty)?;
+            if p.output {
+                match target.filter(|&t| {
+                    self.local(t)
+                        .is_some_and(|x| x.ty == ty && x.array == p.array)
+                }) {
+                    Some(t) => {
+                        self.check_writable(t, a.span);
+                        self.bind_param(&p.name.name, t);
+                    }
+                    None => {
+                        self.error(
+                            format!(
+                                "output parameter `{}` needs a variable of type {}",
+                                p.name.name,
+                                ty.name()
+                            ),
+                            a.span,
+                        );
+                        self.scopes.pop();
+                        return None;
+                    }
+                }
+            } else {
+                let v = self.coerce(h, ty, a.span)?;
+                // A uniform argument gives a uniform parameter only where the call itself is
+                // not under varying control flow (the parameter is stored at the call).
+                let uniform = self.varying_depth == 0
+                    && (p.detail == Some(Detail::Uniform)
+                        || (p.detail.is_none() && self.uniform(v)));
+                if p.detail == Some(Detail::Uniform) && !uniform {
+                    self.error(
+                        format!(
+                            "uniform parameter `{}` of `{}` called under a varying condition",
+                            p.name.name, f.name.name
+                        ),
+                        a.span,
+                    );
+                }
+                let l = self.new_local(
+                    &p.name.name,
+                    ty,
+                    None,
+                    uniform,
+                    LocalOrigin::Var,
+                    p.name.span,
+                );
+                self.emit(
+                    Stmt::Store {
+                        local: l,
+                        index: None,
+                        value: v,
+                    },
+                    a.span,
+                );
+                self.bind_param(&p.name.name, l);
+            }
+        }
+        let ret = base_ty(f.ret);
+        let result = ret.map(|t| {
+            let name = format!("{}_result", f.name.name);
+            self.new_local(&name, t, None, false, LocalOrigin::Temp, span)
+        });
+        self.inlining.push(f.name.name.clone());
+        self.frames.push(Frame {
+            ret,
+            result,
+            loops: 0,
+        });
+        // The first inlining reports errors where they are in the function body; later ones
+        // are quiet and report call-site-dependent problems at the call.
+        let first = !self.checked.contains(&Rc::as_ptr(f));
+        self.checked.push(Rc::as_ptr(f));
+        let quiet = u32::from(!first);
+        self.quiet += quiet;
+        let before = self.diags.len();
+        let body = self.sub_block(|l| {
+            for s in &f.body {
+                l.stmt(s);
+            }
+        });
+        self.quiet -= quiet;
+        // Errors found inside the body also point at the call that brought them in.
+        for i in before..self.diags.len() {
+            let d = self.diags[i].clone();
+            self.diags[i] =
+                d.with_secondary(self.map, span, format!("in this call of `{}`", f.name.name));
+        }
+        if quiet > 0 && self.quiet == 0 && !self.quiet_errors.is_empty() {
+            let (msg, at) = self.quiet_errors.remove(0);
+            let more = self.quiet_errors.len();
+            self.quiet_errors.clear();
+            let mut d = Diagnostic::error_at(
+                format!("in this call of `{}`: {msg}", f.name.name),
+                self.map,
+                span,
+            )
+            .with_secondary(self.map, at, "inside the function");
+            if more > 0 {
+                d = d.with_note(format!("{more} more error(s) in this call"));
+            }
+            self.diags.push(d);
+        }
+        self.frames.pop();
+        self.inlining.pop();
+        self.scopes.pop();
+        self.emit(Stmt::Scope(body), span);
+        match result {
+            Some(r) => Some(self.load(r, span)),
+            // A void call has no value; a float 0 stands in, marked so that using it as a
+            // value is an error.
+            None => {
+                let h = self.const_f(0.0, span);
+                self.void_results.push(h);
+                Some(h)
+            }
+        }
+    }
+
+    pub(super) fn call_expr(
+        &mut self,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        hint: Option<Ty>,
+        span: Span,
+    ) -> Option<H> {
+        let n = name.name.as_str();
+        // User functions shadow built-ins.
+        let user = self.scopes.functions(n);
+        if !user.is_empty() {
+            let lowered = self.lower_args(args)?;
+            let tys: Vec<Ty> = lowered.iter().map(|&h| self.ty(h)).collect();
+            let pick = user.iter().find(|f| {
+                f.params.len() == args.len()
+                    && f.params.iter().zip(&tys).all(|(p, &t)| {
+                        base_ty(p.ty).is_some_and(|pt| {
+                            pt == t
+                                || (t == Ty::Float && (pt.is_triple() || pt == Ty::Matrix))
+                                || (pt.is_pointlike() && t.is_pointlike())
+                        })
+                    })
+            });
+            let Some(f) = pick.cloned() else {
+                self.error_label(
+                    format!("no overload of `{n}` takes ({})", names_of(&tys)),
+                    span,
+                    "in this call",
+                );
+                return None;
+            };
+            return self.call_user(&f, args, &lowered, span);
+        }
+        match n {
+            "environment" | "shadow" | "printf" | "random" | "ptlined" | "depth" | "bump"
+            | "textureinfo" | "lightsource" | "attribute" | "option" | "incident" | "opposite"
+            | "surface" | "displacement" | "atmosphere" => {
+                self.error(format!("built-in `{n}` is not supported yet"), name.span);
+                return None;
+            }
+            _ => {}
+        }
+        match n {
+            "setxcomp" | "setycomp" | "setzcomp" => return self.setcomp_named(n, args, span),
+            "setcomp" => return self.setcomp(args, span),
+            "fresnel" => return self.fresnel(args, span),
+            "spline" => return self.spline(args, hint, span),
+            _ => {}
+        }
+        let mut lowered = self.lower_args(args)?;
+        // Implicit arguments.
+        if n == "texture" && lowered.len() == 1 {
+            let s = self.global(Global::S, span)?;
+            let t = self.global(Global::T, span)?;
+            lowered.push(self.load(s, span));
+            lowered.push(self.load(t, span));
+        }
+        if n == "faceforward" && lowered.len() == 2 {
+            let ng = if global_access(self.kind, Global::Ng) == Access::None {
+                // No geometric normal (static phase): the shading normal stands in.
+                self.global(Global::N, span)?
+            } else {
+                self.global(Global::Ng, span)?
+            };
+            lowered.push(self.load(ng, span));
+        }
+        self.builtin_call(name, lowered, hint, span)
+    }
+
+    pub(super) fn builtin_call(
+        &mut self,
+        name: &ast::Ident,
+        args: Vec<H>,
+        hint: Option<Ty>,
+        span: Span,
+    ) -> Option<H> {
+        let n = name.name.as_str();
+        let tys: Vec<Ty> = args.iter().map(|&h| self.ty(h)).collect();
+        let mut best: Option<(u32, &'static ir::builtin::Signature)> = None;
+        let mut known = false;
+        for sig in SIGNATURES.iter().filter(|s| s.name == n) {
+            known = true;
+            if sig.params.len() != tys.len() {
+                continue;
+            }
+            let mut score = 0;
+            let mut ok = true;
+            for (&k, &t) in sig.params.iter().zip(&tys) {
+                let s = match (k, t) {
+                    (ParamKind::F, Ty::Float)
+                    | (ParamKind::S, Ty::String)
+                    | (ParamKind::M, Ty::Matrix)
+                    | (ParamKind::C, Ty::Color) => 0,
+                    (ParamKind::P, t) if t.is_pointlike() => 0,
+                    (ParamKind::T, t) if t.is_triple() => 0,
+                    (ParamKind::C | ParamKind::P | ParamKind::T | ParamKind::M, Ty::Float) => 2,
+                    _ => {
+                        ok = false;
+                        0
+                    }
+                };
+                score += s;
+            }
+            if !ok {
+                continue;
+            }
+            match (sig.ret, hint) {
+                (RetKind::Triple, Some(h)) if h.is_triple() => {}
+                (RetKind::Triple, _) => score += 20,
+                (RetKind::F, Some(h))
+                    if h.is_triple()
+                        && matches!(
+                            sig.builtin,
+                            Builtin::Noise1
+                                | Builtin::Noise3
+                                | Builtin::CellNoise3
+                                | Builtin::Shadermap
+                                | Builtin::Texture
+                        ) =>
+                {
+                    score += 10
+                }
+                _ => {}
+            }
+            if best.map_or(true, |(b, _)| score < b) {
+                best = Some((score, sig));
+            }
+        }
+        let Some((_, sig)) = best else {
+            if known {
+                self.error_label(
+                    format!("no overload of built-in `{n}` takes ({})", names_of(&tys)),
+                    span,
+                    "in this call",
+                );
+            } else {
+                self.error_label(
+                    format!("undefined function `{n}`"),
+                    name.span,
+                    "no function or built-in of this name",
+                );
+            }
+            return None;
+        };
+        let b = sig.builtin;
+        if self.kind == ShaderKind::ShadermapShader && (b.is_lighting() || b.is_shadermap_lookup())
+        {
+            self.error_label(
+                format!("`{n}` is not available in a shadermap_shader"),
+                name.span,
+                "lighting and shadermap lookups belong to the dynamic phase",
+            );
+            return None;
+        }
+        if b.is_shadermap_store() && self.kind != ShaderKind::ShadermapShader {
+            self.error(
+                format!("`{n}` is only allowed in a shadermap_shader"),
+                name.span,
+            );
+            return None;
+        }
+        if b.is_lighting() && self.kind != ShaderKind::Surface {
+            self.error(
+                format!("`{n}` is only available in surface shaders"),
+                name.span,
+            );
+            return None;
+        }
+        // Convert arguments to the parameter kinds.
+        let first_triple = tys.iter().copied().find(|t| t.is_triple());
+        let mut conv = Vec::with_capacity(args.len());
+        for (&k, &h) in sig.params.iter().zip(&args) {
+            let t = self.ty(h);
+            let target = match k {
+                ParamKind::F => Ty::Float,
+                ParamKind::S => Ty::String,
+                ParamKind::M => Ty::Matrix,
+                ParamKind::C => Ty::Color,
+                ParamKind::P => {
+                    if t.is_pointlike() {
+                        t
+                    } else {
+                        first_triple
+                            .filter(|x| x.is_pointlike())
+                            .unwrap_or(Ty::Vector)
+                    }
+                }
+                ParamKind::T => {
+                    if t.is_triple() {
+                        t
+                    } else {
+                        first_triple.unwrap_or(Ty::Color)
+                    }
+                }
+            };
+            conv.push(self.coerce(h, target, self.span_of(h))?);
+        }
+        let ret = match sig.ret {
+            RetKind::F => Ty::Float,
+            RetKind::C => Ty::Color,
+            RetKind::V => Ty::Vector,
+            RetKind::P => Ty::Point,
+            RetKind::SameAsTriple => first_triple.unwrap_or(Ty::Vector),
+            RetKind::Triple => hint.filter(|h| h.is_triple()).unwrap_or(Ty::Point),
+            RetKind::M => Ty::Matrix,
+            RetKind::Void => Ty::Float,
+        };
+        Some(self.call(b, conv, ret, span))
+    }
+
+    pub(super) fn target_local(&mut self, e: &ast::Expr, what: &str) -> Option<Handle<Local>> {
+        let ExprKind::Ident(id) = &e.kind else {
+            self.error(format!("{what} must be a variable"), e.span);
+            return None;
+        };
+        let l = self.resolve(id)?;
+        if !self.check_writable(l, e.span) {
+            return None;
+        }
+        Some(l)
+    }
+
+    pub(super) fn setcomp_named(&mut self, n: &str, args: &[ast::Expr], span: Span) -> Option<H> {
+        if args.len() != 2 {
+            self.error(format!("`{n}` takes (variable, float)"), span);
+            return None;
+        }
+        let l = self.target_local(&args[0], "the first argument")?;
+        let ty = self.local(l).map(|x| x.ty)?;
+        if !ty.is_triple() {
+            self.error(
+                format!("`{n}` needs a point, vector, normal or colour"),
+                args[0].span,
+            );
+            return None;
+        }
+        let x = self
+            .expr(&args[1], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, args[1].span))?;
+        let which = match n {
+            "setxcomp" => 0.0,
+            "setycomp" => 1.0,
+            _ => 2.0,
+        };
+        let cur = self.load(l, span);
+        let i = self.const_f(which, span);
+        let v = self.call(Builtin::SetComp, vec![cur, i, x], ty, span);
+        self.store(l, None, v, span);
+        Some(self.const_f(0.0, span))
+    }
+
+    pub(super) fn setcomp(&mut self, args: &[ast::Expr], span: Span) -> Option<H> {
+        if args.len() != 3 {
+            self.error("`setcomp` takes (variable, index, float)", span);
+            return None;
+        }
+        let l = self.target_local(&args[0], "the first argument")?;
+        let ty = self.local(l).map(|x| x.ty)?;
+        if !ty.is_triple() {
+            self.error("`setcomp` needs a triple variable", args[0].span);
+            return None;
+        }
+        let i = self
+            .expr(&args[1], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, args[1].span))?;
+        let x = self
+            .expr(&args[2], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, args[2].span))?;
+        let cur = self.load(l, span);
+        let v = self.call(Builtin::SetComp, vec![cur, i, x], ty, span);
+        self.store(l, None, v, span);
+        Some(self.const_f(0.0, span))
+    }
+
+    pub(super) fn fresnel(&mut self, args: &[ast::Expr], span: Span) -> Option<H> {
+        if args.len() != 5 && args.len() != 7 {
+            self.error("`fresnel` takes (I, N, eta, Kr, Kt [, R, T])", span);
+            return None;
+        }
+        let i = self
+            .expr(&args[0], Some(Ty::Vector))
+            .and_then(|h| self.coerce(h, Ty::Vector, args[0].span));
+        let nn = self
+            .expr(&args[1], Some(Ty::Normal))
+            .and_then(|h| self.coerce(h, Ty::Vector, args[1].span));
+        let eta = self
+            .expr(&args[2], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, args[2].span));
+        let mut outs = Vec::new();
+        for (k, a) in args[3..].iter().enumerate() {
+            let l = self.target_local(a, "a fresnel output")?;
+            let want_float = k < 2;
+            let ty = self.local(l).map(|x| x.ty)?;
+            if (want_float && ty != Ty::Float) || (!want_float && !ty.is_pointlike()) {
+                self.error(
+                    format!(
+                        "fresnel output must be a {}",
+                        if want_float { "float" } else { "vector" }
+                    ),
+                    a.span,
+                );
+                return None;
+            }
+            if self.local(l).is_some_and(|x| x.uniform) {
+                self.error("fresnel outputs are varying", a.span);
+                return None;
+            }
+            outs.push(l);
+        }
+        let b = if args.len() == 7 {
+            Builtin::FresnelRt
+        } else {
+            Builtin::Fresnel
+        };
+        self.emit(
+            Stmt::CallOut {
+                builtin: b,
+                args: vec![i?, nn?, eta?],
+                outputs: outs,
+            },
+            span,
+        );
+        Some(self.const_f(0.0, span))
+    }
+
+    pub(super) fn spline(&mut self, args: &[ast::Expr], hint: Option<Ty>, span: Span) -> Option<H> {
+        let (basis, rest) = match args.first().map(|a| &a.kind) {
+            Some(ExprKind::Str(s)) => match SplineBasis::from_name(s) {
+                Ok(b) => (b, &args[1..]),
+                Err(e) => {
+                    self.error(e.to_string(), args[0].span);
+                    return None;
+                }
+            },
+            _ => (SplineBasis::CatmullRom, args),
+        };
+        if rest.is_empty() {
+            self.error("`spline` takes ([basis,] x, k1, k2, k3, k4, …)", span);
+            return None;
+        }
+        let knots = rest.len() - 1;
+        if let Err(e) = basis.spans(knots) {
+            self.error(e.to_string(), span);
+            return None;
+        }
+        let x = self
+            .expr(&rest[0], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, rest[0].span));
+        let ks = self.lower_args(&rest[1..]);
+        let (x, ks) = (x?, ks?);
+        let triple = ks
+            .iter()
+            .map(|&h| self.ty(h))
+            .find(|t| t.is_triple())
+            .or(hint.filter(|h| h.is_triple()));
+        let kty = triple.unwrap_or(Ty::Float);
+        let mut all = vec![x];
+        for (&k, a) in ks.iter().zip(&rest[1..]) {
+            all.push(self.coerce(k, kty, a.span)?);
+        }
+        let knots = u16::try_from(knots).unwrap_or(u16::MAX);
+        Some(self.call(
+            Builtin::Spline {
+                basis,
+                knots,
+                triple: triple.is_some(),
+            },
+            all,
+            kty,
+            span,
+        ))
+    }
+}
