@@ -321,3 +321,34 @@ fn output_parameters_are_returned_per_lane() {
     }
     assert_eq!(outs[1].1[2], Value::Triple(Vec3::X));
 }
+
+#[test]
+fn spline_over_an_array_of_knots() {
+    let c = compile_text(
+        "surface sp() {\n  float k[5] = {0, 0, 1, 0, 0};\n  color ck[4] = {0, 0, 1, 1};\n  \
+         Ci = color(spline(0.3, k), spline(\"linear\", 0.5, k), 0) + spline(0.5, ck) * 0;\n  \
+         Oi = spline(0.5, ck);\n}\n",
+    );
+    let mut b = ShadingBatch::new(1);
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    assert!((b.ci[0].x - 0.696).abs() < 1e-5);
+    // Linear basis over 5 knots: 2 spans, x = 0.5 is knot 3 (= 1).
+    assert!((b.ci[0].y - 1.0).abs() < 1e-6);
+    assert!((b.oi[0] - Vec3::splat(0.5)).abs().max_element() < 1e-6);
+    let err = sl::compile(
+        sl::Input::Source {
+            name: "e.sl",
+            text: "surface e() { float k[3] = {0, 1, 2}; Ci = spline(0.5, k); }",
+        },
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        err.render_to_string().contains("at least 4 knots"),
+        "{}",
+        err.render_to_string()
+    );
+}

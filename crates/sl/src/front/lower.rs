@@ -12,7 +12,7 @@
 //! - `illuminance` only in surface shaders, `illuminate`/`solar` only in light shaders.
 //!
 //! This file holds the driver, conversions, declarations, name resolution and statements;
-//! [`expr`] lowers expressions and [`call`] calls (user-function inlining, built-ins).
+//! `lower/expr.rs` lowers expressions and `lower/call.rs` calls (user-function inlining, built-ins).
 //!
 //! Errors poison the expression (`None`) so one mistake does not cascade into many.
 //! Nested functions are checked where they are defined; top-level functions (libraries) at

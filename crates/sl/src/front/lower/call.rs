@@ -11,7 +11,7 @@ use std::rc::Rc;
 
 use crate::diag::Diagnostic;
 use crate::ir::builtin::{ParamKind, RetKind, SIGNATURES};
-use crate::ir::{self, Builtin, Global, Handle, Local, LocalOrigin, Stmt, Ty};
+use crate::ir::{self, Builtin, Expr, Global, Handle, Local, LocalOrigin, Stmt, Ty};
 use crate::source::Span;
 use crate::stdlib::SplineBasis;
 
@@ -563,15 +563,41 @@ impl Lowerer<'_> {
             self.error("`spline` takes ([basis,] x, k1, k2, k3, k4, …)", span);
             return None;
         }
-        let knots = rest.len() - 1;
+        let x = self
+            .expr(&rest[0], Some(Ty::Float))
+            .and_then(|h| self.coerce(h, Ty::Float, rest[0].span));
+        // `spline(x, knots)` with an array of knots reads every element.
+        let array = match &rest[1..] {
+            [ast::Expr {
+                kind: ExprKind::Ident(id),
+                span: at,
+            }] => self
+                .scopes
+                .lookup(&id.name)
+                .and_then(|l| self.local(l).map(|x| (l, x.ty, x.array, x.uniform)))
+                .and_then(|(l, ty, len, u)| len.map(|n| (l, ty, n, u, *at))),
+            _ => None,
+        };
+        let (ks, spans): (Option<Vec<H>>, Vec<Span>) = match array {
+            Some((l, ty, n, u, at)) => {
+                let hs = (0..n)
+                    .map(|i| {
+                        let idx = self.const_f(i as f32, at);
+                        self.push_expr(Expr::LoadIndex(l, idx), ty, u, at)
+                    })
+                    .collect();
+                (Some(hs), vec![at; n as usize])
+            }
+            None => (
+                self.lower_args(&rest[1..]),
+                rest[1..].iter().map(|a| a.span).collect(),
+            ),
+        };
+        let knots = spans.len();
         if let Err(e) = basis.spans(knots) {
             self.error(e.to_string(), span);
             return None;
         }
-        let x = self
-            .expr(&rest[0], Some(Ty::Float))
-            .and_then(|h| self.coerce(h, Ty::Float, rest[0].span));
-        let ks = self.lower_args(&rest[1..]);
         let (x, ks) = (x?, ks?);
         let triple = ks
             .iter()
@@ -580,8 +606,8 @@ impl Lowerer<'_> {
             .or(hint.filter(|h| h.is_triple()));
         let kty = triple.unwrap_or(Ty::Float);
         let mut all = vec![x];
-        for (&k, a) in ks.iter().zip(&rest[1..]) {
-            all.push(self.coerce(k, kty, a.span)?);
+        for (&k, &at) in ks.iter().zip(&spans) {
+            all.push(self.coerce(k, kty, at)?);
         }
         let knots = u16::try_from(knots).unwrap_or(u16::MAX);
         Some(self.call(
