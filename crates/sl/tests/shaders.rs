@@ -46,3 +46,31 @@ fn printed_rings_is_rejected_at_nf() {
     // Every use of Nf is reported, not just the first.
     assert_eq!(d.error_count(), 3, "{}", d.render_to_string());
 }
+
+#[test]
+fn printf_and_texture_options_compile_with_warnings() {
+    let src = "surface w(string tex = \"wood.tx\") {\n  printf(\"s = %f\\n\", s);\n  \
+               Ci = color texture(tex, \"blur\", 0.1) + texture(tex, s, t, \"width\", 2);\n}\n";
+    let c = sl::compile(
+        sl::Input::Source {
+            name: "w.sl",
+            text: src,
+        },
+        &[],
+    )
+    .unwrap_or_else(|d| panic!("{}", d.render_to_string()));
+    let w = c.warnings.render_to_string();
+    assert!(w.contains("printf is ignored"), "{w}");
+    assert_eq!(c.warnings.list().len(), 3, "{w}");
+    assert!(!c.warnings.has_errors());
+    // printf has no value.
+    let bad = "surface b() { float x = printf(\"x\"); }";
+    assert!(sl::compile(
+        sl::Input::Source {
+            name: "b.sl",
+            text: bad
+        },
+        &[]
+    )
+    .is_err());
+}

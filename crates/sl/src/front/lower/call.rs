@@ -257,9 +257,9 @@ impl Lowerer<'_> {
             return self.call_user(&f, args, &lowered, span);
         }
         match n {
-            "environment" | "shadow" | "printf" | "random" | "ptlined" | "depth" | "bump"
-            | "textureinfo" | "lightsource" | "attribute" | "option" | "incident" | "opposite"
-            | "surface" | "displacement" | "atmosphere" => {
+            "environment" | "shadow" | "random" | "ptlined" | "depth" | "bump" | "textureinfo"
+            | "lightsource" | "attribute" | "option" | "incident" | "opposite" | "surface"
+            | "displacement" | "atmosphere" => {
                 self.error(format!("built-in `{n}` is not supported yet"), name.span);
                 return None;
             }
@@ -270,8 +270,56 @@ impl Lowerer<'_> {
             "setcomp" => return self.setcomp(args, span),
             "fresnel" => return self.fresnel(args, span),
             "spline" => return self.spline(args, hint, span),
+            "printf" => {
+                // Arguments are still checked; the output is not produced.
+                self.lower_args(args)?;
+                if self.quiet == 0 {
+                    self.diags.push(
+                        Diagnostic::error_at(
+                            "printf is ignored by this implementation",
+                            self.map,
+                            span,
+                        )
+                        .warning(),
+                    );
+                }
+                let h = self.const_f(0.0, span);
+                self.void_results.push(h);
+                return Some(h);
+            }
             _ => {}
         }
+        // Optional `"name", value` parameter pairs of texture lookups ("blur", "width", …) are
+        // accepted and ignored, with a warning: filtering is the host's business.
+        let args = if n == "texture" && args.len() > 1 {
+            let fixed = if matches!(args.get(1).map(|a| &a.kind), Some(ExprKind::Str(_))) {
+                1
+            } else {
+                3
+            };
+            if args.len() > fixed
+                && (args.len() - fixed) % 2 == 0
+                && args[fixed..]
+                    .chunks(2)
+                    .all(|p| matches!(p[0].kind, ExprKind::Str(_)))
+            {
+                if self.quiet == 0 {
+                    self.diags.push(
+                        Diagnostic::error_at(
+                            "texture options are ignored",
+                            self.map,
+                            args[fixed].span,
+                        )
+                        .warning(),
+                    );
+                }
+                &args[..fixed]
+            } else {
+                args
+            }
+        } else {
+            args
+        };
         let mut lowered = self.lower_args(args)?;
         // Implicit arguments.
         if n == "texture" && lowered.len() == 1 {
