@@ -352,3 +352,21 @@ fn spline_over_an_array_of_knots() {
         err.render_to_string()
     );
 }
+
+#[test]
+fn matrix_space_constructor_uses_the_host_space() {
+    let c = compile_text(
+        "surface ms() {\n  matrix m = matrix \"shader\" 1;\n  Ci = color transform(m, point(1, 2, 3));\n}\n",
+    );
+    let mut h = host();
+    h.spaces.insert(
+        "shader".into(),
+        sl::glam::Mat4::from_translation(Vec3::new(10.0, 0.0, 0.0)),
+    );
+    let mut b = ShadingBatch::new(1);
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b, &mut h)
+        .unwrap();
+    assert_eq!(b.ci[0], Vec3::new(11.0, 2.0, 3.0));
+}

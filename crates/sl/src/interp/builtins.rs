@@ -190,6 +190,11 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             let idx = |x: f32| (x.max(0.0) as usize).min(3);
             Out::F(m(0).col(idx(r))[idx(c)])
         }
+        B::MatrixInSpace => {
+            // RSL: p·M in `space`, then to current; glam column form: S · M.
+            let to_current = ctx.host.space_transform(s(0), "current").map_err(|e| e.0)?;
+            Out::M(to_current * m(1))
+        }
         B::CTransformTo => {
             let to = ColorSpace::from_name(s(0)).map_err(|e| e.to_string())?;
             Out::V(sl::ctransform(ColorSpace::Rgb, to, v(1)))

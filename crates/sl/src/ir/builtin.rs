@@ -102,6 +102,8 @@ pub enum Builtin {
     Rotate,
     Scale,
     MatrixComp,
+    /// `matrix "space" m`: `m` given in `space`, expressed in "current".
+    MatrixInSpace,
     // Noise.
     Noise1,
     Noise2,
@@ -338,6 +340,7 @@ impl Builtin {
             B::Translate | B::Scale => 64,
             B::Rotate => 90,
             B::MatrixComp => 1,
+            B::MatrixInSpace => 64,
             B::CTransformTo | B::CTransformFromTo => 20,
             B::Noise1 | B::Noise2 | B::Noise3 | B::SNoise3 | B::PNoise1 | B::PNoise3 => 50,
             B::Noise1V | B::Noise3V => 150,

@@ -92,6 +92,8 @@ pub fn builtin_arity(b: Builtin) -> Option<usize> {
     match b {
         Builtin::Spline { knots, .. } => Some(usize::from(knots) + 1),
         Builtin::Fresnel | Builtin::FresnelRt => Some(3),
+        // Only reached through `matrix "space" (…)` casts, so not in the table.
+        Builtin::MatrixInSpace => Some(2),
         _ => SIGNATURES
             .iter()
             .find(|s| s.builtin == b)

@@ -367,6 +367,8 @@ impl Lowerer<'_> {
             }
             let rgb = self.const_s("rgb", span);
             Some(self.call(Builtin::CTransformFromTo, vec![s, rgb, h], Ty::Color, span))
+        } else if ty == Ty::Matrix {
+            Some(self.call(Builtin::MatrixInSpace, vec![s, h], Ty::Matrix, span))
         } else {
             self.error(format!("a space name cannot qualify a {}", ty.name()), span);
             None
