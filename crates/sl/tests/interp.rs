@@ -370,3 +370,11 @@ fn matrix_space_constructor_uses_the_host_space() {
         .unwrap();
     assert_eq!(b.ci[0], Vec3::new(11.0, 2.0, 3.0));
 }
+
+#[test]
+fn compiled_shaders_and_interpreters_can_be_shared_across_threads() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<sl::CompiledShader>();
+    assert_send_sync::<BatchInterpreter<'static>>();
+    assert_send_sync::<sl::Diagnostics>();
+}

@@ -799,6 +799,9 @@ impl Run<'_, '_> {
         if b.is_grid_op() {
             return Ok(self.grid_op(b, regs));
         }
+        if let Some(r) = self.uniform_space_transform(b, regs, span)? {
+            return Ok(r);
+        }
         let n = self.n;
         let once =
             regs.iter().all(Reg::is_uniform) && !b.is_always_varying() && !b.is_shadermap_store();
@@ -873,6 +876,47 @@ impl Run<'_, '_> {
 }
 
 impl Run<'_, '_> {
+    /// `transform("space", x)` / `transform("from", "to", x)` on varying `x`: the matrix is
+    /// the same for every lane, so the host is asked once per batch instead of once per lane.
+    fn uniform_space_transform(
+        &mut self,
+        b: Builtin,
+        regs: &[Reg],
+        span: Span,
+    ) -> Result<Option<Reg>, RuntimeError> {
+        use crate::ir::builtin::TransformForm;
+        let Builtin::Transform(kind, form) = b else {
+            return Ok(None);
+        };
+        let (from, to, x) = match (form, regs) {
+            (TransformForm::To, [Reg::S(to), Reg::V(x @ Lanes::V(_))]) => ("current", to.as_str(), x),
+            (TransformForm::FromTo, [Reg::S(from), Reg::S(to), Reg::V(x @ Lanes::V(_))]) => {
+                (from.as_str(), to.as_str(), x)
+            }
+            _ => return Ok(None),
+        };
+        let active = self.active() as u64;
+        if active == 0 {
+            return Ok(Some(Reg::V(x.clone())));
+        }
+        let m = self.host.space_transform(from, to).map_err(|e| RuntimeError::Host {
+            shader: self.shader.ir.name.clone(),
+            location: self.shader.describe(span),
+            message: e.0,
+        })?;
+        self.stats.flops += b.flops() * active;
+        let out = (0..self.n)
+            .map(|i| {
+                if self.mask[i] {
+                    super::builtins::transform_apply(kind, m, x.at(i))
+                } else {
+                    Vec3::ZERO
+                }
+            })
+            .collect();
+        Ok(Some(Reg::V(Lanes::V(out))))
+    }
+
     /// The lane next to `lane` along `axis` (0 = u, 1 = v): forward, or backward at the edge.
     fn neighbour(&self, lane: usize, axis: usize) -> Option<usize> {
         let (nu, nv) = self.grid?;

@@ -96,7 +96,8 @@ fn set_index(mut v: Vec3, i: usize, x: f32) -> Vec3 {
     v
 }
 
-fn transform_apply(kind: TransformKind, m: Mat4, x: Vec3) -> Vec3 {
+/// Applies a point/vector/normal transform.
+pub(crate) fn transform_apply(kind: TransformKind, m: Mat4, x: Vec3) -> Vec3 {
     match kind {
         TransformKind::Point => m.transform_point3(x),
         TransformKind::Vector => m.transform_vector3(x),
