@@ -889,7 +889,9 @@ impl Run<'_, '_> {
             return Ok(None);
         };
         let (from, to, x) = match (form, regs) {
-            (TransformForm::To, [Reg::S(to), Reg::V(x @ Lanes::V(_))]) => ("current", to.as_str(), x),
+            (TransformForm::To, [Reg::S(to), Reg::V(x @ Lanes::V(_))]) => {
+                ("current", to.as_str(), x)
+            }
             (TransformForm::FromTo, [Reg::S(from), Reg::S(to), Reg::V(x @ Lanes::V(_))]) => {
                 (from.as_str(), to.as_str(), x)
             }
@@ -899,11 +901,14 @@ impl Run<'_, '_> {
         if active == 0 {
             return Ok(Some(Reg::V(x.clone())));
         }
-        let m = self.host.space_transform(from, to).map_err(|e| RuntimeError::Host {
-            shader: self.shader.ir.name.clone(),
-            location: self.shader.describe(span),
-            message: e.0,
-        })?;
+        let m = self
+            .host
+            .space_transform(from, to)
+            .map_err(|e| RuntimeError::Host {
+                shader: self.shader.ir.name.clone(),
+                location: self.shader.describe(span),
+                message: e.0,
+            })?;
         self.stats.flops += b.flops() * active;
         let out = (0..self.n)
             .map(|i| {
