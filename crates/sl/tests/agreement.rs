@@ -49,6 +49,10 @@ fn stmts(depth: u32, in_loop: bool) -> BoxedStrategy<String> {
         expr().prop_map(|e| format!("a = {e};")),
         expr().prop_map(|e| format!("b += {e};")),
         expr().prop_map(|e| format!("arr[mod(i, 3)] = {e};")),
+        expr().prop_map(|e| format!("bump2(b, {e});")),
+        expr().prop_map(|e| format!("c1 += color noise(P * ({e}));")),
+        expr().prop_map(|e| format!("setcomp(c1, 1, {e});")),
+        expr().prop_map(|e| format!("c1 = mix(c1, color(a, b, s), clampit({e}));")),
     ]
     .boxed();
     let stmt = if depth == 0 {
@@ -81,9 +85,10 @@ fn stmts(depth: u32, in_loop: bool) -> BoxedStrategy<String> {
 fn shader(body: String) -> String {
     format!(
         "float clampit(float x) {{\n  if (x > 2) return 2;\n  if (x < -2) return -2;\n  return x;\n}}\n\
-         surface gen(float k = 0.5) {{\n  float a = 0, b = 1, i = 0, j = 0, k = 0;\n  float arr[3] = {{0, 1, 2}};\n\
+         void bump2(output float q; float amt) {{\n  if (amt > 0.5) {{ q += amt; return; }}\n  q -= 1;\n}}\n\
+         surface gen(float k = 0.5) {{\n  float a = 0, b = 1, i = 0, j = 0, k = 0;\n  color c1 = 0;\n  float arr[3] = {{0, 1, 2}};\n\
          {body}\n  color c = 0;\n  illuminance (P, N, 1.2) {{ if (a > 0) c += Cl * (N . normalize(L)); }}\n\
-         Ci = color(a, b, i) + c * k;\n  Oi = arr[1];\n}}\n"
+         Ci = color(a, b, i) + c * k + c1;\n  Oi = arr[1];\n}}\n"
     )
 }
 

@@ -378,3 +378,37 @@ fn compiled_shaders_and_interpreters_can_be_shared_across_threads() {
     assert_send_sync::<BatchInterpreter<'static>>();
     assert_send_sync::<sl::Diagnostics>();
 }
+
+#[test]
+fn static_phase_results_do_not_depend_on_batching() {
+    // DESIGN §3: a tile's content is a pure function of shader, parameters and texel; it
+    // must not change with how the renderer splits texels into batches.
+    let stat = compile_text(
+        "shadermap_shader st(string map = \"m\") {\n  float n = fbm(P * 3, du * 3, 6, 2, 0.5);\n  \
+         float w = filterwidth(u * 8);\n  if (n > 0) { Ci = color(n, w, 0); } else { Ci = color(0, w, -n); }\n  \
+         shadermap_store(map, 0, Ci);\n}\n",
+    );
+    let interp = BatchInterpreter::new(&stat, &[]).unwrap();
+    let whole = {
+        let mut b = ShadingBatch::grid(8, 8);
+        for k in 0..b.len {
+            b.p[k] = Vec3::new(b.u[k], b.v[k], 0.25);
+        }
+        interp.run(&mut b, &mut host()).unwrap();
+        b.ci
+    };
+    // The same texels as four 8 × 2 row strips.
+    for strip in 0..4 {
+        let mut b = ShadingBatch::grid(8, 2);
+        for k in 0..b.len {
+            let row = strip * 2 + k / 8;
+            b.v[k] = (row as f32 + 0.5) / 8.0;
+            b.dv[k] = 1.0 / 8.0;
+            b.p[k] = Vec3::new(b.u[k], b.v[k], 0.25);
+        }
+        interp.run(&mut b, &mut host()).unwrap();
+        for k in 0..b.len {
+            assert_eq!(b.ci[k], whole[strip * 16 + k], "strip {strip} lane {k}");
+        }
+    }
+}
