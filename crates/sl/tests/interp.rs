@@ -412,3 +412,81 @@ fn static_phase_results_do_not_depend_on_batching() {
         }
     }
 }
+
+/// A host that records the light categories it is asked for and delegates the rest.
+struct CategoryHost {
+    inner: StandardHost,
+    seen: Vec<Option<String>>,
+}
+
+impl sl::interp::ShadingHost for CategoryHost {
+    fn light_samples(
+        &mut self,
+        lane: usize,
+        p: Vec3,
+        category: Option<&str>,
+        out: &mut Vec<sl::stdlib::LightSample>,
+    ) {
+        self.seen.push(category.map(str::to_owned));
+        if category != Some("none") {
+            self.inner.light_samples(lane, p, category, out);
+        }
+    }
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        out: &mut [f32],
+    ) -> Result<(), sl::interp::HostError> {
+        self.inner.shadermap(lane, name, channel, out)
+    }
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        name: &str,
+        channel: u32,
+        values: &[f32],
+    ) -> Result<(), sl::interp::HostError> {
+        self.inner.shadermap_store(lane, name, channel, values)
+    }
+    fn texture(
+        &mut self,
+        lane: usize,
+        name: &str,
+        s: f32,
+        t: f32,
+        out: &mut [f32],
+    ) -> Result<(), sl::interp::HostError> {
+        self.inner.texture(lane, name, s, t, out)
+    }
+    fn space_transform(
+        &mut self,
+        from: &str,
+        to: &str,
+    ) -> Result<sl::glam::Mat4, sl::interp::HostError> {
+        self.inner.space_transform(from, to)
+    }
+}
+
+#[test]
+fn illuminance_passes_its_category_to_the_host() {
+    let c = compile_text(
+        "surface cat() {\n  color a = 0, b = 0;\n  illuminance (\"key\", P) { a += Cl; }\n  \
+         illuminance (\"none\", P) { b += Cl; }\n  Ci = a + diffuse(N) * 0;\n  Oi = b;\n}\n",
+    );
+    let mut h = CategoryHost {
+        inner: host(),
+        seen: Vec::new(),
+    };
+    let mut b = grid_batch(2);
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b, &mut h)
+        .unwrap();
+    assert!(h.seen.contains(&Some("key".into())));
+    assert!(h.seen.contains(&Some("none".into())));
+    assert!(h.seen.contains(&None), "diffuse() asks for all lights");
+    assert!(b.ci[0].max_element() > 0.0);
+    assert_eq!(b.oi[0], Vec3::ZERO);
+}

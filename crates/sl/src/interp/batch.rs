@@ -513,11 +513,18 @@ impl Run<'_, '_> {
                 }
             }
             Stmt::Illuminance {
-                category: _,
+                category,
                 position,
                 cone,
                 body,
             } => {
+                let category = match category {
+                    Some(c) => match self.eval(*c)? {
+                        Reg::S(s) => Some(s),
+                        _ => None,
+                    },
+                    None => None,
+                };
                 let pos = self.eval(*position)?;
                 let cone = match cone {
                     Some((a, b)) => Some((self.eval(*a)?, self.eval(*b)?)),
@@ -530,7 +537,8 @@ impl Run<'_, '_> {
                             Arg::V(p) => p,
                             _ => Vec3::ZERO,
                         };
-                        self.host.light_samples(lane, p, lights);
+                        self.host
+                            .light_samples(lane, p, category.as_deref(), lights);
                         lights.retain(|l| !l.ambient);
                     }
                 }

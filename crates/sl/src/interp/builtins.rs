@@ -251,7 +251,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         B::Ambient | B::Diffuse | B::Specular | B::Phong => {
             ctx.lights.clear();
             let p = ctx.p;
-            ctx.host.light_samples(ctx.lane, p, ctx.lights);
+            ctx.host.light_samples(ctx.lane, p, None, ctx.lights);
             let n = ctx.lights.iter().filter(|l| !l.ambient).count() as u64;
             *ctx.flops += n * b.flops_per_unit();
             Out::V(match b {

@@ -27,8 +27,15 @@ pub struct HostError(pub String);
 /// Services the renderer provides to shaders.
 pub trait ShadingHost {
     /// Appends the light samples reaching surface point `p` of `lane` (ambient ones included,
-    /// flagged) to `out`.
-    fn light_samples(&mut self, lane: usize, p: Vec3, out: &mut Vec<LightSample>);
+    /// flagged) to `out`. `category` is the light category of an `illuminance("cat", …)`
+    /// loop (RISpec: a name, or `"-name"` for every light not in it); `None` means all lights.
+    fn light_samples(
+        &mut self,
+        lane: usize,
+        p: Vec3,
+        category: Option<&str>,
+        out: &mut Vec<LightSample>,
+    );
 
     /// Reconstructs channel `channel` of shadermap `name` at the lane's point into `out`
     /// (1 value for a float channel, 3 for a triple).
@@ -103,7 +110,14 @@ impl StandardHost {
 }
 
 impl ShadingHost for StandardHost {
-    fn light_samples(&mut self, _lane: usize, p: Vec3, out: &mut Vec<LightSample>) {
+    /// Standard lights have no categories: every category selects all of them.
+    fn light_samples(
+        &mut self,
+        _lane: usize,
+        p: Vec3,
+        _category: Option<&str>,
+        out: &mut Vec<LightSample>,
+    ) {
         out.extend(self.lights.iter().map(|l| l.sample(p)));
     }
 

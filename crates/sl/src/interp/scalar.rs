@@ -270,18 +270,26 @@ impl Lane<'_, '_> {
             }
             Stmt::Return => return Ok(Flow::Return),
             Stmt::Illuminance {
+                category,
                 position,
                 cone,
                 body,
-                ..
             } => {
+                let category = match category {
+                    Some(c) => match self.eval(*c)? {
+                        Value::Str(s) => Some(s),
+                        _ => None,
+                    },
+                    None => None,
+                };
                 let p = triple(&self.eval(*position)?);
                 let cone = match cone {
                     Some((a, b)) => Some((triple(&self.eval(*a)?), self.eval(*b)?)),
                     None => None,
                 };
                 let mut lights = Vec::new();
-                self.host.light_samples(self.lane, p, &mut lights);
+                self.host
+                    .light_samples(self.lane, p, category.as_deref(), &mut lights);
                 lights.retain(|l| !l.ambient);
                 let l_local = self.shader.ir.global_local(Global::L);
                 let cl_local = self.shader.ir.global_local(Global::Cl);
