@@ -398,3 +398,184 @@ impl Verifier<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::{Arena, Const, ExprInfo, Local, Statement};
+
+    fn shader() -> Shader {
+        Shader {
+            kind: ShaderKind::Surface,
+            name: "t".into(),
+            params: Vec::new(),
+            locals: Arena::default(),
+            exprs: Arena::default(),
+            info: Vec::new(),
+            body: Vec::new(),
+        }
+    }
+
+    fn push(s: &mut Shader, e: Expr, ty: Ty, uniform: bool) -> Handle<Expr> {
+        s.info.push(ExprInfo {
+            ty,
+            uniform,
+            span: Span::default(),
+        });
+        s.exprs.push(e)
+    }
+
+    fn local(s: &mut Shader, ty: Ty, uniform: bool) -> Handle<crate::ir::Local> {
+        s.locals.push(Local {
+            name: "x".into(),
+            ty,
+            array: None,
+            uniform,
+            origin: LocalOrigin::Var,
+            span: Span::default(),
+        })
+    }
+
+    fn stmt(kind: Stmt) -> Statement {
+        Statement {
+            kind,
+            span: Span::default(),
+        }
+    }
+
+    fn messages(s: &Shader) -> Vec<String> {
+        verify(s)
+            .err()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|e| e.message)
+            .collect()
+    }
+
+    #[test]
+    fn accepts_well_formed_ir() {
+        let mut s = shader();
+        let x = local(&mut s, Ty::Float, false);
+        let one = push(&mut s, Expr::Const(Const::Float(1.0)), Ty::Float, true);
+        let ld = push(&mut s, Expr::Load(x), Ty::Float, false);
+        let add = push(
+            &mut s,
+            Expr::Binary(BinaryOp::Add, one, ld),
+            Ty::Float,
+            false,
+        );
+        s.body.push(stmt(Stmt::Store {
+            local: x,
+            index: None,
+            value: add,
+        }));
+        assert!(verify(&s).is_ok());
+    }
+
+    #[test]
+    fn rejects_each_broken_invariant() {
+        // Shared subexpression (not a tree).
+        let mut s = shader();
+        let x = local(&mut s, Ty::Float, false);
+        let one = push(&mut s, Expr::Const(Const::Float(1.0)), Ty::Float, true);
+        let add = push(
+            &mut s,
+            Expr::Binary(BinaryOp::Add, one, one),
+            Ty::Float,
+            true,
+        );
+        s.body.push(stmt(Stmt::Store {
+            local: x,
+            index: None,
+            value: add,
+        }));
+        assert!(messages(&s).iter().any(|m| m.contains("used twice")));
+
+        // Ill-typed: adding a float to a colour without a splat.
+        let mut s = shader();
+        let x = local(&mut s, Ty::Color, false);
+        let f = push(&mut s, Expr::Const(Const::Float(1.0)), Ty::Float, true);
+        let c = push(
+            &mut s,
+            Expr::Const(Const::Triple(glam::Vec3::ONE)),
+            Ty::Color,
+            true,
+        );
+        let add = push(&mut s, Expr::Binary(BinaryOp::Add, f, c), Ty::Color, true);
+        s.body.push(stmt(Stmt::Store {
+            local: x,
+            index: None,
+            value: add,
+        }));
+        assert!(messages(&s).iter().any(|m| m.contains("ill-typed")));
+
+        // Store type mismatch, uniform local fed a varying value, out-of-range handle.
+        let mut s = shader();
+        let u = local(&mut s, Ty::Float, true);
+        let v = local(&mut s, Ty::Float, false);
+        let c = push(
+            &mut s,
+            Expr::Const(Const::Triple(glam::Vec3::ONE)),
+            Ty::Color,
+            true,
+        );
+        s.body.push(stmt(Stmt::Store {
+            local: v,
+            index: None,
+            value: c,
+        }));
+        let ld = push(&mut s, Expr::Load(v), Ty::Float, false);
+        s.body.push(stmt(Stmt::Store {
+            local: u,
+            index: None,
+            value: ld,
+        }));
+        s.body.push(stmt(Stmt::Eval(Handle::from_index(99))));
+        let m = messages(&s);
+        assert!(m.iter().any(|m| m.contains("wrong type")), "{m:?}");
+        assert!(m.iter().any(|m| m.contains("uniform")), "{m:?}");
+        assert!(m.iter().any(|m| m.contains("out of bounds")), "{m:?}");
+
+        // Control flow: break outside a loop, non-bool condition, illuminate in a surface.
+        let mut s = shader();
+        s.body.push(stmt(Stmt::Break(1)));
+        let f = push(&mut s, Expr::Const(Const::Float(1.0)), Ty::Float, true);
+        s.body.push(stmt(Stmt::If {
+            cond: f,
+            accept: Vec::new(),
+            reject: Vec::new(),
+        }));
+        let p = push(
+            &mut s,
+            Expr::Const(Const::Triple(glam::Vec3::ZERO)),
+            Ty::Point,
+            true,
+        );
+        s.body.push(stmt(Stmt::Illuminate {
+            position: p,
+            cone: None,
+            body: Vec::new(),
+        }));
+        let m = messages(&s);
+        assert!(m.iter().any(|m| m.contains("break/continue")), "{m:?}");
+        assert!(m.iter().any(|m| m.contains("not a bool")), "{m:?}");
+        assert!(m.iter().any(|m| m.contains("illuminate outside")), "{m:?}");
+
+        // A child that does not precede its parent, and a wrong built-in arity.
+        let mut s = shader();
+        let neg = push(
+            &mut s,
+            Expr::Unary(crate::ir::UnaryOp::Neg, Handle::from_index(1)),
+            Ty::Float,
+            true,
+        );
+        let _late = push(&mut s, Expr::Const(Const::Float(2.0)), Ty::Float, true);
+        s.body.push(stmt(Stmt::Eval(neg)));
+        let a = push(&mut s, Expr::Const(Const::Float(2.0)), Ty::Float, true);
+        let call = push(&mut s, Expr::Call(Builtin::Pow, vec![a]), Ty::Float, true);
+        s.body.push(stmt(Stmt::Eval(call)));
+        let m = messages(&s);
+        assert!(m.iter().any(|m| m.contains("does not precede")), "{m:?}");
+        assert!(m.iter().any(|m| m.contains("with 1 arguments")), "{m:?}");
+    }
+}
