@@ -118,3 +118,31 @@ proptest! {
         compile(&text);
     }
 }
+
+#[test]
+fn deep_and_long_expressions_are_errors_not_crashes() {
+    for src in [
+        format!("surface s() {{ float x = 1{}; }}", " + 1".repeat(50_000)),
+        format!(
+            "surface s() {{ float x = {}1{}; }}",
+            "(".repeat(50_000),
+            ")".repeat(50_000)
+        ),
+        format!("surface s() {{ {} }}", "{".repeat(50_000)),
+        format!(
+            "surface s() {{ float x; {}; }}",
+            "x = ".repeat(50_000) + "1"
+        ),
+        format!("surface s() {{ {} }}", "if (1) ".repeat(50_000) + ";"),
+    ] {
+        let r = sl::compile(
+            sl::Input::Source {
+                name: "deep.sl",
+                text: &src,
+            },
+            &[],
+        );
+        let d = r.expect_err("deep input must be rejected");
+        assert!(d.render_to_string().contains("nesting too deep"));
+    }
+}

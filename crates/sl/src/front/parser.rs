@@ -711,18 +711,32 @@ impl Parser<'_> {
             return self.unary();
         }
         let mut lhs = self.binary(level + 1)?;
-        loop {
+        // Each operator of a left-associative chain deepens the tree by one, and later stages
+        // recurse over the tree: count it as nesting so `1+1+…` cannot overflow their stacks.
+        let mut chain = 0;
+        let result = loop {
             let Some(&(_, op)) = LEVELS[level].iter().find(|(p, _)| self.is_punct(p)) else {
-                return Ok(lhs);
+                break Ok(lhs);
             };
+            if let Err(()) = self.enter() {
+                break Err(());
+            }
+            chain += 1;
             self.bump();
-            let rhs = self.binary(level + 1)?;
+            let rhs = match self.binary(level + 1) {
+                Ok(r) => r,
+                Err(()) => break Err(()),
+            };
             let span = lhs.span.to(rhs.span);
             lhs = Expr {
                 kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
                 span,
             };
+        };
+        for _ in 0..chain {
+            self.leave();
         }
+        result
     }
 
     fn unary(&mut self) -> PResult<Expr> {
@@ -962,5 +976,12 @@ mod tests {
         let src = format!("surface s() {{ x = {}1; }}", "-".repeat(5000));
         let (_, d) = parse_str(&src);
         assert!(!d.is_empty());
+        // Long operator chains are deep trees too.
+        let src = format!("surface s() {{ x = 1{}; }}", "+1".repeat(100_000));
+        let (_, d) = parse_str(&src);
+        assert!(!d.is_empty());
+        let src = format!("surface s() {{ x = 1{}; }}", "+1".repeat(100));
+        let (_, d) = parse_str(&src);
+        assert!(d.is_empty(), "{d:?}");
     }
 }
