@@ -146,3 +146,24 @@ fn deep_and_long_expressions_are_errors_not_crashes() {
         assert!(d.render_to_string().contains("nesting too deep"));
     }
 }
+
+#[test]
+fn deep_call_chains_are_errors_not_crashes() {
+    let mut src = String::from("float f0(float x) { return x; }\n");
+    for i in 1..2000 {
+        src.push_str(&format!(
+            "float f{i}(float x) {{ return f{}(x) + 1; }}\n",
+            i - 1
+        ));
+    }
+    src.push_str("surface s() { Ci = f1999(s); }\n");
+    let d = sl::compile(
+        sl::Input::Source {
+            name: "calls.sl",
+            text: &src,
+        },
+        &[],
+    )
+    .unwrap_err();
+    assert!(d.render_to_string().contains("functions deep"));
+}

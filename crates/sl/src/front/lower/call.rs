@@ -19,6 +19,9 @@ use super::super::ast::{self, Detail, ExprKind, FunctionDef, ShaderKind};
 use super::super::scope::{global_access, Access};
 use super::{base_ty, names_of, Frame, Lowerer, H};
 
+/// Deepest chain of nested user-function calls inlined (bounds the lowering's recursion).
+pub const MAX_INLINE_DEPTH: usize = 64;
+
 impl Lowerer<'_> {
     // ----- functions ------------------------------------------------------------------------
 
@@ -88,6 +91,13 @@ impl Lowerer<'_> {
                     "recursive call of `{}` (RSL functions cannot recurse)",
                     f.name.name
                 ),
+                span,
+            );
+            return None;
+        }
+        if self.inlining.len() >= MAX_INLINE_DEPTH {
+            self.error(
+                format!("calls nested more than {MAX_INLINE_DEPTH} functions deep"),
                 span,
             );
             return None;
