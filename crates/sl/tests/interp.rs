@@ -490,3 +490,53 @@ fn illuminance_passes_its_category_to_the_host() {
     assert!(b.ci[0].max_element() > 0.0);
     assert_eq!(b.oi[0], Vec3::ZERO);
 }
+
+#[test]
+fn divergent_exit_makes_a_uniform_loop_varying() {
+    // Lanes with s > 0.5 leave the loop early, so `i += 1` afterwards no longer runs on every
+    // lane: a uniform `i` would be wrong, and is rejected.
+    let bad = "surface b() {\n  uniform float i;\n  for (i = 0; i < 4; i += 1) {\n    if (s > 0.5) break;\n  }\n  Ci = i;\n}\n";
+    let d = sl::compile(
+        sl::Input::Source {
+            name: "b.sl",
+            text: bad,
+        },
+        &[],
+    )
+    .unwrap_err();
+    let text = d.render_to_string();
+    assert!(
+        text.contains("uniform variable `i` assigned under a varying condition"),
+        "{text}"
+    );
+    // The same without the divergent break is fine.
+    let ok =
+        "surface o() {\n  uniform float i;\n  for (i = 0; i < 4; i += 1) {\n    Ci += s;\n  }\n}\n";
+    assert!(sl::compile(
+        sl::Input::Source {
+            name: "o.sl",
+            text: ok
+        },
+        &[]
+    )
+    .is_ok());
+    // With a varying counter both interpreters agree lane by lane.
+    let c = compile_text(
+        "surface v() {\n  float i, acc = 0;\n  for (i = 0; i < 4; i += 1) {\n    if (s > 0.5) break;\n    acc += 1;\n  }\n  Ci = color(i, acc, 0);\n}\n",
+    );
+    let mut b1 = grid_batch(8);
+    let mut b2 = b1.clone();
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b1, &mut host())
+        .unwrap();
+    ScalarInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b2, &mut host())
+        .unwrap();
+    assert_eq!(b1.ci, b2.ci);
+    for k in 0..8 {
+        let want = if b1.s[k] > 0.5 { 0.0 } else { 4.0 };
+        assert_eq!(b1.ci[k], Vec3::new(want, want, 0.0));
+    }
+}

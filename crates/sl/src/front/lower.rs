@@ -59,7 +59,7 @@ pub fn lower_shader(
         frames: vec![Frame {
             ret: None,
             result: None,
-            loops: 0,
+            loops: Vec::new(),
         }],
         inlining: Vec::new(),
         quiet_errors: Vec::new(),
@@ -124,7 +124,28 @@ pub fn lower_shader(
 struct Frame {
     ret: Option<Ty>,
     result: Option<Handle<Local>>,
-    loops: u32,
+    loops: Vec<LoopInfo>,
+}
+
+/// A loop being lowered.
+struct LoopInfo {
+    /// `varying_depth` of the loop body.
+    body_depth: u32,
+    /// Some lanes may leave the loop (break/continue/return) under a varying condition, so
+    /// the rest of the body runs for fewer lanes than entered: the body is varying control
+    /// flow even when the loop condition is uniform.
+    divergent: bool,
+}
+
+/// Arena and output lengths to roll a speculative lowering back to.
+struct Snapshot {
+    locals: usize,
+    exprs: usize,
+    diags: usize,
+    void_results: usize,
+    checked: usize,
+    quiet_errors: usize,
+    out: usize,
 }
 
 struct Lowerer<'a> {
@@ -671,10 +692,14 @@ impl Lowerer<'_> {
                     (None, Some(_), _) => self.error("missing return value", s.span),
                     (None, None, _) => {}
                 }
+                let depth = self.varying_depth;
+                for li in self.frame().loops.iter_mut() {
+                    li.divergent |= depth > li.body_depth;
+                }
                 self.emit(Stmt::Return, s.span);
             }
             StmtKind::Break(n) | StmtKind::Continue(n) => {
-                let loops = self.frame().loops;
+                let loops = self.frame().loops.len() as u32;
                 if *n == 0 || *n > loops {
                     self.error(
                         format!(
@@ -695,6 +720,10 @@ impl Lowerer<'_> {
                 } else {
                     Stmt::Continue(*n)
                 };
+                let depth = self.varying_depth;
+                for li in self.frame().loops.iter_mut().rev().take(*n as usize) {
+                    li.divergent |= depth > li.body_depth;
+                }
                 self.emit(k, s.span);
             }
             StmtKind::If(c, a, b) => {
@@ -854,6 +883,31 @@ impl Lowerer<'_> {
         Some(Some((a?, b?)))
     }
 
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            locals: self.locals.len(),
+            exprs: self.exprs.len(),
+            diags: self.diags.len(),
+            void_results: self.void_results.len(),
+            checked: self.checked.len(),
+            quiet_errors: self.quiet_errors.len(),
+            out: self.out.last().map_or(0, Vec::len),
+        }
+    }
+
+    fn roll_back(&mut self, s: Snapshot) {
+        self.locals.truncate(s.locals);
+        self.exprs.truncate(s.exprs);
+        self.info.truncate(s.exprs);
+        self.diags.truncate(s.diags);
+        self.void_results.truncate(s.void_results);
+        self.checked.truncate(s.checked);
+        self.quiet_errors.truncate(s.quiet_errors);
+        if let Some(b) = self.out.last_mut() {
+            b.truncate(s.out);
+        }
+    }
+
     fn lower_loop(
         &mut self,
         init: Option<&ast::Expr>,
@@ -865,6 +919,25 @@ impl Lowerer<'_> {
         if let Some(i) = init {
             let _ = self.expr(i, None);
         }
+        // A loop with a uniform condition whose lanes can leave it under a varying condition
+        // is lowered again as varying control flow (so uniform stores after such an exit are
+        // rejected instead of silently reaching lanes that left).
+        let snap = self.snapshot();
+        if self.lower_loop_once(cond, step, body, span, false) {
+            self.roll_back(snap);
+            self.lower_loop_once(cond, step, body, span, true);
+        }
+    }
+
+    /// Lowers and emits one loop; returns whether it must be lowered again as varying.
+    fn lower_loop_once(
+        &mut self,
+        cond: Option<&ast::Expr>,
+        step: Option<&ast::Expr>,
+        body: &ast::Stmt,
+        span: Span,
+        force_varying: bool,
+    ) -> bool {
         let mut c = None;
         let header = self.sub_block(|l| {
             c = match cond {
@@ -875,16 +948,20 @@ impl Lowerer<'_> {
         // Loop-carried values may make the condition varying on later iterations; any local
         // assigned in the loop is varying unless declared uniform, so the first-iteration
         // uniformity of the condition is the loop's.
-        let varying = c.map_or(true, |c| !self.uniform(c));
+        let varying = force_varying || c.map_or(true, |c| !self.uniform(c));
         self.varying_depth += u32::from(varying);
-        self.frame().loops += 1;
+        let body_depth = self.varying_depth;
+        self.frame().loops.push(LoopInfo {
+            body_depth,
+            divergent: false,
+        });
         let body_block = self.sub_block(|l| l.branch(body));
         let step_block = self.sub_block(|l| {
             if let Some(s) = step {
                 let _ = l.expr(s, None);
             }
         });
-        self.frame().loops -= 1;
+        let divergent = self.frame().loops.pop().is_some_and(|li| li.divergent);
         self.varying_depth -= u32::from(varying);
         if let Some(cond) = c {
             self.emit(
@@ -897,5 +974,6 @@ impl Lowerer<'_> {
                 span,
             );
         }
+        divergent && !varying
     }
 }

@@ -55,7 +55,7 @@ impl Lowerer<'_> {
             self.frames.push(Frame {
                 ret,
                 result,
-                loops: 0,
+                loops: Vec::new(),
             });
             let saved = self.varying_depth;
             let saved_light = self.light_loop;
@@ -181,7 +181,7 @@ impl Lowerer<'_> {
         self.frames.push(Frame {
             ret,
             result,
-            loops: 0,
+            loops: Vec::new(),
         });
         // The first inlining reports errors where they are in the function body; later ones
         // are quiet and report call-site-dependent problems at the call.
