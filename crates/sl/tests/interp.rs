@@ -540,3 +540,38 @@ fn divergent_exit_makes_a_uniform_loop_varying() {
         assert_eq!(b1.ci[k], Vec3::new(want, want, 0.0));
     }
 }
+
+#[test]
+fn divergent_return_makes_an_inlined_body_varying() {
+    let bad = "void f(output float q) {\n  if (s > 0.5) return;\n  q = 1;\n}\nsurface t() {\n  uniform float u = 0;\n  f(u);\n  Ci = u;\n}\n";
+    let d = sl::compile(
+        sl::Input::Source {
+            name: "t.sl",
+            text: bad,
+        },
+        &[],
+    )
+    .unwrap_err();
+    let text = d.render_to_string();
+    assert!(
+        text.contains("uniform variable `u` assigned under a varying condition"),
+        "{text}"
+    );
+    assert!(text.contains("in this call of `f`"), "{text}");
+    // A varying output works and agrees with the oracle.
+    let c = compile_text(&bad.replace("uniform float u", "float u"));
+    let mut b1 = grid_batch(8);
+    let mut b2 = b1.clone();
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b1, &mut host())
+        .unwrap();
+    ScalarInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b2, &mut host())
+        .unwrap();
+    assert_eq!(b1.ci, b2.ci);
+    for k in 0..8 {
+        assert_eq!(b1.ci[k].x, if b1.s[k] > 0.5 { 0.0 } else { 1.0 });
+    }
+}

@@ -60,11 +60,14 @@ pub fn lower_shader(
             ret: None,
             result: None,
             loops: Vec::new(),
+            body_depth: 0,
+            divergent: false,
         }],
         inlining: Vec::new(),
         quiet_errors: Vec::new(),
         void_results: Vec::new(),
         checked: Vec::new(),
+        last_call_divergent: false,
     };
     if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
         l.error(
@@ -125,6 +128,10 @@ struct Frame {
     ret: Option<Ty>,
     result: Option<Handle<Local>>,
     loops: Vec<LoopInfo>,
+    /// `varying_depth` of the function body.
+    body_depth: u32,
+    /// A `return` happens under a varying condition relative to the body.
+    divergent: bool,
 }
 
 /// A loop being lowered.
@@ -174,6 +181,8 @@ struct Lowerer<'a> {
     void_results: Vec<H>,
     /// Functions whose body has been checked with diagnostics on.
     checked: Vec<*const FunctionDef>,
+    /// The last inlined body returned early under a varying condition.
+    last_call_divergent: bool,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {
@@ -693,9 +702,11 @@ impl Lowerer<'_> {
                     (None, None, _) => {}
                 }
                 let depth = self.varying_depth;
-                for li in self.frame().loops.iter_mut() {
+                let frame = self.frame();
+                for li in frame.loops.iter_mut() {
                     li.divergent |= depth > li.body_depth;
                 }
+                frame.divergent |= depth > frame.body_depth;
                 self.emit(Stmt::Return, s.span);
             }
             StmtKind::Break(n) | StmtKind::Continue(n) => {

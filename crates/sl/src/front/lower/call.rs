@@ -56,6 +56,8 @@ impl Lowerer<'_> {
                 ret,
                 result,
                 loops: Vec::new(),
+                body_depth: 0,
+                divergent: false,
             });
             let saved = self.varying_depth;
             let saved_light = self.light_loop;
@@ -78,6 +80,9 @@ impl Lowerer<'_> {
     }
 
     /// Inlines a call of a user function.
+    /// Inlines a call. A function that can return early under a varying condition while the
+    /// call itself is under uniform control flow is inlined again as varying control flow
+    /// (like loops with divergent exits), so uniform stores after the return are rejected.
     pub(super) fn call_user(
         &mut self,
         f: &Rc<FunctionDef>,
@@ -85,6 +90,27 @@ impl Lowerer<'_> {
         lowered: &[H],
         span: Span,
     ) -> Option<H> {
+        let snap = self.snapshot();
+        let uniform_context = self.varying_depth == 0;
+        let r = self.call_user_once(f, args, lowered, span);
+        if uniform_context && self.last_call_divergent {
+            self.roll_back(snap);
+            self.varying_depth += 1;
+            let r = self.call_user_once(f, args, lowered, span);
+            self.varying_depth -= 1;
+            return r;
+        }
+        r
+    }
+
+    fn call_user_once(
+        &mut self,
+        f: &Rc<FunctionDef>,
+        args: &[ast::Expr],
+        lowered: &[H],
+        span: Span,
+    ) -> Option<H> {
+        self.last_call_divergent = false;
         if self.inlining.iter().any(|n| n == &f.name.name) {
             self.error(
                 format!(
@@ -182,6 +208,8 @@ impl Lowerer<'_> {
             ret,
             result,
             loops: Vec::new(),
+            body_depth: self.varying_depth,
+            divergent: false,
         });
         // The first inlining reports errors where they are in the function body; later ones
         // are quiet and report call-site-dependent problems at the call.
@@ -217,7 +245,7 @@ impl Lowerer<'_> {
             }
             self.diags.push(d);
         }
-        self.frames.pop();
+        self.last_call_divergent = self.frames.pop().is_some_and(|fr| fr.divergent);
         self.inlining.pop();
         self.scopes.pop();
         self.emit(Stmt::Scope(body), span);
