@@ -16,6 +16,7 @@ fn expr() -> impl Strategy<Value = String> {
         Just("b".to_string()),
         Just("i".to_string()),
         Just("j".to_string()),
+        Just("ua".to_string()),
         Just("arr[i]".to_string()),
         Just("arr[floor(s * 3)]".to_string()),
         (-3i32..4).prop_map(|k| format!("{k}")),
@@ -86,7 +87,7 @@ fn shader(body: String) -> String {
     format!(
         "float clampit(float x) {{\n  if (x > 2) return 2;\n  if (x < -2) return -2;\n  return x;\n}}\n\
          void bump2(output float q; float amt) {{\n  if (amt > 0.5) {{ q += amt; return; }}\n  q -= 1;\n}}\n\
-         surface gen(float k = 0.5) {{\n  float a = 0, b = 1, i = 0, j = 0, k = 0;\n  color c1 = 0;\n  float arr[3] = {{0, 1, 2}};\n\
+         surface gen(float kk = 0.5) {{\n  float a = 0, b = 1, i = 0, j = 0, k = 0;\n  color c1 = 0;\n  uniform float ua = kk * 2;\n  ua += sin(ua);\n  float arr[3] = {{0, 1, 2}};\n\
          {body}\n  color c = 0;\n  illuminance (P, N, 1.2) {{ if (a > 0) c += Cl * (N . normalize(L)); }}\n\
          Ci = color(a, b, i) + c * k + c1;\n  Oi = arr[1];\n}}\n"
     )
