@@ -27,6 +27,28 @@
 //! assert!(err.render_to_string().contains("undefined variable `Nf`")); // `shadermaps sl check`
 //! ```
 //!
+//! # Main entry points
+//! - [`compile()`] / [`compile_with_loader`] → [`CompiledShader`] (`ir`, `source_map`,
+//!   `warnings`, [`CompiledShader::ir_text`]) or [`Diagnostics`]
+//!   ([`Diagnostics::render_to_string`]).
+//! - [`interp::BatchInterpreter`] (`new(&shader, &[("param", Value)])`, `run`,
+//!   `run_with_outputs`, `fuel`), [`interp::ScalarInterpreter`] (oracle),
+//!   [`interp::ShadingBatch`] (globals in, Ci/Oi/P/N/Cl/L out; `grid(nu, nv)` for
+//!   derivatives), [`interp::RunStats`] (FLOPs per evaluation), [`interp::RuntimeError`].
+//! - [`interp::ShadingHost`]: lights, `shadermap`/`shadermap_store`, `texture`, named spaces;
+//!   [`interp::StandardHost`] implements it for tests and tools.
+//! - [`interp::light::light_samples`]: a compiled light shader as [`stdlib::LightSample`]s.
+//! - [`ir::analysis::shadermap_layout`] / [`ir::analysis::shadermap_lookups`]: the channel
+//!   layout a static phase writes and a dynamic phase reads.
+//!
+//! # Not supported (compile errors, never silent)
+//! `environment`, `shadow`, `random`, `ptlined`, `depth`, `bump`, `textureinfo`,
+//! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
+//! (`surface()`, `displacement()`, `atmosphere()`), array parameters, the
+//! `texture("name"[channel])` channel syntax, volume and imager shaders. `printf` and texture
+//! option pairs are accepted with a warning and have no effect. Ternaries and `&&`/`||`
+//! evaluate both sides (assignments inside them always happen).
+//!
 //! # Architecture invariants
 //! - Architecture invariant: no stage panics on any input; problems are typed errors
 //!   ([`Diagnostics`] at compile time, [`interp::RuntimeError`] at run time). No `unsafe`.
