@@ -46,8 +46,9 @@
 //! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
 //! (`surface()`, `displacement()`, `atmosphere()`), array parameters, the
 //! `texture("name"[channel])` channel syntax, volume and imager shaders. `printf` and texture
-//! option pairs are accepted with a warning and have no effect. Ternaries and `&&`/`||`
-//! evaluate both sides (assignments inside them always happen).
+//! option pairs are accepted with a warning and have no effect. Both operands of `?:`, `&&`
+//! and `||` are always evaluated (lane semantics), so assignments inside their conditional
+//! operands are rejected.
 //!
 //! # Architecture invariants
 //! - Architecture invariant: no stage panics on any input; problems are typed errors

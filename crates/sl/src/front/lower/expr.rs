@@ -11,7 +11,37 @@ use crate::source::Span;
 use super::super::ast::{self, BaseType, ExprKind};
 use super::{base_ty, Lowerer, H};
 
+/// The first assignment inside an expression, if any.
+fn find_assignment(e: &ast::Expr) -> Option<&ast::Expr> {
+    match &e.kind {
+        ExprKind::Assign(..) => Some(e),
+        ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Ident(_) => None,
+        ExprKind::Index(_, i) | ExprKind::Unary(_, i) | ExprKind::Cast(_, _, i) => {
+            find_assignment(i)
+        }
+        ExprKind::Binary(_, a, b) => find_assignment(a).or_else(|| find_assignment(b)),
+        ExprKind::Ternary(c, a, b) => find_assignment(c)
+            .or_else(|| find_assignment(a))
+            .or_else(|| find_assignment(b)),
+        ExprKind::Call(_, v) | ExprKind::Tuple(v) | ExprKind::ArrayLit(v) => {
+            v.iter().find_map(find_assignment)
+        }
+    }
+}
+
 impl Lowerer<'_> {
+    /// Both sides of `?:`, `&&` and `||` are evaluated on every lane (SIMD semantics), so an
+    /// assignment in a conditionally evaluated operand would always happen: reject it.
+    fn reject_conditional_assignment(&mut self, e: &ast::Expr, op: &str) {
+        if let Some(a) = find_assignment(e) {
+            self.error_label(
+                format!("assignment inside a conditional operand of `{op}`"),
+                a.span,
+                "use an if statement: both operands are always evaluated",
+            );
+        }
+    }
+
     // ----- expressions ----------------------------------------------------------------------
 
     /// Lowers an expression; `hint` is the type the context expects (for tuples and
@@ -71,11 +101,16 @@ impl Lowerer<'_> {
                 }
             }
             ExprKind::Binary(op, a, b) => {
+                if matches!(op, ast::BinaryOp::And | ast::BinaryOp::Or) {
+                    self.reject_conditional_assignment(b, op.symbol());
+                }
                 let ha = self.expr(a, hint);
                 let hb = self.expr(b, ha.map(|h| self.ty(h)).or(hint));
                 self.binary(*op, ha?, hb?, span)
             }
             ExprKind::Ternary(c, a, b) => {
+                self.reject_conditional_assignment(a, "?:");
+                self.reject_conditional_assignment(b, "?:");
                 let c = self.condition(c);
                 let ha = self.expr(a, hint);
                 let hb = self.expr(b, ha.map(|h| self.ty(h)).or(hint));
