@@ -74,3 +74,21 @@ fn printf_and_texture_options_compile_with_warnings() {
     )
     .is_err());
 }
+
+#[test]
+fn shadermap_store_has_no_value() {
+    let src = "shadermap_shader s() { float x = shadermap_store(\"m\", 0, 1) + 1; }";
+    let d = sl::compile(
+        sl::Input::Source {
+            name: "s.sl",
+            text: src,
+        },
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        d.render_to_string().contains("has no value"),
+        "{}",
+        d.render_to_string()
+    );
+}

@@ -516,7 +516,12 @@ impl Lowerer<'_> {
             RetKind::M => Ty::Matrix,
             RetKind::Void => Ty::Float,
         };
-        Some(self.call(b, conv, ret, span))
+        let h = self.call(b, conv, ret, span);
+        if sig.ret == RetKind::Void {
+            // `shadermap_store` is a statement; its float stand-in must not be used.
+            self.void_results.push(h);
+        }
+        Some(h)
     }
 
     pub(super) fn target_local(&mut self, e: &ast::Expr, what: &str) -> Option<Handle<Local>> {
