@@ -959,7 +959,7 @@ impl Lowerer<'_> {
         // Loop-carried values may make the condition varying on later iterations; any local
         // assigned in the loop is varying unless declared uniform, so the first-iteration
         // uniformity of the condition is the loop's.
-        let varying = force_varying || c.map_or(true, |c| !self.uniform(c));
+        let varying = force_varying || c.is_none_or(|c| !self.uniform(c));
         self.varying_depth += u32::from(varying);
         let body_depth = self.varying_depth;
         self.frame().loops.push(LoopInfo {

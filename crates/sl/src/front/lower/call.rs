@@ -433,7 +433,7 @@ impl Lowerer<'_> {
                 }
                 _ => {}
             }
-            if best.map_or(true, |(b, _)| score < b) {
+            if best.is_none_or(|(b, _)| score < b) {
                 best = Some((score, sig));
             }
         }
