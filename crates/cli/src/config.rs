@@ -32,14 +32,23 @@ pub enum FilterArg {
 }
 
 impl FilterArg {
-    /// The library filter.
+    /// The library filter with default parameters.
     pub fn filter(self) -> Filter {
-        match self {
-            FilterArg::Feline => Filter::Feline(FelineParams::default()),
+        self.with_max_probes(FelineParams::default().max_probes())
+            .expect("the default probe count is valid")
+    }
+
+    /// The library filter, FELINE limited to `max_probes` probes (1 to 64).
+    pub fn with_max_probes(self, max_probes: u32) -> Result<Filter> {
+        Ok(match self {
+            FilterArg::Feline => Filter::Feline(
+                FelineParams::new(max_probes, FelineParams::default().alpha())
+                    .map_err(|e| anyhow::anyhow!("bad --max-probes {max_probes}: {e}"))?,
+            ),
             FilterArg::Trilinear => Filter::Trilinear,
             FilterArg::Ewa => Filter::Ewa(EwaParams::default()),
             FilterArg::Point => Filter::Point,
-        }
+        })
     }
 
     /// Lower-case name.
@@ -91,6 +100,10 @@ pub struct RenderArgs {
     /// Shadermap reconstruction filter.
     #[arg(long, value_enum, default_value_t = FilterArg::Feline)]
     pub filter: FilterArg,
+    /// Most FELINE probes per lookup (1 to 64); fewer probes blur along the minor axis at
+    /// grazing angles but select coarser levels (fewer static evaluations).
+    #[arg(long, default_value_t = 16)]
+    pub max_probes: u32,
     /// Output directory (default: out/SCENE).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -226,7 +239,7 @@ impl RenderConfig {
                     ModeArg::Shadermap => Mode::Shadermap,
                     ModeArg::Direct => Mode::Direct,
                 },
-                filter: a.filter.filter(),
+                filter: a.filter.with_max_probes(a.max_probes)?,
                 tile_size: a.tile_size,
                 cache_budget_bytes,
                 pixel_filter: PixelFilter::GAUSSIAN,

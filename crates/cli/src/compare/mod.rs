@@ -50,6 +50,9 @@ pub struct CompareArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Most FELINE probes per lookup (1 to 64).
+    #[arg(long, default_value_t = 16)]
+    pub max_probes: u32,
     /// Skip the tile-size, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
@@ -296,7 +299,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         height,
         spp: a.spp,
         mode: Mode::Shadermap,
-        filter: FilterArg::Feline.filter(),
+        filter: FilterArg::Feline.with_max_probes(a.max_probes)?,
         tile_size: None,
         cache_budget_bytes: None,
         pixel_filter: PixelFilter::GAUSSIAN,
