@@ -18,8 +18,13 @@
 //!   as it lies down. Pose: `P ↦ R·(P − c) + c + offset`, c = the base pivot.
 //!
 //! Shadermap resolutions give level-0 texels at least as fine as the finest 4-spp sample
-//! footprint at 1280×720 (vertical fov 40°: ≈ 0.5 mm per sample at 1 m): lane 2048 × 65536
-//! (0.52 × 0.35 mm), ball 1024 × 512 (0.67 mm, periodic in u), pins 512 × 512 (periodic in u).
+//! footprint at 1280×720 (vertical fov 40°: 1.0 mrad per pixel, 0.5 mm per sample at 1 m; the
+//! nearest visible lane point is 1.6 m away at the end of the move, 0.8 mm per sample across
+//! the lane): lane 2048 × 32768 (0.52 mm across × 0.70 mm along, where the footprint is
+//! stretched by the grazing view), side floors 4096 × 32768 (0.61 × 0.70 mm), ball 1024 × 512
+//! (0.67 mm; nearest 2.9 m, 1.5 mm per sample; periodic in u), pins 512 × 512 (0.74 mm around;
+//! nearest 6.6 m; periodic in u), backdrop 4096 × 2048 (1.6 mm; nearest 8.6 m), gutters
+//! 256 × 4096 (a constant colour).
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
@@ -204,7 +209,7 @@ pub fn scene() -> Scene {
         Animated::Constant(Transform::IDENTITY),
         glossy(lane_wood),
         along_y,
-        map(2048, 65536, Wrap::Clamp),
+        map(2048, 32768, Wrap::Clamp),
     )];
     let gutter_shader = FactoredShader {
         static_phase: Arc::new(ConstantStatic {

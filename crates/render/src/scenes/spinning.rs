@@ -9,7 +9,8 @@
 //!
 //! Shadermaps: 1024 × 1024 per patch (the largest body patch spans ≈ 2.5 units, i.e. 2.4·10⁻³
 //! per texel, against a finest 4-spp sample footprint of ≈ 3.5·10⁻³ at the teapot's distance);
-//! floor 4096 × 4096 over 16 units (3.9·10⁻³, finer than the nearest visible floor's minor axis).
+//! floor 8192 × 8192 over 16 units (2.0·10⁻³ per texel; the nearest visible floor, 7.1 units
+//! away at the bottom of the frame, has a 3.1·10⁻³ sample footprint).
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
@@ -88,7 +89,7 @@ pub fn scene() -> Scene {
                 dynamic_phase: Arc::new(GlossyDynamic::default()),
             },
             shader_from_object: Transform::from_translation(Vec3::new(0.5, 0.5, 0.0)),
-            shadermap: map(4096),
+            shadermap: map(8192),
         },
     });
     let camera = Camera::new(

@@ -13,9 +13,11 @@
 //! `eye = (0.03·sin(π·f·t), 1.25·t, 1.65 + 0.02·sin(2π·f·t))`, f = 1.8 steps/s. Seven point
 //! lights hang along the ceiling.
 //!
-//! Shadermaps (level 0 finer than the finest 4-spp sample footprint at 1280×720, ≈ 0.6 mm on a
-//! wall 1.2 m away): floor 4096 × 32768 (0.59 × 0.64 mm), ceiling 2048 × 32768, wainscot
-//! 32768 × 2048, upper walls 32768 × 4096, end wall 4096 × 4096.
+//! Shadermaps (level 0 finer than the finest 4-spp sample footprint at 1280×720 with the 50°
+//! vertical fov: 1.3 mrad per pixel, ≈ 0.78 mm per sample on a wall 1.2 m away or on the ceiling
+//! 1.15 m above the eye): floor 4096 × 32768 (0.59 × 0.64 mm), ceiling 32768 × 4096
+//! (0.64 × 0.59 mm), wainscot 32768 × 2048 (0.64 × 0.49 mm), upper walls 32768 × 4096
+//! (0.64 × 0.44 mm), end wall 4096 × 4096.
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
@@ -119,7 +121,7 @@ pub fn scene() -> Scene {
             (Vec3::new(-HALF_W, Y0, HEIGHT), y, w),
             &plaster,
             Transform::IDENTITY,
-            map(32768, 2048),
+            map(32768, 4096),
         ),
     ];
     for (side, sign) in [("left", -1.0f32), ("right", 1.0)] {
