@@ -29,6 +29,12 @@
 //! Every noise term goes through the stdlib's frequency-clamped `fbm` / `filteredsnoise` with
 //! its own width, so each shadermap level (du = 1/W_L) is antialiased for its texel spacing.
 //!
+//! Cost: `3·octaves + 2 + 3` noise evaluations per point while the clamp admits every octave
+//! ([`OakplankStatic::noise_evals`]), so the static phase grows linearly with `octaves`. The clamp
+//! stops at the octave whose frequency reaches `0.5/(warp_freq·fw)`: at the bowling lane's
+//! level-0 spacing (≈ 0.6 mm) that is ≈ 9 octaves; more would alias, so they cost nothing. A
+//! scaling study to 16 octaves therefore needs finer texels (or direct shading up close).
+//!
 //! **Static/dynamic boundary** (the paper's three variables — grain, shininess, lines between
 //! planks — folded into what the dynamic phase needs): channels `Cs.r, Cs.g, Cs.b, spec`, where
 //! `Cs` is the wood colour (grain, rings, plank variation and grooves included: the colour
