@@ -250,6 +250,8 @@ pub struct FrameOutput {
 struct TileWork {
     samples: TileSamples,
     statics: Vec<f32>,
+    inputs: Vec<StaticInputs>,
+    batch_out: Vec<f32>,
     lights: Vec<LightSample>,
     hits: Vec<(u32, SurfaceHit)>,
 }
@@ -501,6 +503,8 @@ impl Renderer {
                         TileWork {
                             samples: TileSamples::new(),
                             statics: Vec::new(),
+                            inputs: Vec::new(),
+                            batch_out: Vec::new(),
                             lights: Vec::new(),
                             hits: Vec::new(),
                         },
@@ -611,13 +615,32 @@ impl ShadeFrame<'_> {
                 }
             }
             Mode::Direct => {
-                for (k, (_, h)) in work.hits.iter().enumerate() {
-                    let o = h.object as usize;
+                // Batches of consecutive samples on the same object, so a static phase with
+                // per-batch setup (a texture sampler) pays it once per run, not per sample.
+                let mut start = 0;
+                while start < work.hits.len() {
+                    let o = work.hits[start].1.object as usize;
+                    let end = start
+                        + work.hits[start..]
+                            .iter()
+                            .take_while(|(_, h)| h.object as usize == o)
+                            .count();
                     let obj = &objects[o];
-                    let x = direct_static_inputs(obj, h, &self.object_from_world[o]);
                     let st = &obj.binding.shader.static_phase;
                     let n = st.channels().len();
-                    st.eval(&x, &mut work.statics[k * stride..k * stride + n]);
+                    work.inputs.clear();
+                    work.inputs.extend(
+                        work.hits[start..end]
+                            .iter()
+                            .map(|(_, h)| direct_static_inputs(obj, h, &self.object_from_world[o])),
+                    );
+                    work.batch_out.clear();
+                    work.batch_out.resize(work.inputs.len() * n, 0.0);
+                    st.eval_batch(&work.inputs, &mut work.batch_out);
+                    for (k, values) in (start..end).zip(work.batch_out.chunks_exact(n)) {
+                        work.statics[k * stride..k * stride + n].copy_from_slice(values);
+                    }
+                    start = end;
                 }
             }
         }

@@ -51,7 +51,8 @@ fn perm(i: i64) -> i64 {
 /// Hash of an integer lattice point, `p[p[p[X]+Y]+Z]` as in the reference.
 #[inline]
 fn hash3(x: i64, y: i64, z: i64) -> i64 {
-    perm(perm(perm(x) + y) + z)
+    // Wrapping adds keep the low 8 bits the table reads, and cannot overflow for huge inputs.
+    perm(perm(perm(x).wrapping_add(y)).wrapping_add(z))
 }
 
 #[inline]
@@ -391,5 +392,13 @@ mod tests {
         let _ = snoise3(Vec3::splat(f32::NAN));
         let _ = cellnoise3(Vec3::splat(f32::NAN));
         let _ = psnoise3(Vec3::splat(f32::INFINITY), Vec3::splat(f32::NAN));
+    }
+
+    #[test]
+    fn huge_coordinates_neither_overflow_nor_panic() {
+        for v in [1e19f32, -1e19, f32::MAX, -f32::MAX, 9.2e18] {
+            let n = snoise3(Vec3::new(v, v, -v));
+            assert!(n.is_finite() && n.abs() <= 1.5, "{v}: {n}");
+        }
     }
 }

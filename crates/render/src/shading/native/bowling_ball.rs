@@ -62,6 +62,12 @@ impl StaticPhase for BowlingBallStatic {
         "bowling_ball_static"
     }
 
+    fn with_complexity(&self, octaves: f32) -> Option<std::sync::Arc<dyn StaticPhase>> {
+        Some(std::sync::Arc::new(BowlingBallStatic::with_complexity(
+            *self, octaves,
+        )))
+    }
+
     fn channels(&self) -> &[&'static str] {
         &["index"]
     }

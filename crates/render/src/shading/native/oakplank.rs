@@ -192,6 +192,12 @@ impl StaticPhase for OakplankStatic {
         "oakplank_static"
     }
 
+    fn with_complexity(&self, octaves: f32) -> Option<std::sync::Arc<dyn StaticPhase>> {
+        Some(std::sync::Arc::new(OakplankStatic::with_complexity(
+            *self, octaves,
+        )))
+    }
+
     fn channels(&self) -> &[&'static str] {
         &["Cs.r", "Cs.g", "Cs.b", "spec"]
     }
