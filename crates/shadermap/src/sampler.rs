@@ -32,6 +32,8 @@ trait Sum: Copy {
     fn zero(channels: usize) -> Self;
     fn cleared(&self) -> Self;
     fn add(&mut self, texel: &[f32], w: f32);
+    /// Add the four texels of a bilinear footprint starting at `at` in `data`, weighted `w`.
+    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]);
     fn add_scaled(&mut self, other: &Self, scale: f32);
     fn write(&self, out: &mut [f32]);
 }
@@ -52,6 +54,14 @@ impl<const N: usize> Sum for Fixed<N> {
     fn add(&mut self, texel: &[f32], w: f32) {
         for (s, &t) in self.0.iter_mut().zip(&texel[..N]) {
             *s += w * t;
+        }
+    }
+    #[inline(always)]
+    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
+        let (a, b) = (&data[at[0]..at[0] + N], &data[at[1]..at[1] + N]);
+        let (c, d) = (&data[at[2]..at[2] + N], &data[at[3]..at[3] + N]);
+        for k in 0..N {
+            self.0[k] += w[0] * a[k] + w[1] * b[k] + w[2] * c[k] + w[3] * d[k];
         }
     }
     #[inline(always)]
@@ -86,6 +96,11 @@ impl Sum for Dynamic {
     fn add(&mut self, texel: &[f32], w: f32) {
         for (s, &t) in self.sum[..self.channels].iter_mut().zip(texel) {
             *s += w * t;
+        }
+    }
+    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
+        for (&a, &w) in at.iter().zip(&w) {
+            self.add(&data[a..a + self.channels], w);
         }
     }
     fn add_scaled(&mut self, other: &Self, scale: f32) {
@@ -384,10 +399,15 @@ impl<'c> Sampler<'c> {
                 ty: ta.1,
             };
             if let Some(tile) = self.tile(id) {
-                acc.add(tile, xa.0, xa.1, w00);
-                acc.add(tile, xb.0, xa.1, w10);
-                acc.add(tile, xa.0, xb.1, w01);
-                acc.add(tile, xb.0, xb.1, w11);
+                let (nx, c) = (tile.nx as usize, tile.channels);
+                let at = |x: u32, y: u32| (y as usize * nx + x as usize) * c;
+                let idx = [
+                    at(xa.0, xa.1),
+                    at(xb.0, xa.1),
+                    at(xa.0, xb.1),
+                    at(xb.0, xb.1),
+                ];
+                acc.sum.add4(&tile.data, idx, [w00, w10, w01, w11]);
                 acc.add_age(tile, w);
             }
         } else {
@@ -409,13 +429,13 @@ impl<'c> Sampler<'c> {
         acc: &mut Accum<S, AGE>,
     ) {
         let coarsest = g.pyr.coarsest();
-        let l0 = lod.max(0.0).floor();
-        if l0 >= coarsest as f32 {
+        let lod = lod.clamp(0.0, coarsest as f32);
+        let level = floor_i32(lod) as u32;
+        if level >= coarsest {
             self.bilinear(g, coarsest, u, v, w, acc);
             return;
         }
-        let level = l0 as u32;
-        let f = lod.max(0.0) - l0;
+        let f = lod - level as f32;
         self.bilinear(g, level, u, v, w * (1.0 - f), acc);
         if f > 0.0 {
             self.bilinear(g, level + 1, u, v, w * f, acc);
