@@ -160,6 +160,59 @@ struct MapGeom {
     pyr: Pyramid,
 }
 
+/// One level's geometry, computed once per lookup and shared by all its probes.
+#[derive(Clone, Copy)]
+struct LevelGeom {
+    level: u32,
+    /// Texels across and down, as floats.
+    wf: f32,
+    hf: f32,
+    /// Texels across and down, minus one (masks for periodic wrap, bounds for clamp).
+    wmax: i32,
+    hmax: i32,
+    periodic_u: bool,
+    periodic_v: bool,
+    log2_tile: u32,
+    tile_mask: u32,
+    /// `TileId::packed` of tile (0, 0) of this level; a tile's key adds `tx << 21 | ty`.
+    key_base: u64,
+}
+
+impl LevelGeom {
+    #[inline(always)]
+    fn new(g: &MapGeom, level: u32) -> Self {
+        let (w, h) = (g.pyr.width(level), g.pyr.height(level));
+        let t = g.pyr.tile_size();
+        LevelGeom {
+            level,
+            wf: w as f32,
+            hf: h as f32,
+            wmax: w as i32 - 1,
+            hmax: h as i32 - 1,
+            periodic_u: g.pyr.wrap_u == crate::pyramid::Wrap::Periodic,
+            periodic_v: g.pyr.wrap_v == crate::pyramid::Wrap::Periodic,
+            log2_tile: t.trailing_zeros(),
+            tile_mask: t - 1,
+            key_base: TileId {
+                map: g.map,
+                level,
+                tx: 0,
+                ty: 0,
+            }
+            .packed(),
+        }
+    }
+
+    #[inline(always)]
+    fn wrap(i: i32, max: i32, periodic: bool) -> u32 {
+        if periodic {
+            (i & max) as u32
+        } else {
+            i.clamp(0, max) as u32
+        }
+    }
+}
+
 /// A per-thread reader of a [`TileCache`].
 pub struct Sampler<'c> {
     cache: &'c TileCache,
@@ -305,9 +358,14 @@ impl<'c> Sampler<'c> {
     /// The tile `id`, from the micro-cache or the shared cache.
     #[inline(always)]
     fn tile(&mut self, id: TileId) -> Option<&Tile> {
+        self.tile_keyed(id, id.packed())
+    }
+
+    /// [`Sampler::tile`] with the packed key already computed.
+    #[inline(always)]
+    fn tile_keyed(&mut self, id: TileId, key: u64) -> Option<&Tile> {
         // Packed keys are kept beside the tiles so a hit compares integers without touching
-        // tile memory.
-        let key = id.packed();
+        // tile memory; the slot of the last hit is tried first.
         let hit = if self.micro_keys[self.last] == key {
             Some(self.last)
         } else {
@@ -366,79 +424,122 @@ impl<'c> Sampler<'c> {
         }
     }
 
-    /// Bilinear read of `level` at (u, v) with weight `w`, across tile edges.
+    /// Bilinear read of level `lg` at (u, v) with weight `w`, across tile edges.
     #[inline(always)]
     fn bilinear<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
-        level: u32,
+        lg: &LevelGeom,
         u: f32,
         v: f32,
         w: f32,
         acc: &mut Accum<S, AGE>,
     ) {
-        let (wl, hl) = (g.pyr.width(level), g.pyr.height(level));
         // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
-        let x = (u * wl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
-        let y = (v * hl as f32 - 0.5).clamp(-1.0e7, 1.0e7);
+        let x = (u * lg.wf - 0.5).clamp(-1.0e7, 1.0e7);
+        let y = (v * lg.hf - 0.5).clamp(-1.0e7, 1.0e7);
         let (i0, j0) = (floor_i32(x), floor_i32(y));
         let (fx, fy) = (x - i0 as f32, y - j0 as f32);
-        let (ia, ib) = (g.pyr.wrap_u.apply(i0, wl), g.pyr.wrap_u.apply(i0 + 1, wl));
-        let (ja, jb) = (g.pyr.wrap_v.apply(j0, hl), g.pyr.wrap_v.apply(j0 + 1, hl));
+        let ia = LevelGeom::wrap(i0, lg.wmax, lg.periodic_u);
+        let ib = LevelGeom::wrap(i0 + 1, lg.wmax, lg.periodic_u);
+        let ja = LevelGeom::wrap(j0, lg.hmax, lg.periodic_v);
+        let jb = LevelGeom::wrap(j0 + 1, lg.hmax, lg.periodic_v);
         let w00 = w * (1.0 - fx) * (1.0 - fy);
         let w10 = w * fx * (1.0 - fy);
         let w01 = w * (1.0 - fx) * fy;
         let w11 = w * fx * fy;
-        let ((ta, xa), (tb, xb)) = (g.pyr.tile_of(ia, ja), g.pyr.tile_of(ib, jb));
+        let (ta, tb) = (
+            (ia >> lg.log2_tile, ja >> lg.log2_tile),
+            (ib >> lg.log2_tile, jb >> lg.log2_tile),
+        );
         if ta == tb {
             // Fast path: all four texels in one tile.
+            let key = lg.key_base | ((ta.0 as u64) << 21) | ta.1 as u64;
             let id = TileId {
                 map: g.map,
-                level,
+                level: lg.level,
                 tx: ta.0,
                 ty: ta.1,
             };
-            if let Some(tile) = self.tile(id) {
+            if let Some(tile) = self.tile_keyed(id, key) {
+                let m = lg.tile_mask;
                 let (nx, c) = (tile.nx as usize, tile.channels);
-                let at = |x: u32, y: u32| (y as usize * nx + x as usize) * c;
-                let idx = [
-                    at(xa.0, xa.1),
-                    at(xb.0, xa.1),
-                    at(xa.0, xb.1),
-                    at(xb.0, xb.1),
-                ];
+                let at = |x: u32, y: u32| ((y & m) as usize * nx + (x & m) as usize) * c;
+                let idx = [at(ia, ja), at(ib, ja), at(ia, jb), at(ib, jb)];
                 acc.sum.add4(&tile.data, idx, [w00, w10, w01, w11]);
                 acc.add_age(tile, w);
             }
         } else {
-            self.texel(g, level, ia, ja, w00, acc);
-            self.texel(g, level, ib, ja, w10, acc);
-            self.texel(g, level, ia, jb, w01, acc);
-            self.texel(g, level, ib, jb, w11, acc);
+            // Across a tile edge: one tile read per row when the row stays in one tile.
+            self.bilinear_row(g, lg, (ia, ib), ja, (w00, w10), acc);
+            self.bilinear_row(g, lg, (ia, ib), jb, (w01, w11), acc);
         }
     }
 
-    /// One trilinear probe at `lod` (bilinear at ⌊lod⌋ and ⌊lod⌋+1, blended).
+    /// Texels (`ia`, `j`) and (`ib`, `j`) of level `lg` with weights `w`.
     #[inline(always)]
-    fn probe<S: Sum, const AGE: bool>(
+    fn bilinear_row<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
-        lod: f32,
-        (u, v): (f32, f32),
-        w: f32,
+        lg: &LevelGeom,
+        (ia, ib): (u32, u32),
+        j: u32,
+        (wa, wb): (f32, f32),
         acc: &mut Accum<S, AGE>,
     ) {
+        let (ta, tb) = (ia >> lg.log2_tile, ib >> lg.log2_tile);
+        if ta == tb {
+            let ty = j >> lg.log2_tile;
+            let key = lg.key_base | ((ta as u64) << 21) | ty as u64;
+            let id = TileId {
+                map: g.map,
+                level: lg.level,
+                tx: ta,
+                ty,
+            };
+            if let Some(tile) = self.tile_keyed(id, key) {
+                let m = lg.tile_mask;
+                acc.add(tile, ia & m, j & m, wa);
+                acc.add(tile, ib & m, j & m, wb);
+                acc.add_age(tile, wa + wb);
+            }
+        } else {
+            self.texel(g, lg.level, ia, j, wa, acc);
+            self.texel(g, lg.level, ib, j, wb, acc);
+        }
+    }
+
+    /// The levels a trilinear probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or the coarsest alone)
+    /// and the weight of the finer one.
+    #[inline(always)]
+    fn probe_levels(g: &MapGeom, lod: f32) -> (LevelGeom, Option<LevelGeom>, f32) {
         let coarsest = g.pyr.coarsest();
         let lod = lod.clamp(0.0, coarsest as f32);
         let level = floor_i32(lod) as u32;
         if level >= coarsest {
-            self.bilinear(g, coarsest, u, v, w, acc);
-            return;
+            return (LevelGeom::new(g, coarsest), None, 1.0);
         }
         let f = lod - level as f32;
-        self.bilinear(g, level, u, v, w * (1.0 - f), acc);
-        if f > 0.0 {
-            self.bilinear(g, level + 1, u, v, w * f, acc);
+        let coarser = (f > 0.0).then(|| LevelGeom::new(g, level + 1));
+        (LevelGeom::new(g, level), coarser, 1.0 - f)
+    }
+
+    /// One trilinear probe: bilinear at the fine level with weight `w·fine`, and at the coarser
+    /// level (if any) with the rest.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn probe<S: Sum, const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        levels: &(LevelGeom, Option<LevelGeom>, f32),
+        (u, v): (f32, f32),
+        w: f32,
+        acc: &mut Accum<S, AGE>,
+    ) {
+        let (fine, coarser, wf) = levels;
+        self.bilinear(g, fine, u, v, w * wf, acc);
+        if let Some(c) = coarser {
+            self.bilinear(g, c, u, v, w * (1.0 - wf), acc);
         }
     }
 
@@ -467,7 +568,7 @@ impl<'c> Sampler<'c> {
             .map(|e| e.major.max(1.0).log2())
             .filter(|l| l.is_finite())
             .unwrap_or(g.pyr.coarsest() as f32);
-        self.probe(g, lod, fp.finite_uv(), 1.0, acc);
+        self.probe(g, &Self::probe_levels(g, lod), fp.finite_uv(), 1.0, acc);
         1
     }
 
@@ -480,8 +581,9 @@ impl<'c> Sampler<'c> {
         acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let plan = FelinePlan::new(&g.pyr, fp, params);
+        let levels = Self::probe_levels(g, plan.lod);
         for k in 0..plan.probes {
-            self.probe(g, plan.lod, plan.position(k), plan.weights[k as usize], acc);
+            self.probe(g, &levels, plan.position(k), plan.weights[k as usize], acc);
         }
         plan.probes
     }
@@ -496,7 +598,8 @@ impl<'c> Sampler<'c> {
         let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
         let coarsest = g.pyr.coarsest();
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
-            self.probe(g, coarsest as f32, fp.finite_uv(), 1.0, acc);
+            let levels = Self::probe_levels(g, coarsest as f32);
+            self.probe(g, &levels, fp.finite_uv(), 1.0, acc);
             return 1;
         };
         let l0 = ellipse.lod.floor();
