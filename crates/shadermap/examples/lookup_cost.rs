@@ -51,6 +51,7 @@ fn main() {
         for fp in &fps {
             s.lookup(map, &filter, fp, &mut out);
         }
+        let before = s.stats(map).map_or((0, 0), |st| (st.probes, st.lookups));
         let rounds = 200;
         let start = Instant::now();
         let mut check = 0.0;
@@ -62,9 +63,9 @@ fn main() {
         }
         let ns = start.elapsed().as_nanos() as f64 / (rounds * fps.len()) as f64;
         let st = s.stats(map).expect("map stats");
+        let probes = (st.probes - before.0) as f64 / (st.lookups - before.1) as f64;
         println!(
-            "anisotropy {aniso:5}: {:.2} probes/lookup, {ns:7.1} ns/lookup (check {check})",
-            st.probes as f64 / st.lookups as f64
+            "anisotropy {aniso:5}: {probes:.2} probes/lookup, {ns:7.1} ns/lookup (check {check})"
         );
     }
 }
