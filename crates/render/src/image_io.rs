@@ -28,6 +28,19 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ImageError + '_ {
     }
 }
 
+fn encode_err(path: &Path) -> impl Fn(png::EncodingError) -> ImageError + '_ {
+    move |e| match e {
+        png::EncodingError::IoError(source) => ImageError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => ImageError::PngEncode {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    }
+}
+
 fn to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
@@ -47,16 +60,7 @@ fn write_png_bytes(
     if srgb {
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     }
-    let enc_err = |e: png::EncodingError| match e {
-        png::EncodingError::IoError(source) => ImageError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        other => ImageError::PngEncode {
-            path: path.to_path_buf(),
-            message: other.to_string(),
-        },
-    };
+    let enc_err = encode_err(path);
     let mut writer = encoder.write_header().map_err(enc_err)?;
     writer.write_image_data(data).map_err(enc_err)?;
     writer.finish().map_err(enc_err)
@@ -214,16 +218,7 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
         });
     };
     let (w, h) = (first.width(), first.height());
-    let enc_err = |e: png::EncodingError| match e {
-        png::EncodingError::IoError(source) => ImageError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        other => ImageError::PngEncode {
-            path: path.to_path_buf(),
-            message: other.to_string(),
-        },
-    };
+    let enc_err = encode_err(path);
     let file = File::create(path).map_err(io_err(path))?;
     let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
     encoder.set_color(png::ColorType::Rgb);
