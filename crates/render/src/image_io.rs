@@ -61,9 +61,9 @@ fn write_png_bytes(
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     }
     let enc_err = encode_err(path);
-    let mut writer = encoder.write_header().map_err(enc_err)?;
-    writer.write_image_data(data).map_err(enc_err)?;
-    writer.finish().map_err(enc_err)
+    let mut writer = encoder.write_header().map_err(&enc_err)?;
+    writer.write_image_data(data).map_err(&enc_err)?;
+    writer.finish().map_err(&enc_err)
 }
 
 /// Writes a linear RGB image as an 8-bit sRGB PNG.
@@ -226,9 +226,9 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
     encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     encoder
         .set_animated(frames.len() as u32, 0)
-        .map_err(enc_err)?;
-    encoder.set_frame_delay(1, fps.max(1)).map_err(enc_err)?;
-    let mut writer = encoder.write_header().map_err(enc_err)?;
+        .map_err(&enc_err)?;
+    encoder.set_frame_delay(1, fps.max(1)).map_err(&enc_err)?;
+    let mut writer = encoder.write_header().map_err(&enc_err)?;
     for f in frames {
         if (f.width(), f.height()) != (w, h) {
             return Err(ImageError::PngEncode {
@@ -241,9 +241,9 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
             .iter()
             .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
             .collect();
-        writer.write_image_data(&data).map_err(enc_err)?;
+        writer.write_image_data(&data).map_err(&enc_err)?;
     }
-    writer.finish().map_err(enc_err)
+    writer.finish().map_err(&enc_err)
 }
 
 #[cfg(test)]
