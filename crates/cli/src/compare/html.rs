@@ -7,7 +7,6 @@
 
 use super::svg::{line_chart, Series};
 use super::{Comparison, Run};
-use render::renderer::ObjectCounts;
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -22,15 +21,6 @@ fn paper_ratio(scene: &str, group: &str) -> Option<f64> {
         ("walking", "walls") => Some(8.0),
         _ => None,
     }
-}
-
-fn total(run: &Run) -> ObjectCounts {
-    run.groups
-        .iter()
-        .fold(ObjectCounts::default(), |mut a, (_, c)| {
-            a.merge(c);
-            a
-        })
 }
 
 fn sum(v: &[f64]) -> f64 {
@@ -62,7 +52,7 @@ struct CostRow {
 /// Per group: measured G, O, R (ns), A, U and the predicted C = R·A + (G+O)/U.
 fn cost_rows(c: &Comparison) -> Vec<CostRow> {
     let sm = &c.shadermap;
-    let t = total(sm);
+    let t = sm.total();
     let r_ns = sm.timing.reconstruct_s * 1e9 / t.probes.max(1) as f64;
     sm.groups
         .iter()
@@ -88,7 +78,7 @@ fn cost_rows(c: &Comparison) -> Vec<CostRow> {
 
 /// `summary.json`.
 pub fn summary_json(c: &Comparison) -> Value {
-    let sm_total = total(&c.shadermap);
+    let sm_total = c.shadermap.total();
     let (direct_s, sm_s, warm_s) = (
         sum(&c.direct.frame_s),
         sum(&c.shadermap.frame_s),
@@ -253,9 +243,9 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
     }
     h += "</table>";
     let dt = &c.direct.timing;
-    let direct_static_ns = dt.static_s * 1e9 / total(&c.direct).static_evals.max(1) as f64;
+    let direct_static_ns = dt.static_s * 1e9 / c.direct.total().static_evals.max(1) as f64;
     let st = &c.shadermap.timing;
-    let smt = total(&c.shadermap);
+    let smt = c.shadermap.total();
     let measured_c =
         (st.reconstruct_s + st.static_s + st.overhead_s) * 1e9 / smt.dynamic_evals.max(1) as f64;
     h += "<h2>Table 3 — unfactored static cost vs C = R·A + (G+O)/U (ns per shader evaluation)</h2><table><tr><th>object</th><th>unfactored (G)</th><th>A</th><th>U</th><th>C predicted</th></tr>";

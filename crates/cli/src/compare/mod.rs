@@ -77,6 +77,15 @@ pub struct Run {
 /// A frame kept from a run: its image and, in shadermap mode, per-pixel data age.
 type KeptFrame = (u32, Image, Option<Vec<f32>>);
 
+impl Run {
+    /// Counts over all report groups.
+    pub fn total(&self) -> ObjectCounts {
+        let mut sum = ObjectCounts::default();
+        self.groups.iter().for_each(|(_, c)| sum.merge(c));
+        sum
+    }
+}
+
 fn settings(base: &RenderSettings, mode: Mode, spp: u32, tile: Option<u32>) -> RenderSettings {
     RenderSettings {
         mode,
@@ -409,13 +418,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
                 &frames,
                 &|_| false,
             )?;
-            let total = run
-                .groups
-                .iter()
-                .fold(ObjectCounts::default(), |mut acc, (_, c)| {
-                    acc.merge(c);
-                    acc
-                });
+            let total = run.total();
             tiles.push(TileStudy {
                 tile_size: t,
                 static_evals: total.static_evals,
@@ -514,13 +517,7 @@ fn bake_estimate(sm: &Run) -> Baking {
             bytes += n * *channels as u64 * 4;
         }
     }
-    let total = sm
-        .groups
-        .iter()
-        .fold(ObjectCounts::default(), |mut acc, (_, c)| {
-            acc.merge(c);
-            acc
-        });
+    let total = sm.total();
     let per_texel = (sm.timing.static_s + sm.timing.overhead_s) / total.static_evals.max(1) as f64;
     Baking {
         static_evals: texels,
