@@ -6,6 +6,7 @@ use clap::{Args, ValueEnum};
 use render::film::PixelFilter;
 use render::renderer::{Mode, RenderSettings};
 use render::scene::Scene;
+use render::shading::sl::{use_sl_shaders, ShaderPath};
 use shadermap::{EwaParams, FelineParams, Filter};
 use std::path::PathBuf;
 
@@ -53,6 +54,15 @@ impl FilterArg {
     }
 }
 
+/// Shader implementation flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ShadersArg {
+    /// The native Rust shaders.
+    Native,
+    /// SL equivalents where they exist (rings: `rings_static.sl` + `rings_dynamic.sl`).
+    Sl,
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum FormatArg {
@@ -97,6 +107,13 @@ pub struct RenderArgs {
     /// Image format.
     #[arg(long, value_enum, default_value_t = FormatArg::Png)]
     pub format: FormatArg,
+    /// Shader implementation: native Rust, or the SL interpreter where an SL equivalent exists.
+    #[arg(long, value_enum, default_value_t = ShadersArg::Native)]
+    pub shaders: ShadersArg,
+    /// Extra SL shader directories, searched before `SHADERMAPS_SHADER_PATH` and the standard
+    /// shaders (repeatable).
+    #[arg(long)]
+    pub shader_path: Vec<PathBuf>,
 }
 
 /// A validated render request.
@@ -185,7 +202,18 @@ pub fn builtin_scene(name: &str) -> Result<Scene> {
 impl RenderConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: RenderArgs) -> Result<Self> {
-        let scene = builtin_scene(&a.scene)?;
+        let mut scene = builtin_scene(&a.scene)?;
+        if a.shaders == ShadersArg::Sl {
+            let mut path = ShaderPath::default();
+            path.dirs.splice(0..0, a.shader_path.iter().cloned());
+            let n = use_sl_shaders(&mut scene, &path)?;
+            if n == 0 {
+                eprintln!(
+                    "shadermaps: note: scene `{}` has no shader with an SL equivalent",
+                    scene.name
+                );
+            }
+        }
         let (width, height) = match &a.size {
             Some(s) => parse_size(s)?,
             None => (scene.camera.width(), scene.camera.height()),

@@ -8,6 +8,7 @@ mod config;
 mod filtertest;
 mod render_cmd;
 mod report;
+mod sl_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +31,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Render the texture-filter torture scene with each filter and print its error.
     Filtertest(filtertest::FiltertestArgs),
+    /// Shading-language tools: `sl check FILE.sl…`, `sl ir FILE.sl`.
+    Sl(sl_cmd::SlArgs),
 }
 
 fn main() -> ExitCode {
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
         Command::Compare(args) => compare::run(args),
         Command::Filtertest(args) => filtertest::run(args),
+        Command::Sl(args) => sl_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

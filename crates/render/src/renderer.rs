@@ -24,7 +24,7 @@ use crate::film::{Film, PixelFilter};
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject, SurfaceHit, TileSamples};
 use crate::scene::{Object, Scene};
-use crate::shading::{DynamicInputs, StaticInputs, StaticPhase};
+use crate::shading::{DynamicInputs, ShadingError, StaticInputs, StaticPhase};
 use crate::surface::{Surface, TriMesh};
 use crate::transform::Transform;
 use glam::{Vec2, Vec3};
@@ -113,6 +113,18 @@ pub enum RenderError {
         /// Channels read.
         read: usize,
     },
+    /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
+    /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
+    #[error("object `{object}`: shader `{shader}` failed: {source}")]
+    Shading {
+        /// Object name.
+        object: String,
+        /// Shader (phase) name.
+        shader: String,
+        /// What went wrong.
+        #[source]
+        source: ShadingError,
+    },
     /// A frame outside the animation.
     #[error("frame {frame} is outside the animation (frames 0..{frames})")]
     BadFrame {
@@ -161,7 +173,7 @@ impl Producer for StaticProducer {
             })
             .collect();
         let t1 = Instant::now();
-        self.phase.eval_batch(&xs, out);
+        let result = self.phase.try_eval_batch(&xs, out);
         let t2 = Instant::now();
         let ns = |d: std::time::Duration| d.as_nanos() as u64;
         self.clock
@@ -170,7 +182,7 @@ impl Producer for StaticProducer {
         self.clock
             .static_ns
             .fetch_add(ns(t2 - t1), Ordering::Relaxed);
-        Ok(())
+        result
     }
 }
 
@@ -265,6 +277,8 @@ struct TileResult {
     lookup_ns: u64,
     dynamic_ns: u64,
     error: Option<shadermap::Error>,
+    /// The first shader failure in the tile (the tile still completes, failing samples black).
+    shading_error: Option<RenderError>,
 }
 
 /// Renders one scene, frame after frame, keeping its shadermaps across frames.
@@ -526,6 +540,9 @@ impl Renderer {
             if let Some(e) = r.error {
                 return Err(e.into());
             }
+            if let Some(e) = r.shading_error {
+                return Err(e);
+            }
             for (x, y, k, pos, c) in r.colors {
                 film.set_sample(x, y, k, pos, c);
             }
@@ -617,7 +634,15 @@ impl ShadeFrame<'_> {
                     let x = direct_static_inputs(obj, h, &self.object_from_world[o]);
                     let st = &obj.binding.shader.static_phase;
                     let n = st.channels().len();
-                    st.eval(&x, &mut work.statics[k * stride..k * stride + n]);
+                    let dst = &mut work.statics[k * stride..k * stride + n];
+                    if let Err(e) = st.try_eval_batch(std::slice::from_ref(&x), dst) {
+                        dst.fill(0.0);
+                        out.shading_error.get_or_insert(RenderError::Shading {
+                            object: obj.name.clone(),
+                            shader: st.name().into(),
+                            source: e,
+                        });
+                    }
                 }
             }
         }
@@ -647,7 +672,17 @@ impl ShadeFrame<'_> {
                 lights: &work.lights,
             };
             let dy = &objects[o].binding.shader.dynamic_phase;
-            let c = dy.shade(&x, &work.statics[k * stride..(k + 1) * stride]);
+            let c = match dy.try_shade(&x, &work.statics[k * stride..(k + 1) * stride]) {
+                Ok(c) => c,
+                Err(e) => {
+                    out.shading_error.get_or_insert(RenderError::Shading {
+                        object: objects[o].name.clone(),
+                        shader: dy.name().into(),
+                        source: e,
+                    });
+                    Vec3::ZERO
+                }
+            };
             out.dynamic_evals[o] += 1;
             let s = &work.samples.samples[*slot as usize];
             out.colors.push((s.x, s.y, s.index, s.film, c));

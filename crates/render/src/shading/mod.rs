@@ -13,9 +13,15 @@
 //! type system enforces what the paper's factoring assumes.
 
 pub mod native;
+pub mod sl;
 
+use ::sl::interp::Value;
+use ::sl::stdlib::LightSample;
 use glam::{Vec2, Vec3};
-use sl::stdlib::LightSample;
+
+/// A shader's failure at run time (e.g. an SL shader that ran out of fuel), boxed so native and
+/// interpreted shaders share one error path; the renderer turns it into a typed render error.
+pub type ShadingError = Box<dyn std::error::Error + Send + Sync + 'static>;
 
 /// Everything a static phase may read, for one point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -75,6 +81,19 @@ pub trait StaticPhase: Send + Sync {
             self.eval(x, o);
         }
     }
+
+    /// [`eval_batch`](Self::eval_batch) for shaders that can fail at run time (interpreted
+    /// ones); the renderer calls this. Native shaders cannot fail and keep the default.
+    fn try_eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<(), ShadingError> {
+        self.eval_batch(xs, out);
+        Ok(())
+    }
+
+    /// Instance parameters as shading-language values (`lightwood`, …), so an SL shader of the
+    /// same name can stand in for this one with the same look; empty when unknown.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        Vec::new()
+    }
 }
 
 /// Everything a dynamic phase may read, for one visible sample (world space).
@@ -104,6 +123,17 @@ pub trait DynamicPhase: Send + Sync {
 
     /// The colour `Ci` at one sample, given the static phase's channels there.
     fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3;
+
+    /// [`shade`](Self::shade) for shaders that can fail at run time (interpreted ones); the
+    /// renderer calls this. Native shaders cannot fail and keep the default.
+    fn try_shade(&self, x: &DynamicInputs, statics: &[f32]) -> Result<Vec3, ShadingError> {
+        Ok(self.shade(x, statics))
+    }
+
+    /// Instance parameters as shading-language values (see [`StaticPhase::sl_parameters`]).
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        Vec::new()
+    }
 }
 
 /// A factored shader: static and dynamic phases, with matching channel layouts.

@@ -6,6 +6,7 @@
 
 use super::super::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{diffuse, faceforward, mix_vec3, specular};
 
 /// `rings_static`: channels `dist, Ci.r, Ci.g, Ci.b`.
@@ -42,6 +43,13 @@ impl StaticPhase for RingsStatic {
         dist -= dist.floor();
         let ci = mix_vec3(self.lightwood, self.darkwood, dist);
         out[..4].copy_from_slice(&[dist, ci.x, ci.y, ci.z]);
+    }
+
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("lightwood", Value::Triple(self.lightwood)),
+            ("darkwood", Value::Triple(self.darkwood)),
+        ]
     }
 }
 
@@ -86,5 +94,14 @@ impl DynamicPhase for RingsDynamic {
         let v = -x.i.normalize_or_zero();
         ci * self.kd * diffuse(x.lights, nf)
             + dist * self.specularcolor * self.ks * specular(x.lights, nf, v, self.roughness)
+    }
+
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("Ks", Value::Float(self.ks)),
+            ("Kd", Value::Float(self.kd)),
+            ("roughness", Value::Float(self.roughness)),
+            ("specularcolor", Value::Triple(self.specularcolor)),
+        ]
     }
 }

@@ -1,0 +1,85 @@
+//! `shadermaps sl check` / `sl ir` end to end (issue 5): the paper's printed rings (`normal NF;`
+//! but `Nf` used) is rejected with file:line:column and a caret under `Nf`, exit 2; the factored
+//! rings compile (exit 0); the IR is printed; `render --shaders sl` renders.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn shadermaps(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn sl_file(rel: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../sl")
+        .join(rel)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn check_rejects_printed_rings_at_nf_with_line_and_column() {
+    let o = shadermaps(&["sl", "check", &sl_file("tests/in/rings_printed.sl")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("undefined variable `Nf`"), "{err}");
+    assert!(err.contains("rings_printed.sl:29:5"), "{err}");
+    assert!(err.contains("Nf = faceforward"), "{err}");
+    assert!(err.contains("^^"), "{err}");
+    assert!(err.contains("1 of 1 shader files have errors"), "{err}");
+}
+
+#[test]
+fn check_accepts_the_factored_rings_and_reports_every_bad_file() {
+    let good = sl_file("shaders/rings_static.sl");
+    let o = shadermaps(&["sl", "check", &good, &sl_file("shaders/rings_dynamic.sl")]);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(out.contains("rings_static.sl: ok"), "{out}");
+    let o = shadermaps(&["sl", "check", &sl_file("tests/in/rings_printed.sl"), &good]);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(out.contains("rings_static.sl: ok"), "{out}");
+    let missing = shadermaps(&["sl", "check", "/nonexistent/x.sl"]);
+    assert_eq!(missing.status.code(), Some(2));
+}
+
+#[test]
+fn ir_prints_the_shader() {
+    let o = shadermaps(&["sl", "ir", &sl_file("shaders/rings_static.sl")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(out.contains("rings_static"), "{out}");
+    let bad = shadermaps(&["sl", "ir", &sl_file("tests/in/rings_printed.sl")]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn render_with_sl_shaders() {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-slrender", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let o = shadermaps(&[
+        "render", "rings", "--frames", "0", "--size", "32x18", "--spp", "1", "--shaders", "sl",
+        "--out", d,
+    ]);
+    let (_, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(dir.join("frame_0000.png").is_file());
+    let bad = shadermaps(&[
+        "render", "rings", "--shaders", "sl", "--shader-path", "/nonexistent", "--out", d,
+        "--frames", "0", "--size", "8x8", "--spp", "1",
+    ]);
+    assert!(bad.status.success(), "a missing extra directory falls back to the standard shaders");
+    let _ = std::fs::remove_dir_all(&dir);
+}

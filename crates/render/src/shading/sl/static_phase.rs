@@ -1,0 +1,251 @@
+//! [`SlStaticPhase`]: a compiled `shadermap_shader` as the renderer's [`StaticPhase`].
+//!
+//! One `try_eval_batch` is one interpreter run over the whole batch (a shadermap tile, or one
+//! sample in direct mode). The batch's globals are the [`StaticInputs`] — P, N (= Ng), dPdu, dPdv
+//! in shader space, u, v, s = u, t = v, du, dv — and when the points form a row-major grid (a
+//! tile's texel centres, rows of equal v) the batch is a grid so `Du`/`Dv`/`area` difference
+//! neighbouring texels. The host's `shadermap_store` writes each lane's channel at its offset in
+//! the texel (the layout of [`shadermap_layout`]); the map name is not checked, since a static
+//! phase writes exactly one map (the object's).
+//!
+//! Spaces: "shader" and "current" are the identity (the inputs are in shader space); other
+//! spaces are a runtime error.
+
+use super::{ChannelOffsets, SlError, FLOAT_NAMES};
+use crate::shading::{ShadingError, StaticInputs, StaticPhase};
+use glam::{Mat4, Vec3};
+use sl::front::ast::ShaderKind;
+use sl::interp::{
+    BatchInterpreter, HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value,
+    DEFAULT_FUEL,
+};
+use sl::ir::analysis::shadermap_layout;
+use sl::stdlib::LightSample;
+use sl::CompiledShader;
+use std::sync::{Arc, Mutex};
+
+/// A `shadermap_shader` with its parameter values, run by the batched interpreter.
+pub struct SlStaticPhase {
+    shader: Arc<CompiledShader>,
+    params: Vec<(String, Value)>,
+    offsets: ChannelOffsets,
+    fuel: u64,
+    first_error: Mutex<Option<RuntimeError>>,
+}
+
+impl std::fmt::Debug for SlStaticPhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SlStaticPhase({})", self.shader.ir.name)
+    }
+}
+
+impl SlStaticPhase {
+    /// Wrap `shader` (must be a `shadermap_shader` storing into one map) with parameter
+    /// overrides by name; unknown names and wrong types are errors now, not at render time.
+    pub fn new(shader: Arc<CompiledShader>, params: &[(&str, Value)]) -> Result<Self, SlError> {
+        let name = shader.ir.name.clone();
+        if shader.ir.kind != ShaderKind::ShadermapShader {
+            return Err(SlError::WrongKind {
+                shader: name,
+                expected: "shadermap_shader",
+            });
+        }
+        let layout = shadermap_layout(&shader.ir).map_err(|source| SlError::Layout {
+            shader: name.clone(),
+            source,
+        })?;
+        let offsets = ChannelOffsets::of_single_map(&name, &layout)?;
+        BatchInterpreter::new(&shader, params)?;
+        Ok(SlStaticPhase {
+            params: params
+                .iter()
+                .map(|(n, v)| ((*n).to_owned(), v.clone()))
+                .collect(),
+            shader,
+            offsets,
+            fuel: DEFAULT_FUEL,
+            first_error: Mutex::new(None),
+        })
+    }
+
+    /// The same phase with `fuel` statements per batch (a runaway loop stops with an error).
+    pub fn with_fuel(mut self, fuel: u64) -> Self {
+        self.fuel = fuel;
+        self
+    }
+
+    /// The compiled shader.
+    pub fn shader(&self) -> &CompiledShader {
+        &self.shader
+    }
+
+    /// The first runtime error of an infallible [`StaticPhase::eval`] / `eval_batch` call
+    /// (which wrote zeros instead), clearing it.
+    pub fn take_error(&self) -> Option<RuntimeError> {
+        self.first_error.lock().ok().and_then(|mut e| e.take())
+    }
+
+    /// Run the shader over `xs` into `out` (point-major, channels interleaved) and return the
+    /// interpreter's counters (FLOPs per evaluation).
+    pub fn run(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<RunStats, RuntimeError> {
+        let params: Vec<(&str, Value)> = self
+            .params
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.clone()))
+            .collect();
+        let mut interp = BatchInterpreter::new(&self.shader, &params)?;
+        interp.fuel = self.fuel;
+        let mut batch = static_batch(xs);
+        let mut host = StaticHost {
+            offsets: &self.offsets,
+            out,
+        };
+        interp.run(&mut batch, &mut host)
+    }
+
+    fn record(&self, e: RuntimeError) {
+        if let Ok(mut slot) = self.first_error.lock() {
+            slot.get_or_insert(e);
+        }
+    }
+}
+
+impl StaticPhase for SlStaticPhase {
+    fn name(&self) -> &str {
+        &self.shader.ir.name
+    }
+
+    fn channels(&self) -> &[&'static str] {
+        &FLOAT_NAMES[..self.offsets.floats()]
+    }
+
+    fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
+        self.eval_batch(std::slice::from_ref(x), out);
+    }
+
+    fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {
+        if let Err(e) = self.run(xs, out) {
+            out.fill(0.0);
+            self.record(e);
+        }
+    }
+
+    fn try_eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<(), ShadingError> {
+        self.run(xs, out).map(|_| ()).map_err(|e| {
+            out.fill(0.0);
+            Box::new(e) as ShadingError
+        })
+    }
+}
+
+/// The interpreter batch of `xs`: a grid when the points are rows of equal v of equal length.
+fn static_batch(xs: &[StaticInputs]) -> ShadingBatch {
+    let mut b = ShadingBatch::new(xs.len());
+    for (k, x) in xs.iter().enumerate() {
+        b.p[k] = x.p;
+        b.n[k] = x.n;
+        b.ng[k] = x.n;
+        b.dpdu[k] = x.dpdu;
+        b.dpdv[k] = x.dpdv;
+        b.u[k] = x.u;
+        b.v[k] = x.v;
+        b.s[k] = x.u;
+        b.t[k] = x.v;
+        b.du[k] = x.du;
+        b.dv[k] = x.dv;
+        b.i[k] = Vec3::ZERO;
+    }
+    b.grid = grid_shape(xs);
+    b
+}
+
+/// `(nu, nv)` when `xs` is `nv` rows of `nu ≥ 2` points, each row of one v, u increasing.
+fn grid_shape(xs: &[StaticInputs]) -> Option<(usize, usize)> {
+    let v0 = xs.first()?.v;
+    let nu = xs.iter().take_while(|x| x.v == v0).count();
+    if nu < 2 || xs.len() % nu != 0 || xs.len() / nu < 2 {
+        return None;
+    }
+    let rows_ok = xs.chunks_exact(nu).all(|row| {
+        row.iter().all(|x| x.v == row[0].v) && row.windows(2).all(|w| w[0].u < w[1].u)
+    });
+    rows_ok.then_some((nu, xs.len() / nu))
+}
+
+/// The host of a static phase: stores into the tile being produced.
+struct StaticHost<'a> {
+    offsets: &'a ChannelOffsets,
+    out: &'a mut [f32],
+}
+
+impl ShadingHost for StaticHost<'_> {
+    /// Unreachable for verified static phases (lights are compile errors); no lights.
+    fn light_samples(&mut self, _: usize, _: Vec3, _: Option<&str>, _: &mut Vec<LightSample>) {}
+
+    fn shadermap(&mut self, _: usize, name: &str, _: u32, _: &mut [f32]) -> Result<(), HostError> {
+        Err(HostError(format!(
+            "a static phase cannot read shadermap \"{name}\""
+        )))
+    }
+
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        _name: &str,
+        channel: u32,
+        values: &[f32],
+    ) -> Result<(), HostError> {
+        let (off, width) = self
+            .offsets
+            .slot(channel)
+            .ok_or_else(|| HostError(format!("shadermap channel {channel} is not in the layout")))?;
+        let start = lane * self.offsets.floats() + off;
+        let dst = self
+            .out
+            .get_mut(start..start + width)
+            .ok_or_else(|| HostError(format!("lane {lane} is outside the tile")))?;
+        for (d, v) in dst.iter_mut().zip(values) {
+            *d = *v;
+        }
+        Ok(())
+    }
+
+    fn texture(&mut self, _: usize, name: &str, _: f32, _: f32, _: &mut [f32]) -> Result<(), HostError> {
+        Err(HostError(format!("no texture \"{name}\" in the renderer")))
+    }
+
+    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
+        for s in [from, to] {
+            if s != "shader" && s != "current" {
+                return Err(HostError(format!(
+                    "space \"{s}\" is not available to a static phase (its inputs are in shader space)"
+                )));
+            }
+        }
+        Ok(Mat4::IDENTITY)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(u: f32, v: f32) -> StaticInputs {
+        StaticInputs {
+            u,
+            v,
+            ..StaticInputs::default()
+        }
+    }
+
+    #[test]
+    fn grids_are_inferred_only_from_rows_of_equal_v() {
+        let tile: Vec<StaticInputs> = (0..2)
+            .flat_map(|j| (0..4).map(move |i| at(i as f32, j as f32)))
+            .collect();
+        assert_eq!(grid_shape(&tile), Some((4, 2)));
+        assert_eq!(grid_shape(&tile[..4]), None);
+        assert_eq!(grid_shape(&[at(0.0, 0.0)]), None);
+        assert_eq!(grid_shape(&tile[..6]), None);
+    }
+}
