@@ -70,16 +70,41 @@ fn render_with_sl_shaders() {
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
     let o = shadermaps(&[
-        "render", "rings", "--frames", "0", "--size", "32x18", "--spp", "1", "--shaders", "sl",
-        "--out", d,
+        "render",
+        "rings",
+        "--frames",
+        "0",
+        "--size",
+        "32x18",
+        "--spp",
+        "1",
+        "--shaders",
+        "sl",
+        "--out",
+        d,
     ]);
     let (_, err) = text(&o);
     assert!(o.status.success(), "{err}");
     assert!(dir.join("frame_0000.png").is_file());
     let bad = shadermaps(&[
-        "render", "rings", "--shaders", "sl", "--shader-path", "/nonexistent", "--out", d,
-        "--frames", "0", "--size", "8x8", "--spp", "1",
+        "render",
+        "rings",
+        "--shaders",
+        "sl",
+        "--shader-path",
+        "/nonexistent",
+        "--out",
+        d,
+        "--frames",
+        "0",
+        "--size",
+        "8x8",
+        "--spp",
+        "1",
     ]);
-    assert!(bad.status.success(), "a missing extra directory falls back to the standard shaders");
+    assert!(
+        bad.status.success(),
+        "a missing extra directory falls back to the standard shaders"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

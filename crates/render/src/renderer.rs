@@ -34,7 +34,7 @@ use shadermap::{
     Pyramid, ShadermapDesc, TileCache, TileGrid,
 };
 use sl::stdlib::LightSample;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -277,7 +277,7 @@ struct TileResult {
     lookup_ns: u64,
     dynamic_ns: u64,
     error: Option<shadermap::Error>,
-    /// The first shader failure in the tile (the tile still completes, failing samples black).
+    /// The shader failure that stopped the tile (the frame is then an error).
     shading_error: Option<RenderError>,
 }
 
@@ -505,6 +505,7 @@ impl Renderer {
             raster: &raster,
             camera: &camera,
             object_from_world: &object_from_world,
+            failed: AtomicBool::new(false),
         };
         let results: Vec<TileResult> = (0..raster.tiles().len())
             .into_par_iter()
@@ -578,6 +579,8 @@ struct ShadeFrame<'a> {
     raster: &'a FrameRaster,
     camera: &'a CameraFrame,
     object_from_world: &'a [Transform],
+    /// Set when a tile failed: the frame is an error, so later tiles are skipped.
+    failed: AtomicBool,
 }
 
 impl ShadeFrame<'_> {
@@ -594,6 +597,9 @@ impl ShadeFrame<'_> {
             dynamic_evals: vec![0; objects.len()],
             ..TileResult::default()
         };
+        if self.failed.load(Ordering::Relaxed) {
+            return out;
+        }
         let t0 = Instant::now();
         self.raster.rasterize_tile(index, &mut work.samples);
         work.hits.clear();
@@ -625,6 +631,11 @@ impl ShadeFrame<'_> {
                     let age = sampler.lookup_with_age(r.maps[o], &r.settings.filter, &fp, dst);
                     let s = &work.samples.samples[*slot as usize];
                     out.ages.push((s.y * width + s.x, age));
+                    // A failed tile is not cached, so stop before every later lookup retries it.
+                    if let Some(e) = sampler.take_error() {
+                        out.error = Some(e);
+                        break;
+                    }
                 }
             }
             Mode::Direct => {
@@ -636,12 +647,12 @@ impl ShadeFrame<'_> {
                     let n = st.channels().len();
                     let dst = &mut work.statics[k * stride..k * stride + n];
                     if let Err(e) = st.try_eval_batch(std::slice::from_ref(&x), dst) {
-                        dst.fill(0.0);
-                        out.shading_error.get_or_insert(RenderError::Shading {
+                        out.shading_error = Some(RenderError::Shading {
                             object: obj.name.clone(),
                             shader: st.name().into(),
                             source: e,
                         });
+                        break;
                     }
                 }
             }
@@ -654,7 +665,13 @@ impl ShadeFrame<'_> {
             }
             Mode::Direct => out.static_ns = (t2 - t1).as_nanos() as u64,
         }
-        out.error = sampler.take_error();
+        if out.error.is_none() {
+            out.error = sampler.take_error();
+        }
+        if out.error.is_some() || out.shading_error.is_some() {
+            self.failed.store(true, Ordering::Relaxed);
+            return out;
+        }
 
         // Pass 2: the dynamic phase.
         let eye = self.camera.eye();
@@ -675,12 +692,13 @@ impl ShadeFrame<'_> {
             let c = match dy.try_shade(&x, &work.statics[k * stride..(k + 1) * stride]) {
                 Ok(c) => c,
                 Err(e) => {
-                    out.shading_error.get_or_insert(RenderError::Shading {
+                    out.shading_error = Some(RenderError::Shading {
                         object: objects[o].name.clone(),
                         shader: dy.name().into(),
                         source: e,
                     });
-                    Vec3::ZERO
+                    self.failed.store(true, Ordering::Relaxed);
+                    break;
                 }
             };
             out.dynamic_evals[o] += 1;

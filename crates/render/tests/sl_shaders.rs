@@ -38,7 +38,11 @@ fn render(scene: Scene, mode: Mode, frames: &[u32]) -> Result<Vec<Image>, Render
 fn sl_rings_scene() -> Scene {
     let mut scene = scenes::rings::scene();
     let replaced = use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
-    assert_eq!(replaced, scene.objects.len(), "every rings object is swapped");
+    assert_eq!(
+        replaced,
+        scene.objects.len(),
+        "every rings object is swapped"
+    );
     scene
 }
 
@@ -58,7 +62,10 @@ fn check_agreement(mode: Mode) {
     for (f, (a, b)) in native.iter().zip(&sl).enumerate() {
         let diff = max_channel_diff(a, b);
         let db = psnr(a, b, Space::Linear).unwrap();
-        println!("{} frame {f}: max channel diff {diff:e}, PSNR {db:.1} dB", mode.name());
+        println!(
+            "{} frame {f}: max channel diff {diff:e}, PSNR {db:.1} dB",
+            mode.name()
+        );
         assert!(diff < 1e-3, "{} frame {f}: max diff {diff}", mode.name());
         assert!(db > 50.0, "{} frame {f}: PSNR {db}", mode.name());
     }
@@ -98,7 +105,8 @@ fn runaway_static() -> SlStaticPhase {
 /// The rings scene with every static phase replaced by the runaway loop.
 fn runaway_scene() -> Scene {
     let path = ShaderPath::default();
-    let dynamic = Arc::new(SlDynamicPhase::new(path.compile("rings_dynamic").unwrap(), &[]).unwrap());
+    let dynamic =
+        Arc::new(SlDynamicPhase::new(path.compile("rings_dynamic").unwrap(), &[]).unwrap());
     let static_phase: Arc<dyn StaticPhase> = Arc::new(runaway_static());
     let mut scene = scenes::rings::scene();
     for o in &mut scene.objects {

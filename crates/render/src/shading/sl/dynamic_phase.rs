@@ -166,27 +166,42 @@ impl ShadingHost for DynamicHost<'_> {
         channel: u32,
         out: &mut [f32],
     ) -> Result<(), HostError> {
-        let (off, width) = self
-            .offsets
-            .slot(channel)
-            .ok_or_else(|| HostError(format!("shadermap channel {channel} is not in the layout")))?;
+        let (off, width) = self.offsets.slot(channel).ok_or_else(|| {
+            HostError(format!("shadermap channel {channel} is not in the layout"))
+        })?;
         let src = self
             .statics
             .get(off..off + width)
             .ok_or_else(|| HostError(format!("shadermap channel {channel} was not passed")))?;
-        for (o, v) in out.iter_mut().zip(src.iter().chain(std::iter::repeat(&0.0))) {
+        for (o, v) in out
+            .iter_mut()
+            .zip(src.iter().chain(std::iter::repeat(&0.0)))
+        {
             *o = *v;
         }
         Ok(())
     }
 
-    fn shadermap_store(&mut self, _: usize, name: &str, _: u32, _: &[f32]) -> Result<(), HostError> {
+    fn shadermap_store(
+        &mut self,
+        _: usize,
+        name: &str,
+        _: u32,
+        _: &[f32],
+    ) -> Result<(), HostError> {
         Err(HostError(format!(
             "a dynamic phase cannot store into shadermap \"{name}\""
         )))
     }
 
-    fn texture(&mut self, _: usize, name: &str, _: f32, _: f32, _: &mut [f32]) -> Result<(), HostError> {
+    fn texture(
+        &mut self,
+        _: usize,
+        name: &str,
+        _: f32,
+        _: f32,
+        _: &mut [f32],
+    ) -> Result<(), HostError> {
         Err(HostError(format!("no texture \"{name}\" in the renderer")))
     }
 

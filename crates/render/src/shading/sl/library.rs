@@ -102,7 +102,12 @@ pub fn sl_factored(
 
 /// The paper's factored rings in SL (`rings_static.sl` + `rings_dynamic.sl`), default parameters.
 pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
-    sl_factored(path.compile("rings_static")?, &[], path.compile("rings_dynamic")?, &[])
+    sl_factored(
+        path.compile("rings_static")?,
+        &[],
+        path.compile("rings_dynamic")?,
+        &[],
+    )
 }
 
 /// Replace every object's native shader that has an SL equivalent (`rings_static` +

@@ -166,9 +166,9 @@ fn grid_shape(xs: &[StaticInputs]) -> Option<(usize, usize)> {
     if nu < 2 || xs.len() % nu != 0 || xs.len() / nu < 2 {
         return None;
     }
-    let rows_ok = xs.chunks_exact(nu).all(|row| {
-        row.iter().all(|x| x.v == row[0].v) && row.windows(2).all(|w| w[0].u < w[1].u)
-    });
+    let rows_ok = xs
+        .chunks_exact(nu)
+        .all(|row| row.iter().all(|x| x.v == row[0].v) && row.windows(2).all(|w| w[0].u < w[1].u));
     rows_ok.then_some((nu, xs.len() / nu))
 }
 
@@ -195,10 +195,9 @@ impl ShadingHost for StaticHost<'_> {
         channel: u32,
         values: &[f32],
     ) -> Result<(), HostError> {
-        let (off, width) = self
-            .offsets
-            .slot(channel)
-            .ok_or_else(|| HostError(format!("shadermap channel {channel} is not in the layout")))?;
+        let (off, width) = self.offsets.slot(channel).ok_or_else(|| {
+            HostError(format!("shadermap channel {channel} is not in the layout"))
+        })?;
         let start = lane * self.offsets.floats() + off;
         let dst = self
             .out
@@ -210,7 +209,14 @@ impl ShadingHost for StaticHost<'_> {
         Ok(())
     }
 
-    fn texture(&mut self, _: usize, name: &str, _: f32, _: f32, _: &mut [f32]) -> Result<(), HostError> {
+    fn texture(
+        &mut self,
+        _: usize,
+        name: &str,
+        _: f32,
+        _: f32,
+        _: &mut [f32],
+    ) -> Result<(), HostError> {
         Err(HostError(format!("no texture \"{name}\" in the renderer")))
     }
 
