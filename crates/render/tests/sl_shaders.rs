@@ -173,3 +173,41 @@ fn sl_static_phase_writes_the_native_channels_on_a_tile() {
         assert!((x - y).abs() < 1e-6, "{x} vs {y}");
     }
 }
+
+/// FLOPs per evaluation the interpreter counts for the paper's factored rings (the paper's
+/// Table 2 counts by hand): the static phase on a tile, the dynamic phase under the scene's
+/// three lights (ambient, distant, point).
+#[test]
+fn interpreter_flop_counts_of_the_factored_rings() {
+    let path = ShaderPath::default();
+    let st = SlStaticPhase::new(path.compile("rings_static").unwrap(), &[]).unwrap();
+    let xs: Vec<StaticInputs> = (0..16 * 16)
+        .map(|k| StaticInputs {
+            u: ((k % 16) as f32 + 0.5) / 16.0,
+            v: ((k / 16) as f32 + 0.5) / 16.0,
+            p: glam::Vec3::new(k as f32 * 0.01, 1.0, 0.0),
+            ..StaticInputs::default()
+        })
+        .collect();
+    let mut out = vec![0.0; xs.len() * 4];
+    let static_flops = st.run(&xs, &mut out).unwrap().flops_per_evaluation();
+
+    let dy = SlDynamicPhase::new(path.compile("rings_dynamic").unwrap(), &[]).unwrap();
+    let scene = scenes::rings::scene();
+    let p = glam::Vec3::new(0.5, 0.5, 0.0);
+    let lights: Vec<_> = scene.lights.iter().map(|l| l.sample(p)).collect();
+    let x = render::shading::DynamicInputs {
+        p,
+        n: glam::Vec3::Z,
+        ng: glam::Vec3::Z,
+        i: glam::Vec3::new(0.3, 0.2, -1.0),
+        uv: glam::Vec2::new(0.5, 0.5),
+        lights: &lights,
+    };
+    let (_, stats) = dy.run(&x, &[0.25, 0.6, 0.4, 0.2]).unwrap();
+    let dynamic_flops = stats.flops_per_evaluation();
+    println!("FLOPs per evaluation: rings_static {static_flops}, rings_dynamic {dynamic_flops} (3 lights)");
+    // The interpreter's cost model (`sl::interp`): update these when it changes.
+    assert_eq!(static_flops, 39.0);
+    assert_eq!(dynamic_flops, 130.0);
+}
