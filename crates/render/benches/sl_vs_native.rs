@@ -3,7 +3,7 @@
 //! Throughput is in evaluations (texels). Run single-threaded:
 //! `cargo bench -p render --bench sl_vs_native`.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_main, Criterion, Throughput};
 use render::scenes;
 use render::shading::native::RingsStatic;
 use render::shading::sl::{ShaderPath, SlStaticPhase};
@@ -55,12 +55,19 @@ fn static_phase(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group! {
-    name = benches;
-    config = Criterion::default()
-        .sample_size(20)
-        .warm_up_time(std::time::Duration::from_millis(500))
-        .measurement_time(std::time::Duration::from_secs(2));
-    targets = static_phase
+// The macro-generated group function carries no doc comment.
+#[allow(missing_docs)]
+mod group {
+    use criterion::Criterion;
+    use std::time::Duration;
+    criterion::criterion_group! {
+        name = benches;
+        config = Criterion::default()
+            .sample_size(20)
+            .warm_up_time(Duration::from_millis(500))
+            .measurement_time(Duration::from_secs(2));
+        targets = super::static_phase
+    }
 }
+use group::benches;
 criterion_main!(benches);
