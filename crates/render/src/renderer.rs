@@ -14,6 +14,11 @@
 //! A screen tile is shaded in two passes — all static reads (lookups or direct static phase),
 //! then all dynamic phases — so each is timed without a clock read per sample.
 //!
+//! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade`: a failure
+//! ends the frame with a typed error (a failed tile in shadermap mode, [`RenderError::Shading`]
+//! otherwise); a screen tile stops at its first failure — failed tiles are not cached, so later
+//! lookups would retry them — and later screen tiles are skipped.
+//!
 //! Architecture invariant: a frame's image never depends on the thread count or the cache budget:
 //! screen tiles are independent, sample positions are a hash of (pixel, sample, frame), tile
 //! contents are pure, and samples reach the film in a fixed order.
