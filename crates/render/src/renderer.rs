@@ -14,6 +14,11 @@
 //! A screen tile is shaded in two passes — all static reads (lookups or direct static phase),
 //! then all dynamic phases — so each is timed without a clock read per sample.
 //!
+//! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade`: a failure
+//! ends the frame with a typed error (a failed tile in shadermap mode, [`RenderError::Shading`]
+//! otherwise); a screen tile stops at its first failure — failed tiles are not cached, so later
+//! lookups would retry them — and later screen tiles are skipped.
+//!
 //! Architecture invariant: a frame's image never depends on the thread count or the cache budget:
 //! screen tiles are independent, sample positions are a hash of (pixel, sample, frame), tile
 //! contents are pure, and samples reach the film in a fixed order.
@@ -24,7 +29,7 @@ use crate::film::{Film, PixelFilter};
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject, SurfaceHit, TileSamples};
 use crate::scene::{Object, Scene};
-use crate::shading::{DynamicInputs, StaticInputs, StaticPhase};
+use crate::shading::{DynamicInputs, ShadingError, StaticInputs, StaticPhase};
 use crate::surface::{Surface, TriMesh};
 use crate::transform::Transform;
 use glam::{Vec2, Vec3};
@@ -34,7 +39,7 @@ use shadermap::{
     Pyramid, ShadermapDesc, TileCache, TileGrid,
 };
 use sl::stdlib::LightSample;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -113,6 +118,18 @@ pub enum RenderError {
         /// Channels read.
         read: usize,
     },
+    /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
+    /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
+    #[error("object `{object}`: shader `{shader}` failed: {source}")]
+    Shading {
+        /// Object name.
+        object: String,
+        /// Shader (phase) name.
+        shader: String,
+        /// What went wrong.
+        #[source]
+        source: ShadingError,
+    },
     /// A frame outside the animation.
     #[error("frame {frame} is outside the animation (frames 0..{frames})")]
     BadFrame {
@@ -161,7 +178,7 @@ impl Producer for StaticProducer {
             })
             .collect();
         let t1 = Instant::now();
-        self.phase.eval_batch(&xs, out);
+        let result = self.phase.try_eval_batch(&xs, out);
         let t2 = Instant::now();
         let ns = |d: std::time::Duration| d.as_nanos() as u64;
         self.clock
@@ -170,7 +187,7 @@ impl Producer for StaticProducer {
         self.clock
             .static_ns
             .fetch_add(ns(t2 - t1), Ordering::Relaxed);
-        Ok(())
+        result
     }
 }
 
@@ -267,6 +284,8 @@ struct TileResult {
     lookup_ns: u64,
     dynamic_ns: u64,
     error: Option<shadermap::Error>,
+    /// The shader failure that stopped the tile (the frame is then an error).
+    shading_error: Option<RenderError>,
 }
 
 /// Renders one scene, frame after frame, keeping its shadermaps across frames.
@@ -493,6 +512,7 @@ impl Renderer {
             raster: &raster,
             camera: &camera,
             object_from_world: &object_from_world,
+            failed: AtomicBool::new(false),
         };
         let results: Vec<TileResult> = (0..raster.tiles().len())
             .into_par_iter()
@@ -530,6 +550,9 @@ impl Renderer {
             if let Some(e) = r.error {
                 return Err(e.into());
             }
+            if let Some(e) = r.shading_error {
+                return Err(e);
+            }
             for (x, y, k, pos, c) in r.colors {
                 film.set_sample(x, y, k, pos, c);
             }
@@ -565,6 +588,8 @@ struct ShadeFrame<'a> {
     raster: &'a FrameRaster,
     camera: &'a CameraFrame,
     object_from_world: &'a [Transform],
+    /// Set when a tile failed: the frame is an error, so later tiles are skipped.
+    failed: AtomicBool,
 }
 
 impl ShadeFrame<'_> {
@@ -581,6 +606,9 @@ impl ShadeFrame<'_> {
             dynamic_evals: vec![0; objects.len()],
             ..TileResult::default()
         };
+        if self.failed.load(Ordering::Relaxed) {
+            return out;
+        }
         let t0 = Instant::now();
         self.raster.rasterize_tile(index, &mut work.samples);
         work.hits.clear();
@@ -612,6 +640,11 @@ impl ShadeFrame<'_> {
                     let age = sampler.lookup_with_age(r.maps[o], &r.settings.filter, &fp, dst);
                     let s = &work.samples.samples[*slot as usize];
                     out.ages.push((s.y * width + s.x, age));
+                    // A failed tile is not cached, so stop before every later lookup retries it.
+                    if let Some(e) = sampler.take_error() {
+                        out.error = Some(e);
+                        break;
+                    }
                 }
             }
             Mode::Direct => {
@@ -636,7 +669,14 @@ impl ShadeFrame<'_> {
                     );
                     work.batch_out.clear();
                     work.batch_out.resize(work.inputs.len() * n, 0.0);
-                    st.eval_batch(&work.inputs, &mut work.batch_out);
+                    if let Err(e) = st.try_eval_batch(&work.inputs, &mut work.batch_out) {
+                        out.shading_error = Some(RenderError::Shading {
+                            object: obj.name.clone(),
+                            shader: st.name().into(),
+                            source: e,
+                        });
+                        break;
+                    }
                     for (k, values) in (start..end).zip(work.batch_out.chunks_exact(n)) {
                         work.statics[k * stride..k * stride + n].copy_from_slice(values);
                     }
@@ -652,7 +692,13 @@ impl ShadeFrame<'_> {
             }
             Mode::Direct => out.static_ns = (t2 - t1).as_nanos() as u64,
         }
-        out.error = sampler.take_error();
+        if out.error.is_none() {
+            out.error = sampler.take_error();
+        }
+        if out.error.is_some() || out.shading_error.is_some() {
+            self.failed.store(true, Ordering::Relaxed);
+            return out;
+        }
 
         // Pass 2: the dynamic phase.
         let eye = self.camera.eye();
@@ -670,7 +716,18 @@ impl ShadeFrame<'_> {
                 lights: &work.lights,
             };
             let dy = &objects[o].binding.shader.dynamic_phase;
-            let c = dy.shade(&x, &work.statics[k * stride..(k + 1) * stride]);
+            let c = match dy.try_shade(&x, &work.statics[k * stride..(k + 1) * stride]) {
+                Ok(c) => c,
+                Err(e) => {
+                    out.shading_error = Some(RenderError::Shading {
+                        object: objects[o].name.clone(),
+                        shader: dy.name().into(),
+                        source: e,
+                    });
+                    self.failed.store(true, Ordering::Relaxed);
+                    break;
+                }
+            };
             out.dynamic_evals[o] += 1;
             let s = &work.samples.samples[*slot as usize];
             out.colors.push((s.x, s.y, s.index, s.film, c));
