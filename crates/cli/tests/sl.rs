@@ -108,3 +108,50 @@ fn render_with_sl_shaders() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn shader_path_directories_come_before_the_standard_shaders() {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-slpath", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("rings_static.sl"),
+        "shadermap_shader rings_static() { Ci = Nf; }",
+    )
+    .unwrap();
+    let d = dir.to_str().unwrap();
+    let out = dir.join("out");
+    let args = [
+        "render",
+        "rings",
+        "--shaders",
+        "sl",
+        "--frames",
+        "0",
+        "--size",
+        "8x8",
+        "--spp",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let via_flag = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args(args)
+        .args(["--shader-path", d])
+        .output()
+        .unwrap();
+    let via_env = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args(args)
+        .env("SHADERMAPS_SHADER_PATH", d)
+        .output()
+        .unwrap();
+    for o in [via_flag, via_env] {
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("rings_static.sl") && err.contains("Nf"),
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
