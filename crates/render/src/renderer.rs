@@ -3,9 +3,11 @@
 //! Two modes on the same factored shader (paper §3.4, Fig. 1):
 //! - [`Mode::Direct`] — the unfactored, traditional shader: the static phase and then the dynamic
 //!   phase at every sample; the static phase band-limits itself to the sample's footprint in
-//!   (u, v): `du = |∂u/∂x| + |∂u/∂y|`, `dv = |∂v/∂x| + |∂v/∂y|`, and its shader-space `dPdu`,
-//!   `dPdv` are solved from the rasterized `dP/dx`, `dP/dy` (no surface evaluation: the
-//!   unfactored shader pays no factoring overhead);
+//!   (u, v): `du = |∂u/∂x| + |∂u/∂y|`, `dv = |∂v/∂x| + |∂v/∂y|`. Its P, N, dPdu, dPdv come from
+//!   the exact surface at the sample's (u, v), as in shadermap mode: the tessellation only decides
+//!   visibility, so both modes shade the same surface (a solid texture on interpolated triangle
+//!   positions would differ from the true surface by the chord error, visibly on the teapot at
+//!   1280×720). That surface evaluation is counted in direct mode's static time;
 //! - [`Mode::Shadermap`] — the dynamic phase reads the static channels through a filtered lookup
 //!   into the object's shadermap; missing tiles are produced on demand by the static phase over the
 //!   tile's texel grid (the surface evaluated at each texel centre in its reference pose: the
@@ -163,18 +165,12 @@ impl Producer for StaticProducer {
         let xs: Vec<StaticInputs> = g
             .centres()
             .map(|(u, v)| {
-                let sp = self.surface.eval(u, v);
-                let t = &self.shader_from_object;
-                StaticInputs {
-                    u,
-                    v,
-                    p: t.transform_point(sp.p),
-                    n: t.transform_normal(sp.n).normalize_or_zero(),
-                    dpdu: t.transform_vector(sp.dpdu),
-                    dpdv: t.transform_vector(sp.dpdv),
-                    du: g.du,
-                    dv: g.dv,
-                }
+                static_inputs_at(
+                    &*self.surface,
+                    &self.shader_from_object,
+                    (u, v),
+                    (g.du, g.dv),
+                )
             })
             .collect();
         let t1 = Instant::now();
@@ -505,13 +501,11 @@ impl Renderer {
         };
         let raster = FrameRaster::new(&camera, &objects, config)?;
         let setup_s = setup.elapsed().as_secs_f64();
-        let object_from_world: Vec<Transform> = poses.iter().map(|p| p.inverse()).collect();
 
         let shade = ShadeFrame {
             renderer: self,
             raster: &raster,
             camera: &camera,
-            object_from_world: &object_from_world,
             failed: AtomicBool::new(false),
         };
         let results: Vec<TileResult> = (0..raster.tiles().len())
@@ -587,7 +581,6 @@ struct ShadeFrame<'a> {
     renderer: &'a Renderer,
     raster: &'a FrameRaster,
     camera: &'a CameraFrame,
-    object_from_world: &'a [Transform],
     /// Set when a tile failed: the frame is an error, so later tiles are skipped.
     failed: AtomicBool,
 }
@@ -665,7 +658,7 @@ impl ShadeFrame<'_> {
                     work.inputs.extend(
                         work.hits[start..end]
                             .iter()
-                            .map(|(_, h)| direct_static_inputs(obj, h, &self.object_from_world[o])),
+                            .map(|(_, h)| direct_static_inputs(obj, h)),
                     );
                     work.batch_out.clear();
                     work.batch_out.resize(work.inputs.len() * n, 0.0);
@@ -745,46 +738,38 @@ fn produce_ns(sampler: &shadermap::Sampler<'_>, maps: &[MapId]) -> u64 {
         .sum()
 }
 
-/// The static phase's inputs at a rasterized sample (direct mode): shader-space P and N from the
-/// sample, dPdu/dPdv solved from the screen derivatives, du/dv from the footprint.
-fn direct_static_inputs(
-    obj: &Object,
-    h: &SurfaceHit,
-    object_from_world: &Transform,
+/// The static phase's inputs at (u, v) of `surface` in its reference pose, in shader space,
+/// band-limited to the spacing (du, dv). Both modes use it: shadermap mode at texel centres with
+/// the texel spacing, direct mode at the sample's (u, v) with its footprint, so both shade the
+/// exact same surface (the tessellation only decides visibility).
+fn static_inputs_at(
+    surface: &dyn Surface,
+    shader_from_object: &Transform,
+    (u, v): (f32, f32),
+    (du, dv): (f32, f32),
 ) -> StaticInputs {
-    let shader_from_world = |v: Vec3| {
-        obj.binding
-            .shader_from_object
-            .transform_vector(object_from_world.transform_vector(v))
-    };
-    let p = obj
-        .binding
-        .shader_from_object
-        .transform_point(object_from_world.transform_point(h.p));
-    let n = obj
-        .binding
-        .shader_from_object
-        .transform_normal(object_from_world.transform_normal(h.n))
-        .normalize_or_zero();
-    let (dx, dy) = (shader_from_world(h.dpdx), shader_from_world(h.dpdy));
-    // [dPdx dPdy] = [dPdu dPdv]·J with J = [[dudx, dudy], [dvdx, dvdy]].
-    let (dudx, dvdx, dudy, dvdy) = (h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y);
-    let det = dudx * dvdy - dudy * dvdx;
-    let (dpdu, dpdv) = if det.abs() > 1e-20 {
-        ((dx * dvdy - dy * dvdx) / det, (dy * dudx - dx * dudy) / det)
-    } else {
-        let sp = obj.surface.eval(h.uv.x, h.uv.y);
-        let t = &obj.binding.shader_from_object;
-        (t.transform_vector(sp.dpdu), t.transform_vector(sp.dpdv))
-    };
+    let sp = surface.eval(u, v);
+    let t = shader_from_object;
     StaticInputs {
-        u: h.uv.x,
-        v: h.uv.y,
-        p,
-        n,
-        dpdu,
-        dpdv,
-        du: dudx.abs() + dudy.abs(),
-        dv: dvdx.abs() + dvdy.abs(),
+        u,
+        v,
+        p: t.transform_point(sp.p),
+        n: t.transform_normal(sp.n).normalize_or_zero(),
+        dpdu: t.transform_vector(sp.dpdu),
+        dpdv: t.transform_vector(sp.dpdv),
+        du,
+        dv,
     }
+}
+
+/// The static phase's inputs at a rasterized sample (direct mode): the exact surface at the
+/// sample's (u, v), band-limited to its footprint `du = |∂u/∂x| + |∂u/∂y|`, `dv` likewise.
+fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
+    let (dudx, dvdx, dudy, dvdy) = (h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y);
+    static_inputs_at(
+        &*obj.surface,
+        &obj.binding.shader_from_object,
+        (h.uv.x, h.uv.y),
+        (dudx.abs() + dudy.abs(), dvdx.abs() + dvdy.abs()),
+    )
 }
