@@ -18,6 +18,7 @@
 use super::super::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{
     ambient, diffuse, faceforward, filteredsnoise, specular, spline_vec3, turbulence,
     OctaveSchedule,
@@ -83,7 +84,19 @@ impl StaticPhase for BowlingBallStatic {
             *o = index;
         }
     }
+
+    /// `freq`, `gain`, `octaves` of `bowling_ball_static.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("freq", Value::Float(self.freq)),
+            ("gain", Value::Float(self.gain)),
+            ("octaves", Value::Float(self.octaves)),
+        ]
+    }
 }
+
+/// The knot parameters of `bowling_ball_dynamic.sl` (SL has no array parameters).
+const SL_KNOTS: [&str; 7] = ["knot0", "knot1", "knot2", "knot3", "knot4", "knot5", "knot6"];
 
 /// Dynamic phase: colour spline and glossy plastic.
 #[derive(Debug, Clone, PartialEq)]
@@ -143,5 +156,28 @@ impl DynamicPhase for BowlingBallDynamic {
         cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
             + self.ks * specular(x.lights, nf, v, self.roughness)
             + self.kr * specular(x.lights, nf, v, 4.0 * self.roughness)
+    }
+
+    /// `knot0`…`knot6`, `Ka`, `Kd`, `Ks`, `Kr`, `roughness` of `bowling_ball_dynamic.sl`. The SL
+    /// shader has exactly seven knots; with any other count the list also names `knots`, which
+    /// the SL shader lacks, so swapping it in fails with an unknown-parameter error rather than
+    /// rendering other colours.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        let mut params: Vec<(&'static str, Value)> = SL_KNOTS
+            .iter()
+            .zip(&self.knots)
+            .map(|(&name, &k)| (name, Value::Triple(k)))
+            .collect();
+        if self.knots.len() != SL_KNOTS.len() {
+            params.push(("knots", Value::Float(self.knots.len() as f32)));
+        }
+        params.extend([
+            ("Ka", Value::Float(self.ka)),
+            ("Kd", Value::Float(self.kd)),
+            ("Ks", Value::Float(self.ks)),
+            ("Kr", Value::Float(self.kr)),
+            ("roughness", Value::Float(self.roughness)),
+        ]);
+        params
     }
 }

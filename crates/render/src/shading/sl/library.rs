@@ -6,7 +6,8 @@
 //!
 //! [`rings_from_sl`] builds the paper's factored rings (`rings_static.sl` + `rings_dynamic.sl`)
 //! with default parameters; [`use_sl_shaders`] swaps every object of a scene whose native phases
-//! are `rings_static` + `rings_dynamic` for the SL pair with the same parameters (the native
+//! are `rings_static` + `rings_dynamic` or `bowling_ball_static` + `bowling_ball_dynamic` for the
+//! SL pair of the same names with the same parameters (the native
 //! phases' [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders
 //! through either implementation. Direct mode runs the same pair at every sample — what direct
 //! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
@@ -27,7 +28,10 @@ pub const SHADER_PATH_ENV: &str = "SHADERMAPS_SHADER_PATH";
 pub const STANDARD_SHADERS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../sl/shaders");
 
 /// Native (static, dynamic) phase names that have an SL equivalent of the same names.
-const SL_EQUIVALENTS: &[(&str, &str)] = &[("rings_static", "rings_dynamic")];
+const SL_EQUIVALENTS: &[(&str, &str)] = &[
+    ("rings_static", "rings_dynamic"),
+    ("bowling_ball_static", "bowling_ball_dynamic"),
+];
 
 /// Directories searched for `NAME.sl`, in order.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -111,7 +115,7 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
 }
 
 /// Replace every object's native shader that has an SL equivalent (`rings_static` +
-/// `rings_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
+/// `rings_dynamic`, `bowling_ball_static` + `bowling_ball_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
     let mut compiled: Vec<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>> =
         vec![None; SL_EQUIVALENTS.len()];

@@ -11,7 +11,7 @@
 //!   `shadermap()` with the sample's reconstructed static channels and `illuminance` with the
 //!   renderer's light samples.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
-//!   [`use_sl_shaders`] (swap native rings for the SL pair in a scene).
+//!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
 //!
 //! Named spaces: the static phase's inputs are already in shader space, so "shader" and
 //! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
