@@ -96,7 +96,9 @@ impl StaticPhase for BowlingBallStatic {
 }
 
 /// The knot parameters of `bowling_ball_dynamic.sl` (SL has no array parameters).
-const SL_KNOTS: [&str; 7] = ["knot0", "knot1", "knot2", "knot3", "knot4", "knot5", "knot6"];
+const SL_KNOTS: [&str; 7] = [
+    "knot0", "knot1", "knot2", "knot3", "knot4", "knot5", "knot6",
+];
 
 /// Dynamic phase: colour spline and glossy plastic.
 #[derive(Debug, Clone, PartialEq)]
