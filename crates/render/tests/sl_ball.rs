@@ -251,5 +251,10 @@ fn interpreter_flop_counts_of_the_bowling_ball() {
          {dynamic_flops} ({} lights)",
         lights.len()
     );
-    assert!(static_flops > 0.0 && dynamic_flops > 0.0);
+    // The interpreter's cost model (`sl::interp`, `Builtin` costs): 6 turbulence octaves at
+    // 66 and the swirl's filteredsnoise at 56 are 452 of the static 529. Update these when the
+    // cost model changes.
+    assert_eq!(noise_evals, 7);
+    assert_eq!(static_flops, 529.0);
+    assert_eq!(dynamic_flops, 477.0);
 }
