@@ -120,6 +120,7 @@ pub struct TileCache {
     names: FxHashMap<String, MapId>,
     shards: Box<[Mutex<FxHashMap<TileId, Slot>>]>,
     clock: Mutex<Clock>,
+    /// Every tile produced so far, to count re-productions (kept only under a budget).
     ever_produced: Mutex<FxHashSet<TileId>>,
     bytes: AtomicUsize,
     peak: AtomicUsize,
@@ -341,7 +342,8 @@ impl TileCache {
         }
         stats.tiles_produced[id.level as usize] += 1;
         stats.texels_produced[id.level as usize] += grid.texels() as u64;
-        if !lock(&self.ever_produced).insert(id) {
+        // Without a budget nothing is evicted, so nothing can be produced twice: skip the set.
+        if self.budget.is_some() && !lock(&self.ever_produced).insert(id) {
             stats.reproductions += 1;
         }
         Ok(Arc::new(Tile {
