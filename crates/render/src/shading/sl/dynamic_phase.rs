@@ -12,31 +12,25 @@
 //! camera transform, so those spaces are a runtime error (the Appendix A dynamic phase uses
 //! none); screen derivatives are not available either (a single lane is no grid).
 
+use super::program::SlProgram;
 use super::{ChannelOffsets, SlError};
 use crate::shading::{DynamicInputs, DynamicPhase, ShadingError};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
-use sl::interp::{
-    BatchInterpreter, HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value,
-    DEFAULT_FUEL,
-};
+use sl::interp::{HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value};
 use sl::ir::analysis::shadermap_lookups;
 use sl::stdlib::LightSample;
 use sl::CompiledShader;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// A `surface` shader reading one shadermap, with its parameter values.
 pub struct SlDynamicPhase {
-    shader: Arc<CompiledShader>,
-    params: Vec<(String, Value)>,
-    offsets: ChannelOffsets,
-    fuel: u64,
-    first_error: Mutex<Option<RuntimeError>>,
+    program: SlProgram,
 }
 
 impl std::fmt::Debug for SlDynamicPhase {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "SlDynamicPhase({})", self.shader.ir.name)
+        write!(f, "SlDynamicPhase({})", self.program.shader.ir.name)
     }
 }
 
@@ -44,46 +38,32 @@ impl SlDynamicPhase {
     /// Wrap `shader` (a `surface` shader reading exactly one shadermap) with parameter
     /// overrides by name; unknown names and wrong types are errors now.
     pub fn new(shader: Arc<CompiledShader>, params: &[(&str, Value)]) -> Result<Self, SlError> {
-        let name = shader.ir.name.clone();
-        if shader.ir.kind != ShaderKind::Surface {
-            return Err(SlError::WrongKind {
-                shader: name,
-                expected: "surface shader",
-            });
-        }
-        let layout = shadermap_lookups(&shader.ir).map_err(|source| SlError::Layout {
-            shader: name.clone(),
-            source,
-        })?;
-        let offsets = ChannelOffsets::of_single_map(&name, &layout)?;
-        BatchInterpreter::new(&shader, params)?;
         Ok(SlDynamicPhase {
-            params: params
-                .iter()
-                .map(|(n, v)| ((*n).to_owned(), v.clone()))
-                .collect(),
-            shader,
-            offsets,
-            fuel: DEFAULT_FUEL,
-            first_error: Mutex::new(None),
+            program: SlProgram::new(
+                shader,
+                params,
+                ShaderKind::Surface,
+                "surface shader",
+                shadermap_lookups,
+            )?,
         })
     }
 
     /// The same phase with `fuel` statements per sample.
     pub fn with_fuel(mut self, fuel: u64) -> Self {
-        self.fuel = fuel;
+        self.program.fuel = fuel;
         self
     }
 
     /// The compiled shader.
     pub fn shader(&self) -> &CompiledShader {
-        &self.shader
+        &self.program.shader
     }
 
     /// The first runtime error of an infallible [`DynamicPhase::shade`] call (which returned
     /// black instead), clearing it.
     pub fn take_error(&self) -> Option<RuntimeError> {
-        self.first_error.lock().ok().and_then(|mut e| e.take())
+        self.program.take_error()
     }
 
     /// Shade one sample and return `Ci` and the interpreter's counters.
@@ -92,13 +72,7 @@ impl SlDynamicPhase {
         x: &DynamicInputs,
         statics: &[f32],
     ) -> Result<(Vec3, RunStats), RuntimeError> {
-        let params: Vec<(&str, Value)> = self
-            .params
-            .iter()
-            .map(|(n, v)| (n.as_str(), v.clone()))
-            .collect();
-        let mut interp = BatchInterpreter::new(&self.shader, &params)?;
-        interp.fuel = self.fuel;
+        let interp = self.program.interpreter()?;
         let mut b = ShadingBatch::new(1);
         b.p[0] = x.p;
         b.n[0] = x.n;
@@ -110,7 +84,7 @@ impl SlDynamicPhase {
         b.s[0] = x.uv.x;
         b.t[0] = x.uv.y;
         let mut host = DynamicHost {
-            offsets: &self.offsets,
+            offsets: &self.program.offsets,
             statics,
             lights: x.lights,
         };
@@ -121,20 +95,18 @@ impl SlDynamicPhase {
 
 impl DynamicPhase for SlDynamicPhase {
     fn name(&self) -> &str {
-        &self.shader.ir.name
+        &self.program.shader.ir.name
     }
 
     fn static_channels(&self) -> usize {
-        self.offsets.floats()
+        self.program.offsets.floats()
     }
 
     fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3 {
         match self.run(x, statics) {
             Ok((c, _)) => c,
             Err(e) => {
-                if let Ok(mut slot) = self.first_error.lock() {
-                    slot.get_or_insert(e);
-                }
+                self.program.record(e);
                 Vec3::ZERO
             }
         }

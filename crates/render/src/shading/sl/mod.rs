@@ -27,6 +27,7 @@
 
 pub mod dynamic_phase;
 pub mod library;
+mod program;
 pub mod static_phase;
 
 pub use dynamic_phase::SlDynamicPhase;

@@ -11,31 +11,25 @@
 //! Spaces: "shader" and "current" are the identity (the inputs are in shader space); other
 //! spaces are a runtime error.
 
+use super::program::SlProgram;
 use super::{ChannelOffsets, SlError, FLOAT_NAMES};
 use crate::shading::{ShadingError, StaticInputs, StaticPhase};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
-use sl::interp::{
-    BatchInterpreter, HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value,
-    DEFAULT_FUEL,
-};
+use sl::interp::{HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value};
 use sl::ir::analysis::shadermap_layout;
 use sl::stdlib::LightSample;
 use sl::CompiledShader;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// A `shadermap_shader` with its parameter values, run by the batched interpreter.
 pub struct SlStaticPhase {
-    shader: Arc<CompiledShader>,
-    params: Vec<(String, Value)>,
-    offsets: ChannelOffsets,
-    fuel: u64,
-    first_error: Mutex<Option<RuntimeError>>,
+    program: SlProgram,
 }
 
 impl std::fmt::Debug for SlStaticPhase {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "SlStaticPhase({})", self.shader.ir.name)
+        write!(f, "SlStaticPhase({})", self.program.shader.ir.name)
     }
 }
 
@@ -43,80 +37,54 @@ impl SlStaticPhase {
     /// Wrap `shader` (must be a `shadermap_shader` storing into one map) with parameter
     /// overrides by name; unknown names and wrong types are errors now, not at render time.
     pub fn new(shader: Arc<CompiledShader>, params: &[(&str, Value)]) -> Result<Self, SlError> {
-        let name = shader.ir.name.clone();
-        if shader.ir.kind != ShaderKind::ShadermapShader {
-            return Err(SlError::WrongKind {
-                shader: name,
-                expected: "shadermap_shader",
-            });
-        }
-        let layout = shadermap_layout(&shader.ir).map_err(|source| SlError::Layout {
-            shader: name.clone(),
-            source,
-        })?;
-        let offsets = ChannelOffsets::of_single_map(&name, &layout)?;
-        BatchInterpreter::new(&shader, params)?;
         Ok(SlStaticPhase {
-            params: params
-                .iter()
-                .map(|(n, v)| ((*n).to_owned(), v.clone()))
-                .collect(),
-            shader,
-            offsets,
-            fuel: DEFAULT_FUEL,
-            first_error: Mutex::new(None),
+            program: SlProgram::new(
+                shader,
+                params,
+                ShaderKind::ShadermapShader,
+                "shadermap_shader",
+                shadermap_layout,
+            )?,
         })
     }
 
     /// The same phase with `fuel` statements per batch (a runaway loop stops with an error).
     pub fn with_fuel(mut self, fuel: u64) -> Self {
-        self.fuel = fuel;
+        self.program.fuel = fuel;
         self
     }
 
     /// The compiled shader.
     pub fn shader(&self) -> &CompiledShader {
-        &self.shader
+        &self.program.shader
     }
 
     /// The first runtime error of an infallible [`StaticPhase::eval`] / `eval_batch` call
     /// (which wrote zeros instead), clearing it.
     pub fn take_error(&self) -> Option<RuntimeError> {
-        self.first_error.lock().ok().and_then(|mut e| e.take())
+        self.program.take_error()
     }
 
     /// Run the shader over `xs` into `out` (point-major, channels interleaved) and return the
     /// interpreter's counters (FLOPs per evaluation).
     pub fn run(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<RunStats, RuntimeError> {
-        let params: Vec<(&str, Value)> = self
-            .params
-            .iter()
-            .map(|(n, v)| (n.as_str(), v.clone()))
-            .collect();
-        let mut interp = BatchInterpreter::new(&self.shader, &params)?;
-        interp.fuel = self.fuel;
+        let interp = self.program.interpreter()?;
         let mut batch = static_batch(xs);
         let mut host = StaticHost {
-            offsets: &self.offsets,
+            offsets: &self.program.offsets,
             out,
         };
         interp.run(&mut batch, &mut host)
-    }
-
-    fn record(&self, e: RuntimeError) {
-        if let Ok(mut slot) = self.first_error.lock() {
-            slot.get_or_insert(e);
-        }
     }
 }
 
 impl StaticPhase for SlStaticPhase {
     fn name(&self) -> &str {
-        &self.shader.ir.name
+        &self.program.shader.ir.name
     }
 
     fn channels(&self) -> &[&'static str] {
-        &FLOAT_NAMES[..self.offsets.floats()]
+        &FLOAT_NAMES[..self.program.offsets.floats()]
     }
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
@@ -126,7 +94,7 @@ impl StaticPhase for SlStaticPhase {
     fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {
         if let Err(e) = self.run(xs, out) {
             out.fill(0.0);
-            self.record(e);
+            self.program.record(e);
         }
     }
 
