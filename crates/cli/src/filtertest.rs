@@ -5,7 +5,6 @@
 use crate::config::{writable_dir, FilterArg};
 use anyhow::{bail, Result};
 use clap::Args;
-use render::film::PixelFilter;
 use render::image::Image;
 use render::metrics::{psnr, ssim, Space};
 use render::renderer::{Mode, RenderSettings, Renderer};
@@ -25,14 +24,8 @@ pub struct FiltertestArgs {
 
 fn render_one(size: u32, filtered: bool, mode: Mode, spp: u32, filter: FilterArg) -> Result<Image> {
     let settings = RenderSettings {
-        width: size,
-        height: size,
-        spp,
-        mode,
         filter: filter.filter(),
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
+        ..RenderSettings::new(size, size, spp, mode)
     };
     let mut r = Renderer::new(scenes::filtertest::scene(size, filtered), settings)?;
     Ok(r.render_frame(0)?.image)

@@ -91,6 +91,24 @@ pub struct RenderSettings {
     pub pixel_filter: PixelFilter,
 }
 
+impl RenderSettings {
+    /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
+    /// FELINE with default parameters, each object's own tile size, no memory budget, the
+    /// Gaussian pixel filter.
+    pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
+        RenderSettings {
+            width,
+            height,
+            spp,
+            mode,
+            filter: Filter::default(),
+            tile_size: None,
+            cache_budget_bytes: None,
+            pixel_filter: PixelFilter::GAUSSIAN,
+        }
+    }
+}
+
 /// What can stop a render.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {

@@ -4,12 +4,10 @@
 //! (never edit goldens by hand).
 
 use glam::Vec3;
-use render::film::PixelFilter;
 use render::image::{srgb_encode, Image};
 use render::image_io::{read_png, write_png};
 use render::renderer::{Mode, RenderSettings, Renderer};
 use render::scenes;
-use shadermap::{FelineParams, Filter};
 use std::path::PathBuf;
 
 /// Allowed difference: channels may differ by `threshold` (8-bit sRGB) on at most `max_pixels`.
@@ -62,16 +60,7 @@ fn check(name: &str, actual: &Image, tol: Tolerance) {
 }
 
 fn rings(mode: Mode, frame: u32) -> Image {
-    let settings = RenderSettings {
-        width: 96,
-        height: 54,
-        spp: 4,
-        mode,
-        filter: Filter::Feline(FelineParams::default()),
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
-    };
+    let settings = RenderSettings::new(96, 54, 4, mode);
     let mut r = Renderer::new(scenes::rings::scene(), settings).unwrap();
     r.render_frame(frame).unwrap().image
 }

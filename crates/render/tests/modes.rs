@@ -6,7 +6,6 @@
 use glam::Vec3;
 use render::animation::Animated;
 use render::camera::Camera;
-use render::film::PixelFilter;
 use render::image::Image;
 use render::metrics::{psnr, Space};
 use render::renderer::{Mode, RenderSettings, Renderer};
@@ -15,19 +14,12 @@ use render::scenes;
 use render::shading::native::{ConstantDynamic, ConstantStatic};
 use render::shading::FactoredShader;
 use render::transform::Transform;
-use shadermap::{FelineParams, Filter};
 use std::sync::Arc;
 
 fn settings(mode: Mode, spp: u32, budget: Option<usize>) -> RenderSettings {
     RenderSettings {
-        width: 64,
-        height: 36,
-        spp,
-        mode,
-        filter: Filter::Feline(FelineParams::default()),
-        tile_size: None,
         cache_budget_bytes: budget,
-        pixel_filter: PixelFilter::GAUSSIAN,
+        ..RenderSettings::new(64, 36, spp, mode)
     }
 }
 

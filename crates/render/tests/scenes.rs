@@ -5,7 +5,6 @@
 //! complexity knobs scale the static phase's noise evaluations; the pin textures load and show.
 
 use glam::Vec3;
-use render::film::PixelFilter;
 use render::image::Image;
 use render::metrics::{psnr, Space};
 use render::renderer::{Mode, RenderSettings, Renderer};
@@ -14,7 +13,6 @@ use render::shading::native::{
     BowlingBallStatic, BowlingPinStatic, MarbleStatic, OakplankStatic, PinTextures, TilesStatic,
 };
 use render::shading::{StaticInputs, StaticPhase};
-use shadermap::{FelineParams, Filter};
 use std::sync::Arc;
 
 /// How much worse (dB) shadermap shading may be than direct shading at the same spp (4), both
@@ -29,16 +27,7 @@ const PSNR_TOLERANCE_DB: f64 = 0.5;
 const NEW_SCENES: [&str; 3] = ["bowling", "spinning", "walking"];
 
 fn settings(mode: Mode, width: u32, height: u32, spp: u32) -> RenderSettings {
-    RenderSettings {
-        width,
-        height,
-        spp,
-        mode,
-        filter: Filter::Feline(FelineParams::default()),
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
-    }
+    RenderSettings::new(width, height, spp, mode)
 }
 
 fn build(name: &str) -> render::scene::Scene {

@@ -23,8 +23,6 @@ use render::scenes;
 use render::shading::native::BowlingBallStatic;
 use render::shading::sl::{use_sl_shaders, ShaderPath, SlDynamicPhase, SlStaticPhase};
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
-use render::PixelFilter;
-use shadermap::{FelineParams, Filter};
 use sl::interp::Value;
 use std::sync::Arc;
 
@@ -32,16 +30,7 @@ use std::sync::Arc;
 const FRAMES: [u32; 2] = [0, 3];
 
 fn settings(mode: Mode) -> RenderSettings {
-    RenderSettings {
-        width: 64,
-        height: 36,
-        spp: 4,
-        mode,
-        filter: Filter::Feline(FelineParams::default()),
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
-    }
+    RenderSettings::new(64, 36, 4, mode)
 }
 
 fn render(scene: Scene, mode: Mode) -> Result<Vec<Image>, RenderError> {

@@ -10,21 +10,10 @@ use render::scene::Scene;
 use render::scenes;
 use render::shading::sl::{use_sl_shaders, ShaderPath, SlDynamicPhase, SlStaticPhase};
 use render::shading::{FactoredShader, StaticInputs, StaticPhase};
-use render::PixelFilter;
-use shadermap::{FelineParams, Filter};
 use std::sync::Arc;
 
 fn settings(mode: Mode) -> RenderSettings {
-    RenderSettings {
-        width: 64,
-        height: 36,
-        spp: 4,
-        mode,
-        filter: Filter::Feline(FelineParams::default()),
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
-    }
+    RenderSettings::new(64, 36, 4, mode)
 }
 
 fn render(scene: Scene, mode: Mode, frames: &[u32]) -> Result<Vec<Image>, RenderError> {

@@ -12,7 +12,6 @@ mod svg;
 use crate::config::{builtin_scene, parse_frames, parse_size, writable_dir, FilterArg};
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use render::film::PixelFilter;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
@@ -304,14 +303,8 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .map(|k| frames[k * (frames.len() - 1) / (n_ref - 1).max(1)])
         .collect();
     let base = RenderSettings {
-        width,
-        height,
-        spp: a.spp,
-        mode: Mode::Shadermap,
         filter: FilterArg::Feline.with_max_probes(a.max_probes)?,
-        tile_size: None,
-        cache_budget_bytes: None,
-        pixel_filter: PixelFilter::GAUSSIAN,
+        ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
     let is_ref = |f: u32| reference_frames.contains(&f);
     let step = (frames.len() / 48).max(1) as u32;
