@@ -368,7 +368,10 @@ impl Renderer {
         let meshes = scene
             .objects
             .iter()
-            .map(|o| o.surface.tessellate(o.tessellation))
+            .map(|o| match &o.mesh {
+                Some(mesh) => mesh.as_ref().clone(),
+                None => o.surface.tessellate(o.tessellation),
+            })
             .collect();
         Ok(Renderer {
             dynamic_evals: vec![0; scene.objects.len()],

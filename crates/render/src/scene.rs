@@ -8,7 +8,7 @@
 use crate::animation::Animated;
 use crate::camera::Camera;
 use crate::shading::FactoredShader;
-use crate::surface::{Surface, TessQuality};
+use crate::surface::{Surface, TessQuality, TriMesh};
 use crate::transform::Transform;
 use glam::Vec3;
 use shadermap::Wrap;
@@ -64,6 +64,9 @@ pub struct Object {
     pub surface: Arc<dyn Surface>,
     /// Tessellation quality for rasterization.
     pub tessellation: TessQuality,
+    /// A tessellation the scene provides instead (e.g. patches tessellated together so shared
+    /// edges are crack-free); `None` tessellates the surface alone at `tessellation`.
+    pub mesh: Option<Arc<TriMesh>>,
     /// `world_from_object(t)`.
     pub world_from_object: Animated<Transform>,
     /// Its shader.

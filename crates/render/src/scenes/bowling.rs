@@ -84,6 +84,7 @@ fn object(
         group: group.into(),
         surface,
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object,
         binding: ShaderBinding {
             shader,

@@ -35,6 +35,7 @@ pub fn scene(size: u32, filtered: bool) -> Scene {
             min_segments: 64,
             max_segments: 256,
         },
+        mesh: None,
         world_from_object: Animated::Constant(pose),
         binding: ShaderBinding {
             shader: checker(checks),

@@ -45,6 +45,7 @@ pub fn scene() -> Scene {
             Vec3::new(0.0, 12.0, 0.0),
         )),
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
         binding: ShaderBinding {
             shader: wood.clone(),
@@ -62,6 +63,7 @@ pub fn scene() -> Scene {
         group: "sphere".into(),
         surface: Arc::new(Sphere::new(1.0)),
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object: Animated::from_fn(|t| {
             Transform::new(
                 Quat::from_rotation_z(0.4 * t),
@@ -90,6 +92,7 @@ pub fn scene() -> Scene {
             .expect("a two-point profile is valid"),
         )),
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object: Animated::Constant(Transform::from_translation(Vec3::new(
             1.6, 1.2, 0.0,
         ))),

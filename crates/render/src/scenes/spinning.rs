@@ -17,7 +17,7 @@ use crate::camera::{Camera, CameraPose};
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{GlossyDynamic, MarbleStatic, TilesStatic};
 use crate::shading::FactoredShader;
-use crate::surface::{teapot_patches, BilinearPatch, TessQuality};
+use crate::surface::{teapot_patches, tessellate_patch_set, BilinearPatch, TessQuality};
 use crate::transform::Transform;
 use glam::Vec3;
 use shadermap::Wrap;
@@ -50,14 +50,18 @@ pub fn scene() -> Scene {
     };
     // The embedded teapot always parses; an empty list would just render the floor.
     let patches = teapot_patches().unwrap_or_default();
+    // Tessellated together so the 32 patches share their edge vertices: no cracks.
+    let meshes = tessellate_patch_set(&patches, TessQuality::default());
     let mut objects: Vec<Object> = patches
         .into_iter()
+        .zip(meshes)
         .enumerate()
-        .map(|(k, patch)| Object {
+        .map(|(k, (patch, mesh))| Object {
             name: format!("teapot_{k:02}"),
             group: "teapot".into(),
             surface: Arc::new(patch),
             tessellation: TessQuality::default(),
+            mesh: Some(Arc::new(mesh)),
             world_from_object: Animated::from_fn(|t| {
                 Transform::from_axis_angle(Vec3::Z, SPIN_RATE * t)
             }),
@@ -77,6 +81,7 @@ pub fn scene() -> Scene {
             Vec3::new(0.0, 16.0, 0.0),
         )),
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
         binding: ShaderBinding {
             shader: FactoredShader {

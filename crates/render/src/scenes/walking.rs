@@ -73,6 +73,7 @@ fn patch(
         group: group.into(),
         surface: Arc::new(BilinearPatch::parallelogram(origin, edge_u, edge_v)),
         tessellation: TessQuality::default(),
+        mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
         binding: ShaderBinding {
             shader: shader.clone(),
