@@ -13,7 +13,7 @@
 //! none); screen derivatives are not available either (a single lane is no grid).
 
 use super::program::SlProgram;
-use super::{ChannelOffsets, SlError};
+use super::{identity_space, no_texture, ChannelOffsets, SlError};
 use crate::shading::{DynamicInputs, DynamicPhase, ShadingError};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
@@ -174,17 +174,10 @@ impl ShadingHost for DynamicHost<'_> {
         _: f32,
         _: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(HostError(format!("no texture \"{name}\" in the renderer")))
+        Err(no_texture(name))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
-        for s in [from, to] {
-            if s != "world" && s != "current" {
-                return Err(HostError(format!(
-                    "space \"{s}\" is not available to a dynamic phase (its inputs are in world space)"
-                )));
-            }
-        }
-        Ok(Mat4::IDENTITY)
+        identity_space(from, to, "world", "dynamic")
     }
 }

@@ -151,3 +151,26 @@ pub(crate) const FLOAT_NAMES: [&str; MAX_STATIC_CHANNELS] = [
     "f0", "f1", "f2", "f3", "f4", "f5", "f6", "f7", "f8", "f9", "f10", "f11", "f12", "f13", "f14",
     "f15",
 ];
+
+/// A phase's inputs live in one space (`native`), which is also "current": the transform between
+/// the two is the identity, and any other space is a runtime error naming it.
+pub(crate) fn identity_space(
+    from: &str,
+    to: &str,
+    native: &str,
+    phase: &str,
+) -> Result<glam::Mat4, sl::interp::HostError> {
+    for s in [from, to] {
+        if s != native && s != "current" {
+            return Err(sl::interp::HostError(format!(
+                "space \"{s}\" is not available to a {phase} phase (its inputs are in {native} space)"
+            )));
+        }
+    }
+    Ok(glam::Mat4::IDENTITY)
+}
+
+/// The renderer passes no textures to SL phases.
+pub(crate) fn no_texture(name: &str) -> sl::interp::HostError {
+    sl::interp::HostError(format!("no texture \"{name}\" in the renderer"))
+}

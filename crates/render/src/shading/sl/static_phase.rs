@@ -12,7 +12,7 @@
 //! spaces are a runtime error.
 
 use super::program::SlProgram;
-use super::{ChannelOffsets, SlError, FLOAT_NAMES};
+use super::{identity_space, no_texture, ChannelOffsets, SlError, FLOAT_NAMES};
 use crate::shading::{ShadingError, StaticInputs, StaticPhase};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
@@ -185,18 +185,11 @@ impl ShadingHost for StaticHost<'_> {
         _: f32,
         _: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(HostError(format!("no texture \"{name}\" in the renderer")))
+        Err(no_texture(name))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
-        for s in [from, to] {
-            if s != "shader" && s != "current" {
-                return Err(HostError(format!(
-                    "space \"{s}\" is not available to a static phase (its inputs are in shader space)"
-                )));
-            }
-        }
-        Ok(Mat4::IDENTITY)
+        identity_space(from, to, "shader", "static")
     }
 }
 
