@@ -24,9 +24,9 @@ use crate::ir::{
 use crate::source::Span;
 use crate::stdlib::LightSample;
 
-use super::builtins::{eval_fresnel, eval_lane, Arg, LaneCtx, Out};
+use super::builtins::{channel_index, eval_fresnel, eval_lane, kernel, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
-use super::lanes::{zip, Lanes, Reg};
+use super::lanes::{run_kernel, zip, Lanes, Reg};
 use super::{RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// A shader's `output` parameters after a run: name and one value per lane.
@@ -48,19 +48,16 @@ struct Frame {
 
 struct Run<'a, 'h> {
     shader: &'a CompiledShader,
+    /// The batch's inputs (read only while the shader runs; outputs are written back after).
+    input: &'a ShadingBatch,
     host: &'h mut dyn ShadingHost,
     n: usize,
     vars: Vec<Vec<Reg>>,
     mask: Vec<bool>,
+    /// Lanes set in `mask` (kept current by [`Run::recount`] after every change of `mask`).
+    active: usize,
     frames: Vec<Frame>,
     fuel: u64,
-    p: Vec<Vec3>,
-    /// Surface points of a light shader (RSL `Ps`), whether or not the shader names `Ps`.
-    ps: Vec<Vec3>,
-    /// Grid layout and parameters, for derivatives.
-    grid: Option<(usize, usize)>,
-    uv: [Vec<f32>; 2],
-    duv: [Vec<f32>; 2],
     lights: Vec<LightSample>,
     stats: RunStats,
 }
@@ -165,17 +162,14 @@ impl<'s> BatchInterpreter<'s> {
         let n = batch.len;
         let mut run = Run {
             shader: self.shader,
+            input: batch,
             host,
             n,
             vars: Vec::with_capacity(ir.locals.len()),
             mask: vec![true; n],
+            active: n,
             frames: Vec::new(),
             fuel: self.fuel,
-            p: batch.p.clone(),
-            ps: batch.ps.clone(),
-            grid: batch.grid,
-            uv: [batch.u.clone(), batch.v.clone()],
-            duv: [batch.du.clone(), batch.dv.clone()],
             lights: Vec::new(),
             stats: RunStats {
                 evaluations: n as u64,
@@ -187,8 +181,8 @@ impl<'s> BatchInterpreter<'s> {
                 LocalOrigin::Global(Global::E) => Reg::V(Lanes::U(batch.e)),
                 LocalOrigin::Global(Global::Time) => Reg::F(Lanes::U(batch.time)),
                 LocalOrigin::Global(g) => match (batch.triple(g), batch.float(g)) {
-                    (Some(v), _) => Reg::V(Lanes::V(v.clone())),
-                    (_, Some(f)) => Reg::F(Lanes::V(f.clone())),
+                    (Some(v), _) => Reg::V(Lanes::varying(v.clone())),
+                    (_, Some(f)) => Reg::F(Lanes::varying(f.clone())),
                     _ => zero_reg(l.ty),
                 },
                 _ => zero_reg(l.ty),
@@ -225,7 +219,7 @@ impl<'s> BatchInterpreter<'s> {
             cont: vec![false; n],
         });
         run.block(&ir.body)?;
-        run.frames.pop();
+        let (vars, stats) = (run.vars, run.stats);
         // Write back the outputs.
         for (h, l) in ir.locals.iter() {
             let LocalOrigin::Global(g) = l.origin else {
@@ -243,8 +237,7 @@ impl<'s> BatchInterpreter<'s> {
             ) {
                 continue;
             }
-            if let (Some(Reg::V(v)), Some(dst)) = (run.vars[h.index()].first(), batch.triple_mut(g))
-            {
+            if let (Some(Reg::V(v)), Some(dst)) = (vars[h.index()].first(), batch.triple_mut(g)) {
                 for (i, d) in dst.iter_mut().enumerate() {
                     *d = v.at(i);
                 }
@@ -254,14 +247,14 @@ impl<'s> BatchInterpreter<'s> {
             for p in ir.params.iter().filter(|p| p.output) {
                 let (Some(l), Some(reg)) = (
                     ir.locals.get(p.local),
-                    run.vars.get(p.local.index()).and_then(|v| v.first()),
+                    vars.get(p.local.index()).and_then(|v| v.first()),
                 ) else {
                     continue;
                 };
                 out.push((l.name.clone(), (0..n).map(|i| reg.value(i)).collect()));
             }
         }
-        Ok(run.stats)
+        Ok(stats)
     }
 }
 
@@ -271,7 +264,17 @@ impl Run<'_, '_> {
     }
 
     fn active(&self) -> usize {
-        self.mask.iter().filter(|&&m| m).count()
+        self.active
+    }
+
+    /// Every lane is active.
+    fn all_active(&self) -> bool {
+        self.active == self.n
+    }
+
+    /// Recounts the active lanes after `mask` changed.
+    fn recount(&mut self) {
+        self.active = self.mask.iter().filter(|&&m| m).count();
     }
 
     fn pending(&self, lane: usize) -> bool {
@@ -283,6 +286,7 @@ impl Run<'_, '_> {
         for i in 0..self.n {
             self.mask[i] = saved[i] && !self.pending(i);
         }
+        self.recount();
     }
 
     fn burn(&mut self, span: Span) -> Result<(), RuntimeError> {
@@ -299,7 +303,7 @@ impl Run<'_, '_> {
 
     fn block(&mut self, b: &Block) -> Result<(), RuntimeError> {
         for st in b {
-            if !self.mask.iter().any(|&m| m) {
+            if self.active == 0 {
                 return Ok(());
             }
             self.burn(st.span)?;
@@ -310,6 +314,7 @@ impl Run<'_, '_> {
 
     fn store(&mut self, local: Handle<crate::ir::Local>, index: Option<&Reg>, value: &Reg) {
         let uniform = self.shader.ir.locals.get(local).is_some_and(|l| l.uniform);
+        let all = self.all_active();
         let Some(slots) = self.vars.get_mut(local.index()) else {
             return;
         };
@@ -320,7 +325,7 @@ impl Run<'_, '_> {
                     if uniform {
                         *s = value.clone();
                     } else {
-                        s.store(value, &self.mask);
+                        s.store(value, &self.mask, all);
                     }
                 }
             }
@@ -332,7 +337,7 @@ impl Run<'_, '_> {
                         if uniform {
                             *s = value.clone();
                         } else {
-                            s.store(value, &self.mask);
+                            s.store(value, &self.mask, all);
                         }
                     }
                     Lanes::V(_) => {
@@ -341,7 +346,8 @@ impl Run<'_, '_> {
                                 .map(|lane| self.mask[lane] && clampi(idx.at(lane)) == k)
                                 .collect();
                             if sub.iter().any(|&m| m) {
-                                slots[k].store(value, &sub);
+                                let all = sub.iter().all(|&m| m);
+                                slots[k].store(value, &sub, all);
                             }
                         }
                     }
@@ -390,13 +396,13 @@ impl Run<'_, '_> {
                 }
                 for (k, &dst) in outputs.iter().enumerate() {
                     let reg = match outs[k].first() {
-                        Some(Out::V(_)) => Reg::V(Lanes::V(
+                        Some(Out::V(_)) => Reg::V(Lanes::varying(
                             outs[k]
                                 .iter()
                                 .map(|o| if let Out::V(v) = o { *v } else { Vec3::ZERO })
                                 .collect(),
                         )),
-                        _ => Reg::F(Lanes::V(
+                        _ => Reg::F(Lanes::varying(
                             outs[k]
                                 .iter()
                                 .map(|o| if let Out::F(f) = o { *f } else { 0.0 })
@@ -421,10 +427,12 @@ impl Run<'_, '_> {
                         for i in 0..self.n {
                             self.mask[i] = saved[i] && c[i];
                         }
+                        self.recount();
                         self.block(accept)?;
                         for i in 0..self.n {
                             self.mask[i] = saved[i] && !c[i] && !self.pending(i);
                         }
+                        self.recount();
                         self.block(reject)?;
                         self.restore(&saved);
                     }
@@ -457,6 +465,7 @@ impl Run<'_, '_> {
                             self.mask[i] = false;
                         }
                     }
+                    self.recount();
                     if self.active() == 0 {
                         break;
                     }
@@ -489,6 +498,7 @@ impl Run<'_, '_> {
                             self.mask[i] = false;
                         }
                     }
+                    self.recount();
                 }
             }
             Stmt::Scope(b) => {
@@ -510,6 +520,7 @@ impl Run<'_, '_> {
                             self.mask[i] = false;
                         }
                     }
+                    self.recount();
                 }
             }
             Stmt::Illuminance {
@@ -556,16 +567,17 @@ impl Run<'_, '_> {
                                 .is_some_and(|s| cone.as_ref().is_none_or_cone(lane, s.l));
                         self.mask[lane] = ok;
                     }
+                    self.recount();
                     self.stats.flops += 10 * self.active() as u64;
                     if self.active() == 0 {
                         continue;
                     }
-                    let lv = Reg::V(Lanes::V(
+                    let lv = Reg::V(Lanes::varying(
                         (0..self.n)
                             .map(|i| per_lane[i].get(k).map_or(Vec3::ZERO, |s| s.l))
                             .collect(),
                     ));
-                    let cv = Reg::V(Lanes::V(
+                    let cv = Reg::V(Lanes::varying(
                         (0..self.n)
                             .map(|i| per_lane[i].get(k).map_or(Vec3::ZERO, |s| s.cl))
                             .collect(),
@@ -591,7 +603,7 @@ impl Run<'_, '_> {
                     None => None,
                 };
                 let l_local = self.shader.ir.global_local(Global::L);
-                let ps = &self.ps;
+                let ps = &self.input.ps;
                 let lvec: Vec<Vec3> = (0..self.n)
                     .map(|i| {
                         ps[i]
@@ -607,8 +619,9 @@ impl Run<'_, '_> {
                     // (around the emission axis) is tested on that direction.
                     self.mask[i] = saved[i] && cone.as_ref().is_none_or_cone(i, lvec[i]);
                 }
+                self.recount();
                 if let Some(l) = l_local {
-                    self.store(l, None, &Reg::V(Lanes::V(lvec)));
+                    self.store(l, None, &Reg::V(Lanes::varying(lvec)));
                 }
                 self.block(body)?;
                 self.restore(&saved);
@@ -664,7 +677,7 @@ impl Run<'_, '_> {
                     Reg::F(idx) => {
                         let pick = |lane: usize| slots.get(clampi(idx.at(lane)));
                         match info.ty {
-                            Ty::Float => Reg::F(Lanes::V(
+                            Ty::Float => Reg::F(Lanes::varying(
                                 (0..n)
                                     .map(|i| match pick(i) {
                                         Some(Reg::F(l)) => l.at(i),
@@ -672,7 +685,7 @@ impl Run<'_, '_> {
                                     })
                                     .collect(),
                             )),
-                            Ty::Matrix => Reg::M(Lanes::V(
+                            Ty::Matrix => Reg::M(Lanes::varying(
                                 (0..n)
                                     .map(|i| match pick(i) {
                                         Some(Reg::M(l)) => l.at(i),
@@ -681,7 +694,7 @@ impl Run<'_, '_> {
                                     .collect(),
                             )),
                             Ty::String => pick(0).cloned().unwrap_or_else(|| zero_reg(Ty::String)),
-                            _ => Reg::V(Lanes::V(
+                            _ => Reg::V(Lanes::varying(
                                 (0..n)
                                     .map(|i| match pick(i) {
                                         Some(Reg::V(l)) => l.at(i),
@@ -727,22 +740,22 @@ impl Run<'_, '_> {
                 match (c, a, b) {
                     (Lanes::U(true), a, _) => a,
                     (Lanes::U(false), _, b) => b,
-                    (c, Reg::F(x), Reg::F(y)) => Reg::F(Lanes::V(
+                    (c, Reg::F(x), Reg::F(y)) => Reg::F(Lanes::varying(
                         (0..n)
                             .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
                             .collect(),
                     )),
-                    (c, Reg::V(x), Reg::V(y)) => Reg::V(Lanes::V(
+                    (c, Reg::V(x), Reg::V(y)) => Reg::V(Lanes::varying(
                         (0..n)
                             .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
                             .collect(),
                     )),
-                    (c, Reg::M(x), Reg::M(y)) => Reg::M(Lanes::V(
+                    (c, Reg::M(x), Reg::M(y)) => Reg::M(Lanes::varying(
                         (0..n)
                             .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
                             .collect(),
                     )),
-                    (c, Reg::B(x), Reg::B(y)) => Reg::B(Lanes::V(
+                    (c, Reg::B(x), Reg::B(y)) => Reg::B(Lanes::varying(
                         (0..n)
                             .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
                             .collect(),
@@ -780,7 +793,7 @@ impl Run<'_, '_> {
                     if uniform {
                         Reg::M(Lanes::U(ms[0]))
                     } else {
-                        Reg::M(Lanes::V(ms))
+                        Reg::M(Lanes::varying(ms))
                     }
                 } else {
                     let vs: Vec<Vec3> = (0..lanes)
@@ -789,7 +802,7 @@ impl Run<'_, '_> {
                     if uniform {
                         Reg::V(Lanes::U(vs[0]))
                     } else {
-                        Reg::V(Lanes::V(vs))
+                        Reg::V(Lanes::varying(vs))
                     }
                 }
             }
@@ -810,76 +823,143 @@ impl Run<'_, '_> {
         if let Some(r) = self.uniform_space_transform(b, regs, span)? {
             return Ok(r);
         }
-        let n = self.n;
-        let once =
-            regs.iter().all(Reg::is_uniform) && !b.is_always_varying() && !b.is_shadermap_store();
-        let mut floats = Vec::new();
-        let mut triples = Vec::new();
-        let mut mats = Vec::new();
-        let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
-        let lanes: Vec<usize> = if once {
-            self.mask.iter().position(|&m| m).into_iter().collect()
-        } else {
-            (0..n).collect()
-        };
-        let active = self.active() as u64;
-        for &lane in &lanes {
-            let out = if once || self.mask[lane] {
-                args.clear();
-                args.extend(regs.iter().map(|r| r.arg(lane)));
-                let mut flops = 0u64;
-                let mut ctx = LaneCtx {
-                    host: &mut *self.host,
-                    lane,
-                    p: self.p.get(lane).copied().unwrap_or(Vec3::ZERO),
-                    lights: &mut self.lights,
-                    flops: &mut flops,
-                };
-                let r = eval_lane(b, &args, &mut ctx);
-                self.stats.flops += if once { flops * active } else { flops };
-                r.map_err(|m| RuntimeError::Host {
-                    shader: self.shader.ir.name.clone(),
-                    location: self.shader.describe(span),
-                    message: m,
-                })?
-            } else {
-                Out::Void
-            };
-            match out {
-                Out::F(f) => floats.push(f),
-                Out::V(v) => triples.push(v),
-                Out::M(m) => mats.push(m),
-                Out::Void => {
-                    floats.push(0.0);
-                    triples.push(Vec3::ZERO);
-                    mats.push(Mat4::ZERO);
-                }
+        if let Some(k) = kernel(b) {
+            let mask = (!self.all_active()).then_some(&self.mask[..]);
+            if let Some(r) = run_kernel(k, regs, self.n, mask) {
+                self.stats.flops += b.flops() * self.active() as u64;
+                return Ok(r);
             }
         }
-        let wrap_f = |v: Vec<f32>| {
-            if once {
-                Lanes::U(v.first().copied().unwrap_or(0.0))
-            } else {
-                Lanes::V(v)
-            }
+        if b.is_shadermap_store() {
+            return self.shadermap_store(regs, span);
+        }
+        let n = self.n;
+        let once = regs.iter().all(Reg::is_uniform) && !b.is_always_varying();
+        let first_active = self.mask.iter().position(|&m| m);
+        let lanes = if once {
+            first_active.map_or(0..0, |l| l..l + 1)
+        } else {
+            0..n
         };
-        let wrap_v = |v: Vec<Vec3>| {
-            if once {
-                Lanes::U(v.first().copied().unwrap_or(Vec3::ZERO))
-            } else {
-                Lanes::V(v)
-            }
+        let active = self.active() as u64;
+        let width = if once { 1 } else { n };
+        let mut out = match ty {
+            Ty::Float => Reg::F(Lanes::U(0.0)),
+            Ty::Matrix => Reg::M(Lanes::U(Mat4::ZERO)),
+            t if t.is_triple() => Reg::V(Lanes::U(Vec3::ZERO)),
+            _ => return self.call_void(b, regs, span),
         };
-        Ok(match ty {
-            Ty::Float => Reg::F(wrap_f(floats)),
-            Ty::Matrix => Reg::M(if once {
-                Lanes::U(mats.first().copied().unwrap_or(Mat4::ZERO))
-            } else {
-                Lanes::V(mats)
-            }),
-            t if t.is_triple() => Reg::V(wrap_v(triples)),
-            _ => Reg::F(Lanes::U(0.0)),
-        })
+        let (mut floats, mut triples, mut mats) = (Vec::new(), Vec::new(), Vec::new());
+        match &out {
+            Reg::F(_) => floats.resize(width, 0.0),
+            Reg::V(_) => triples.resize(width, Vec3::ZERO),
+            _ => mats.resize(width, Mat4::ZERO),
+        }
+        let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
+        for lane in lanes {
+            if !(once || self.mask[lane]) {
+                continue;
+            }
+            let slot = if once { 0 } else { lane };
+            args.clear();
+            args.extend(regs.iter().map(|r| r.arg(lane)));
+            let mut flops = 0u64;
+            let mut ctx = LaneCtx {
+                host: &mut *self.host,
+                lane,
+                p: self.input.p.get(lane).copied().unwrap_or(Vec3::ZERO),
+                lights: &mut self.lights,
+                flops: &mut flops,
+            };
+            let r = eval_lane(b, &args, &mut ctx);
+            self.stats.flops += if once { flops * active } else { flops };
+            match r.map_err(|m| self.host_error(span, m))? {
+                Out::F(f) => floats[slot] = f,
+                Out::V(v) => triples[slot] = v,
+                Out::M(m) => mats[slot] = m,
+                Out::Void => {}
+            }
+        }
+        match &mut out {
+            Reg::F(l) => *l = lanes_of(floats, once),
+            Reg::V(l) => *l = lanes_of(triples, once),
+            Reg::M(l) => *l = lanes_of(mats, once),
+            _ => {}
+        }
+        Ok(out)
+    }
+
+    /// A built-in called for its effect (no value): lane by lane on the active lanes.
+    fn call_void(&mut self, b: Builtin, regs: &[Reg], span: Span) -> Result<Reg, RuntimeError> {
+        let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
+        for lane in 0..self.n {
+            if !self.mask[lane] {
+                continue;
+            }
+            args.clear();
+            args.extend(regs.iter().map(|r| r.arg(lane)));
+            let mut ctx = LaneCtx {
+                host: &mut *self.host,
+                lane,
+                p: self.input.p.get(lane).copied().unwrap_or(Vec3::ZERO),
+                lights: &mut self.lights,
+                flops: &mut self.stats.flops,
+            };
+            eval_lane(b, &args, &mut ctx).map_err(|m| self.host_error(span, m))?;
+        }
+        Ok(Reg::F(Lanes::U(0.0)))
+    }
+
+    /// `shadermap_store(name, channel, value)` on the active lanes, straight to the host.
+    fn shadermap_store(&mut self, regs: &[Reg], span: Span) -> Result<Reg, RuntimeError> {
+        let [Reg::S(name), Reg::F(channel), value] = regs else {
+            return Ok(Reg::F(Lanes::U(0.0)));
+        };
+        let uniform_channel = match channel {
+            Lanes::U(c) => Some(channel_index(*c).map_err(|m| self.host_error(span, m))?),
+            Lanes::V(_) => None,
+        };
+        for lane in 0..self.n {
+            if !self.mask[lane] {
+                continue;
+            }
+            let c = match uniform_channel {
+                Some(c) => c,
+                None => channel_index(channel.at(lane)).map_err(|m| self.host_error(span, m))?,
+            };
+            let r = match value {
+                Reg::V(v) => self
+                    .host
+                    .shadermap_store(lane, name, c, &v.at(lane).to_array()),
+                other => {
+                    let x = match other.arg(lane) {
+                        Arg::F(x) => x,
+                        _ => 0.0,
+                    };
+                    self.host.shadermap_store(lane, name, c, &[x])
+                }
+            };
+            r.map_err(|e| self.host_error(span, e.0))?;
+        }
+        Ok(Reg::F(Lanes::U(0.0)))
+    }
+
+    /// A host failure at `span`.
+    fn host_error(&self, span: Span, message: String) -> RuntimeError {
+        RuntimeError::Host {
+            shader: self.shader.ir.name.clone(),
+            location: self.shader.describe(span),
+            message,
+        }
+    }
+}
+
+/// One value (`once`) or one per lane.
+fn lanes_of<T: Copy + Default>(v: Vec<T>, once: bool) -> Lanes<T> {
+    if once {
+        Lanes::U(v.first().copied().unwrap_or_default())
+    } else {
+        Lanes::varying(v)
     }
 }
 
@@ -927,12 +1007,12 @@ impl Run<'_, '_> {
                 }
             })
             .collect();
-        Ok(Some(Reg::V(Lanes::V(out))))
+        Ok(Some(Reg::V(Lanes::varying(out))))
     }
 
     /// The lane next to `lane` along `axis` (0 = u, 1 = v): forward, or backward at the edge.
     fn neighbour(&self, lane: usize, axis: usize) -> Option<usize> {
-        let (nu, nv) = self.grid?;
+        let (nu, nv) = self.input.grid?;
         let (i, j) = (lane % nu, lane / nu);
         match axis {
             0 if nu >= 2 => Some(if i + 1 < nu { lane + 1 } else { lane - 1 }),
@@ -949,7 +1029,12 @@ impl Run<'_, '_> {
         (0..self.n)
             .map(|lane| match (x, self.neighbour(lane, axis)) {
                 (Lanes::V(_), Some(o)) => {
-                    let dp = self.uv[axis][o] - self.uv[axis][lane];
+                    let uv = if axis == 0 {
+                        &self.input.u
+                    } else {
+                        &self.input.v
+                    };
+                    let dp = uv[o] - uv[lane];
                     if dp != 0.0 {
                         (x.at(o) - x.at(lane)) / dp
                     } else {
@@ -977,7 +1062,7 @@ impl Run<'_, '_> {
             Some(Reg::V(l)) => l,
             _ => &zv,
         };
-        let (du, dv) = (&self.duv[0], &self.duv[1]);
+        let (du, dv) = (&self.input.du, &self.input.dv);
         let width = |dxdu: &[f32], dxdv: &[f32]| -> Vec<f32> {
             (0..n)
                 .map(|i| filterwidth(dxdu[i], dxdv[i], du[i], dv[i]))
@@ -989,37 +1074,41 @@ impl Run<'_, '_> {
                 .collect()
         };
         let out = match b {
-            Builtin::DuF => Reg::F(Lanes::V(self.diff(f(0), 0))),
-            Builtin::DvF => Reg::F(Lanes::V(self.diff(f(0), 1))),
-            Builtin::DuV => Reg::V(Lanes::V(self.diff(v(0), 0))),
-            Builtin::DvV => Reg::V(Lanes::V(self.diff(v(0), 1))),
+            Builtin::DuF => Reg::F(Lanes::varying(self.diff(f(0), 0))),
+            Builtin::DvF => Reg::F(Lanes::varying(self.diff(f(0), 1))),
+            Builtin::DuV => Reg::V(Lanes::varying(self.diff(v(0), 0))),
+            Builtin::DvV => Reg::V(Lanes::varying(self.diff(v(0), 1))),
             Builtin::Deriv => {
                 let (nu_, nv_) = (self.diff(f(0), 0), self.diff(f(0), 1));
                 let (du_, dv_) = (self.diff(f(1), 0), self.diff(f(1), 1));
                 let q = |a: f32, b: f32| if b != 0.0 { a / b } else { 0.0 };
-                Reg::F(Lanes::V(
+                Reg::F(Lanes::varying(
                     (0..n)
                         .map(|i| q(nu_[i], du_[i]) + q(nv_[i], dv_[i]))
                         .collect(),
                 ))
             }
-            Builtin::Area => Reg::F(Lanes::V(area(&self.diff(v(0), 0), &self.diff(v(0), 1)))),
+            Builtin::Area => Reg::F(Lanes::varying(area(
+                &self.diff(v(0), 0),
+                &self.diff(v(0), 1),
+            ))),
             Builtin::CalculateNormal => {
                 let (a, c) = (self.diff(v(0), 0), self.diff(v(0), 1));
-                Reg::V(Lanes::V((0..n).map(|i| a[i].cross(c[i])).collect()))
+                Reg::V(Lanes::varying((0..n).map(|i| a[i].cross(c[i])).collect()))
             }
-            Builtin::FilterWidth => {
-                Reg::F(Lanes::V(width(&self.diff(f(0), 0), &self.diff(f(0), 1))))
-            }
+            Builtin::FilterWidth => Reg::F(Lanes::varying(width(
+                &self.diff(f(0), 0),
+                &self.diff(f(0), 1),
+            ))),
             Builtin::FilterWidthP => {
                 let a = area(&self.diff(v(0), 0), &self.diff(v(0), 1));
-                Reg::F(Lanes::V(a.into_iter().map(filterwidthp).collect()))
+                Reg::F(Lanes::varying(a.into_iter().map(filterwidthp).collect()))
             }
             _ => {
                 // FilterStepAuto(edge, x).
                 let w = width(&self.diff(f(1), 0), &self.diff(f(1), 1));
                 let (e, x) = (f(0), f(1));
-                Reg::F(Lanes::V(
+                Reg::F(Lanes::varying(
                     (0..n).map(|i| filterstep(e.at(i), x.at(i), w[i])).collect(),
                 ))
             }

@@ -105,6 +105,118 @@ pub(crate) fn transform_apply(kind: TransformKind, m: Mat4, x: Vec3) -> Vec3 {
     }
 }
 
+/// A pure built-in as a plain function of its arguments, by signature (`F` float, `V` triple,
+/// arguments before `to`, result after). This is the one implementation of each such built-in:
+/// the scalar interpreter applies it to one lane ([`Kernel::apply`], through [`eval_lane`]), the
+/// batched one runs it over whole lanes at once.
+#[derive(Clone, Copy)]
+pub(crate) enum Kernel {
+    FtoF(fn(f32) -> f32),
+    FFtoF(fn(f32, f32) -> f32),
+    FFFtoF(fn(f32, f32, f32) -> f32),
+    FFFFtoF(fn(f32, f32, f32, f32) -> f32),
+    FtoV(fn(f32) -> Vec3),
+    VtoF(fn(Vec3) -> f32),
+    VtoV(fn(Vec3) -> Vec3),
+    VFtoF(fn(Vec3, f32) -> f32),
+    VVtoF(fn(Vec3, Vec3) -> f32),
+    VVtoV(fn(Vec3, Vec3) -> Vec3),
+    VVFtoV(fn(Vec3, Vec3, f32) -> Vec3),
+    VFFtoV(fn(Vec3, f32, f32) -> Vec3),
+    VVVtoV(fn(Vec3, Vec3, Vec3) -> Vec3),
+}
+
+impl Kernel {
+    /// Applies the kernel to one lane's arguments.
+    pub(crate) fn apply(self, a: &[Arg<'_>]) -> Out {
+        let f = |i: usize| a.get(i).map_or(0.0, |x| x.f());
+        let v = |i: usize| a.get(i).map_or(Vec3::ZERO, |x| x.v());
+        match self {
+            Kernel::FtoF(k) => Out::F(k(f(0))),
+            Kernel::FFtoF(k) => Out::F(k(f(0), f(1))),
+            Kernel::FFFtoF(k) => Out::F(k(f(0), f(1), f(2))),
+            Kernel::FFFFtoF(k) => Out::F(k(f(0), f(1), f(2), f(3))),
+            Kernel::FtoV(k) => Out::V(k(f(0))),
+            Kernel::VtoF(k) => Out::F(k(v(0))),
+            Kernel::VtoV(k) => Out::V(k(v(0))),
+            Kernel::VFtoF(k) => Out::F(k(v(0), f(1))),
+            Kernel::VVtoF(k) => Out::F(k(v(0), v(1))),
+            Kernel::VVtoV(k) => Out::V(k(v(0), v(1))),
+            Kernel::VVFtoV(k) => Out::V(k(v(0), v(1), f(2))),
+            Kernel::VFFtoV(k) => Out::V(k(v(0), f(1), f(2))),
+            Kernel::VVVtoV(k) => Out::V(k(v(0), v(1), v(2))),
+        }
+    }
+}
+
+/// The kernel of a pure built-in (no host, no lights, no neighbouring lanes, a cost that does
+/// not depend on the data); `None` for the others.
+pub(crate) fn kernel(b: Builtin) -> Option<Kernel> {
+    use Builtin as B;
+    use Kernel as K;
+    Some(match b {
+        B::Sin => K::FtoF(f32::sin),
+        B::Cos => K::FtoF(f32::cos),
+        B::Tan => K::FtoF(f32::tan),
+        B::Asin => K::FtoF(f32::asin),
+        B::Acos => K::FtoF(f32::acos),
+        B::Atan => K::FtoF(f32::atan),
+        B::Atan2 => K::FFtoF(f32::atan2),
+        B::Sqrt => K::FtoF(f32::sqrt),
+        B::InverseSqrt => K::FtoF(sl::inversesqrt),
+        B::Exp => K::FtoF(f32::exp),
+        B::Log => K::FtoF(f32::ln),
+        B::LogBase => K::FFtoF(|x, base| x.ln() / base.ln()),
+        B::Pow => K::FFtoF(f32::powf),
+        B::Abs => K::FtoF(f32::abs),
+        B::Floor => K::FtoF(f32::floor),
+        B::Ceil => K::FtoF(f32::ceil),
+        B::Round => K::FtoF(f32::round),
+        B::Sign => K::FtoF(sl::sign),
+        B::Radians => K::FtoF(sl::radians),
+        B::Degrees => K::FtoF(sl::degrees),
+        B::Mod => K::FFtoF(sl::rmod),
+        B::Min => K::FFtoF(f32::min),
+        B::Max => K::FFtoF(f32::max),
+        B::Clamp => K::FFFtoF(sl::clamp),
+        B::Mix => K::FFFtoF(sl::mix),
+        B::Step => K::FFtoF(sl::step),
+        B::Smoothstep => K::FFFtoF(sl::smoothstep),
+        B::Boxstep => K::FFFtoF(sl::boxstep),
+        B::MinV => K::VVtoV(Vec3::min),
+        B::MaxV => K::VVtoV(Vec3::max),
+        B::ClampV => K::VVVtoV(sl::clamp_vec3),
+        B::MixV => K::VVFtoV(sl::mix_vec3),
+        B::Length => K::VtoF(Vec3::length),
+        B::Normalize => K::VtoV(Vec3::normalize_or_zero),
+        B::Distance => K::VVtoF(Vec3::distance),
+        B::XComp => K::VtoF(|v| v.x),
+        B::YComp => K::VtoF(|v| v.y),
+        B::ZComp => K::VtoF(|v| v.z),
+        B::Comp => K::VFtoF(|v, i| v[triple_index(i)]),
+        B::SetComp => K::VFFtoV(|v, i, x| set_index(v, triple_index(i), x)),
+        B::Faceforward => K::VVVtoV(sl::faceforward),
+        B::Reflect => K::VVtoV(sl::reflect),
+        B::Refract => K::VVFtoV(sl::refract),
+        B::Noise1 => K::FtoF(sl::noise1),
+        B::Noise2 => K::FFtoF(sl::noise2),
+        B::Noise3 => K::VtoF(sl::noise3),
+        B::Noise1V => K::FtoV(|x| sl::vnoise3(Vec3::new(x, 0.0, 0.0))),
+        B::Noise3V => K::VtoV(sl::vnoise3),
+        B::SNoise3 => K::VtoF(sl::snoise3),
+        B::PNoise1 => K::FFtoF(sl::pnoise1),
+        B::PNoise3 => K::VVtoF(sl::pnoise3),
+        B::CellNoise1 => K::FtoF(sl::cellnoise1),
+        B::CellNoise2 => K::FFtoF(sl::cellnoise2),
+        B::CellNoise3 => K::VtoF(sl::cellnoise3),
+        B::CellNoise3V => K::VtoV(sl::vcellnoise3),
+        B::FilterStep => K::FFFtoF(sl::filterstep),
+        B::FilteredSnoise => K::VFtoF(sl::filteredsnoise),
+        B::FilteredPulseTrain => K::FFFFtoF(sl::filteredpulsetrain),
+        _ => return None,
+    })
+}
+
 /// Evaluates one built-in for one lane.
 pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out, String> {
     *ctx.flops += b.flops();
@@ -117,50 +229,10 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         _ => Mat4::IDENTITY,
     };
     use Builtin as B;
+    if let Some(k) = kernel(b) {
+        return Ok(k.apply(a));
+    }
     Ok(match b {
-        B::Sin => Out::F(f(0).sin()),
-        B::Cos => Out::F(f(0).cos()),
-        B::Tan => Out::F(f(0).tan()),
-        B::Asin => Out::F(f(0).asin()),
-        B::Acos => Out::F(f(0).acos()),
-        B::Atan => Out::F(f(0).atan()),
-        B::Atan2 => Out::F(f(0).atan2(f(1))),
-        B::Sqrt => Out::F(f(0).sqrt()),
-        B::InverseSqrt => Out::F(sl::inversesqrt(f(0))),
-        B::Exp => Out::F(f(0).exp()),
-        B::Log => Out::F(f(0).ln()),
-        B::LogBase => Out::F(f(0).ln() / f(1).ln()),
-        B::Pow => Out::F(f(0).powf(f(1))),
-        B::Abs => Out::F(f(0).abs()),
-        B::Floor => Out::F(f(0).floor()),
-        B::Ceil => Out::F(f(0).ceil()),
-        B::Round => Out::F(f(0).round()),
-        B::Sign => Out::F(sl::sign(f(0))),
-        B::Radians => Out::F(sl::radians(f(0))),
-        B::Degrees => Out::F(sl::degrees(f(0))),
-        B::Mod => Out::F(sl::rmod(f(0), f(1))),
-        B::Min => Out::F(f(0).min(f(1))),
-        B::Max => Out::F(f(0).max(f(1))),
-        B::Clamp => Out::F(sl::clamp(f(0), f(1), f(2))),
-        B::Mix => Out::F(sl::mix(f(0), f(1), f(2))),
-        B::Step => Out::F(sl::step(f(0), f(1))),
-        B::Smoothstep => Out::F(sl::smoothstep(f(0), f(1), f(2))),
-        B::Boxstep => Out::F(sl::boxstep(f(0), f(1), f(2))),
-        B::MinV => Out::V(v(0).min(v(1))),
-        B::MaxV => Out::V(v(0).max(v(1))),
-        B::ClampV => Out::V(sl::clamp_vec3(v(0), v(1), v(2))),
-        B::MixV => Out::V(sl::mix_vec3(v(0), v(1), f(2))),
-        B::Length => Out::F(v(0).length()),
-        B::Normalize => Out::V(v(0).normalize_or_zero()),
-        B::Distance => Out::F(v(0).distance(v(1))),
-        B::XComp => Out::F(v(0).x),
-        B::YComp => Out::F(v(0).y),
-        B::ZComp => Out::F(v(0).z),
-        B::Comp => Out::F(v(0)[triple_index(f(1))]),
-        B::SetComp => Out::V(set_index(v(0), triple_index(f(1)), f(2))),
-        B::Faceforward => Out::V(sl::faceforward(v(0), v(1), v(2))),
-        B::Reflect => Out::V(sl::reflect(v(0), v(1))),
-        B::Refract => Out::V(sl::refract(v(0), v(1), f(2))),
         B::Fresnel | B::FresnelRt => {
             // Outputs are produced by `eval_fresnel`; as a value it has none.
             Out::Void
@@ -205,20 +277,6 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             let to = ColorSpace::from_name(s(1)).map_err(|e| e.to_string())?;
             Out::V(sl::ctransform(from, to, v(2)))
         }
-        B::Noise1 => Out::F(sl::noise1(f(0))),
-        B::Noise2 => Out::F(sl::noise2(f(0), f(1))),
-        B::Noise3 => Out::F(sl::noise3(v(0))),
-        B::Noise1V => Out::V(sl::vnoise3(Vec3::new(f(0), 0.0, 0.0))),
-        B::Noise3V => Out::V(sl::vnoise3(v(0))),
-        B::SNoise3 => Out::F(sl::snoise3(v(0))),
-        B::PNoise1 => Out::F(sl::pnoise1(f(0), f(1))),
-        B::PNoise3 => Out::F(sl::pnoise3(v(0), v(1))),
-        B::CellNoise1 => Out::F(sl::cellnoise1(f(0))),
-        B::CellNoise2 => Out::F(sl::cellnoise2(f(0), f(1))),
-        B::CellNoise3 => Out::F(sl::cellnoise3(v(0))),
-        B::CellNoise3V => Out::V(sl::vcellnoise3(v(0))),
-        B::FilterStep => Out::F(sl::filterstep(f(0), f(1), f(2))),
-        B::FilteredSnoise => Out::F(sl::filteredsnoise(v(0), f(1))),
         B::Fbm | B::Turbulence => {
             let octaves = OctaveSchedule::new(f(1), f(2), f(3), f(4)).count() as u64;
             *ctx.flops += octaves * b.flops_per_unit();
@@ -228,7 +286,6 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 Out::F(sl::turbulence(v(0), f(1), f(2), f(3), f(4)))
             }
         }
-        B::FilteredPulseTrain => Out::F(sl::filteredpulsetrain(f(0), f(1), f(2), f(3))),
         B::Spline {
             basis,
             knots,
@@ -285,6 +342,16 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             r.map_err(|e| e.0)?;
             Out::Void
         }
+        // Pure built-ins: answered by `kernel` above.
+        B::Sin | B::Cos | B::Tan | B::Asin | B::Acos | B::Atan | B::Atan2 | B::Sqrt
+        | B::InverseSqrt | B::Exp | B::Log | B::LogBase | B::Pow | B::Abs | B::Floor
+        | B::Ceil | B::Round | B::Sign | B::Radians | B::Degrees | B::Mod | B::Min | B::Max
+        | B::Clamp | B::Mix | B::Step | B::Smoothstep | B::Boxstep | B::MinV | B::MaxV
+        | B::ClampV | B::MixV | B::Length | B::Normalize | B::Distance | B::XComp | B::YComp
+        | B::ZComp | B::Comp | B::SetComp | B::Faceforward | B::Reflect | B::Refract
+        | B::Noise1 | B::Noise2 | B::Noise3 | B::Noise1V | B::Noise3V | B::SNoise3
+        | B::PNoise1 | B::PNoise3 | B::CellNoise1 | B::CellNoise2 | B::CellNoise3
+        | B::CellNoise3V | B::FilterStep | B::FilteredSnoise | B::FilteredPulseTrain => Out::Void,
         B::Texture | B::TextureV => {
             let mut out = [0.0f32; 3];
             let n = if b == B::Texture { 1 } else { 3 };
@@ -300,7 +367,8 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
     })
 }
 
-fn channel_index(c: f32) -> Result<u32, String> {
+/// A shadermap channel argument as an index.
+pub(crate) fn channel_index(c: f32) -> Result<u32, String> {
     if c >= 0.0 && c.fract() == 0.0 && c < 65536.0 {
         Ok(c as u32)
     } else {

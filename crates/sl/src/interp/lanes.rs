@@ -2,13 +2,21 @@
 //! *varying* (one entry per lane, structure-of-arrays), and [`Reg`] is one such value of any IR
 //! type.
 //!
+//! Varying lanes live behind an [`Rc`]: loading a variable, passing a value to a built-in or
+//! storing a whole value into a variable shares the array instead of copying it, and a masked
+//! store copies only when the destination is shared (copy on write). Lane-wise operations run
+//! over plain slices, specialised on which operands are uniform, so the inner loops carry no
+//! per-lane dispatch.
+//!
 //! Invariants: a varying [`Lanes`] has exactly the batch length; reading a lane of a uniform
 //! value returns the single value; masked stores only touch active lanes and turn a uniform
 //! destination varying only when lanes would diverge.
 
+use std::rc::Rc;
+
 use glam::{Mat4, Vec3};
 
-use super::builtins::Arg;
+use super::builtins::{Arg, Kernel};
 use super::Value;
 
 /// One value per batch or per lane.
@@ -16,11 +24,36 @@ use super::Value;
 pub enum Lanes<T> {
     /// Same on every lane.
     U(T),
+    /// One per lane (shared until written).
+    V(Rc<Vec<T>>),
+}
+
+/// An operand of a lane-wise operation: one value or one per lane.
+#[derive(Clone, Copy)]
+pub enum Src<'a, T> {
+    /// Same on every lane.
+    U(T),
     /// One per lane.
-    V(Vec<T>),
+    V(&'a [T]),
+}
+
+impl<T: Copy> Src<'_, T> {
+    /// The value on lane `i` (`i` below the batch length).
+    #[inline(always)]
+    pub fn at(self, i: usize) -> T {
+        match self {
+            Src::U(x) => x,
+            Src::V(v) => v[i],
+        }
+    }
 }
 
 impl<T: Copy + Default> Lanes<T> {
+    /// Varying lanes from a vector (of the batch length).
+    pub fn varying(v: Vec<T>) -> Self {
+        Lanes::V(Rc::new(v))
+    }
+
     /// The value on lane `i`.
     #[inline]
     pub fn at(&self, i: usize) -> T {
@@ -30,48 +63,88 @@ impl<T: Copy + Default> Lanes<T> {
         }
     }
 
+    /// As an operand.
+    #[inline]
+    pub fn src(&self) -> Src<'_, T> {
+        match self {
+            Lanes::U(x) => Src::U(*x),
+            Lanes::V(v) => Src::V(v),
+        }
+    }
+
     /// Stored once.
     pub fn is_uniform(&self) -> bool {
         matches!(self, Lanes::U(_))
     }
 
     /// Applies `f` lane by lane (once if uniform).
+    #[inline]
     pub fn map<R>(&self, f: impl Fn(T) -> R) -> Lanes<R> {
         match self {
             Lanes::U(x) => Lanes::U(f(*x)),
-            Lanes::V(v) => Lanes::V(v.iter().map(|&x| f(x)).collect()),
+            Lanes::V(v) => Lanes::V(Rc::new(v.iter().map(|&x| f(x)).collect())),
         }
     }
 
-    /// Writes `src` into the active lanes of `self`.
-    pub fn store(&mut self, src: &Lanes<T>, mask: &[bool]) {
-        if mask.iter().all(|&m| m) {
+    /// Writes `src` into the active lanes of `self`; `all` says every lane is active.
+    pub fn store(&mut self, src: &Lanes<T>, mask: &[bool], all: bool) {
+        if all {
             *self = src.clone();
             return;
         }
         if let Lanes::U(x) = *self {
-            *self = Lanes::V(vec![x; mask.len()]);
+            *self = Lanes::varying(vec![x; mask.len()]);
         }
         if let Lanes::V(v) = self {
-            for (i, (d, &m)) in v.iter_mut().zip(mask).enumerate() {
-                if m {
-                    *d = src.at(i);
+            let v = Rc::make_mut(v);
+            match src.src() {
+                Src::U(x) => {
+                    for (d, &m) in v.iter_mut().zip(mask) {
+                        if m {
+                            *d = x;
+                        }
+                    }
+                }
+                Src::V(s) => {
+                    for ((d, &m), &x) in v.iter_mut().zip(mask).zip(s) {
+                        if m {
+                            *d = x;
+                        }
+                    }
                 }
             }
         }
     }
 }
 
-/// Lane-wise combination of two values (uniform if both are).
+/// Lane-wise combination of two values over `n` lanes (uniform if both are).
+#[inline]
 pub fn zip<A: Copy + Default, B: Copy + Default, R>(
     a: &Lanes<A>,
     b: &Lanes<B>,
     n: usize,
     f: impl Fn(A, B) -> R,
 ) -> Lanes<R> {
-    match (a, b) {
-        (Lanes::U(x), Lanes::U(y)) => Lanes::U(f(*x, *y)),
-        _ => Lanes::V((0..n).map(|i| f(a.at(i), b.at(i))).collect()),
+    match (a.src(), b.src()) {
+        (Src::U(x), Src::U(y)) => Lanes::U(f(x, y)),
+        (Src::V(x), Src::V(y)) => {
+            Lanes::V(Rc::new(x.iter().zip(y).map(|(&x, &y)| f(x, y)).collect()))
+        }
+        (Src::U(x), Src::V(y)) => Lanes::V(Rc::new(y.iter().map(|&y| f(x, y)).collect())),
+        (Src::V(x), Src::U(y)) => Lanes::V(Rc::new(x.iter().map(|&x| f(x, y)).collect())),
+    }
+    .fit(n)
+}
+
+impl<T> Lanes<T> {
+    /// Debug check of the length invariant; the value itself.
+    #[inline]
+    fn fit(self, n: usize) -> Self {
+        debug_assert!(match &self {
+            Lanes::U(_) => true,
+            Lanes::V(v) => v.len() == n,
+        });
+        self
     }
 }
 
@@ -136,13 +209,111 @@ impl Reg {
     }
 
     /// Masked store of `src` (same variant) into `self`; a mismatched variant replaces it.
-    pub fn store(&mut self, src: &Reg, mask: &[bool]) {
+    pub fn store(&mut self, src: &Reg, mask: &[bool], all: bool) {
         match (self, src) {
-            (Reg::F(d), Reg::F(s)) => d.store(s, mask),
-            (Reg::V(d), Reg::V(s)) => d.store(s, mask),
-            (Reg::M(d), Reg::M(s)) => d.store(s, mask),
-            (Reg::B(d), Reg::B(s)) => d.store(s, mask),
+            (Reg::F(d), Reg::F(s)) => d.store(s, mask, all),
+            (Reg::V(d), Reg::V(s)) => d.store(s, mask, all),
+            (Reg::M(d), Reg::M(s)) => d.store(s, mask, all),
+            (Reg::B(d), Reg::B(s)) => d.store(s, mask, all),
             (d, s) => *d = s.clone(),
         }
     }
+}
+
+/// A float operand, if `r` is one.
+fn float_src(r: &Reg) -> Option<Src<'_, f32>> {
+    match r {
+        Reg::F(l) => Some(l.src()),
+        _ => None,
+    }
+}
+
+/// A triple operand, if `r` is one.
+fn triple_src(r: &Reg) -> Option<Src<'_, Vec3>> {
+    match r {
+        Reg::V(l) => Some(l.src()),
+        _ => None,
+    }
+}
+
+/// `f` on every lane (on the active ones of `mask` if given; others get the default), or once
+/// if every operand is uniform.
+#[inline]
+fn each<R: Copy + Default>(
+    n: usize,
+    uniform: bool,
+    mask: Option<&[bool]>,
+    f: impl Fn(usize) -> R,
+) -> Lanes<R> {
+    if uniform {
+        return Lanes::U(f(0));
+    }
+    Lanes::varying(match mask {
+        None => (0..n).map(f).collect(),
+        Some(m) => (0..n)
+            .map(|i| if m[i] { f(i) } else { R::default() })
+            .collect(),
+    })
+}
+
+/// Runs a pure built-in's kernel over `n` lanes (the active lanes of `mask`, or all); `None`
+/// when an operand is not of the kernel's kind (the caller falls back to lane-by-lane calls).
+pub(crate) fn run_kernel(k: Kernel, regs: &[Reg], n: usize, mask: Option<&[bool]>) -> Option<Reg> {
+    let u = regs.iter().all(Reg::is_uniform);
+    let f = |i: usize| regs.get(i).and_then(float_src);
+    let v = |i: usize| regs.get(i).and_then(triple_src);
+    Some(match k {
+        Kernel::FtoF(k) => {
+            let a = f(0)?;
+            Reg::F(each(n, u, mask, |i| k(a.at(i))))
+        }
+        Kernel::FFtoF(k) => {
+            let (a, b) = (f(0)?, f(1)?);
+            Reg::F(each(n, u, mask, |i| k(a.at(i), b.at(i))))
+        }
+        Kernel::FFFtoF(k) => {
+            let (a, b, c) = (f(0)?, f(1)?, f(2)?);
+            Reg::F(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i))))
+        }
+        Kernel::FFFFtoF(k) => {
+            let (a, b, c, d) = (f(0)?, f(1)?, f(2)?, f(3)?);
+            Reg::F(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i), d.at(i))))
+        }
+        Kernel::FtoV(k) => {
+            let a = f(0)?;
+            Reg::V(each(n, u, mask, |i| k(a.at(i))))
+        }
+        Kernel::VtoF(k) => {
+            let a = v(0)?;
+            Reg::F(each(n, u, mask, |i| k(a.at(i))))
+        }
+        Kernel::VtoV(k) => {
+            let a = v(0)?;
+            Reg::V(each(n, u, mask, |i| k(a.at(i))))
+        }
+        Kernel::VFtoF(k) => {
+            let (a, b) = (v(0)?, f(1)?);
+            Reg::F(each(n, u, mask, |i| k(a.at(i), b.at(i))))
+        }
+        Kernel::VVtoF(k) => {
+            let (a, b) = (v(0)?, v(1)?);
+            Reg::F(each(n, u, mask, |i| k(a.at(i), b.at(i))))
+        }
+        Kernel::VVtoV(k) => {
+            let (a, b) = (v(0)?, v(1)?);
+            Reg::V(each(n, u, mask, |i| k(a.at(i), b.at(i))))
+        }
+        Kernel::VVFtoV(k) => {
+            let (a, b, c) = (v(0)?, v(1)?, f(2)?);
+            Reg::V(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i))))
+        }
+        Kernel::VFFtoV(k) => {
+            let (a, b, c) = (v(0)?, f(1)?, f(2)?);
+            Reg::V(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i))))
+        }
+        Kernel::VVVtoV(k) => {
+            let (a, b, c) = (v(0)?, v(1)?, v(2)?);
+            Reg::V(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i))))
+        }
+    })
 }
