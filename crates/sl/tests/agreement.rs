@@ -17,7 +17,7 @@ fn expr() -> impl Strategy<Value = String> {
         Just("i".to_string()),
         Just("j".to_string()),
         Just("ua".to_string()),
-        Just("arr[i]".to_string()),
+        Just("arr[mod(i, 3)]".to_string()),
         Just("arr[floor(s * 3)]".to_string()),
         (-3i32..4).prop_map(|k| format!("{k}")),
     ];

@@ -143,6 +143,67 @@ fn runaway_loop_runs_out_of_fuel_with_location() {
 }
 
 #[test]
+fn array_index_outside_the_array_is_an_error_with_location() {
+    let c = compile_text(
+        "surface idx() {\n  float a[3] = {1, 2, 3};\n  float k = s * 4;\n  Ci = a[k];\n}\n",
+    );
+    let mut b = ShadingBatch::new(4);
+    b.s = vec![0.1, 0.3, 0.6, 0.9]; // k = 0.4 1.2 2.4 3.6: the last lane reads a[3]
+    let err = BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b.clone(), &mut host())
+        .unwrap_err();
+    match &err {
+        RuntimeError::IndexOutOfRange {
+            shader,
+            location,
+            index,
+            len,
+        } => {
+            assert_eq!((shader.as_str(), *len), ("idx", 3));
+            assert!((index - 3.6).abs() < 1e-6, "{index}");
+            assert!(location.starts_with("test.sl:4:"), "{location}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // The scalar oracle fails on the same lane; the in-range lanes alone run.
+    let scalar = ScalarInterpreter::new(&c, &[]).unwrap();
+    assert!(matches!(
+        scalar.run(&mut b.clone(), &mut host()),
+        Err(RuntimeError::IndexOutOfRange { len: 3, .. })
+    ));
+    let mut ok = ShadingBatch::new(3);
+    ok.s = b.s[..3].to_vec();
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut ok, &mut host())
+        .unwrap();
+    assert_eq!(ok.ci[2], Vec3::splat(3.0));
+    // Stores are checked too, and a store on an inactive lane is not an error.
+    let st = compile_text(
+        "surface st() {\n  float a[2] = {0, 0};\n  if (s < 0.5)\n    a[s * 4] = 1;\n  Ci = a[0];\n}\n",
+    );
+    let mut b = ShadingBatch::new(2);
+    b.s = vec![0.2, 0.9]; // the second lane would store a[3.6] but is masked off
+    BatchInterpreter::new(&st, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    b.s = vec![0.2, 0.45]; // a[1.8] = a[1] is fine; 0.45*4 = 1.8
+    BatchInterpreter::new(&st, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    b.s = vec![-0.1, 0.2]; // a[-0.4]: floor is -1
+    assert!(matches!(
+        BatchInterpreter::new(&st, &[])
+            .unwrap()
+            .run(&mut b, &mut host()),
+        Err(RuntimeError::IndexOutOfRange { len: 2, .. })
+    ));
+}
+
+#[test]
 fn flop_count_grows_with_octaves() {
     let src =
         |oct: u32| format!("surface f() {{ float v = fbm(P * 4, 1e-4, {oct}, 2, 0.5); Ci = v; }}");

@@ -27,7 +27,7 @@ use crate::stdlib::LightSample;
 use super::builtins::{channel_index, eval_fresnel, eval_lane, kernel, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
 use super::lanes::{run_kernel, zip, Lanes, Reg};
-use super::{RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
+use super::{array_element, RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// A shader's `output` parameters after a run: name and one value per lane.
 pub type OutputParams = Vec<(String, Vec<Value>)>;
@@ -330,7 +330,8 @@ impl Run<'_, '_> {
                 }
             }
             Some(Reg::F(idx)) => {
-                let clampi = |x: f32| (x.max(0.0) as usize).min(len.saturating_sub(1));
+                // Active lanes are checked; inactive ones read any element.
+                let clampi = |x: f32| array_element(x, len).unwrap_or(0);
                 match idx {
                     Lanes::U(i) => {
                         let s = &mut slots[clampi(*i)];
@@ -357,6 +358,34 @@ impl Run<'_, '_> {
         }
     }
 
+    /// An error unless the index `idx` into `local` is inside the array on every active lane.
+    fn check_index(
+        &self,
+        local: Handle<crate::ir::Local>,
+        idx: &Reg,
+        span: Span,
+    ) -> Result<(), RuntimeError> {
+        let len = self.vars.get(local.index()).map_or(0, Vec::len);
+        let Reg::F(idx) = idx else { return Ok(()) };
+        let bad = match idx {
+            Lanes::U(x) => (self.active > 0 && array_element(*x, len).is_none()).then_some(*x),
+            Lanes::V(xs) => xs
+                .iter()
+                .zip(&self.mask)
+                .find(|&(&x, &m)| m && array_element(x, len).is_none())
+                .map(|(&x, _)| x),
+        };
+        match bad {
+            None => Ok(()),
+            Some(index) => Err(RuntimeError::IndexOutOfRange {
+                shader: self.shader.ir.name.clone(),
+                location: self.location(span),
+                index,
+                len,
+            }),
+        }
+    }
+
     fn stmt(&mut self, s: &Stmt, span: Span) -> Result<(), RuntimeError> {
         match s {
             Stmt::Store {
@@ -366,6 +395,9 @@ impl Run<'_, '_> {
             } => {
                 let v = self.eval(*value)?;
                 let i = index.map(|i| self.eval(i)).transpose()?;
+                if let Some(i) = &i {
+                    self.check_index(*local, i, span)?;
+                }
                 self.store(*local, i.as_ref(), &v);
             }
             Stmt::Eval(e) => {
@@ -666,9 +698,11 @@ impl Run<'_, '_> {
                 .unwrap_or_else(|| zero_reg(info.ty)),
             Expr::LoadIndex(l, i) => {
                 let idx = self.eval(*i)?;
+                self.check_index(*l, &idx, info.span)?;
                 let slots = self.vars.get(l.index()).map_or(&[][..], |v| &v[..]);
                 let len = slots.len();
-                let clampi = |x: f32| (x.max(0.0) as usize).min(len.saturating_sub(1));
+                // Active lanes are checked; inactive ones read any element.
+                let clampi = |x: f32| array_element(x, len).unwrap_or(0);
                 match idx {
                     Reg::F(Lanes::U(x)) => slots
                         .get(clampi(x))

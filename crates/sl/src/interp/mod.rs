@@ -15,6 +15,9 @@
 //! grid, or along an axis of one lane, derivatives are 0 (so `filterwidth` is its 1e-6 floor).
 //! Only the batched interpreter can difference lanes; the scalar oracle reports an error.
 //!
+//! Array indices are floats; `a[x]` reads element `⌊x⌋`, and an index whose floor is outside
+//! the array (or NaN) on an active lane is [`RuntimeError::IndexOutOfRange`] at that source line.
+//!
 //! Invariants: running verified IR never panics; a runaway loop ends with
 //! [`RuntimeError::OutOfFuel`] naming the shader and source line; FLOPs are counted per active
 //! lane, so [`RunStats::flops_per_evaluation`] is the average cost of one shading point.
@@ -35,6 +38,12 @@ pub use scalar::ScalarInterpreter;
 
 use crate::ir::{Global, Ty};
 use crate::stdlib::LightSample;
+
+/// The element `a[x]` of an array of `len` reads: `⌊x⌋`, if inside the array.
+pub(crate) fn array_element(x: f32, len: usize) -> Option<usize> {
+    let k = x.floor();
+    (k >= 0.0 && k < len as f32).then_some(k as usize)
+}
 
 /// Default fuel: statements (and loop iterations) one run may execute.
 pub const DEFAULT_FUEL: u64 = 1_000_000;
@@ -90,6 +99,18 @@ pub enum RuntimeError {
         shader: String,
         /// `file:line:col` of the statement being executed.
         location: String,
+    },
+    /// An array index outside the array on some active lane.
+    #[error("shader `{shader}` at {location}: array index {index} is outside 0..{len}")]
+    IndexOutOfRange {
+        /// Shader name.
+        shader: String,
+        /// `file:line:col` of the indexing expression or statement.
+        location: String,
+        /// The index (a float in RSL; its floor must lie in `0..len`).
+        index: f32,
+        /// Array length.
+        len: usize,
     },
     /// The host failed a request.
     #[error("shader `{shader}` at {location}: {message}")]

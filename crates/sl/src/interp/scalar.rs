@@ -16,7 +16,7 @@ use crate::stdlib::LightSample;
 use super::batch::{binary_flops, in_cone, resolve_overrides};
 use super::builtins::{eval_fresnel, eval_lane, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
-use super::{RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
+use super::{array_element, RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// Scalar interpreter (test oracle).
 pub struct ScalarInterpreter<'s> {
@@ -176,12 +176,23 @@ impl Lane<'_, '_> {
         Ok(Flow::Normal)
     }
 
-    fn index(&self, local: Handle<crate::ir::Local>, i: &Value) -> usize {
+    fn index(
+        &self,
+        local: Handle<crate::ir::Local>,
+        i: &Value,
+        span: Span,
+    ) -> Result<usize, RuntimeError> {
         let len = self.vars.get(local.index()).map_or(1, Vec::len);
-        match i {
-            Value::Float(f) => (f.max(0.0) as usize).min(len.saturating_sub(1)),
-            _ => 0,
-        }
+        let x = match i {
+            Value::Float(f) => *f,
+            _ => 0.0,
+        };
+        array_element(x, len).ok_or_else(|| RuntimeError::IndexOutOfRange {
+            shader: self.shader.ir.name.clone(),
+            location: self.shader.describe(span),
+            index: x,
+            len,
+        })
     }
 
     fn set(&mut self, local: Handle<crate::ir::Local>, k: usize, v: Value) {
@@ -201,7 +212,7 @@ impl Lane<'_, '_> {
                 let k = match index {
                     Some(i) => {
                         let iv = self.eval(*i)?;
-                        self.index(*local, &iv)
+                        self.index(*local, &iv, span)?
                     }
                     None => 0,
                 };
@@ -368,7 +379,7 @@ impl Lane<'_, '_> {
             Expr::Load(l) => self.vars[l.index()][0].clone(),
             Expr::LoadIndex(l, i) => {
                 let iv = self.eval(*i)?;
-                let k = self.index(*l, &iv);
+                let k = self.index(*l, &iv, info.span)?;
                 self.vars[l.index()][k].clone()
             }
             Expr::Unary(op, a) => {
