@@ -859,7 +859,7 @@ impl Run<'_, '_> {
         }
         if let Some(k) = kernel(b) {
             let mask = (!self.all_active()).then_some(&self.mask[..]);
-            if let Some(r) = run_kernel(k, regs, self.n, mask) {
+            if let Some(r) = run_kernel(k, regs, self.n, mask, &mut self.stats.flops) {
                 self.stats.flops += b.flops() * self.active() as u64;
                 return Ok(r);
             }

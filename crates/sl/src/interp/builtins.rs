@@ -124,11 +124,29 @@ pub(crate) enum Kernel {
     VVFtoV(fn(Vec3, Vec3, f32) -> Vec3),
     VFFtoV(fn(Vec3, f32, f32) -> Vec3),
     VVVtoV(fn(Vec3, Vec3, Vec3) -> Vec3),
+    /// `fbm`/`turbulence(p, width, octaves, lacunarity, gain)`: its cost is per evaluated
+    /// octave (`per_octave` FLOPs each, [`octave_flops`]).
+    Octaves {
+        f: fn(Vec3, f32, f32, f32, f32) -> f32,
+        per_octave: u64,
+    },
+}
+
+/// FLOPs of the octaves an `fbm`/`turbulence` call evaluates (frequency clamping included).
+#[inline]
+pub(crate) fn octave_flops(
+    per_octave: u64,
+    w: f32,
+    octaves: f32,
+    lacunarity: f32,
+    gain: f32,
+) -> u64 {
+    OctaveSchedule::new(w, octaves, lacunarity, gain).count() as u64 * per_octave
 }
 
 impl Kernel {
-    /// Applies the kernel to one lane's arguments.
-    pub(crate) fn apply(self, a: &[Arg<'_>]) -> Out {
+    /// Applies the kernel to one lane's arguments, adding any data-dependent cost to `flops`.
+    pub(crate) fn apply(self, a: &[Arg<'_>], flops: &mut u64) -> Out {
         let f = |i: usize| a.get(i).map_or(0.0, |x| x.f());
         let v = |i: usize| a.get(i).map_or(Vec3::ZERO, |x| x.v());
         match self {
@@ -145,6 +163,10 @@ impl Kernel {
             Kernel::VVFtoV(k) => Out::V(k(v(0), v(1), f(2))),
             Kernel::VFFtoV(k) => Out::V(k(v(0), f(1), f(2))),
             Kernel::VVVtoV(k) => Out::V(k(v(0), v(1), v(2))),
+            Kernel::Octaves { f: k, per_octave } => {
+                *flops += octave_flops(per_octave, f(1), f(2), f(3), f(4));
+                Out::F(k(v(0), f(1), f(2), f(3), f(4)))
+            }
         }
     }
 }
@@ -213,6 +235,10 @@ pub(crate) fn kernel(b: Builtin) -> Option<Kernel> {
         B::FilterStep => K::FFFtoF(sl::filterstep),
         B::FilteredSnoise => K::VFtoF(sl::filteredsnoise),
         B::FilteredPulseTrain => K::FFFFtoF(sl::filteredpulsetrain),
+        B::Fbm | B::Turbulence => K::Octaves {
+            f: if b == B::Fbm { sl::fbm } else { sl::turbulence },
+            per_octave: b.flops_per_unit(),
+        },
         _ => return None,
     })
 }
@@ -230,7 +256,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
     };
     use Builtin as B;
     if let Some(k) = kernel(b) {
-        return Ok(k.apply(a));
+        return Ok(k.apply(a, ctx.flops));
     }
     Ok(match b {
         B::Fresnel | B::FresnelRt => {
@@ -276,15 +302,6 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             let from = ColorSpace::from_name(s(0)).map_err(|e| e.to_string())?;
             let to = ColorSpace::from_name(s(1)).map_err(|e| e.to_string())?;
             Out::V(sl::ctransform(from, to, v(2)))
-        }
-        B::Fbm | B::Turbulence => {
-            let octaves = OctaveSchedule::new(f(1), f(2), f(3), f(4)).count() as u64;
-            *ctx.flops += octaves * b.flops_per_unit();
-            if b == B::Fbm {
-                Out::F(sl::fbm(v(0), f(1), f(2), f(3), f(4)))
-            } else {
-                Out::F(sl::turbulence(v(0), f(1), f(2), f(3), f(4)))
-            }
         }
         B::Spline {
             basis,
@@ -351,7 +368,8 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         | B::ZComp | B::Comp | B::SetComp | B::Faceforward | B::Reflect | B::Refract
         | B::Noise1 | B::Noise2 | B::Noise3 | B::Noise1V | B::Noise3V | B::SNoise3
         | B::PNoise1 | B::PNoise3 | B::CellNoise1 | B::CellNoise2 | B::CellNoise3
-        | B::CellNoise3V | B::FilterStep | B::FilteredSnoise | B::FilteredPulseTrain => Out::Void,
+        | B::CellNoise3V | B::FilterStep | B::FilteredSnoise | B::FilteredPulseTrain | B::Fbm
+        | B::Turbulence => Out::Void,
         B::Texture | B::TextureV => {
             let mut out = [0.0f32; 3];
             let n = if b == B::Texture { 1 } else { 3 };

@@ -16,7 +16,7 @@ use std::rc::Rc;
 
 use glam::{Mat4, Vec3};
 
-use super::builtins::{Arg, Kernel};
+use super::builtins::{octave_flops, Arg, Kernel};
 use super::Value;
 
 /// One value per batch or per lane.
@@ -256,9 +256,16 @@ fn each<R: Copy + Default>(
     })
 }
 
-/// Runs a pure built-in's kernel over `n` lanes (the active lanes of `mask`, or all); `None`
-/// when an operand is not of the kernel's kind (the caller falls back to lane-by-lane calls).
-pub(crate) fn run_kernel(k: Kernel, regs: &[Reg], n: usize, mask: Option<&[bool]>) -> Option<Reg> {
+/// Runs a pure built-in's kernel over `n` lanes (the active lanes of `mask`, or all), adding
+/// its data-dependent cost over the active lanes to `flops`; `None` when an operand is not of
+/// the kernel's kind (the caller falls back to lane-by-lane calls).
+pub(crate) fn run_kernel(
+    k: Kernel,
+    regs: &[Reg],
+    n: usize,
+    mask: Option<&[bool]>,
+    flops: &mut u64,
+) -> Option<Reg> {
     let u = regs.iter().all(Reg::is_uniform);
     let f = |i: usize| regs.get(i).and_then(float_src);
     let v = |i: usize| regs.get(i).and_then(triple_src);
@@ -314,6 +321,19 @@ pub(crate) fn run_kernel(k: Kernel, regs: &[Reg], n: usize, mask: Option<&[bool]
         Kernel::VVVtoV(k) => {
             let (a, b, c) = (v(0)?, v(1)?, v(2)?);
             Reg::V(each(n, u, mask, |i| k(a.at(i), b.at(i), c.at(i))))
+        }
+        Kernel::Octaves { f: k, per_octave } => {
+            let (p, w, o, l, g) = (v(0)?, f(1)?, f(2)?, f(3)?, f(4)?);
+            let cost = |i: usize| octave_flops(per_octave, w.at(i), o.at(i), l.at(i), g.at(i));
+            *flops += match (u, mask) {
+                (true, None) => cost(0) * n as u64,
+                (true, Some(m)) => cost(0) * m.iter().filter(|&&m| m).count() as u64,
+                (false, None) => (0..n).map(cost).sum(),
+                (false, Some(m)) => (0..n).filter(|&i| m[i]).map(cost).sum(),
+            };
+            Reg::F(each(n, u, mask, |i| {
+                k(p.at(i), w.at(i), o.at(i), l.at(i), g.at(i))
+            }))
         }
     })
 }
