@@ -857,6 +857,9 @@ impl Run<'_, '_> {
         if let Some(r) = self.uniform_space_transform(b, regs, span)? {
             return Ok(r);
         }
+        if let Some(r) = self.uniform_color_transform(b, regs, span)? {
+            return Ok(r);
+        }
         if let Some(k) = kernel(b) {
             let mask = (!self.all_active()).then_some(&self.mask[..]);
             if let Some(r) = run_kernel(k, regs, self.n, mask, &mut self.stats.flops) {
@@ -1032,6 +1035,10 @@ impl Run<'_, '_> {
                 message: e.0,
             })?;
         self.stats.flops += b.flops() * active;
+        if m == Mat4::IDENTITY {
+            // `transform_apply` returns its argument unchanged: share the lanes.
+            return Ok(Some(Reg::V(x.clone())));
+        }
         let out = (0..self.n)
             .map(|i| {
                 if self.mask[i] {
@@ -1042,6 +1049,32 @@ impl Run<'_, '_> {
             })
             .collect();
         Ok(Some(Reg::V(Lanes::varying(out))))
+    }
+
+    /// `ctransform("to", c)` / `ctransform("from", "to", c)`: the colour spaces are named once
+    /// per batch, so they are resolved once instead of once per lane.
+    fn uniform_color_transform(
+        &mut self,
+        b: Builtin,
+        regs: &[Reg],
+        span: Span,
+    ) -> Result<Option<Reg>, RuntimeError> {
+        use crate::stdlib::{ctransform, ColorSpace};
+        let space = |name: &str| {
+            ColorSpace::from_name(name).map_err(|e| self.host_error(span, e.to_string()))
+        };
+        let (from, to, c) = match (b, regs) {
+            (Builtin::CTransformTo, [Reg::S(to), Reg::V(c)]) => (ColorSpace::Rgb, space(to)?, c),
+            (Builtin::CTransformFromTo, [Reg::S(from), Reg::S(to), Reg::V(c)]) => {
+                (space(from)?, space(to)?, c)
+            }
+            _ => return Ok(None),
+        };
+        self.stats.flops += b.flops() * self.active() as u64;
+        let mask = (!self.all_active()).then_some(&self.mask[..]);
+        Ok(Some(Reg::V(
+            c.map_active(mask, |c| ctransform(from, to, c)),
+        )))
     }
 
     /// The lane next to `lane` along `axis` (0 = u, 1 = v): forward, or backward at the edge.

@@ -96,8 +96,12 @@ fn set_index(mut v: Vec3, i: usize, x: f32) -> Vec3 {
     v
 }
 
-/// Applies a point/vector/normal transform.
+/// Applies a point/vector/normal transform; the identity returns `x` itself (also where `0·∞`
+/// would make a matrix product NaN).
 pub(crate) fn transform_apply(kind: TransformKind, m: Mat4, x: Vec3) -> Vec3 {
+    if m == Mat4::IDENTITY {
+        return x;
+    }
     match kind {
         TransformKind::Point => m.transform_point3(x),
         TransformKind::Vector => m.transform_vector3(x),

@@ -86,6 +86,21 @@ impl<T: Copy + Default> Lanes<T> {
         }
     }
 
+    /// Applies `f` on the active lanes of `mask` (all if `None`; others get the default), or
+    /// once if uniform.
+    #[inline]
+    pub fn map_active(&self, mask: Option<&[bool]>, f: impl Fn(T) -> T) -> Lanes<T> {
+        match (self, mask) {
+            (Lanes::V(v), Some(m)) => Lanes::varying(
+                v.iter()
+                    .zip(m)
+                    .map(|(&x, &m)| if m { f(x) } else { T::default() })
+                    .collect(),
+            ),
+            _ => self.map(f),
+        }
+    }
+
     /// Writes `src` into the active lanes of `self`; `all` says every lane is active.
     pub fn store(&mut self, src: &Lanes<T>, mask: &[bool], all: bool) {
         if all {
