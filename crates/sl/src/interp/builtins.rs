@@ -79,13 +79,12 @@ pub struct LaneCtx<'h> {
     pub flops: &'h mut u64,
 }
 
+/// The component a `comp`/`setcomp` index names: the nearest of 0, 1, 2 (NaN is 0).
 fn triple_index(i: f32) -> usize {
     if i >= 1.5 {
-        if i >= 2.5 {
-            2
-        } else {
-            1
-        }
+        2
+    } else if i >= 0.5 {
+        1
     } else {
         0
     }
@@ -229,6 +228,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             }
         }
         B::FilteredPulseTrain => Out::F(sl::filteredpulsetrain(f(0), f(1), f(2), f(3))),
+        B::SincBox => Out::F(sl::sincbox(f(0))),
         B::Spline {
             basis,
             knots,
@@ -345,4 +345,20 @@ pub fn eval_fresnel(a: &[Arg<'_>], flops: &mut u64) -> [Out; 4] {
     let eta = a.get(2).map_or(1.0, |x| x.f());
     let r = sl::fresnel(i, n, eta);
     [Out::F(r.kr), Out::F(r.kt), Out::V(r.r), Out::V(r.t)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::triple_index;
+
+    #[test]
+    fn comp_indices_name_the_nearest_component() {
+        assert_eq!(triple_index(0.0), 0);
+        assert_eq!(triple_index(1.0), 1);
+        assert_eq!(triple_index(2.0), 2);
+        assert_eq!(triple_index(0.9), 1);
+        assert_eq!(triple_index(-3.0), 0);
+        assert_eq!(triple_index(7.0), 2);
+        assert_eq!(triple_index(f32::NAN), 0);
+    }
 }

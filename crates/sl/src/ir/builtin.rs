@@ -123,6 +123,8 @@ pub enum Builtin {
     Fbm,
     Turbulence,
     FilteredPulseTrain,
+    /// `sincbox(w)`: the box-filter factor of `cos(2πx)` over width `w`.
+    SincBox,
     /// `spline([basis,] x, k1, …, kn)` over floats or triples.
     Spline {
         basis: SplineBasis,
@@ -294,6 +296,7 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "fbm"(P, F, F, F, F) -> F = B::Fbm;
     "turbulence"(P, F, F, F, F) -> F = B::Turbulence;
     "filteredpulsetrain"(F, F, F, F) -> F = B::FilteredPulseTrain;
+    "sincbox"(F) -> F = B::SincBox;
     "Du"(F) -> F = B::DuF;
     "Du"(T) -> SameAsTriple = B::DuV;
     "Dv"(F) -> F = B::DvF;
@@ -350,6 +353,7 @@ impl Builtin {
             B::FilteredSnoise => 56,
             B::Fbm | B::Turbulence => 0, // counted per evaluated octave at run time
             B::FilteredPulseTrain => 15,
+            B::SincBox => 13,
             B::Spline { knots, triple, .. } => {
                 let per = 4 * 2 + 10;
                 if triple {

@@ -1,5 +1,6 @@
 //! Band-limited (antialiased) building blocks for the static phase (paper §3.6): filtered noise,
-//! fBm and turbulence with Peachey frequency clamping, box-filtered steps and pulse trains.
+//! fBm and turbulence with Peachey frequency clamping, box-filtered steps and pulse trains, and
+//! the box-filter factor of a cosine ([`sincbox`]).
 //!
 //! Every function takes the filter width explicitly, in the units of its domain. In the static
 //! phase the width comes from the texel spacing of the level being produced
@@ -19,7 +20,7 @@ use std::ops::Not;
 
 use glam::Vec3;
 
-use super::math::{clamp, smoothstep};
+use super::math::{clamp, smoothstep, PI};
 use super::noise::snoise3;
 
 /// Smallest filter width; RSL's `filterwidth` never returns less.
@@ -99,6 +100,21 @@ pub fn filteredpulsetrain(edge: f32, period: f32, x: f32, dx: f32) -> f32 {
         1.0
     };
     value.clamp(0.0, 1.0) as f32
+}
+
+/// The box filter of `cos(2πx)` over a width `w` (in periods) is `cos(2πx)·sincbox(w)`: this is
+/// `sinc(w) = sin(πw)/(πw)`, taken as 0 from its first zero (`w ≥ 1`) on, so a cosine fades out
+/// instead of ringing back with the sinc's negative lobes; 1 for `w < 10⁻⁴` (and for `w ≤ 0`),
+/// 0 for non-finite `w`.
+#[inline]
+pub fn sincbox(w: f32) -> f32 {
+    if w >= 1.0 || !w.is_finite() {
+        0.0
+    } else if w < 1e-4 {
+        1.0
+    } else {
+        (PI * w).sin() / (PI * w)
+    }
 }
 
 /// One octave of a frequency-clamped spectral sum.
@@ -197,6 +213,24 @@ pub fn turbulence(p: Vec3, w: f32, octaves: f32, lacunarity: f32, gain: f32) -> 
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn sincbox_is_the_box_filter_of_a_cosine_until_its_first_zero() {
+        assert_eq!(sincbox(0.0), 1.0);
+        assert_eq!(sincbox(1.0), 0.0);
+        assert_eq!(sincbox(3.5), 0.0);
+        assert_eq!(sincbox(f32::NAN), 0.0);
+        assert_eq!(sincbox(f32::INFINITY), 0.0);
+        // Mean of cos(2πx) over [−w/2, w/2] by the midpoint rule.
+        for w in [0.1f32, 0.5, 0.9] {
+            let n = 1000;
+            let mean: f32 = (0..n)
+                .map(|k| (2.0 * PI * w * ((k as f32 + 0.5) / n as f32 - 0.5)).cos())
+                .sum::<f32>()
+                / n as f32;
+            assert!((sincbox(w) - mean).abs() < 1e-4, "w = {w}");
+        }
+    }
 
     #[test]
     fn filterwidth_has_floor() {

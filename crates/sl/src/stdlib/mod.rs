@@ -11,7 +11,7 @@
 //! |---|---|
 //! | [`math`] | `mix`, `mix_vec3`, `step`, `smoothstep`, `clamp`, `clamp_vec3`, `rmod` (RSL `mod`), `sign`, `radians`, `degrees`, `boxstep`, `inversesqrt`, `PI` |
 //! | [`noise`] | `snoise1/2/3`, `noise1/2/3` (= ½(1+snoise)), `snoise3_f64` (reference path), `vsnoise3`, `vnoise3` (vector/colour noise at `VNOISE_OFFSETS`), `psnoise3`, `pnoise1/2/3` (periodic), `cellnoise1/2/3`, `vcellnoise3` |
-//! | [`filter`] | `filterwidth(dx_du, dx_dv, du, dv)`, `filterwidthp(area)`, `filteredsnoise(p, w)`, `fbm(p, w, octaves, lacunarity, gain)`, `turbulence(…)`, `OctaveSchedule` (the octaves a call evaluates: its cost), `filteredabs(x, w)`, `filterstep(edge, x, w)`, `filteredpulsetrain(edge, period, x, dx)` |
+//! | [`filter`] | `filterwidth(dx_du, dx_dv, du, dv)`, `filterwidthp(area)`, `filteredsnoise(p, w)`, `fbm(p, w, octaves, lacunarity, gain)`, `turbulence(…)`, `OctaveSchedule` (the octaves a call evaluates: its cost), `filteredabs(x, w)`, `filterstep(edge, x, w)`, `filteredpulsetrain(edge, period, x, dx)`, `sincbox(w)` (box-filter factor of a cosine) |
 //! | [`spline`](mod@spline) | `spline(basis, x, &[K]) -> Result<K, SplineError>` for `K` = f32 or Vec3, `spline_f32`, `spline_vec3`, `SplineBasis` (CatmullRom default, BSpline, Bezier, Hermite, Linear; `from_name`) |
 //! | [`color`] | `rgb_to_hsv`, `hsv_to_rgb`, `rgb_to_hsl`, `hsl_to_rgb`, `luminance`, `ctransform(from, to, c)`, `ColorSpace` |
 //! | [`lighting`] | `LightSample { cl, l, ambient }`, `diffuse(&[LightSample], n)`, `specular(&[…], n, v, roughness)`, `phong(&[…], n, v, size)`, `ambient(&[…])`, per-light `diffuse_term`, `specular_term`, `phong_term`, `faceforward(n, i, nref)`, `reflect`, `refract`, `fresnel -> Fresnel`, `SPECULAR_ROUGHNESS_SCALE` |
@@ -33,7 +33,7 @@ pub use color::{
 };
 pub use filter::{
     fbm, filteredabs, filteredpulsetrain, filteredsnoise, filterstep, filterwidth, filterwidthp,
-    turbulence, Octave, OctaveSchedule,
+    sincbox, turbulence, Octave, OctaveSchedule,
 };
 pub use lighting::{
     ambient, diffuse, diffuse_term, faceforward, fresnel, phong, phong_term, reflect, refract,

@@ -5,7 +5,7 @@
 //! `t = turbulence(q, freq·fw, octaves, 2, ½)` (frequency-clamped; `octaves` is the complexity
 //! knob), the vein phase `x = vein_dir·q·vein_scale + distortion·t`, and the vein index
 //! `index = ½ − ½·cos(2π·x)·sinc(wx)` with `wx = freq·fw·(vein_scale + distortion)` (the box
-//! filter of the cosine, [`sinc_box`]); `Cs = spline(index; knots…)` (Catmull-Rom).
+//! filter of the cosine, the stdlib's `sincbox`); `Cs = spline(index; knots…)` (Catmull-Rom).
 //!
 //! Channels `Cs.r, Cs.g, Cs.b, spec` with `spec = polish` (uniform); the dynamic phase is
 //! [`GlossyDynamic`](super::GlossyDynamic). The colour spline is static here (the whole colour is
@@ -13,9 +13,8 @@
 
 use super::super::{StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
-use super::oakplank::sinc_box;
 use glam::Vec3;
-use sl::stdlib::{spline_vec3, turbulence, OctaveSchedule};
+use sl::stdlib::{sincbox, spline_vec3, turbulence, OctaveSchedule};
 use std::f32::consts::TAU;
 
 /// The marble static phase.
@@ -126,7 +125,7 @@ impl StaticPhase for MarbleStatic {
         let phase =
             self.vein_dir.normalize_or_zero().dot(q) * self.vein_scale + self.distortion * t;
         let wx = fw * (self.vein_scale + self.distortion);
-        let index = (0.5 - 0.5 * (TAU * phase).cos() * sinc_box(wx)).clamp(0.0, 1.0);
+        let index = (0.5 - 0.5 * (TAU * phase).cos() * sincbox(wx)).clamp(0.0, 1.0);
         let cs = spline_vec3(index, &self.knots).unwrap_or(Vec3::splat(0.5));
         if let Some(o) = out.get_mut(..4) {
             o.copy_from_slice(&[cs.x, cs.y, cs.z, self.polish]);

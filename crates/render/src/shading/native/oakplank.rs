@@ -17,8 +17,8 @@
 //!    The radius wobbles with the angle around the axis (angular wobble), `rr = ringfreq·r` is
 //!    made uneven by noise along r, and the ring profile is
 //!    `ring = ½·(1 − filteredpulsetrain(0.35, 1, rr, wr)) + ½·(½ − ½·cos(2π·rr)·sinc(wr))`
-//!    with `wr = ringfreq·fw`; `sinc(w) = sin(πw)/(πw)` (0 once w ≥ 1) is the exact box filter
-//!    of the cosine, so both terms are antialiased.
+//!    with `wr = ringfreq·fw`; `sinc(w) = sin(πw)/(πw)` (0 once w ≥ 1, the stdlib's `sincbox`) is
+//!    the exact box filter of the cosine, so both terms are antialiased.
 //! 4. **Grain**: a two-octave fBm stretched along the plank, filtered at its own width.
 //! 5. **Colour**: `Ct = mix(lightwood, darkwood, wood)` with
 //!    `wood = clamp(0.15 + 0.7·ring + grain_amount·grain, 0, 1)`, then per-plank hue, saturation
@@ -45,8 +45,9 @@
 use super::super::{StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{
-    cellnoise2, fbm, filteredpulsetrain, filteredsnoise, hsl_to_rgb, mix_vec3, rgb_to_hsl,
+    cellnoise2, fbm, filteredpulsetrain, filteredsnoise, hsl_to_rgb, mix_vec3, rgb_to_hsl, sincbox,
     smoothstep, vcellnoise3, OctaveSchedule,
 };
 use std::f32::consts::PI;
@@ -57,19 +58,6 @@ const WARP_OFFSETS: [Vec3; 3] = [
     Vec3::new(31.416, 17.23, -9.71),
     Vec3::new(-23.1, 41.7, 12.9),
 ];
-
-/// Box filter of `cos(2πx)` over a width `w` (in periods) is `cos(2πx)·sinc(w)`; this returns
-/// `sinc(w) = sin(πw)/(πw)`, taken as 0 from its first zero (w ≥ 1) on.
-#[inline]
-pub fn sinc_box(w: f32) -> f32 {
-    if w >= 1.0 || !w.is_finite() {
-        0.0
-    } else if w < 1e-4 {
-        1.0
-    } else {
-        (PI * w).sin() / (PI * w)
-    }
-}
 
 /// The oak plank static phase; every field is an instance variable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -249,7 +237,7 @@ impl StaticPhase for OakplankStatic {
         let uneven = filteredsnoise(Vec3::new(0.35 * rr0, seed.x, seed.z), 0.35 * wr);
         let rr = rr0 + self.ring_unevenness * uneven;
         let band = 1.0 - filteredpulsetrain(0.35, 1.0, rr, wr);
-        let soft = 0.5 - 0.5 * (2.0 * PI * rr).cos() * sinc_box(wr);
+        let soft = 0.5 - 0.5 * (2.0 * PI * rr).cos() * sincbox(wr);
         let ring = 0.5 * band + 0.5 * soft;
 
         // 4. Two-octave grain, stretched along the plank.
@@ -275,5 +263,36 @@ impl StaticPhase for OakplankStatic {
         if let Some(o) = out.get_mut(..4) {
             o.copy_from_slice(&[ct.x, ct.y, ct.z, spec]);
         }
+    }
+
+    /// Every field, by its name in `oakplank_static.sl` (`crates/sl/shaders/oakplank.h`).
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        let f = Value::Float;
+        let c = Value::Triple;
+        vec![
+            ("plankwidth", f(self.plankwidth)),
+            ("planklength", f(self.planklength)),
+            ("groovewidth", f(self.groovewidth)),
+            ("groovecolor", c(self.groovecolor)),
+            ("lightwood", c(self.lightwood)),
+            ("darkwood", c(self.darkwood)),
+            ("ringfreq", f(self.ringfreq)),
+            ("trunk_depth", f(self.trunk_depth)),
+            ("trunk_tilt", f(self.trunk_tilt)),
+            ("trunk_wobble", f(self.trunk_wobble)),
+            ("angular_wobble", f(self.angular_wobble)),
+            ("ring_unevenness", f(self.ring_unevenness)),
+            ("warp_freq", f(self.warp_freq)),
+            ("warp_amp", f(self.warp_amp)),
+            ("grain_freq", f(self.grain_freq)),
+            ("grain_stretch", f(self.grain_stretch)),
+            ("grain_amount", f(self.grain_amount)),
+            ("hue_var", f(self.hue_var)),
+            ("sat_var", f(self.sat_var)),
+            ("light_var", f(self.light_var)),
+            ("shine_light", f(self.shine_light)),
+            ("shine_dark", f(self.shine_dark)),
+            ("octaves", f(self.octaves)),
+        ]
     }
 }

@@ -1,0 +1,101 @@
+//! The SL twins of the animations' static phases agree with the native phases tile by tile:
+//! for each object kind of the `bowling`, `spinning` and `walking` scenes, a 16×16 tile of its
+//! shadermap at level 0 and at a coarse level (where frequency clamping, the fade of per-plank
+//! variation and the filtered grooves act), native `eval_batch` against the SL phase of the
+//! same name (compiled from the shader path) with the native `sl_parameters`.
+//!
+//! Tolerance: the twins call the same stdlib built-ins with the same f32 operations in the same
+//! order, so they are bit-identical (measured max |Δ| = 0 on every tile); the assertion leaves
+//! 1e-5 of room for a future interpreter that reassociates f32 arithmetic.
+
+mod common;
+
+use common::tile_inputs;
+use render::scene::Scene;
+use render::scenes;
+use render::shading::native::OakplankStatic;
+use render::shading::sl::{ShaderPath, SlStaticPhase};
+use render::shading::StaticPhase;
+
+/// Max |native − SL| over one tile of `object` of `scene` at `level`, tile origin (`i0`, `j0`)
+/// in level-0 texels (scaled down to the level).
+fn tile_difference(scene: &Scene, object: &str, level: u32, (i0, j0): (u32, u32)) -> f32 {
+    let obj = scene
+        .objects
+        .iter()
+        .find(|o| o.name == object)
+        .unwrap_or_else(|| panic!("no object {object}"));
+    let native = &obj.binding.shader.static_phase;
+    let sl = SlStaticPhase::new(
+        ShaderPath::default().compile(native.name()).unwrap(),
+        &native.sl_parameters(),
+    )
+    .unwrap();
+    let xs = tile_inputs(obj, level, (i0 >> level, j0 >> level), 16);
+    let c = native.channels().len();
+    assert_eq!(sl.channels().len(), c, "{object}: channel count");
+    let (mut a, mut b) = (vec![0.0; xs.len() * c], vec![0.0; xs.len() * c]);
+    native.eval_batch(&xs, &mut a);
+    sl.run(&xs, &mut b).unwrap();
+    // The tile is not constant: a real pattern is compared.
+    let spread = a.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x))
+        - a.iter().fold(f32::INFINITY, |m, &x| m.min(x));
+    assert!(spread > 1e-3, "{object}: flat tile (spread {spread})");
+    let max = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f32::max);
+    println!(
+        "{} on {object}, level {level}: max |native − SL| = {max:e}",
+        native.name()
+    );
+    max
+}
+
+fn check(scene: &Scene, object: &str, origin: (u32, u32)) {
+    for level in [0, 5] {
+        let d = tile_difference(scene, object, level, origin);
+        assert!(d < 1e-5, "{object} level {level}: max diff {d}");
+    }
+}
+
+#[test]
+fn oakplank_static_matches_native_on_the_lane_side_floor_and_panelling() {
+    let bowling = scenes::bowling::scene();
+    // Mid-lane, across a groove (the lane's u runs across the 10 planks).
+    check(&bowling, "lane", (1000, 16000));
+    check(&bowling, "side_floor_left", (2000, 9000));
+    check(&scenes::walking::scene(), "wainscot_left", (16000, 1000));
+}
+
+/// FLOPs per evaluation the interpreter counts for the floor (the paper's Table 2 counts by
+/// hand: Floor, 280 static FLOPs) on a level-0 tile of the bowling lane, beside the native
+/// shader's noise evaluations there (frequency clamping decides how many warp octaves run).
+#[test]
+fn interpreter_flop_count_of_oakplank_static_on_the_lane() {
+    let scene = scenes::bowling::scene();
+    let lane = scene.objects.iter().find(|o| o.name == "lane").unwrap();
+    let native = &lane.binding.shader.static_phase;
+    let sl = SlStaticPhase::new(
+        ShaderPath::default().compile("oakplank_static").unwrap(),
+        &native.sl_parameters(),
+    )
+    .unwrap();
+    let xs = tile_inputs(lane, 0, (1000, 16000), 16);
+    let mut out = vec![0.0; xs.len() * 4];
+    let flops = sl.run(&xs, &mut out).unwrap().flops_per_evaluation();
+    // The lane keeps the default warp and grain frequencies and octaves, which alone decide
+    // the count.
+    let noise_evals = OakplankStatic::default().noise_evals(&xs[0]);
+    println!(
+        "oakplank_static: {flops} FLOPs per evaluation at the lane's level-0 spacing \
+         ({noise_evals} noise evaluations; paper Table 2: Floor 280)"
+    );
+    // The interpreter's cost model (`Builtin` costs): the warp's 3 fBm of 6 octaves (the knob;
+    // the clamp would admit ≈ 9 here) and the one grain octave the clamp admits, at 60 each,
+    // and the three filteredsnoise at 56 are 1308 of the 1727. Update when the cost model
+    // changes.
+    assert_eq!(noise_evals, 22);
+    assert_eq!(flops, 1727.0);
+}
