@@ -79,13 +79,12 @@ pub struct LaneCtx<'h> {
     pub flops: &'h mut u64,
 }
 
+/// The component a `comp`/`setcomp` index names: the nearest of 0, 1, 2 (NaN is 0).
 fn triple_index(i: f32) -> usize {
     if i >= 1.5 {
-        if i >= 2.5 {
-            2
-        } else {
-            1
-        }
+        2
+    } else if i >= 0.5 {
+        1
     } else {
         0
     }
@@ -239,6 +238,7 @@ pub(crate) fn kernel(b: Builtin) -> Option<Kernel> {
         B::FilterStep => K::FFFtoF(sl::filterstep),
         B::FilteredSnoise => K::VFtoF(sl::filteredsnoise),
         B::FilteredPulseTrain => K::FFFFtoF(sl::filteredpulsetrain),
+        B::SincBox => K::FtoF(sl::sincbox),
         B::Fbm | B::Turbulence => K::Octaves {
             f: if b == B::Fbm { sl::fbm } else { sl::turbulence },
             per_octave: b.flops_per_unit(),
@@ -373,7 +373,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         | B::Noise1 | B::Noise2 | B::Noise3 | B::Noise1V | B::Noise3V | B::SNoise3
         | B::PNoise1 | B::PNoise3 | B::CellNoise1 | B::CellNoise2 | B::CellNoise3
         | B::CellNoise3V | B::FilterStep | B::FilteredSnoise | B::FilteredPulseTrain | B::Fbm
-        | B::Turbulence => Out::Void,
+        | B::Turbulence | B::SincBox => Out::Void,
         B::Texture | B::TextureV => {
             let mut out = [0.0f32; 3];
             let n = if b == B::Texture { 1 } else { 3 };
@@ -435,4 +435,20 @@ pub fn eval_fresnel(a: &[Arg<'_>], flops: &mut u64) -> [Out; 4] {
     let eta = a.get(2).map_or(1.0, |x| x.f());
     let r = sl::fresnel(i, n, eta);
     [Out::F(r.kr), Out::F(r.kt), Out::V(r.r), Out::V(r.t)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::triple_index;
+
+    #[test]
+    fn comp_indices_name_the_nearest_component() {
+        assert_eq!(triple_index(0.0), 0);
+        assert_eq!(triple_index(1.0), 1);
+        assert_eq!(triple_index(2.0), 2);
+        assert_eq!(triple_index(0.9), 1);
+        assert_eq!(triple_index(-3.0), 0);
+        assert_eq!(triple_index(7.0), 2);
+        assert_eq!(triple_index(f32::NAN), 0);
+    }
 }
