@@ -81,10 +81,21 @@ fn grad(hash: i64, x: f64, y: f64, z: f64) -> f64 {
 }
 
 /// Integer cell of a coordinate and the offset inside it. Saturates for huge values.
+///
+/// Exactly `(⌊x⌋, x − ⌊x⌋)`; below 2^52 by truncation and one compare, because without SSE4.1
+/// (the x86-64 baseline) `f64::floor` is a libm call, ~7% of a noise-heavy static phase.
 #[inline]
 fn cell(x: f64) -> (i64, f64) {
-    let f = x.floor();
-    (f as i64, x - f)
+    const EXACT: f64 = 4_503_599_627_370_496.0; // 2^52: every f64 beyond is an integer
+    if x.abs() < EXACT {
+        let t = x as i64;
+        let i = if (t as f64) > x { t - 1 } else { t };
+        // `+ 0.0` turns the offset of −0 into +0, as `x − ⌊x⌋` gives.
+        (i, (x - i as f64) + 0.0)
+    } else {
+        let f = x.floor();
+        (f as i64, x - f)
+    }
 }
 
 /// Wraps a lattice index by `period` (`None`: the table's own period of 256).
@@ -343,7 +354,42 @@ mod tests {
         assert!(v.x != v.y && v.y != v.z);
     }
 
+    #[test]
+    fn cell_is_floor_at_the_edges() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            -0.5,
+            0.5,
+            -1e-300,
+            4.5e15,
+            -4.5e15,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ] {
+            let f = x.floor();
+            let (i, r) = cell(x);
+            assert_eq!(i, f as i64, "{x}");
+            assert!(r == x - f || (r.is_nan() && (x - f).is_nan()), "{x}");
+        }
+    }
+
     proptest! {
+        #[test]
+        fn cell_is_floor(x in proptest::num::f64::ANY) {
+            let f = x.floor();
+            let (i, r) = cell(x);
+            prop_assert_eq!(i, f as i64);
+            prop_assert!(r.to_bits() == (x - f).to_bits() || (r.is_nan() && (x - f).is_nan()));
+        }
+
         #[test]
         fn noise_is_bounded(x in -1000.0f32..1000.0, y in -1000.0f32..1000.0, z in -1000.0f32..1000.0) {
             let n = snoise3(Vec3::new(x, y, z));
