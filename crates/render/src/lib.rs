@@ -54,6 +54,7 @@ pub mod error;
 pub mod film;
 pub mod image;
 pub mod image_io;
+pub mod light;
 pub mod metrics;
 pub mod raster;
 pub mod renderer;

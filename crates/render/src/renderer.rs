@@ -29,6 +29,7 @@ use crate::camera::{Camera, CameraFrame};
 use crate::error::{CameraError, FilmError, RasterError};
 use crate::film::{Film, PixelFilter};
 use crate::image::Image;
+use crate::light::{sample_lights, LightError};
 use crate::raster::{FrameRaster, RasterConfig, RasterObject, SurfaceHit, TileSamples};
 use crate::scene::{Object, Scene};
 use crate::shading::{DynamicInputs, ShadingError, StaticInputs, StaticPhase};
@@ -41,6 +42,7 @@ use shadermap::{
     Pyramid, ShadermapDesc, TileCache, TileGrid,
 };
 use sl::stdlib::LightSample;
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -150,6 +152,9 @@ pub enum RenderError {
         #[source]
         source: ShadingError,
     },
+    /// An SL light shader failed at run time.
+    #[error(transparent)]
+    Light(#[from] LightError),
     /// A frame outside the animation.
     #[error("frame {frame} is outside the animation (frames 0..{frames})")]
     BadFrame {
@@ -283,7 +288,12 @@ struct TileWork {
     statics: Vec<f32>,
     inputs: Vec<StaticInputs>,
     batch_out: Vec<f32>,
+    /// The positions of a dynamic batch's samples.
+    points: Vec<Vec3>,
+    /// Every light's sample at each of `points` (point-major).
     lights: Vec<LightSample>,
+    /// A dynamic batch's colours.
+    colors: Vec<Vec3>,
     hits: Vec<(u32, SurfaceHit)>,
 }
 
@@ -540,7 +550,9 @@ impl Renderer {
                             statics: Vec::new(),
                             inputs: Vec::new(),
                             batch_out: Vec::new(),
+                            points: Vec::new(),
                             lights: Vec::new(),
+                            colors: Vec::new(),
                             hits: Vec::new(),
                         },
                     )
@@ -662,22 +674,14 @@ impl ShadeFrame<'_> {
                 }
             }
             Mode::Direct => {
-                // Batches of consecutive samples on the same object, so a static phase with
-                // per-batch setup (a texture sampler) pays it once per run, not per sample.
-                let mut start = 0;
-                while start < work.hits.len() {
-                    let o = work.hits[start].1.object as usize;
-                    let end = start
-                        + work.hits[start..]
-                            .iter()
-                            .take_while(|(_, h)| h.object as usize == o)
-                            .count();
+                // One batch per run of consecutive samples on one object.
+                for (o, run) in object_runs(&work.hits) {
                     let obj = &objects[o];
                     let st = &obj.binding.shader.static_phase;
                     let n = st.channels().len();
                     work.inputs.clear();
                     work.inputs.extend(
-                        work.hits[start..end]
+                        work.hits[run.clone()]
                             .iter()
                             .map(|(_, h)| direct_static_inputs(obj, h)),
                     );
@@ -691,10 +695,9 @@ impl ShadeFrame<'_> {
                         });
                         break;
                     }
-                    for (k, values) in (start..end).zip(work.batch_out.chunks_exact(n)) {
+                    for (k, values) in run.zip(work.batch_out.chunks_exact(n)) {
                         work.statics[k * stride..k * stride + n].copy_from_slice(values);
                     }
-                    start = end;
                 }
             }
         }
@@ -714,41 +717,72 @@ impl ShadeFrame<'_> {
             return out;
         }
 
-        // Pass 2: the dynamic phase.
+        // Pass 2: the dynamic phase, one batch per run of consecutive samples on one object,
+        // with every light sampled over the batch at once.
         let eye = self.camera.eye();
-        for (k, (slot, h)) in work.hits.iter().enumerate() {
-            let o = h.object as usize;
-            work.lights.clear();
-            work.lights
-                .extend(r.scene.lights.iter().map(|l| l.sample(h.p)));
-            let x = DynamicInputs {
-                p: h.p,
-                n: h.n,
-                ng: h.ng,
-                i: h.p - eye,
-                uv: h.uv,
-                lights: &work.lights,
-            };
+        let lights = &r.scene.lights;
+        let nl = lights.len();
+        for (o, run) in object_runs(&work.hits) {
+            let hits = &work.hits[run.clone()];
+            work.points.clear();
+            work.points.extend(hits.iter().map(|(_, h)| h.p));
+            if let Err(e) = sample_lights(lights, &work.points, &mut work.lights) {
+                out.shading_error = Some(e.into());
+                self.failed.store(true, Ordering::Relaxed);
+                break;
+            }
+            let xs: Vec<DynamicInputs> = hits
+                .iter()
+                .enumerate()
+                .map(|(k, (_, h))| DynamicInputs {
+                    p: h.p,
+                    n: h.n,
+                    ng: h.ng,
+                    i: h.p - eye,
+                    uv: h.uv,
+                    lights: &work.lights[k * nl..(k + 1) * nl],
+                })
+                .collect();
+            work.colors.clear();
+            work.colors.resize(hits.len(), Vec3::ZERO);
             let dy = &objects[o].binding.shader.dynamic_phase;
-            let c = match dy.try_shade(&x, &work.statics[k * stride..(k + 1) * stride]) {
-                Ok(c) => c,
-                Err(e) => {
-                    out.shading_error = Some(RenderError::Shading {
-                        object: objects[o].name.clone(),
-                        shader: dy.name().into(),
-                        source: e,
-                    });
-                    self.failed.store(true, Ordering::Relaxed);
-                    break;
-                }
-            };
-            out.dynamic_evals[o] += 1;
-            let s = &work.samples.samples[*slot as usize];
-            out.colors.push((s.x, s.y, s.index, s.film, c));
+            let statics = &work.statics[run.start * stride..run.end * stride];
+            if let Err(e) = dy.try_shade_batch(&xs, statics, &mut work.colors) {
+                out.shading_error = Some(RenderError::Shading {
+                    object: objects[o].name.clone(),
+                    shader: dy.name().into(),
+                    source: e,
+                });
+                self.failed.store(true, Ordering::Relaxed);
+                break;
+            }
+            out.dynamic_evals[o] += hits.len() as u64;
+            for ((slot, _), &c) in hits.iter().zip(&work.colors) {
+                let s = &work.samples.samples[*slot as usize];
+                out.colors.push((s.x, s.y, s.index, s.film, c));
+            }
         }
         out.dynamic_ns = t2.elapsed().as_nanos() as u64;
         out
     }
+}
+
+/// The runs of consecutive hits on one object, as (object index, range of hits): the batches of
+/// both passes, so a shader with per-batch setup (an interpreter run, a texture sampler) pays it
+/// once per run, not per sample.
+fn object_runs(hits: &[(u32, SurfaceHit)]) -> impl Iterator<Item = (usize, Range<usize>)> + '_ {
+    let mut start = 0;
+    std::iter::from_fn(move || {
+        let o = hits.get(start)?.1.object;
+        let end = start
+            + hits[start..]
+                .iter()
+                .take_while(|(_, h)| h.object == o)
+                .count();
+        let run = start..end;
+        start = end;
+        Some((o as usize, run))
+    })
 }
 
 /// Producer time this sampler has seen, over all maps.

@@ -7,12 +7,12 @@
 
 use crate::animation::Animated;
 use crate::camera::Camera;
+use crate::light::Light;
 use crate::shading::FactoredShader;
 use crate::surface::{Surface, TessQuality, TriMesh};
 use crate::transform::Transform;
 use glam::Vec3;
 use shadermap::Wrap;
-use sl::stdlib::StandardLight;
 use std::sync::Arc;
 
 /// How an object's static phase is stored: the shadermap's geometry.
@@ -80,8 +80,8 @@ pub struct Scene {
     pub name: String,
     /// The camera (its image size is the default render size).
     pub camera: Camera,
-    /// Lights in world space (static).
-    pub lights: Vec<StandardLight>,
+    /// Lights in world space (static): native standard lights or SL light shaders.
+    pub lights: Vec<Light>,
     /// The objects.
     pub objects: Vec<Object>,
     /// Frames in the animation.

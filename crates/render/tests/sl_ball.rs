@@ -223,7 +223,8 @@ fn interpreter_flop_counts_of_the_bowling_ball() {
     let dy = SlDynamicPhase::new(path.compile("bowling_ball_dynamic").unwrap(), &[]).unwrap();
     let scene = scenes::bowling::scene();
     let p = Vec3::new(0.06, 0.5, 0.2);
-    let lights: Vec<_> = scene.lights.iter().map(|l| l.sample(p)).collect();
+    let mut lights = Vec::new();
+    render::light::sample_lights(&scene.lights, &[p], &mut lights).unwrap();
     let x = DynamicInputs {
         p,
         n: Vec3::new(0.0, -0.6, 0.8),

@@ -184,7 +184,8 @@ fn interpreter_flop_counts_of_the_factored_rings() {
     let dy = SlDynamicPhase::new(path.compile("rings_dynamic").unwrap(), &[]).unwrap();
     let scene = scenes::rings::scene();
     let p = glam::Vec3::new(0.5, 0.5, 0.0);
-    let lights: Vec<_> = scene.lights.iter().map(|l| l.sample(p)).collect();
+    let mut lights = Vec::new();
+    render::light::sample_lights(&scene.lights, &[p], &mut lights).unwrap();
     let x = render::shading::DynamicInputs {
         p,
         n: glam::Vec3::Z,

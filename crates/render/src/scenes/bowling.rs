@@ -28,6 +28,7 @@
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
+use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{
     BowlingBallDynamic, BowlingBallStatic, BowlingPinStatic, ConstantStatic, GlossyDynamic,
@@ -358,7 +359,7 @@ pub fn scene() -> Scene {
     Scene {
         name: "bowling".into(),
         camera,
-        lights,
+        lights: lights.into_iter().map(Light::from).collect(),
         objects,
         frames: 96,
         fps: 24.0,

@@ -4,6 +4,7 @@
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
+use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{RingsDynamic, RingsStatic};
 use crate::shading::FactoredShader;
@@ -141,7 +142,10 @@ pub fn scene() -> Scene {
                 lightcolor: Vec3::new(0.9, 0.95, 1.0),
                 from: Vec3::new(-3.0, 3.0, 4.0),
             }),
-        ],
+        ]
+        .into_iter()
+        .map(Light::from)
+        .collect(),
         objects: vec![floor, sphere, cylinder],
         frames: 48,
         fps: 24.0,

@@ -14,6 +14,7 @@
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
+use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{GlossyDynamic, MarbleStatic, TilesStatic};
 use crate::shading::FactoredShader;
@@ -127,7 +128,10 @@ pub fn scene() -> Scene {
                 lightcolor: Vec3::new(0.85, 0.9, 1.0),
                 from: Vec3::new(5.0, -2.0, 5.0),
             }),
-        ],
+        ]
+        .into_iter()
+        .map(Light::from)
+        .collect(),
         objects,
         frames: 72,
         fps: 24.0,

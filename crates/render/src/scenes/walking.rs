@@ -21,6 +21,7 @@
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
+use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{GlossyDynamic, MarbleStatic, OakplankStatic, TilesStatic};
 use crate::shading::FactoredShader;
@@ -191,7 +192,7 @@ pub fn scene() -> Scene {
     Scene {
         name: "walking".into(),
         camera,
-        lights,
+        lights: lights.into_iter().map(Light::from).collect(),
         objects,
         frames: 96,
         fps: 24.0,

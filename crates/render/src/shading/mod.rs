@@ -130,6 +130,25 @@ pub trait DynamicPhase: Send + Sync {
         Ok(self.shade(x, statics))
     }
 
+    /// The colours `Ci` of a batch of samples into `out` (one per sample), the renderer's entry
+    /// point: it passes the consecutive samples of one object in a screen tile. `statics` holds
+    /// one row of static channels per sample, all rows of one length
+    /// (`statics.len() / xs.len()`, at least [`static_channels`](Self::static_channels)).
+    /// The default shades sample after sample with [`try_shade`](Self::try_shade), which native
+    /// shaders keep; interpreted ones run the batch at once.
+    fn try_shade_batch(
+        &self,
+        xs: &[DynamicInputs],
+        statics: &[f32],
+        out: &mut [Vec3],
+    ) -> Result<(), ShadingError> {
+        let row = statics.len().checked_div(xs.len()).unwrap_or(0);
+        for (k, (x, o)) in xs.iter().zip(out).enumerate() {
+            *o = self.try_shade(x, &statics[k * row..(k + 1) * row])?;
+        }
+        Ok(())
+    }
+
     /// Instance parameters as shading-language values (see [`StaticPhase::sl_parameters`]).
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
         Vec::new()

@@ -13,7 +13,7 @@
 //! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
 //! tested in the `sl` crate (`tests/interp.rs`).
 
-use super::{SlDynamicPhase, SlError, SlStaticPhase};
+use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
@@ -116,7 +116,9 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
 
 /// Replace every object's native shader that has an SL equivalent (`rings_static` +
 /// `rings_dynamic`, `bowling_ball_static` + `bowling_ball_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
+/// Every standard light becomes the standard light shader of its kind too ([`use_sl_lights`]).
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
+    use_sl_lights(scene, path)?;
     let mut compiled: Vec<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>> =
         vec![None; SL_EQUIVALENTS.len()];
     let mut replaced = 0;

@@ -7,9 +7,11 @@
 //!   one interpreter batch (grid derivatives when the tile is a grid); its host writes each lane's
 //!   `shadermap_store` into the tile at the channel offsets of
 //!   [`shadermap_layout`](sl::ir::analysis::shadermap_layout).
-//! - [`dynamic_phase`]: [`SlDynamicPhase`] runs a `surface` shader on one sample; its host answers
-//!   `shadermap()` with the sample's reconstructed static channels and `illuminance` with the
-//!   renderer's light samples.
+//! - [`dynamic_phase`]: [`SlDynamicPhase`] runs a `surface` shader over a batch of samples (one
+//!   lane each); its host answers `shadermap()` with each sample's reconstructed static channels
+//!   and `illuminance` with its light samples.
+//! - [`light`]: [`SlLight`] runs a `light` shader over a batch of points (a scene light);
+//!   [`use_sl_lights`] swaps a scene's standard lights for the standard light shaders.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
 //!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
 //!
@@ -27,16 +29,19 @@
 
 pub mod dynamic_phase;
 pub mod library;
+pub mod light;
 mod program;
 pub mod static_phase;
 
 pub use dynamic_phase::SlDynamicPhase;
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath};
+pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;
 
 use crate::renderer::MAX_STATIC_CHANNELS;
 use sl::interp::RuntimeError;
 use sl::ir::analysis::{LayoutError, MapLayout};
+use sl::ir::Shader;
 use std::path::PathBuf;
 
 /// Why an SL shader cannot be used as a static or dynamic phase.
@@ -106,10 +111,19 @@ pub(crate) struct ChannelOffsets {
     floats: usize,
 }
 
+/// The channel layout a phase of some kind uses (stores or lookups).
+pub(crate) type LayoutOf = fn(&Shader) -> Result<Vec<MapLayout>, LayoutError>;
+
 impl ChannelOffsets {
-    /// Offsets of the only map in `layouts` (a phase uses exactly one map).
-    pub(crate) fn of_single_map(shader: &str, layouts: &[MapLayout]) -> Result<Self, SlError> {
-        let [layout] = layouts else {
+    /// Offsets of the one map `shader` stores or reads (its layouts from `layout_of`; a phase
+    /// uses exactly one map).
+    pub(crate) fn of_phase(shader: &Shader, layout_of: LayoutOf) -> Result<Self, SlError> {
+        let layouts = layout_of(shader).map_err(|source| SlError::Layout {
+            shader: shader.name.clone(),
+            source,
+        })?;
+        let shader = &shader.name;
+        let [layout] = &layouts[..] else {
             return Err(SlError::MapCount {
                 shader: shader.into(),
                 maps: layouts.len(),

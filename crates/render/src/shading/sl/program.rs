@@ -1,49 +1,36 @@
-//! [`SlProgram`]: what both SL phases hold — a compiled shader of the expected kind, its parameter
-//! values, the channel offsets of the one shadermap it stores or reads, its fuel, and the first
-//! runtime error of an infallible call (which wrote zeros instead).
+//! [`SlProgram`]: what every SL shader the renderer runs holds (both phases and lights) — a
+//! compiled shader of the expected kind, its parameter values, its fuel, and the first runtime
+//! error of an infallible call (which wrote zeros instead).
 
-use super::{ChannelOffsets, SlError};
+use super::SlError;
 use sl::front::ast::ShaderKind;
 use sl::interp::{BatchInterpreter, RuntimeError, Value, DEFAULT_FUEL};
-use sl::ir::analysis::{LayoutError, MapLayout};
-use sl::ir::Shader;
 use sl::CompiledShader;
 use std::sync::{Arc, Mutex};
 
-/// The channel layout a phase of some kind uses (stores or lookups).
-pub(crate) type LayoutOf = fn(&Shader) -> Result<Vec<MapLayout>, LayoutError>;
-
-/// A compiled shader ready to run as one phase.
+/// A compiled shader ready to run as one phase or light.
 pub(crate) struct SlProgram {
     pub(crate) shader: Arc<CompiledShader>,
     params: Vec<(String, Value)>,
-    pub(crate) offsets: ChannelOffsets,
     pub(crate) fuel: u64,
     first_error: Mutex<Option<RuntimeError>>,
 }
 
 impl SlProgram {
-    /// Check `shader` is a `kind` shader using exactly one shadermap (its layout from `layout`)
-    /// and that `params` name its parameters with the right types — now, not at render time.
+    /// Check `shader` is a `kind` shader and that `params` name its parameters with the right
+    /// types — now, not at render time.
     pub(crate) fn new(
         shader: Arc<CompiledShader>,
         params: &[(&str, Value)],
         kind: ShaderKind,
         expected: &'static str,
-        layout: LayoutOf,
     ) -> Result<Self, SlError> {
-        let name = shader.ir.name.clone();
         if shader.ir.kind != kind {
             return Err(SlError::WrongKind {
-                shader: name,
+                shader: shader.ir.name.clone(),
                 expected,
             });
         }
-        let layout = layout(&shader.ir).map_err(|source| SlError::Layout {
-            shader: name.clone(),
-            source,
-        })?;
-        let offsets = ChannelOffsets::of_single_map(&name, &layout)?;
         BatchInterpreter::new(&shader, params)?;
         Ok(SlProgram {
             params: params
@@ -51,7 +38,6 @@ impl SlProgram {
                 .map(|(n, v)| ((*n).to_owned(), v.clone()))
                 .collect(),
             shader,
-            offsets,
             fuel: DEFAULT_FUEL,
             first_error: Mutex::new(None),
         })

@@ -25,6 +25,7 @@ use std::sync::Arc;
 /// A `shadermap_shader` with its parameter values, run by the batched interpreter.
 pub struct SlStaticPhase {
     program: SlProgram,
+    offsets: ChannelOffsets,
 }
 
 impl std::fmt::Debug for SlStaticPhase {
@@ -37,15 +38,14 @@ impl SlStaticPhase {
     /// Wrap `shader` (must be a `shadermap_shader` storing into one map) with parameter
     /// overrides by name; unknown names and wrong types are errors now, not at render time.
     pub fn new(shader: Arc<CompiledShader>, params: &[(&str, Value)]) -> Result<Self, SlError> {
-        Ok(SlStaticPhase {
-            program: SlProgram::new(
-                shader,
-                params,
-                ShaderKind::ShadermapShader,
-                "shadermap_shader",
-                shadermap_layout,
-            )?,
-        })
+        let program = SlProgram::new(
+            shader,
+            params,
+            ShaderKind::ShadermapShader,
+            "shadermap_shader",
+        )?;
+        let offsets = ChannelOffsets::of_phase(&program.shader.ir, shadermap_layout)?;
+        Ok(SlStaticPhase { program, offsets })
     }
 
     /// The same phase with `fuel` statements per batch (a runaway loop stops with an error).
@@ -71,7 +71,7 @@ impl SlStaticPhase {
         let interp = self.program.interpreter()?;
         let mut batch = static_batch(xs);
         let mut host = StaticHost {
-            offsets: &self.program.offsets,
+            offsets: &self.offsets,
             out,
         };
         interp.run(&mut batch, &mut host)
@@ -84,7 +84,7 @@ impl StaticPhase for SlStaticPhase {
     }
 
     fn channels(&self) -> &[&'static str] {
-        &FLOAT_NAMES[..self.program.offsets.floats()]
+        &FLOAT_NAMES[..self.offsets.floats()]
     }
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {

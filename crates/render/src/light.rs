@@ -1,0 +1,120 @@
+//! A scene's light: a native RISpec standard light (`sl::stdlib::StandardLight`) or an SL light
+//! shader ([`SlLight`]), and [`sample_lights`], which samples all of a scene's lights at a batch
+//! of surface points into one flat buffer (point-major: the samples of point k are
+//! `out[k·n .. (k+1)·n]` for `n` lights, in light order) — what the renderer hands the dynamic
+//! phase of a batch.
+//!
+//! A native light is sampled point by point (`StandardLight::sample`); an SL light runs once over
+//! all the points (one batched-interpreter run, lanes = points).
+
+use crate::shading::sl::SlLight;
+use glam::Vec3;
+use sl::interp::RuntimeError;
+use sl::stdlib::{LightSample, StandardLight};
+use std::sync::Arc;
+
+/// One light of a scene, in world space.
+#[derive(Debug, Clone)]
+pub enum Light {
+    /// A native standard light.
+    Standard(StandardLight),
+    /// A compiled `light` shader with its parameter values.
+    Sl(Arc<SlLight>),
+}
+
+impl From<StandardLight> for Light {
+    fn from(l: StandardLight) -> Self {
+        Light::Standard(l)
+    }
+}
+
+impl Light {
+    /// Name for reports and errors (`pointlight`, or the SL shader's name).
+    pub fn name(&self) -> &str {
+        match self {
+            Light::Standard(StandardLight::Ambient(_)) => "ambientlight",
+            Light::Standard(StandardLight::Distant(_)) => "distantlight",
+            Light::Standard(StandardLight::Point(_)) => "pointlight",
+            Light::Standard(StandardLight::Spot(_)) => "spotlight",
+            Light::Sl(l) => l.name(),
+        }
+    }
+}
+
+/// A light shader that failed at run time (e.g. out of fuel).
+#[derive(Debug, thiserror::Error)]
+#[error("light `{light}` failed: {source}")]
+pub struct LightError {
+    /// The light's name.
+    pub light: String,
+    /// What went wrong.
+    #[source]
+    pub source: RuntimeError,
+}
+
+/// The samples of every light in `lights` at every point of `points` into `out` (resized to
+/// `points.len() · lights.len()`, point-major, lights in order).
+pub fn sample_lights(
+    lights: &[Light],
+    points: &[Vec3],
+    out: &mut Vec<LightSample>,
+) -> Result<(), LightError> {
+    let n = lights.len();
+    out.clear();
+    out.resize(
+        points.len() * n,
+        LightSample {
+            cl: Vec3::ZERO,
+            l: Vec3::ZERO,
+            ambient: false,
+        },
+    );
+    for (j, light) in lights.iter().enumerate() {
+        let slots = out.iter_mut().skip(j).step_by(n);
+        match light {
+            Light::Standard(l) => {
+                for (slot, p) in slots.zip(points) {
+                    *slot = l.sample(*p);
+                }
+            }
+            Light::Sl(l) => {
+                let samples = l.samples(points).map_err(|source| LightError {
+                    light: l.name().into(),
+                    source,
+                })?;
+                for (slot, s) in slots.zip(samples) {
+                    *slot = s;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sl::stdlib::{AmbientLight, PointLight};
+
+    #[test]
+    fn samples_are_point_major_in_light_order() {
+        let lights: Vec<Light> = vec![
+            StandardLight::Ambient(AmbientLight::default()).into(),
+            StandardLight::Point(PointLight {
+                from: Vec3::new(0.0, 0.0, 2.0),
+                ..Default::default()
+            })
+            .into(),
+        ];
+        let points = [Vec3::ZERO, Vec3::X, Vec3::Y];
+        let mut out = Vec::new();
+        sample_lights(&lights, &points, &mut out).unwrap();
+        assert_eq!(out.len(), 6);
+        for (k, p) in points.iter().enumerate() {
+            assert!(out[2 * k].ambient);
+            assert_eq!(out[2 * k + 1].l, Vec3::new(0.0, 0.0, 2.0) - *p);
+        }
+        sample_lights(&[], &points, &mut out).unwrap();
+        assert!(out.is_empty());
+    }
+}
