@@ -14,11 +14,13 @@
 //!   paper's "overhead"), and kept across frames.
 //!
 //! A screen tile is shaded in two passes — all static reads (lookups or direct static phase),
-//! then all dynamic phases — so each is timed without a clock read per sample.
+//! then all dynamic phases — so each is timed without a clock read per sample. Both passes call
+//! shaders once per run of consecutive samples on one object (`object_runs`); pass 2 samples
+//! every light over the run into one flat buffer first.
 //!
-//! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade`: a failure
-//! ends the frame with a typed error (a failed tile in shadermap mode, [`RenderError::Shading`]
-//! otherwise); a screen tile stops at its first failure — failed tiles are not cached, so later
+//! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade_batch`: a
+//! failure ends the frame with a typed error (a failed tile in shadermap mode,
+//! [`RenderError::Shading`] otherwise, [`RenderError::Light`] for a light shader); a screen tile stops at its first failure — failed tiles are not cached, so later
 //! lookups would retry them — and later screen tiles are skipped.
 //!
 //! Architecture invariant: a frame's image never depends on the thread count or the cache budget:

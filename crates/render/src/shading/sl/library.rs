@@ -9,7 +9,8 @@
 //! are `rings_static` + `rings_dynamic` or `bowling_ball_static` + `bowling_ball_dynamic` for the
 //! SL pair of the same names with the same parameters (the native
 //! phases' [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders
-//! through either implementation. Direct mode runs the same pair at every sample — what direct
+//! through either implementation, and every standard light for the RISpec standard light shader
+//! of its kind ([`use_sl_lights`]). Direct mode runs the same pair at every sample — what direct
 //! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
 //! tested in the `sl` crate (`tests/interp.rs`).
 

@@ -22,7 +22,7 @@
 //! never a silently wrong matrix.
 //!
 //! Architecture invariant: an SL shader failure (out of fuel, a host error) is a
-//! [`ShadingError`](super::ShadingError) returned from `try_eval_batch` / `try_shade`, which the
+//! [`ShadingError`](super::ShadingError) returned from `try_eval_batch` / `try_shade_batch`, which the
 //! renderer turns into a typed render error; the infallible `eval` / `shade` write zeros (never
 //! NaN) and keep the first error for [`SlStaticPhase::take_error`] /
 //! [`SlDynamicPhase::take_error`].
