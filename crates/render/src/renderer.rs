@@ -830,3 +830,35 @@ fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
         (dudx.abs() + dudy.abs(), dvdx.abs() + dvdy.abs()),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(object: u32) -> (u32, SurfaceHit) {
+        let hit = SurfaceHit {
+            object,
+            triangle: 0,
+            uv: Vec2::ZERO,
+            duv_dx: Vec2::ZERO,
+            duv_dy: Vec2::ZERO,
+            p: Vec3::ZERO,
+            dpdx: Vec3::ZERO,
+            dpdy: Vec3::ZERO,
+            n: Vec3::Z,
+            ng: Vec3::Z,
+            i: -Vec3::Z,
+            depth: 1.0,
+            back_facing: false,
+        };
+        (0, hit)
+    }
+
+    #[test]
+    fn object_runs_are_maximal_runs_of_one_object() {
+        let hits: Vec<_> = [2, 2, 0, 0, 0, 2, 1].into_iter().map(hit).collect();
+        let runs: Vec<_> = object_runs(&hits).collect();
+        assert_eq!(runs, [(2, 0..2), (0, 2..5), (2, 5..6), (1, 6..7)]);
+        assert_eq!(object_runs(&[]).count(), 0);
+    }
+}
