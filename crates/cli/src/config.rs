@@ -68,7 +68,8 @@ impl FilterArg {
 pub enum ShadersArg {
     /// The native Rust shaders.
     Native,
-    /// SL equivalents where they exist (rings: `rings_static.sl` + `rings_dynamic.sl`).
+    /// SL equivalents where they exist (rings: `rings_static.sl` + `rings_dynamic.sl`), and the
+    /// RISpec standard light shaders for the scene's lights.
     Sl,
 }
 
