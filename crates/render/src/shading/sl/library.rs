@@ -9,11 +9,12 @@
 //! are `rings_static` + `rings_dynamic` or `bowling_ball_static` + `bowling_ball_dynamic` for the
 //! SL pair of the same names with the same parameters (the native
 //! phases' [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders
-//! through either implementation. Direct mode runs the same pair at every sample — what direct
+//! through either implementation, and every standard light for the RISpec standard light shader
+//! of its kind ([`use_sl_lights`]). Direct mode runs the same pair at every sample — what direct
 //! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
 //! tested in the `sl` crate (`tests/interp.rs`).
 
-use super::{SlDynamicPhase, SlError, SlStaticPhase};
+use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
@@ -116,7 +117,9 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
 
 /// Replace every object's native shader that has an SL equivalent (`rings_static` +
 /// `rings_dynamic`, `bowling_ball_static` + `bowling_ball_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
+/// Every standard light becomes the standard light shader of its kind too ([`use_sl_lights`]).
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
+    use_sl_lights(scene, path)?;
     let mut compiled: Vec<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>> =
         vec![None; SL_EQUIVALENTS.len()];
     let mut replaced = 0;
