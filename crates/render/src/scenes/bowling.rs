@@ -7,6 +7,9 @@
 //! (plaster behind the pin deck), `ball` (bowling ball: turbulence + colour spline, one channel),
 //! `pins` (ten surfaces of revolution: regions + label and scratch textures).
 //!
+//! Lights: ambient, a distant key, three point lights along the lane and a spotlight over the
+//! pin deck (so every RISpec standard light runs when `--shaders sl` swaps in the `.sl` lights).
+//!
 //! Motion, all scripted with [`Animated::from_fn`]:
 //! - ball centre `(x_b, y(t), R)` with `y(t) = y₀ + v·t`; it rolls without slipping, i.e. it
 //!   turns about −x by `(y(t) − y₀)/R`, so its reference-pose texture turns with it; past the pin
@@ -40,7 +43,7 @@ use crate::surface::{BilinearPatch, Sphere, Surface, TessQuality};
 use crate::transform::Transform;
 use glam::{Quat, Vec2, Vec3};
 use shadermap::Wrap;
-use sl::stdlib::{AmbientLight, DistantLight, PointLight, StandardLight};
+use sl::stdlib::{AmbientLight, DistantLight, PointLight, SpotLight, StandardLight};
 use std::f32::consts::FRAC_PI_2;
 use std::sync::Arc;
 
@@ -349,13 +352,23 @@ pub fn scene() -> Scene {
             to: Vec3::ZERO,
         }),
     ];
-    for (y, intensity) in [(2.0, 5.0), (8.0, 5.0), (14.0, 5.0), (HEAD_PIN_Y - 0.8, 6.0)] {
+    for y in [2.0, 8.0, 14.0] {
         lights.push(StandardLight::Point(PointLight {
-            intensity,
+            intensity: 5.0,
             lightcolor: Vec3::new(1.0, 0.96, 0.9),
             from: Vec3::new(0.3, y, 2.6),
         }));
     }
+    // The pin deck's spotlight, aimed down at the rack from above the lane.
+    lights.push(StandardLight::Spot(SpotLight {
+        intensity: 7.0,
+        lightcolor: Vec3::new(1.0, 0.97, 0.92),
+        from: Vec3::new(0.0, HEAD_PIN_Y - 1.2, 2.6),
+        to: Vec3::new(0.0, HEAD_PIN_Y + 0.6, 0.0),
+        coneangle: 28f32.to_radians(),
+        conedeltaangle: 8f32.to_radians(),
+        beamdistribution: 2.0,
+    }));
     Scene {
         name: "bowling".into(),
         camera,
