@@ -1,5 +1,7 @@
-//! Criterion benchmark of shading through the SL interpreter against native Rust (issue 5), on
-//! one 16×16 tile of the `rings` floor: the paper's `rings_static` over the tile's texels; the
+//! Criterion benchmark of shading through the SL interpreter against native Rust (issue 5): the
+//! static phases of the rings floor, the bowling ball and the bowling lane (`oakplank_static`,
+//! the issue's floor shader) over the 16×16 tile at the middle of level 0 of their shadermaps,
+//! each against its native twin; on that tile of the rings floor, the
 //! scene's lights (native `StandardLight`s, and the RISpec light shaders in one run per light)
 //! and `rings_dynamic` over 256 samples there, the SL dynamic phase both one single-lane run per
 //! sample (as before batching) and one batched run (what the renderer does).
@@ -9,59 +11,58 @@
 use criterion::{criterion_main, Criterion, Throughput};
 use glam::Vec3;
 use render::light::sample_lights;
+use render::scene::Object;
 use render::scenes;
 use render::shading::native::{RingsDynamic, RingsStatic};
 use render::shading::sl::{use_sl_lights, ShaderPath, SlDynamicPhase, SlStaticPhase};
-use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
+use render::shading::{DynamicInputs, DynamicPhase, StaticPhase};
 use std::hint::black_box;
 
-/// The static inputs of one 16×16 tile of level 0 of the floor's 8192² shadermap, mid-floor.
-fn floor_tile() -> Vec<StaticInputs> {
-    let scene = scenes::rings::scene();
-    let floor = &scene.objects[0];
-    let t = &floor.binding.shader_from_object;
-    let (n, size) = (16, 8192.0f32);
-    (0..n * n)
-        .map(|k| {
-            let (i, j) = ((k % n) as f32, (k / n) as f32);
-            let (u, v) = ((4096.0 + i + 0.5) / size, (4096.0 + j + 0.5) / size);
-            let sp = floor.surface.eval(u, v);
-            StaticInputs {
-                u,
-                v,
-                p: t.transform_point(sp.p),
-                n: t.transform_normal(sp.n).normalize_or_zero(),
-                dpdu: t.transform_vector(sp.dpdu),
-                dpdv: t.transform_vector(sp.dpdv),
-                du: 1.0 / size,
-                dv: 1.0 / size,
-            }
-        })
-        .collect()
+/// Static phases benchmarked, as (scene, object): the paper's `rings_static` on the rings
+/// floor, the ball's `bowling_ball_static` and the lane's `oakplank_static` (the issue's
+/// "floor shader").
+const STATIC_CASES: [(&str, &str); 3] =
+    [("rings", "floor"), ("bowling", "ball"), ("bowling", "lane")];
+
+/// An object of a built-in scene.
+fn object(scene: &str, name: &str) -> Object {
+    let scene = (scenes::find(scene).expect("built-in scene").build)();
+    scene
+        .objects
+        .into_iter()
+        .find(|o| o.name == name)
+        .expect("object of the scene")
 }
 
 fn static_phase(c: &mut Criterion) {
-    let xs = floor_tile();
-    let native = RingsStatic::default();
-    let sl =
-        SlStaticPhase::new(ShaderPath::default().compile("rings_static").unwrap(), &[]).unwrap();
-    let mut out = vec![0.0f32; xs.len() * 4];
-    let mut g = c.benchmark_group("rings_static_16x16_tile");
-    g.throughput(Throughput::Elements(xs.len() as u64));
-    g.bench_function("native", |b| {
-        b.iter(|| native.eval_batch(black_box(&xs), black_box(&mut out)))
-    });
-    g.bench_function("sl_interpreter", |b| {
-        b.iter(|| {
-            sl.try_eval_batch(black_box(&xs), black_box(&mut out))
-                .unwrap()
-        })
-    });
-    g.finish();
+    let path = ShaderPath::default();
+    for (scene, name) in STATIC_CASES {
+        let obj = object(scene, name);
+        let xs = obj.level0_tile(16);
+        let native = &obj.binding.shader.static_phase;
+        let sl = SlStaticPhase::new(
+            path.compile(native.name()).unwrap(),
+            &native.sl_parameters(),
+        )
+        .unwrap();
+        let mut out = vec![0.0f32; xs.len() * native.channels().len()];
+        let mut g = c.benchmark_group(format!("{}_16x16_tile", native.name()));
+        g.throughput(Throughput::Elements(xs.len() as u64));
+        g.bench_function("native", |b| {
+            b.iter(|| native.eval_batch(black_box(&xs), black_box(&mut out)))
+        });
+        g.bench_function("sl_interpreter", |b| {
+            b.iter(|| {
+                sl.try_eval_batch(black_box(&xs), black_box(&mut out))
+                    .unwrap()
+            })
+        });
+        g.finish();
+    }
 }
 
 fn lights_and_dynamic_phase(c: &mut Criterion) {
-    let tile = floor_tile();
+    let tile = object("rings", "floor").level0_tile(16);
     let points: Vec<Vec3> = tile.iter().map(|x| x.p).collect();
     let mut statics = vec![0.0f32; tile.len() * 4];
     RingsStatic::default().eval_batch(&tile, &mut statics);

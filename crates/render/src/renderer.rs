@@ -190,7 +190,7 @@ impl Producer for StaticProducer {
         let xs: Vec<StaticInputs> = g
             .centres()
             .map(|(u, v)| {
-                static_inputs_at(
+                StaticInputs::on_surface(
                     &*self.surface,
                     &self.shader_from_object,
                     (u, v),
@@ -795,35 +795,11 @@ fn produce_ns(sampler: &shadermap::Sampler<'_>, maps: &[MapId]) -> u64 {
         .sum()
 }
 
-/// The static phase's inputs at (u, v) of `surface` in its reference pose, in shader space,
-/// band-limited to the spacing (du, dv). Both modes use it: shadermap mode at texel centres with
-/// the texel spacing, direct mode at the sample's (u, v) with its footprint, so both shade the
-/// exact same surface (the tessellation only decides visibility).
-fn static_inputs_at(
-    surface: &dyn Surface,
-    shader_from_object: &Transform,
-    (u, v): (f32, f32),
-    (du, dv): (f32, f32),
-) -> StaticInputs {
-    let sp = surface.eval(u, v);
-    let t = shader_from_object;
-    StaticInputs {
-        u,
-        v,
-        p: t.transform_point(sp.p),
-        n: t.transform_normal(sp.n).normalize_or_zero(),
-        dpdu: t.transform_vector(sp.dpdu),
-        dpdv: t.transform_vector(sp.dpdv),
-        du,
-        dv,
-    }
-}
-
 /// The static phase's inputs at a rasterized sample (direct mode): the exact surface at the
 /// sample's (u, v), band-limited to its footprint `du = |∂u/∂x| + |∂u/∂y|`, `dv` likewise.
 fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
     let (dudx, dvdx, dudy, dvdy) = (h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y);
-    static_inputs_at(
+    StaticInputs::on_surface(
         &*obj.surface,
         &obj.binding.shader_from_object,
         (h.uv.x, h.uv.y),

@@ -8,7 +8,7 @@
 use crate::animation::Animated;
 use crate::camera::Camera;
 use crate::light::Light;
-use crate::shading::FactoredShader;
+use crate::shading::{FactoredShader, StaticInputs};
 use crate::surface::{Surface, TessQuality, TriMesh};
 use crate::transform::Transform;
 use glam::Vec3;
@@ -71,6 +71,27 @@ pub struct Object {
     pub world_from_object: Animated<Transform>,
     /// Its shader.
     pub binding: ShaderBinding,
+}
+
+impl Object {
+    /// The static inputs of the `n × n` texels at the middle of level 0 of the object's
+    /// shadermap (row-major, a grid): one tile, for benchmarks and FLOP counts.
+    pub fn level0_tile(&self, n: u32) -> Vec<StaticInputs> {
+        let m = &self.binding.shadermap;
+        let (w, h) = (m.width as f32, m.height as f32);
+        let (i0, j0) = ((m.width / 2) as f32, (m.height / 2) as f32);
+        (0..n * n)
+            .map(|k| {
+                let (i, j) = ((k % n) as f32, (k / n) as f32);
+                StaticInputs::on_surface(
+                    &*self.surface,
+                    &self.binding.shader_from_object,
+                    ((i0 + i + 0.5) / w, (j0 + j + 0.5) / h),
+                    (1.0 / w, 1.0 / h),
+                )
+            })
+            .collect()
+    }
 }
 
 /// A whole animation.

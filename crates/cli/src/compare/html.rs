@@ -41,6 +41,8 @@ struct CostRow {
     group: String,
     shader: String,
     channels: usize,
+    /// FLOPs per level-0 evaluation, counted by the SL interpreter (`None`: no SL twin).
+    flops: Option<f64>,
     g: f64,
     o: f64,
     r: f64,
@@ -65,6 +67,11 @@ fn cost_rows(c: &Comparison) -> Vec<CostRow> {
                 group: g.clone(),
                 shader: shader.clone(),
                 channels: *ch,
+                flops: c
+                    .static_flops
+                    .iter()
+                    .find(|(name, _)| name == g)
+                    .and_then(|(_, f)| *f),
                 g: g_ns,
                 o: o_ns,
                 r: r_ns,
@@ -139,7 +146,7 @@ pub fn summary_json(c: &Comparison) -> Value {
             "per_frame": c.quality,
         },
         "costs_ns": cost_rows(c).iter().map(|r| json!({
-            "group": r.group, "static_phase": r.shader, "channels": r.channels, "G": r.g,
+            "group": r.group, "static_phase": r.shader, "channels": r.channels, "G_flops": r.flops, "G": r.g,
             "O": r.o, "R": r.r, "A": r.a, "U": r.u, "C_predicted": r.predicted,
         })).collect::<Vec<_>>(),
         "tile_size_study": c.tiles,
@@ -228,13 +235,15 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
 
     // Tables 2 and 3.
     let rows = cost_rows(c);
-    h += "<h2>Table 2 — measured costs (ns)</h2><p class=\"note\">G: static phase per texel; O: factoring overhead (surface evaluation) per texel; R: reconstruction per trilinear probe (an isotropic lookup), measured over the run. Paper (FLOPs): Floor 280/0/3/60, Pins 20/50/3/60, Ball 130/40/1/20.</p><table><tr><th>object</th><th>static phase</th><th>G</th><th>O</th><th>channels</th><th>R</th></tr>";
+    h += "<h2>Table 2 — measured costs (ns)</h2><p class=\"note\">G: static phase per texel; O: factoring overhead (surface evaluation) per texel; R: reconstruction per trilinear probe (an isotropic lookup), measured over the run. G FLOPs: executed floating-point operations per level-0 evaluation of the static phase, counted by the SL interpreter running its <code>.sl</code> twin (— where it has none). Paper (FLOPs G/O/channels/R): Floor 280/0/3/60, Pins 20/50/3/60, Ball 130/40/1/20.</p><table><tr><th>object</th><th>static phase</th><th>G FLOPs</th><th>G</th><th>O</th><th>channels</th><th>R</th></tr>";
     for r in &rows {
+        let flops = r.flops.map_or("—".to_string(), |f| format!("{f:.0}"));
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.1}</td><td>{}</td><td>{:.1}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.1}</td><td>{}</td><td>{:.1}</td></tr>",
             esc(&r.group),
             esc(&r.shader),
+            flops,
             r.g,
             r.o,
             r.channels,

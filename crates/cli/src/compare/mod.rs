@@ -17,6 +17,7 @@ use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
 use render::renderer::{Mode, ObjectCounts, RenderSettings, Renderer, Timing};
 use render::scene::Scene;
+use render::shading::sl::{static_phase_flops, ShaderPath};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -253,6 +254,9 @@ pub struct Comparison {
     pub ages: Vec<(u32, String)>,
     /// Animated preview.
     pub preview: String,
+    /// Per report group: FLOPs per level-0 evaluation of its static phase, counted by the SL
+    /// interpreter running the phase's `.sl` twin (`None`: no twin).
+    pub static_flops: Vec<(String, Option<f64>)>,
 }
 
 fn sum(v: &[f64]) -> f64 {
@@ -424,7 +428,21 @@ pub fn run(a: CompareArgs) -> Result<()> {
         baking = Some(bake_estimate(&shadermap));
     }
 
+    let shader_path = ShaderPath::default();
+    let static_flops = scene
+        .groups()
+        .into_iter()
+        .map(|g| {
+            let first = scene.objects.iter().find(|o| o.group == g);
+            let flops = match first {
+                Some(o) => static_phase_flops(o, &shader_path)?,
+                None => None,
+            };
+            Ok((g, flops))
+        })
+        .collect::<Result<Vec<_>>>()?;
     let cmp = Comparison {
+        static_flops,
         scene: scene.name.clone(),
         frames,
         width,

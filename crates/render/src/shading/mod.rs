@@ -15,6 +15,8 @@
 pub mod native;
 pub mod sl;
 
+use crate::surface::Surface;
+use crate::transform::Transform;
 use ::sl::interp::Value;
 use ::sl::stdlib::LightSample;
 use glam::{Vec2, Vec3};
@@ -45,6 +47,30 @@ pub struct StaticInputs {
 }
 
 impl StaticInputs {
+    /// The inputs at (u, v) of `surface` in its reference pose, in shader space, band-limited to
+    /// the spacing (du, dv). Both render modes use it: shadermap mode at texel centres with the
+    /// texel spacing, direct mode at the sample's (u, v) with its footprint, so both shade the
+    /// exact same surface (the tessellation only decides visibility).
+    pub fn on_surface(
+        surface: &dyn Surface,
+        shader_from_object: &Transform,
+        (u, v): (f32, f32),
+        (du, dv): (f32, f32),
+    ) -> StaticInputs {
+        let sp = surface.eval(u, v);
+        let t = shader_from_object;
+        StaticInputs {
+            u,
+            v,
+            p: t.transform_point(sp.p),
+            n: t.transform_normal(sp.n).normalize_or_zero(),
+            dpdu: t.transform_vector(sp.dpdu),
+            dpdv: t.transform_vector(sp.dpdv),
+            du,
+            dv,
+        }
+    }
+
     /// RSL `filterwidthp(P)`: `sqrt(area(P))` with `area = |dPdu·du × dPdv·dv|`, at least 1e-6.
     #[inline]
     pub fn filterwidth_p(&self) -> f32 {

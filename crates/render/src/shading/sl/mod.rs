@@ -28,12 +28,14 @@
 //! [`SlDynamicPhase::take_error`].
 
 pub mod dynamic_phase;
+pub mod flops;
 pub mod library;
 pub mod light;
 mod program;
 pub mod static_phase;
 
 pub use dynamic_phase::SlDynamicPhase;
+pub use flops::static_phase_flops;
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath};
 pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;
