@@ -68,7 +68,8 @@ impl FilterArg {
 pub enum ShadersArg {
     /// The native Rust shaders.
     Native,
-    /// SL equivalents where they exist (rings: `rings_static.sl` + `rings_dynamic.sl`).
+    /// The SL twin of every native phase that has one (`render::shading::sl::SL_STATIC_TWINS`,
+    /// `SL_DYNAMIC_TWINS`), phase by phase.
     Sl,
 }
 

@@ -41,11 +41,17 @@ fn render(scene: Scene, mode: Mode) -> Result<Vec<Image>, RenderError> {
         .collect()
 }
 
-/// The bowling scene with the ball swapped for the SL pair; asserts that exactly the ball was.
+/// The bowling scene with the ball swapped for the SL pair by `use_sl_shaders`, every other
+/// object native again (`sl_scenes.rs` compares the whole SL scene).
 fn sl_ball_scene() -> Scene {
     let mut scene = scenes::bowling::scene();
-    let replaced = use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
-    assert_eq!(replaced, 1, "only the ball has an SL equivalent here");
+    use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
+    let native = scenes::bowling::scene();
+    for (o, n) in scene.objects.iter_mut().zip(native.objects) {
+        if o.name != "ball" {
+            o.binding.shader = n.binding.shader;
+        }
+    }
     let ball = scene.objects.iter().find(|o| o.name == "ball").unwrap();
     let shader = &ball.binding.shader;
     assert_eq!(shader.static_phase.name(), "bowling_ball_static");

@@ -29,8 +29,8 @@ fn sl_rings_scene() -> Scene {
     let replaced = use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
     assert_eq!(
         replaced,
-        scene.objects.len(),
-        "every rings object is swapped"
+        2 * scene.objects.len(),
+        "both phases of every rings object are swapped"
     );
     scene
 }

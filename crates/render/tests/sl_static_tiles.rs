@@ -1,8 +1,9 @@
 //! The SL twins of the animations' static phases agree with the native phases tile by tile:
-//! for each object kind of the `bowling`, `spinning` and `walking` scenes, a 16×16 tile of its
-//! shadermap at level 0 and at a coarse level (where frequency clamping, the fade of per-plank
-//! variation and the filtered grooves act), native `eval_batch` against the SL phase of the
-//! same name (compiled from the shader path) with the native `sl_parameters`.
+//! for each static shader (and instance) of the `bowling`, `spinning` and `walking` scenes, a
+//! 16×16 tile of its shadermap at level 0 and at level 5 (where frequency clamping, the fade of
+//! per-plank and per-tile variation and the filtered grooves and grout act), native
+//! `eval_batch` against its SL twin (`SL_STATIC_TWINS`, compiled from the shader path) with the
+//! native `sl_parameters`.
 //!
 //! Tolerance: the twins call the same stdlib built-ins with the same f32 operations in the same
 //! order, so they are bit-identical (measured max |Δ| = 0 on every tile); the assertion leaves
@@ -14,7 +15,7 @@ use common::tile_inputs;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::OakplankStatic;
-use render::shading::sl::{ShaderPath, SlStaticPhase};
+use render::shading::sl::{ShaderPath, SlStaticPhase, SL_STATIC_TWINS};
 use render::shading::StaticPhase;
 
 /// Max |native − SL| over one tile of `object` of `scene` at `level`, tile origin (`i0`, `j0`)
@@ -26,8 +27,12 @@ fn tile_difference(scene: &Scene, object: &str, level: u32, (i0, j0): (u32, u32)
         .find(|o| o.name == object)
         .unwrap_or_else(|| panic!("no object {object}"));
     let native = &obj.binding.shader.static_phase;
+    let (_, twin) = SL_STATIC_TWINS
+        .iter()
+        .find(|(n, _)| *n == native.name())
+        .unwrap_or_else(|| panic!("{} has no SL twin", native.name()));
     let sl = SlStaticPhase::new(
-        ShaderPath::default().compile(native.name()).unwrap(),
+        ShaderPath::default().compile(twin).unwrap(),
         &native.sl_parameters(),
     )
     .unwrap();
@@ -37,10 +42,17 @@ fn tile_difference(scene: &Scene, object: &str, level: u32, (i0, j0): (u32, u32)
     let (mut a, mut b) = (vec![0.0; xs.len() * c], vec![0.0; xs.len() * c]);
     native.eval_batch(&xs, &mut a);
     sl.run(&xs, &mut b).unwrap();
-    // The tile is not constant: a real pattern is compared.
-    let spread = a.iter().fold(f32::NEG_INFINITY, |m, &x| m.max(x))
-        - a.iter().fold(f32::INFINITY, |m, &x| m.min(x));
-    assert!(spread > 1e-3, "{object}: flat tile (spread {spread})");
+    // The tile holds a real pattern (every colour channel varies), unless the shader is a
+    // constant.
+    if native.name() != "constant" {
+        for ch in 0..3 {
+            let vals = a.iter().skip(ch).step_by(c);
+            let (lo, hi) = vals.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+            assert!(hi - lo > 1e-4, "{object} level {level}: flat channel {ch}");
+        }
+    }
     let max = a
         .iter()
         .zip(&b)
@@ -67,6 +79,28 @@ fn oakplank_static_matches_native_on_the_lane_side_floor_and_panelling() {
     check(&bowling, "lane", (1000, 16000));
     check(&bowling, "side_floor_left", (2000, 9000));
     check(&scenes::walking::scene(), "wainscot_left", (16000, 1000));
+}
+
+#[test]
+fn marble_static_matches_native_on_walls_ceiling_backdrop_and_teapot() {
+    let walking = scenes::walking::scene();
+    // Eight knots (white marble) and six (plaster).
+    check(&walking, "wall_left", (16000, 2000));
+    check(&walking, "ceiling", (16000, 2000));
+    check(&scenes::bowling::scene(), "backdrop", (2000, 1000));
+    check(&scenes::spinning::scene(), "teapot_00", (500, 500));
+}
+
+#[test]
+fn tiles_static_matches_native_on_both_floors() {
+    // Across grout lines: the hallway's 30 cm tiles, the teapot floor's 1-unit tiles.
+    check(&scenes::walking::scene(), "floor", (700, 1000));
+    check(&scenes::spinning::scene(), "floor", (4090, 4090));
+}
+
+#[test]
+fn constant_static_matches_native_on_the_gutter() {
+    check(&scenes::bowling::scene(), "gutter_left", (100, 2000));
 }
 
 /// FLOPs per evaluation the interpreter counts for the floor (the paper's Table 2 counts by

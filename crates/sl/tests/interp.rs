@@ -1,5 +1,7 @@
 //! Interpreter behaviour on whole shaders: the paper's factored rings (static + dynamic phase
-//! through a shadermap) reproduce the unfactored rings exactly at the same points; runaway
+//! through a shadermap) reproduce the unfactored rings exactly at the same points, and so do
+//! the animations' unfactored `oakplank`, `marble` and `tiles` against their static phases
+//! followed by `glossy_dynamic`; runaway
 //! loops stop with an error naming shader and line; FLOPs are counted per evaluation.
 
 use std::path::Path;
@@ -92,6 +94,82 @@ fn factored_rings_equal_unfactored_rings() {
     }
     // The wood is not black: lighting reached it.
     assert!(direct.ci.iter().any(|c| c.max_element() > 0.05));
+}
+
+/// A 16×16 grid of a 1.6 × 1.6 patch of the z = 0.1 plane (the scale of planks and tiles in
+/// metres) with its surface derivatives, so the filter widths are the texel spacing's.
+fn plane_batch() -> ShadingBatch {
+    let n = 16;
+    let mut b = ShadingBatch::new(n * n);
+    b.grid = Some((n, n));
+    for k in 0..n * n {
+        let (u, v) = ((k % n) as f32 / n as f32, (k / n) as f32 / n as f32);
+        b.p[k] = Vec3::new(1.6 * u - 0.8, 1.6 * v + 0.3, 0.1);
+        b.n[k] = Vec3::Z;
+        b.ng[k] = Vec3::Z;
+        b.i[k] = Vec3::new(u - 0.5, v - 0.5, -1.0);
+        b.dpdu[k] = Vec3::new(1.6, 0.0, 0.0);
+        b.dpdv[k] = Vec3::new(0.0, 1.6, 0.0);
+        (b.s[k], b.t[k], b.u[k], b.v[k]) = (u, v, u, v);
+        (b.du[k], b.dv[k]) = (1.0 / n as f32, 1.0 / n as f32);
+    }
+    b
+}
+
+/// The unfactored `name.sl` equals `name_static.sl` through a shadermap then
+/// `glossy_dynamic.sl`, lane by lane, with default parameters.
+fn check_unfactored_equals_factored_glossy(name: &str) {
+    let whole = compile_shader(&format!("{name}.sl"));
+    let stat = compile_shader(&format!("{name}_static.sl"));
+    let dynamic = compile_shader("glossy_dynamic.sl");
+    let map = [("shadermap_name", Value::Str("m".into()))];
+    let mut h = host();
+    let mut direct = plane_batch();
+    BatchInterpreter::new(&whole, &[])
+        .unwrap()
+        .run(&mut direct, &mut h)
+        .unwrap();
+    BatchInterpreter::new(&stat, &map)
+        .unwrap()
+        .run(&mut plane_batch(), &mut h)
+        .unwrap();
+    assert_eq!(h.maps.len(), 2, "{name}: Cs and spec stored");
+    let mut shaded = plane_batch();
+    BatchInterpreter::new(&dynamic, &map)
+        .unwrap()
+        .run(&mut shaded, &mut h)
+        .unwrap();
+    let max = direct
+        .ci
+        .iter()
+        .zip(&shaded.ci)
+        .map(|(a, b)| (*a - *b).abs().max_element())
+        .fold(0.0, f32::max);
+    assert!(
+        max < 1e-6,
+        "{name}: unfactored and factored differ by {max}"
+    );
+    // A lit pattern, not a constant.
+    let lum: Vec<f32> = direct.ci.iter().map(|c| c.x + c.y + c.z).collect();
+    let (lo, hi) = lum.iter().fold((f32::INFINITY, 0.0f32), |(lo, hi), &x| {
+        (lo.min(x), hi.max(x))
+    });
+    assert!(lo > 0.01 && hi - lo > 0.01, "{name}: luminance {lo}..{hi}");
+}
+
+#[test]
+fn unfactored_oakplank_equals_factored_oakplank() {
+    check_unfactored_equals_factored_glossy("oakplank");
+}
+
+#[test]
+fn unfactored_marble_equals_factored_marble() {
+    check_unfactored_equals_factored_glossy("marble");
+}
+
+#[test]
+fn unfactored_tiles_equal_factored_tiles() {
+    check_unfactored_equals_factored_glossy("tiles");
 }
 
 #[test]

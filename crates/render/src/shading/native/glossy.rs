@@ -11,6 +11,7 @@
 
 use super::super::{DynamicInputs, DynamicPhase};
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{ambient, diffuse, faceforward, specular};
 
 /// Plastic with a per-point specular weight read from the static phase.
@@ -57,5 +58,16 @@ impl DynamicPhase for GlossyDynamic {
         let v = -x.i.normalize_or_zero();
         cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
             + spec * self.ks * self.specularcolor * specular(x.lights, nf, v, self.roughness)
+    }
+
+    /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `glossy_dynamic.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("Ka", Value::Float(self.ka)),
+            ("Kd", Value::Float(self.kd)),
+            ("Ks", Value::Float(self.ks)),
+            ("roughness", Value::Float(self.roughness)),
+            ("specularcolor", Value::Triple(self.specularcolor)),
+        ]
     }
 }

@@ -14,8 +14,14 @@
 use super::super::{StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{sincbox, spline_vec3, turbulence, OctaveSchedule};
 use std::f32::consts::TAU;
+
+/// The knot parameters of `marble_static.sl` (SL has no array parameters).
+const SL_KNOTS: [&str; 8] = [
+    "knot0", "knot1", "knot2", "knot3", "knot4", "knot5", "knot6", "knot7",
+];
 
 /// The marble static phase.
 #[derive(Debug, Clone, PartialEq)]
@@ -130,5 +136,32 @@ impl StaticPhase for MarbleStatic {
         if let Some(o) = out.get_mut(..4) {
             o.copy_from_slice(&[cs.x, cs.y, cs.z, self.polish]);
         }
+    }
+
+    /// Every field, by its name in `marble_static.sl` (`crates/sl/shaders/marble.h`): the knots
+    /// as `knot0`… with their count `nknots`. The SL shader takes 4 to 8 knots; with any other
+    /// count the list also names `knots`, which the SL shader lacks, so swapping it in fails
+    /// with an unknown-parameter error rather than rendering other colours.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        let f = Value::Float;
+        let mut params = vec![
+            ("freq", f(self.freq)),
+            ("vein_dir", Value::Triple(self.vein_dir)),
+            ("vein_scale", f(self.vein_scale)),
+            ("distortion", f(self.distortion)),
+            ("nknots", f(self.knots.len() as f32)),
+            ("polish", f(self.polish)),
+            ("octaves", f(self.octaves)),
+        ];
+        params.extend(
+            SL_KNOTS
+                .iter()
+                .zip(&self.knots)
+                .map(|(&name, &k)| (name, Value::Triple(k))),
+        );
+        if !(4..=SL_KNOTS.len()).contains(&self.knots.len()) {
+            params.push(("knots", f(self.knots.len() as f32)));
+        }
+        params
     }
 }

@@ -18,6 +18,7 @@
 use super::super::{StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{cellnoise2, fbm, filteredpulsetrain, mix_vec3, smoothstep};
 
 /// The tile static phase.
@@ -93,5 +94,23 @@ impl StaticPhase for TilesStatic {
         if let Some(o) = out.get_mut(..4) {
             o.copy_from_slice(&[cs.x, cs.y, cs.z, spec]);
         }
+    }
+
+    /// Every field, by its name in `tiles_static.sl` (`crates/sl/shaders/tiles.h`).
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        let f = Value::Float;
+        let c = Value::Triple;
+        vec![
+            ("size", f(self.size)),
+            ("groutwidth", f(self.groutwidth)),
+            ("groutcolor", c(self.groutcolor)),
+            ("tile_a", c(self.tile_a)),
+            ("tile_b", c(self.tile_b)),
+            ("variation", f(self.variation)),
+            ("mottle", f(self.mottle)),
+            ("freq", f(self.freq)),
+            ("octaves", f(self.octaves)),
+            ("glaze", f(self.glaze)),
+        ]
     }
 }

@@ -5,19 +5,26 @@
 //! located at build time through `CARGO_MANIFEST_DIR`. Includes resolve on the same path.
 //!
 //! [`rings_from_sl`] builds the paper's factored rings (`rings_static.sl` + `rings_dynamic.sl`)
-//! with default parameters; [`use_sl_shaders`] swaps every object of a scene whose native phases
-//! are `rings_static` + `rings_dynamic` or `bowling_ball_static` + `bowling_ball_dynamic` for the
-//! SL pair of the same names with the same parameters (the native
-//! phases' [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders
-//! through either implementation. Direct mode runs the same pair at every sample — what direct
-//! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
-//! tested in the `sl` crate (`tests/interp.rs`).
+//! with default parameters; [`use_sl_shaders`] swaps every native phase of a scene that has an
+//! SL twin for that twin with the same parameters (the native phases'
+//! [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders through
+//! either implementation. Direct mode runs the same pair at every sample — what direct shading
+//! means for a factored shader; that the unfactored originals (`rings.sl`, `oakplank.sl`,
+//! `marble.sl`, `tiles.sl`) equal their pairs is tested in the `sl` crate (`tests/interp.rs`).
+//!
+//! Decision: twins are matched **per phase**, by the native phase's own name, in two tables
+//! ([`SL_STATIC_TWINS`], [`SL_DYNAMIC_TWINS`]), not by (static, dynamic) pairs: the animations
+//! combine static and dynamic phases freely (one `glossy` dynamic phase lights the wood, the
+//! tiles and the marble), so a pair table would need every combination. A phase without a twin
+//! stays native, beside an SL partner if it has one: both sides of the boundary speak only
+//! channel counts, which the renderer checks when it builds the scene's shadermaps.
 
 use super::{SlDynamicPhase, SlError, SlStaticPhase};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
 use sl::CompiledShader;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -27,10 +34,21 @@ pub const SHADER_PATH_ENV: &str = "SHADERMAPS_SHADER_PATH";
 /// The standard shaders, found at build time.
 pub const STANDARD_SHADERS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../sl/shaders");
 
-/// Native (static, dynamic) phase names that have an SL equivalent of the same names.
-const SL_EQUIVALENTS: &[(&str, &str)] = &[
-    ("rings_static", "rings_dynamic"),
-    ("bowling_ball_static", "bowling_ball_dynamic"),
+/// Native static phase name → the SL `shadermap_shader` (file stem on the path) twin of it.
+pub const SL_STATIC_TWINS: &[(&str, &str)] = &[
+    ("rings_static", "rings_static"),
+    ("bowling_ball_static", "bowling_ball_static"),
+    ("oakplank_static", "oakplank_static"),
+    ("marble_static", "marble_static"),
+    ("tiles_static", "tiles_static"),
+    ("constant", "constant_static"),
+];
+
+/// Native dynamic phase name → the SL `surface` shader twin of it.
+pub const SL_DYNAMIC_TWINS: &[(&str, &str)] = &[
+    ("rings_dynamic", "rings_dynamic"),
+    ("bowling_ball_dynamic", "bowling_ball_dynamic"),
+    ("glossy", "glossy_dynamic"),
 ];
 
 /// Directories searched for `NAME.sl`, in order.
@@ -114,31 +132,35 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
     )
 }
 
-/// Replace every object's native shader that has an SL equivalent (`rings_static` +
-/// `rings_dynamic`, `bowling_ball_static` + `bowling_ball_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
+/// Replace every native phase of the scene's objects that has an SL twin ([`SL_STATIC_TWINS`],
+/// [`SL_DYNAMIC_TWINS`]) by the twin with the same parameters, each shader compiled once;
+/// returns how many phases were replaced.
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
-    let mut compiled: Vec<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>> =
-        vec![None; SL_EQUIVALENTS.len()];
+    let mut compiled: HashMap<&'static str, Arc<CompiledShader>> = HashMap::new();
+    let mut twin = |table: &[(&str, &'static str)], native: &str| -> Result<_, SlError> {
+        let Some(&(_, file)) = table.iter().find(|(n, _)| *n == native) else {
+            return Ok(None);
+        };
+        if let Some(c) = compiled.get(file) {
+            return Ok(Some(c.clone()));
+        }
+        let c = path.compile(file)?;
+        compiled.insert(file, c.clone());
+        Ok(Some(c))
+    };
     let mut replaced = 0;
     for o in &mut scene.objects {
-        let shader = &o.binding.shader;
-        let names = (shader.static_phase.name(), shader.dynamic_phase.name());
-        let Some(k) = SL_EQUIVALENTS.iter().position(|&e| e == names) else {
-            continue;
-        };
-        let (st, dy) = match &compiled[k] {
-            Some(pair) => pair.clone(),
-            None => {
-                let (s, d) = SL_EQUIVALENTS[k];
-                let pair = (path.compile(s)?, path.compile(d)?);
-                compiled[k] = Some(pair.clone());
-                pair
-            }
-        };
-        let sp = shader.static_phase.sl_parameters();
-        let dp = shader.dynamic_phase.sl_parameters();
-        o.binding.shader = sl_factored(st, &sp, dy, &dp)?;
-        replaced += 1;
+        let shader = &mut o.binding.shader;
+        if let Some(c) = twin(SL_STATIC_TWINS, shader.static_phase.name())? {
+            let params = shader.static_phase.sl_parameters();
+            shader.static_phase = Arc::new(SlStaticPhase::new(c, &params)?);
+            replaced += 1;
+        }
+        if let Some(c) = twin(SL_DYNAMIC_TWINS, shader.dynamic_phase.name())? {
+            let params = shader.dynamic_phase.sl_parameters();
+            shader.dynamic_phase = Arc::new(SlDynamicPhase::new(c, &params)?);
+            replaced += 1;
+        }
     }
     Ok(replaced)
 }

@@ -11,7 +11,7 @@
 //!   `shadermap()` with the sample's reconstructed static channels and `illuminance` with the
 //!   renderer's light samples.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
-//!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
+//!   [`use_sl_shaders`] (swap every native phase that has an SL twin for it, phase by phase).
 //!
 //! Named spaces: the static phase's inputs are already in shader space, so "shader" and
 //! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
@@ -31,7 +31,7 @@ mod program;
 pub mod static_phase;
 
 pub use dynamic_phase::SlDynamicPhase;
-pub use library::{rings_from_sl, use_sl_shaders, ShaderPath};
+pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
 pub use static_phase::SlStaticPhase;
 
 use crate::renderer::MAX_STATIC_CHANNELS;
