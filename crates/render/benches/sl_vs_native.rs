@@ -1,47 +1,31 @@
-//! Criterion benchmark of the static phase through the SL interpreter against native Rust: the
-//! paper's `rings_static` over one 16×16 shadermap tile of the `rings` floor (issue 5).
-//! Throughput is in evaluations (texels). Run single-threaded:
-//! `cargo bench -p render --bench sl_vs_native`.
+//! Criterion benchmark of static phases through the SL interpreter against native Rust, over
+//! one 16×16 level-0 shadermap tile (issue 5): the paper's `rings_static` on the `rings` floor,
+//! and `oakplank_static` on the `bowling` lane with the lane's parameters (the floor, the shader
+//! whose interpreter speed the paper's Table 2 measures). Throughput is in evaluations (texels).
+//! Run single-threaded: `cargo bench -p render --bench sl_vs_native`.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use criterion::{criterion_main, Criterion, Throughput};
+use render::scene::Object;
 use render::scenes;
-use render::shading::native::RingsStatic;
 use render::shading::sl::{ShaderPath, SlStaticPhase};
-use render::shading::{StaticInputs, StaticPhase};
+use render::shading::StaticPhase;
 use std::hint::black_box;
 
-/// The static inputs of one 16×16 tile of level 0 of the floor's 8192² shadermap, mid-floor.
-fn floor_tile() -> Vec<StaticInputs> {
-    let scene = scenes::rings::scene();
-    let floor = &scene.objects[0];
-    let t = &floor.binding.shader_from_object;
-    let (n, size) = (16, 8192.0f32);
-    (0..n * n)
-        .map(|k| {
-            let (i, j) = ((k % n) as f32, (k / n) as f32);
-            let (u, v) = ((4096.0 + i + 0.5) / size, (4096.0 + j + 0.5) / size);
-            let sp = floor.surface.eval(u, v);
-            StaticInputs {
-                u,
-                v,
-                p: t.transform_point(sp.p),
-                n: t.transform_normal(sp.n).normalize_or_zero(),
-                dpdu: t.transform_vector(sp.dpdu),
-                dpdv: t.transform_vector(sp.dpdv),
-                du: 1.0 / size,
-                dv: 1.0 / size,
-            }
-        })
-        .collect()
-}
-
-fn static_phase(c: &mut Criterion) {
-    let xs = floor_tile();
-    let native = RingsStatic::default();
-    let sl =
-        SlStaticPhase::new(ShaderPath::default().compile("rings_static").unwrap(), &[]).unwrap();
-    let mut out = vec![0.0f32; xs.len() * 4];
-    let mut g = c.benchmark_group("rings_static_16x16_tile");
+/// Native against SL on one 16×16 tile of `obj` at level-0 texel (`i0`, `j0`); the SL twin
+/// `sl_name` gets the native phase's parameters.
+fn compare(c: &mut Criterion, group: &str, obj: &Object, sl_name: &str, origin: (u32, u32)) {
+    let xs = common::tile_inputs(obj, 0, origin, 16);
+    let native = &obj.binding.shader.static_phase;
+    let sl = SlStaticPhase::new(
+        ShaderPath::default().compile(sl_name).unwrap(),
+        &native.sl_parameters(),
+    )
+    .unwrap();
+    let mut out = vec![0.0f32; xs.len() * native.channels().len()];
+    let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(xs.len() as u64));
     g.bench_function("native", |b| {
         b.iter(|| native.eval_batch(black_box(&xs), black_box(&mut out)))
@@ -53,6 +37,28 @@ fn static_phase(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+fn static_phase(c: &mut Criterion) {
+    // Mid-floor of the floor's 8192² map.
+    let rings = scenes::rings::scene();
+    compare(
+        c,
+        "rings_static_16x16_tile",
+        &rings.objects[0],
+        "rings_static",
+        (4096, 4096),
+    );
+    // Mid-lane (2048 × 32768 map), a tile across a groove.
+    let bowling = scenes::bowling::scene();
+    let lane = bowling.objects.iter().find(|o| o.name == "lane").unwrap();
+    compare(
+        c,
+        "oakplank_static_16x16_tile",
+        lane,
+        "oakplank_static",
+        (1000, 16000),
+    );
 }
 
 // The macro-generated group function carries no doc comment.
