@@ -68,8 +68,7 @@ impl FilterArg {
 pub enum ShadersArg {
     /// The native Rust shaders.
     Native,
-    /// The SL twin of every native phase that has one (`render::shading::sl::SL_STATIC_TWINS`,
-    /// `SL_DYNAMIC_TWINS`), phase by phase.
+    /// The SL twin of every native phase that has one, phase by phase (the rest stay native).
     Sl,
 }
 

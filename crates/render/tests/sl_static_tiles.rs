@@ -12,9 +12,10 @@
 mod common;
 
 use common::tile_inputs;
+use glam::Vec3;
 use render::scene::Scene;
 use render::scenes;
-use render::shading::native::OakplankStatic;
+use render::shading::native::{MarbleStatic, OakplankStatic};
 use render::shading::sl::{ShaderPath, SlStaticPhase, SL_STATIC_TWINS};
 use render::shading::StaticPhase;
 
@@ -132,4 +133,15 @@ fn interpreter_flop_count_of_oakplank_static_on_the_lane() {
     // changes.
     assert_eq!(noise_evals, 22);
     assert_eq!(flops, 1727.0);
+}
+
+#[test]
+fn marble_knot_counts_the_sl_twin_cannot_take_fail_the_swap() {
+    let path = ShaderPath::default();
+    let twin = path.compile("marble_static").unwrap();
+    let mut marble = MarbleStatic::default();
+    assert!(SlStaticPhase::new(twin.clone(), &marble.sl_parameters()).is_ok());
+    marble.knots.extend([Vec3::ONE; 2]);
+    assert_eq!(marble.knots.len(), 10);
+    assert!(SlStaticPhase::new(twin, &marble.sl_parameters()).is_err());
 }
