@@ -68,7 +68,8 @@ impl FilterArg {
 pub enum ShadersArg {
     /// The native Rust shaders.
     Native,
-    /// The SL twin of every native phase that has one, phase by phase (the rest stay native).
+    /// The SL twin of every native phase that has one, phase by phase (the rest stay native),
+    /// and the RISpec standard light shaders for the scene's lights.
     Sl,
 }
 

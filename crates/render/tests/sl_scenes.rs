@@ -1,10 +1,12 @@
 //! The paper's animations through their SL twins: each of `bowling`, `spinning` and `walking`,
 //! after `use_sl_shaders` (every native phase with an SL twin swapped for it, the same
-//! parameters), renders like the native scene in direct and in shadermap mode, at 64×36 and
-//! 4 spp on one frame.
+//! parameters, and the scene's standard lights for the RISpec light shaders), renders like the
+//! native scene in direct and in shadermap mode, at 64×36 and 4 spp on one frame.
 //!
 //! Tolerance: every twin computes its channels and its lighting with the same stdlib built-ins
-//! in the same f32 operation order as the native phase, so the images are bit-identical:
+//! in the same f32 operation order as the native phase (and these scenes' point, distant and
+//! ambient light shaders give the native light samples bit for bit), so the images are
+//! bit-identical:
 //! measured max channel difference 0 (PSNR ∞) for all three scenes in both modes. The
 //! assertions leave room for a future interpreter that reassociates f32 arithmetic: max channel
 //! difference below 1e-4 and PSNR above 60 dB. Each test also checks which phases were swapped

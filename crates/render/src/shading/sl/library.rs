@@ -8,7 +8,8 @@
 //! with default parameters; [`use_sl_shaders`] swaps every native phase of a scene that has an
 //! SL twin for that twin with the same parameters (the native phases'
 //! [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders through
-//! either implementation. Direct mode runs the same pair at every sample — what direct shading
+//! either implementation, and every standard light for the RISpec standard light shader of its
+//! kind ([`use_sl_lights`]). Direct mode runs the same pair at every sample — what direct shading
 //! means for a factored shader; that the unfactored originals (`rings.sl`, `oakplank.sl`,
 //! `marble.sl`, `tiles.sl`) equal their pairs is tested in the `sl` crate (`tests/interp.rs`).
 //!
@@ -19,7 +20,7 @@
 //! stays native, beside an SL partner if it has one: both sides of the boundary speak only
 //! channel counts, which the renderer checks when it builds the scene's shadermaps.
 
-use super::{SlDynamicPhase, SlError, SlStaticPhase};
+use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
@@ -134,8 +135,10 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
 
 /// Replace every native phase of the scene's objects that has an SL twin ([`SL_STATIC_TWINS`],
 /// [`SL_DYNAMIC_TWINS`]) by the twin with the same parameters, each shader compiled once;
-/// returns how many phases were replaced.
+/// returns how many phases were replaced. Every standard light becomes the standard light
+/// shader of its kind too ([`use_sl_lights`]).
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
+    use_sl_lights(scene, path)?;
     let mut compiled: HashMap<&'static str, Arc<CompiledShader>> = HashMap::new();
     let mut twin = |table: &[(&str, &'static str)], native: &str| -> Result<_, SlError> {
         let Some(&(_, file)) = table.iter().find(|(n, _)| *n == native) else {
