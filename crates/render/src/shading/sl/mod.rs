@@ -13,7 +13,7 @@
 //! - [`light`]: [`SlLight`] runs a `light` shader over a batch of points (a scene light);
 //!   [`use_sl_lights`] swaps a scene's standard lights for the standard light shaders.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
-//!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
+//!   [`use_sl_shaders`] (swap every native phase that has an SL twin for it, phase by phase).
 //!
 //! Named spaces: the static phase's inputs are already in shader space, so "shader" and
 //! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
@@ -36,7 +36,7 @@ pub mod static_phase;
 
 pub use dynamic_phase::SlDynamicPhase;
 pub use flops::static_phase_flops;
-pub use library::{rings_from_sl, use_sl_shaders, ShaderPath};
+pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
 pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;
 
