@@ -13,6 +13,7 @@ use crate::transform::Transform;
 use glam::Vec3;
 use shadermap::Wrap;
 use sl::stdlib::StandardLight;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// How an object's static phase is stored: the shadermap's geometry.
@@ -90,6 +91,9 @@ pub struct Scene {
     pub fps: f32,
     /// Background colour.
     pub background: Vec3,
+    /// Directories SL shaders' `texture()` names resolve in, searched in order (nothing outside
+    /// them is read; see `shading::sl::texture`).
+    pub texture_path: Vec<PathBuf>,
 }
 
 impl Scene {

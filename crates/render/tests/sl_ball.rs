@@ -11,7 +11,7 @@
 //! modes on both frames (and on a tile of the static phase alone). The assertions leave a
 //! little room for a future interpreter that reassociates f32 arithmetic: max channel
 //! difference below 1e-5 and PSNR above 50 dB, over the whole image and over the ball's pixels
-//! alone (the rest of the image is the same native shaders in both renders). At 64×36 the ball
+//! alone (the rest of the image is the same native shaders, or their bit-identical SL twins). At 64×36 the ball
 //! covers only 13 (frame 0) and 21 (frame 3) pixels; later frames it rolls away and shrinks.
 
 use glam::Vec3;
@@ -41,11 +41,12 @@ fn render(scene: Scene, mode: Mode) -> Result<Vec<Image>, RenderError> {
         .collect()
 }
 
-/// The bowling scene with the ball swapped for the SL pair; asserts that exactly the ball was.
+/// The bowling scene with the SL twins swapped in (the ball among them; the other SL twins are
+/// bit-identical to their natives too, see `sl_pin.rs`).
 fn sl_ball_scene() -> Scene {
     let mut scene = scenes::bowling::scene();
     let replaced = use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
-    assert_eq!(replaced, 1, "only the ball has an SL equivalent here");
+    assert!(replaced >= 1, "the ball has an SL equivalent");
     let ball = scene.objects.iter().find(|o| o.name == "ball").unwrap();
     let shader = &ball.binding.shader;
     assert_eq!(shader.static_phase.name(), "bowling_ball_static");

@@ -35,8 +35,10 @@
 //!   `run_with_outputs`, `fuel`), [`interp::ScalarInterpreter`] (oracle),
 //!   [`interp::ShadingBatch`] (globals in, Ci/Oi/P/N/Cl/L out; `grid(nu, nv)` for
 //!   derivatives), [`interp::RunStats`] (FLOPs per evaluation), [`interp::RuntimeError`].
-//! - [`interp::ShadingHost`]: lights, `shadermap`/`shadermap_store`, `texture`, named spaces;
-//!   [`interp::StandardHost`] implements it for tests and tools.
+//! - [`interp::ShadingHost`]: lights, `shadermap`/`shadermap_store`, `texture` (an
+//!   [`interp::TextureLookup`]: name, channel, wrap modes, filter region; the forms are in
+//!   `front::lower::texture`), named spaces; [`interp::StandardHost`] implements it for tests
+//!   and tools (without textures).
 //! - [`interp::light::light_samples`]: a compiled light shader as [`stdlib::LightSample`]s.
 //! - [`ir::analysis::shadermap_layout`] / [`ir::analysis::shadermap_lookups`]: the channel
 //!   layout a static phase writes and a dynamic phase reads.
@@ -44,9 +46,9 @@
 //! # Not supported (compile errors, never silent)
 //! `environment`, `shadow`, `random`, `ptlined`, `depth`, `bump`, `textureinfo`,
 //! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
-//! (`surface()`, `displacement()`, `atmosphere()`), array parameters, the
-//! `texture("name"[channel])` channel syntax, volume and imager shaders. `printf` and texture
-//! option pairs are accepted with a warning and have no effect. Both operands of `?:`, `&&`
+//! (`surface()`, `displacement()`, `atmosphere()`), array parameters, volume and imager
+//! shaders. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are
+//! accepted with a warning and have no effect. Both operands of `?:`, `&&`
 //! and `||` are always evaluated (lane semantics), so assignments inside their conditional
 //! operands are rejected.
 //!

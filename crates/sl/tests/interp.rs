@@ -453,12 +453,10 @@ impl sl::interp::ShadingHost for CategoryHost {
     fn texture(
         &mut self,
         lane: usize,
-        name: &str,
-        s: f32,
-        t: f32,
+        lookup: &sl::interp::TextureLookup<'_>,
         out: &mut [f32],
     ) -> Result<(), sl::interp::HostError> {
-        self.inner.texture(lane, name, s, t, out)
+        self.inner.texture(lane, lookup, out)
     }
     fn space_transform(
         &mut self,

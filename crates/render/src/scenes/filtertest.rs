@@ -92,5 +92,6 @@ pub fn scene(size: u32, filtered: bool) -> Scene {
         frames: 1,
         fps: 24.0,
         background: Vec3::new(0.3, 0.45, 0.7),
+        texture_path: Vec::new(),
     }
 }

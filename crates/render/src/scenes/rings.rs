@@ -146,5 +146,6 @@ pub fn scene() -> Scene {
         frames: 48,
         fps: 24.0,
         background: Vec3::new(0.05, 0.06, 0.08),
+        texture_path: Vec::new(),
     }
 }

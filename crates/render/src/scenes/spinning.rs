@@ -132,5 +132,6 @@ pub fn scene() -> Scene {
         frames: 72,
         fps: 24.0,
         background: Vec3::new(0.04, 0.04, 0.05),
+        texture_path: Vec::new(),
     }
 }

@@ -196,5 +196,6 @@ pub fn scene() -> Scene {
         frames: 96,
         fps: 24.0,
         background: Vec3::new(0.02, 0.02, 0.02),
+        texture_path: Vec::new(),
     }
 }

@@ -321,8 +321,10 @@ pub enum ExprKind {
     Str(String),
     /// Variable reference.
     Ident(Ident),
-    /// `a[i]` (arrays are named variables).
+    /// `a[i]` (arrays are named variables; on a string, `texture()`'s channel selection).
     Index(Ident, Box<Expr>),
+    /// `"name"[c]`: a string literal with a channel, `texture()`'s first argument only.
+    Channel(String, Box<Expr>),
     /// Function call.
     Call(Ident, Vec<Expr>),
     /// Unary operation.

@@ -34,6 +34,7 @@ use super::scope::{global_access, Access, Scopes, STATIC_GLOBALS};
 
 mod call;
 mod expr;
+mod texture;
 
 type H = Handle<Expr>;
 

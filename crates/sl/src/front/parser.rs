@@ -798,7 +798,13 @@ impl Parser<'_> {
             }
             TokenKind::Str(s) => {
                 self.bump();
-                ExprKind::Str(s)
+                if self.eat_punct("[") {
+                    let c = self.expr()?;
+                    self.expect_punct("]")?;
+                    ExprKind::Channel(s, Box::new(c))
+                } else {
+                    ExprKind::Str(s)
+                }
             }
             TokenKind::Ident(name) => {
                 if matches!(

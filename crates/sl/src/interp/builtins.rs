@@ -12,7 +12,7 @@ use crate::ir::builtin::{TransformForm, TransformKind};
 use crate::ir::Builtin;
 use crate::stdlib::{self as sl, ColorSpace, LightSample, OctaveSchedule, SplineBasis};
 
-use super::host::ShadingHost;
+use super::host::{ShadingHost, TextureLookup, TextureWrap};
 
 /// A borrowed argument value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -262,7 +262,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             })
         }
         B::Shadermap | B::ShadermapV => {
-            let channel = channel_index(f(1))?;
+            let channel = channel_index(f(1), "shadermap")?;
             let mut out = [0.0f32; 3];
             let n = if b == B::Shadermap { 1 } else { 3 };
             ctx.host
@@ -275,7 +275,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             }
         }
         B::ShadermapStore | B::ShadermapStoreV => {
-            let channel = channel_index(f(1))?;
+            let channel = channel_index(f(1), "shadermap")?;
             let r = if b == B::ShadermapStore {
                 ctx.host.shadermap_store(ctx.lane, s(0), channel, &[f(2)])
             } else {
@@ -286,10 +286,21 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             Out::Void
         }
         B::Texture | B::TextureV => {
+            let wrap = |k: usize| {
+                TextureWrap::from_name(s(k)).ok_or_else(|| format!("unknown wrap mode \"{}\"", s(k)))
+            };
+            let lookup = TextureLookup {
+                name: s(0),
+                channel: channel_index(f(1), "texture")?,
+                wrap: [wrap(2)?, wrap(3)?],
+                st: [f(4), f(5)],
+                along_u: [f(6), f(7)],
+                along_v: [f(8), f(9)],
+            };
             let mut out = [0.0f32; 3];
             let n = if b == B::Texture { 1 } else { 3 };
             ctx.host
-                .texture(ctx.lane, s(0), f(1), f(2), &mut out[..n])
+                .texture(ctx.lane, &lookup, &mut out[..n])
                 .map_err(|e| e.0)?;
             if n == 1 {
                 Out::F(out[0])
@@ -300,13 +311,12 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
     })
 }
 
-fn channel_index(c: f32) -> Result<u32, String> {
+/// A channel argument of a `what` (shadermap, texture) call as an index.
+fn channel_index(c: f32, what: &str) -> Result<u32, String> {
     if c >= 0.0 && c.fract() == 0.0 && c < 65536.0 {
         Ok(c as u32)
     } else {
-        Err(format!(
-            "shadermap channel {c} is not a non-negative integer"
-        ))
+        Err(format!("{what} channel {c} is not a non-negative integer"))
     }
 }
 

@@ -17,12 +17,32 @@ use std::collections::HashMap;
 use glam::{Mat4, Vec3};
 use thiserror::Error;
 
+pub use crate::ir::builtin::TextureWrap;
 use crate::stdlib::{LightSample, StandardLight};
 
 /// A failure inside the host.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 #[error("{0}")]
 pub struct HostError(pub String);
+
+/// One `texture()` lookup: which channels of which texture, and the filter region — the
+/// parallelogram centred on (s, t) with axes `along_u` (the change of (s, t) over one `du` step)
+/// and `along_v` (over one `dv` step). (s, t) = (0, 0) is the top-left corner of the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TextureLookup<'a> {
+    /// The texture name as the shader wrote it (the host resolves it).
+    pub name: &'a str,
+    /// The first channel read (`texture("name"[channel])`).
+    pub channel: u32,
+    /// Wrap modes of s and t.
+    pub wrap: [TextureWrap; 2],
+    /// Centre of the region.
+    pub st: [f32; 2],
+    /// (ds, dt) over one du step.
+    pub along_u: [f32; 2],
+    /// (ds, dt) over one dv step.
+    pub along_v: [f32; 2],
+}
 
 /// Services the renderer provides to shaders.
 pub trait ShadingHost {
@@ -56,13 +76,12 @@ pub trait ShadingHost {
         values: &[f32],
     ) -> Result<(), HostError>;
 
-    /// Filtered texture lookup of `name` at (s, t) for the lane into `out` (1 or 3 values).
+    /// Filtered texture lookup for the lane into `out`: 1 value (a float `texture()`) or 3 (a
+    /// colour), starting at the lookup's channel.
     fn texture(
         &mut self,
         lane: usize,
-        name: &str,
-        s: f32,
-        t: f32,
+        lookup: &TextureLookup<'_>,
         out: &mut [f32],
     ) -> Result<(), HostError>;
 
@@ -159,12 +178,13 @@ impl ShadingHost for StandardHost {
     fn texture(
         &mut self,
         _lane: usize,
-        name: &str,
-        _s: f32,
-        _t: f32,
+        lookup: &TextureLookup<'_>,
         _out: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(HostError(format!("no texture \"{name}\" in this host")))
+        Err(HostError(format!(
+            "no texture \"{}\" in this host",
+            lookup.name
+        )))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {

@@ -30,7 +30,7 @@ use glam::{Mat4, Vec3};
 use thiserror::Error;
 
 pub use batch::BatchInterpreter;
-pub use host::{HostError, ShadingHost, StandardHost};
+pub use host::{HostError, ShadingHost, StandardHost, TextureLookup, TextureWrap};
 pub use scalar::ScalarInterpreter;
 
 use crate::ir::{Global, Ty};

@@ -16,6 +16,35 @@
 
 use crate::stdlib::SplineBasis;
 
+/// How a texture lookup wraps coordinates outside [0, 1] on one axis: the built-in's wrap
+/// arguments are these names (`texture(…, "wrap", "periodic")`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum TextureWrap {
+    /// Repeat the edge texels.
+    #[default]
+    Clamp,
+    /// Tile the texture.
+    Periodic,
+}
+
+impl TextureWrap {
+    /// Every mode, by name.
+    pub const ALL: [TextureWrap; 2] = [TextureWrap::Clamp, TextureWrap::Periodic];
+
+    /// The option value naming this mode.
+    pub fn name(self) -> &'static str {
+        match self {
+            TextureWrap::Clamp => "clamp",
+            TextureWrap::Periodic => "periodic",
+        }
+    }
+
+    /// The mode an option value names.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|w| w.name() == s)
+    }
+}
+
 /// Space transforms' flavours.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum TransformKind {
@@ -312,8 +341,9 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "shadermap"(S, F) -> Triple = B::ShadermapV;
     "shadermap_store"(S, F, F) -> Void = B::ShadermapStore;
     "shadermap_store"(S, F, T) -> Void = B::ShadermapStoreV;
-    "texture"(S, F, F) -> F = B::Texture;
-    "texture"(S, F, F) -> Triple = B::TextureV;
+    // (name, channel, swrap, twrap, s, t, ds_u, dt_u, ds_v, dt_v): see `front::lower::texture`.
+    "texture"(S, F, S, S, F, F, F, F, F, F) -> F = B::Texture;
+    "texture"(S, F, S, S, F, F, F, F, F, F) -> Triple = B::TextureV;
 };
 
 impl Builtin {

@@ -18,12 +18,16 @@
 //! texture space by the chain rule (`ds/du = ∇s·∂P/∂u` etc.), so every shadermap level reads the
 //! texture at the matching mip level. The texture cache lives in an [`Arc`] owned by the shader
 //! (no camera or light reachable); a [`Sampler`] is made per [`StaticPhase::eval_batch`] call.
+//!
+//! The SL twin is `crates/sl/shaders/bowling_pin_static.sl` (its computation in
+//! `bowling_pin.h`), reading the same files through `texture()` with this footprint.
 
 use super::super::{StaticInputs, StaticPhase};
 use crate::image::Image;
 use crate::texture::{register_texture, TextureError};
 use glam::Vec3;
 use shadermap::{CacheConfig, Filter, Footprint, MapId, Sampler, TileCache, Wrap};
+use sl::interp::Value;
 use sl::stdlib::{filterstep, mix_vec3};
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
 use std::path::{Path, PathBuf};
@@ -251,5 +255,21 @@ impl StaticPhase for BowlingPinStatic {
         for (x, o) in xs.iter().zip(out.chunks_exact_mut(3)) {
             self.eval_with(&mut sampler, x, o);
         }
+    }
+
+    /// The shape and colour parameters of `bowling_pin_static.sl`; its texture names default
+    /// to [`LABEL_FILE`] and [`SCRATCHES_FILE`] on the scene's texture path.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("height", Value::Float(self.height)),
+            ("body", Value::Triple(self.body)),
+            ("crown", Value::Triple(self.crown)),
+            ("base", Value::Triple(self.base)),
+            ("stripe", Value::Triple(self.stripe)),
+            ("label_half_angle", Value::Float(self.label_half_angle)),
+            ("label_bottom", Value::Float(self.label_bottom)),
+            ("label_height", Value::Float(self.label_height)),
+            ("scratch_amount", Value::Float(self.scratch_amount)),
+        ]
     }
 }

@@ -5,6 +5,7 @@
 
 use super::super::{StaticInputs, StaticPhase};
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{filteredpulsetrain, mix_vec3};
 
 /// A constant colour.
@@ -25,6 +26,11 @@ impl StaticPhase for ConstantStatic {
 
     fn eval(&self, _: &StaticInputs, out: &mut [f32]) {
         out[..3].copy_from_slice(&self.color.to_array());
+    }
+
+    /// `surfacecolor` of `constant_static.sl`, its SL twin.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![("surfacecolor", Value::Triple(self.color))]
     }
 }
 

@@ -1,9 +1,12 @@
 //! RISpec `plastic` as a dynamic phase: the surface colour `Cs` comes from the static channels
 //! (three: `Cs.r, Cs.g, Cs.b`); `Ci = Cs·(Ka·ambient() + Kd·diffuse(Nf)) +
-//! specularcolor·Ks·specular(Nf, V, roughness)`, opacity 1.
+//! specularcolor·Ks·specular(Nf, V, roughness)`, opacity 1. Its SL twin is
+//! `crates/sl/shaders/plastic_dynamic.sl`, which shares its illumination with the standard
+//! `plastic.sl` (`plastic.h`).
 
 use super::super::{DynamicInputs, DynamicPhase};
 use glam::Vec3;
+use sl::interp::Value;
 use sl::stdlib::{ambient, diffuse, faceforward, specular};
 
 /// `plastic` reading `Cs` from a shadermap.
@@ -49,5 +52,16 @@ impl DynamicPhase for PlasticDynamic {
         let v = -x.i.normalize_or_zero();
         cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
             + self.specularcolor * self.ks * specular(x.lights, nf, v, self.roughness)
+    }
+
+    /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `plastic_dynamic.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("Ka", Value::Float(self.ka)),
+            ("Kd", Value::Float(self.kd)),
+            ("Ks", Value::Float(self.ks)),
+            ("roughness", Value::Float(self.roughness)),
+            ("specularcolor", Value::Triple(self.specularcolor)),
+        ]
     }
 }

@@ -10,14 +10,18 @@
 //!
 //! Spaces: "world" and "current" are the identity. `DynamicInputs` carries no object, shader or
 //! camera transform, so those spaces are a runtime error (the Appendix A dynamic phase uses
-//! none); screen derivatives are not available either (a single lane is no grid).
+//! none); screen derivatives are not available either (a single lane is no grid). Textures are
+//! read by static phases only (view-independent, and a single lane has no footprint), so
+//! `texture()` here is a runtime error.
 
 use super::program::SlProgram;
 use super::{identity_space, no_texture, ChannelOffsets, SlError};
 use crate::shading::{DynamicInputs, DynamicPhase, ShadingError};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
-use sl::interp::{HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value};
+use sl::interp::{
+    HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
+};
 use sl::ir::analysis::shadermap_lookups;
 use sl::stdlib::LightSample;
 use sl::CompiledShader;
@@ -169,12 +173,10 @@ impl ShadingHost for DynamicHost<'_> {
     fn texture(
         &mut self,
         _: usize,
-        name: &str,
-        _: f32,
-        _: f32,
+        lookup: &TextureLookup<'_>,
         _: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(no_texture(name))
+        Err(no_texture(lookup.name, "dynamic phase"))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {

@@ -5,19 +5,22 @@
 //! located at build time through `CARGO_MANIFEST_DIR`. Includes resolve on the same path.
 //!
 //! [`rings_from_sl`] builds the paper's factored rings (`rings_static.sl` + `rings_dynamic.sl`)
-//! with default parameters; [`use_sl_shaders`] swaps every object of a scene whose native phases
-//! are `rings_static` + `rings_dynamic` or `bowling_ball_static` + `bowling_ball_dynamic` for the
-//! SL pair of the same names with the same parameters (the native
+//! with default parameters; [`use_sl_shaders`] swaps every native phase of a scene that has an
+//! SL twin — static and dynamic phases matched separately by name: the rings, bowling ball and
+//! pin phases, the constant-colour static phase (`constant_static.sl`) and the `plastic`
+//! dynamic phase (`plastic_dynamic.sl`, the RISpec `plastic` reading Cs from the shadermap) —
+//! for the twin with the same parameters (the native
 //! phases' [`sl_parameters`](crate::shading::StaticPhase::sl_parameters)), so one scene renders
 //! through either implementation. Direct mode runs the same pair at every sample — what direct
 //! shading means for a factored shader; that the unfactored `rings.sl` equals the pair is
 //! tested in the `sl` crate (`tests/interp.rs`).
 
-use super::{SlDynamicPhase, SlError, SlStaticPhase};
+use super::{SlDynamicPhase, SlError, SlStaticPhase, SlTextures};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
 use sl::CompiledShader;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -27,10 +30,19 @@ pub const SHADER_PATH_ENV: &str = "SHADERMAPS_SHADER_PATH";
 /// The standard shaders, found at build time.
 pub const STANDARD_SHADERS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../sl/shaders");
 
-/// Native (static, dynamic) phase names that have an SL equivalent of the same names.
-const SL_EQUIVALENTS: &[(&str, &str)] = &[
-    ("rings_static", "rings_dynamic"),
-    ("bowling_ball_static", "bowling_ball_dynamic"),
+/// Native static phases with an SL twin: (native phase name, SL shader name).
+const SL_STATIC_EQUIVALENTS: &[(&str, &str)] = &[
+    ("rings_static", "rings_static"),
+    ("bowling_ball_static", "bowling_ball_static"),
+    ("bowling_pin_static", "bowling_pin_static"),
+    ("constant", "constant_static"),
+];
+
+/// Native dynamic phases with an SL twin: (native phase name, SL shader name).
+const SL_DYNAMIC_EQUIVALENTS: &[(&str, &str)] = &[
+    ("rings_dynamic", "rings_dynamic"),
+    ("bowling_ball_dynamic", "bowling_ball_dynamic"),
+    ("plastic", "plastic_dynamic"),
 ];
 
 /// Directories searched for `NAME.sl`, in order.
@@ -114,30 +126,42 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
     )
 }
 
-/// Replace every object's native shader that has an SL equivalent (`rings_static` +
-/// `rings_dynamic`, `bowling_ball_static` + `bowling_ball_dynamic`) by the SL pair with the same parameters; returns how many were replaced.
+/// Replace every native phase that has an SL twin (`SL_STATIC_EQUIVALENTS`,
+/// `SL_DYNAMIC_EQUIVALENTS`: static and dynamic phases are matched separately by name) by the
+/// twin with the same parameters; SL static phases read textures from the scene's
+/// `texture_path` through one shared [`SlTextures`]. Returns how many objects had a phase
+/// replaced.
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
-    let mut compiled: Vec<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>> =
-        vec![None; SL_EQUIVALENTS.len()];
+    let textures = Arc::new(SlTextures::new(scene.texture_path.clone()));
+    let mut compiled: HashMap<&str, Arc<CompiledShader>> = HashMap::new();
+    let mut compile = |table: &[(&str, &'static str)], native: &str| {
+        let Some(&(_, sl_name)) = table.iter().find(|e| e.0 == native) else {
+            return Ok(None);
+        };
+        if let Some(c) = compiled.get(sl_name) {
+            return Ok(Some(c.clone()));
+        }
+        let c = path.compile(sl_name)?;
+        compiled.insert(sl_name, c.clone());
+        Ok::<_, SlError>(Some(c))
+    };
     let mut replaced = 0;
     for o in &mut scene.objects {
-        let shader = &o.binding.shader;
-        let names = (shader.static_phase.name(), shader.dynamic_phase.name());
-        let Some(k) = SL_EQUIVALENTS.iter().position(|&e| e == names) else {
+        let shader = &mut o.binding.shader;
+        let st = compile(SL_STATIC_EQUIVALENTS, shader.static_phase.name())?;
+        let dy = compile(SL_DYNAMIC_EQUIVALENTS, shader.dynamic_phase.name())?;
+        if st.is_none() && dy.is_none() {
             continue;
-        };
-        let (st, dy) = match &compiled[k] {
-            Some(pair) => pair.clone(),
-            None => {
-                let (s, d) = SL_EQUIVALENTS[k];
-                let pair = (path.compile(s)?, path.compile(d)?);
-                compiled[k] = Some(pair.clone());
-                pair
-            }
-        };
-        let sp = shader.static_phase.sl_parameters();
-        let dp = shader.dynamic_phase.sl_parameters();
-        o.binding.shader = sl_factored(st, &sp, dy, &dp)?;
+        }
+        if let Some(st) = st {
+            let params = shader.static_phase.sl_parameters();
+            let phase = SlStaticPhase::new(st, &params)?.with_textures(textures.clone());
+            shader.static_phase = Arc::new(phase);
+        }
+        if let Some(dy) = dy {
+            let params = shader.dynamic_phase.sl_parameters();
+            shader.dynamic_phase = Arc::new(SlDynamicPhase::new(dy, &params)?);
+        }
         replaced += 1;
     }
     Ok(replaced)

@@ -10,6 +10,9 @@
 //! - [`dynamic_phase`]: [`SlDynamicPhase`] runs a `surface` shader on one sample; its host answers
 //!   `shadermap()` with the sample's reconstructed static channels and `illuminance` with the
 //!   renderer's light samples.
+//! - [`texture`]: [`SlTextures`], `texture()` for static phases: names resolved only on the
+//!   scene's texture search path, each file registered once, read through the same FELINE
+//!   texture maps as native shaders.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
 //!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
 //!
@@ -29,10 +32,12 @@ pub mod dynamic_phase;
 pub mod library;
 mod program;
 pub mod static_phase;
+pub mod texture;
 
 pub use dynamic_phase::SlDynamicPhase;
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath};
 pub use static_phase::SlStaticPhase;
+pub use texture::{SlTextures, TextureLookupError};
 
 use crate::renderer::MAX_STATIC_CHANNELS;
 use sl::interp::RuntimeError;
@@ -170,7 +175,7 @@ pub(crate) fn identity_space(
     Ok(glam::Mat4::IDENTITY)
 }
 
-/// The renderer passes no textures to SL phases.
-pub(crate) fn no_texture(name: &str) -> sl::interp::HostError {
-    sl::interp::HostError(format!("no texture \"{name}\" in the renderer"))
+/// `texture("name")` where no textures are read (`phase` says which).
+pub(crate) fn no_texture(name: &str, phase: &str) -> sl::interp::HostError {
+    sl::interp::HostError(format!("texture \"{name}\": a {phase} reads no textures"))
 }

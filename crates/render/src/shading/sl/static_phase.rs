@@ -10,13 +10,20 @@
 //!
 //! Spaces: "shader" and "current" are the identity (the inputs are in shader space); other
 //! spaces are a runtime error.
+//!
+//! Textures: a phase given the scene's [`SlTextures`] ([`SlStaticPhase::with_textures`]) answers
+//! `texture()` from them, one [`TextureReader`] per run; without them `texture()` is a runtime
+//! error.
 
 use super::program::SlProgram;
+use super::texture::{SlTextures, TextureReader};
 use super::{identity_space, no_texture, ChannelOffsets, SlError, FLOAT_NAMES};
 use crate::shading::{ShadingError, StaticInputs, StaticPhase};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
-use sl::interp::{HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value};
+use sl::interp::{
+    HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
+};
 use sl::ir::analysis::shadermap_layout;
 use sl::stdlib::LightSample;
 use sl::CompiledShader;
@@ -25,6 +32,7 @@ use std::sync::Arc;
 /// A `shadermap_shader` with its parameter values, run by the batched interpreter.
 pub struct SlStaticPhase {
     program: SlProgram,
+    textures: Option<Arc<SlTextures>>,
 }
 
 impl std::fmt::Debug for SlStaticPhase {
@@ -45,7 +53,14 @@ impl SlStaticPhase {
                 "shadermap_shader",
                 shadermap_layout,
             )?,
+            textures: None,
         })
+    }
+
+    /// The same phase reading `texture()` from `textures` (the scene's search path).
+    pub fn with_textures(mut self, textures: Arc<SlTextures>) -> Self {
+        self.textures = Some(textures);
+        self
     }
 
     /// The same phase with `fuel` statements per batch (a runaway loop stops with an error).
@@ -73,6 +88,7 @@ impl SlStaticPhase {
         let mut host = StaticHost {
             offsets: &self.program.offsets,
             out,
+            textures: self.textures.as_deref().map(SlTextures::reader),
         };
         interp.run(&mut batch, &mut host)
     }
@@ -140,10 +156,11 @@ fn grid_shape(xs: &[StaticInputs]) -> Option<(usize, usize)> {
     rows_ok.then_some((nu, xs.len() / nu))
 }
 
-/// The host of a static phase: stores into the tile being produced.
+/// The host of a static phase: stores into the tile being produced, reads the scene's textures.
 struct StaticHost<'a> {
     offsets: &'a ChannelOffsets,
     out: &'a mut [f32],
+    textures: Option<TextureReader<'a>>,
 }
 
 impl ShadingHost for StaticHost<'_> {
@@ -180,12 +197,16 @@ impl ShadingHost for StaticHost<'_> {
     fn texture(
         &mut self,
         _: usize,
-        name: &str,
-        _: f32,
-        _: f32,
-        _: &mut [f32],
+        lookup: &TextureLookup<'_>,
+        out: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(no_texture(name))
+        let reader = self
+            .textures
+            .as_mut()
+            .ok_or_else(|| no_texture(lookup.name, "static phase without a texture path"))?;
+        reader
+            .lookup(lookup, out)
+            .map_err(|e| HostError(e.to_string()))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {

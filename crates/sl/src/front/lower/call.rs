@@ -1,8 +1,8 @@
 //! Lowering of calls: user functions (checked at first use, inlined at every call with
 //! output parameters bound to the caller's variables), built-in overload resolution against
 //! [`SIGNATURES`], the static/dynamic phase rules for lighting and shadermaps, and the
-//! special forms (`setxcomp`, `setcomp`, `fresnel`, `spline`, implicit `texture` and
-//! `faceforward` arguments).
+//! special forms (`setxcomp`, `setcomp`, `fresnel`, `spline`, implicit `faceforward`
+//! arguments; `texture` is lowered in [`texture`](super::texture)).
 //!
 //! Invariant: a call lowered without error has exactly the built-in's arity with arguments
 //! converted to its parameter kinds.
@@ -308,6 +308,7 @@ impl Lowerer<'_> {
             "setcomp" => return self.setcomp(args, span),
             "fresnel" => return self.fresnel(args, span),
             "spline" => return self.spline(args, hint, span),
+            "texture" => return self.texture(name, args, hint, span),
             "printf" => {
                 // Arguments are still checked; the output is not produced.
                 self.lower_args(args)?;
@@ -327,45 +328,8 @@ impl Lowerer<'_> {
             }
             _ => {}
         }
-        // Optional `"name", value` parameter pairs of texture lookups ("blur", "width", …) are
-        // accepted and ignored, with a warning: filtering is the host's business.
-        let args = if n == "texture" && args.len() > 1 {
-            let fixed = if matches!(args.get(1).map(|a| &a.kind), Some(ExprKind::Str(_))) {
-                1
-            } else {
-                3
-            };
-            if args.len() > fixed
-                && (args.len() - fixed) % 2 == 0
-                && args[fixed..]
-                    .chunks(2)
-                    .all(|p| matches!(p[0].kind, ExprKind::Str(_)))
-            {
-                if self.quiet == 0 {
-                    self.diags.push(
-                        Diagnostic::error_at(
-                            "texture options are ignored",
-                            self.map,
-                            args[fixed].span,
-                        )
-                        .warning(),
-                    );
-                }
-                &args[..fixed]
-            } else {
-                args
-            }
-        } else {
-            args
-        };
         let mut lowered = self.lower_args(args)?;
         // Implicit arguments.
-        if n == "texture" && lowered.len() == 1 {
-            let s = self.global(Global::S, span)?;
-            let t = self.global(Global::T, span)?;
-            lowered.push(self.load(s, span));
-            lowered.push(self.load(t, span));
-        }
         if n == "faceforward" && lowered.len() == 2 {
             let ng = if global_access(self.kind, Global::Ng) == Access::None {
                 // No geometric normal (static phase): the shading normal stands in.

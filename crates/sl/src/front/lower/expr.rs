@@ -16,9 +16,10 @@ fn find_assignment(e: &ast::Expr) -> Option<&ast::Expr> {
     match &e.kind {
         ExprKind::Assign(..) => Some(e),
         ExprKind::Number(_) | ExprKind::Str(_) | ExprKind::Ident(_) => None,
-        ExprKind::Index(_, i) | ExprKind::Unary(_, i) | ExprKind::Cast(_, _, i) => {
-            find_assignment(i)
-        }
+        ExprKind::Index(_, i)
+        | ExprKind::Channel(_, i)
+        | ExprKind::Unary(_, i)
+        | ExprKind::Cast(_, _, i) => find_assignment(i),
         ExprKind::Binary(_, a, b) => find_assignment(a).or_else(|| find_assignment(b)),
         ExprKind::Ternary(c, a, b) => find_assignment(c)
             .or_else(|| find_assignment(a))
@@ -124,6 +125,13 @@ impl Lowerer<'_> {
             ExprKind::Tuple(elems) => self.tuple(elems, hint, span),
             ExprKind::ArrayLit(_) => {
                 self.error("`{…}` is only allowed as an array initialiser", span);
+                None
+            }
+            ExprKind::Channel(..) => {
+                self.error(
+                    "a channel selection `\"name\"[c]` is only allowed as texture()'s first argument",
+                    span,
+                );
                 None
             }
             ExprKind::Call(name, args) => self.call_expr(name, args, hint, span),

@@ -1,0 +1,242 @@
+//! `texture()` for SL shaders: image textures found on the scene's texture search path and read
+//! through the crate's [`texture`](crate::texture) maps — the same box-filtered pyramid, tile
+//! cache and FELINE filter as the native pin's textures, so an SL lookup with the native
+//! footprint returns the native value bit for bit.
+//!
+//! - **Resolution.** A name is a relative path of plain components: an absolute path, a root
+//!   or drive prefix, or a `..` component is [`TextureLookupError::OutsidePath`]. It resolves to
+//!   the first `dir/name` over the path's directories that is a file and that, with symbolic
+//!   links resolved, still lies inside `dir`; none is [`TextureLookupError::NotFound`]. Nothing
+//!   outside the search path is ever opened.
+//! - **Registration.** Each (resolved file, wrap modes) is read once (`read_png`, linear RGB,
+//!   power-of-two sides) into a [`TextureMap`](crate::texture::TextureMap) with three channels
+//!   in a tile cache of its own, kept for the life of the [`SlTextures`]; loading happens under
+//!   the set's lock, so concurrent first lookups load a file once.
+//! - **Lookup.** The [`TextureLookup`]'s region is the footprint:
+//!   `Footprint::new(s, t, along_u, along_v)` (centre and the two axes), filtered with
+//!   [`Filter::default`] (FELINE). A float lookup reads channel `c`, a colour `c..c+3`; more
+//!   than the three channels is [`TextureLookupError::Channels`].
+//!
+//! A [`TextureReader`] is one interpreter run's view: it remembers the textures already opened
+//! by name, so a tile's lookups take the set's lock once per texture.
+
+use crate::texture::{register_texture, TextureError};
+use shadermap::{CacheConfig, Filter, Footprint, MapId, TileCache, Wrap};
+use sl::interp::{TextureLookup, TextureWrap};
+use std::collections::HashMap;
+use std::path::{Component, Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// Channels of every texture (images are RGB).
+const CHANNELS: usize = 3;
+
+/// Why a `texture()` lookup failed.
+#[derive(Debug, thiserror::Error)]
+pub enum TextureLookupError {
+    /// The name is absolute or climbs out of the search path.
+    #[error(
+        "texture \"{name}\": absolute paths and `..` are not allowed (names resolve on the \
+         texture search path)"
+    )]
+    OutsidePath {
+        /// The name as written.
+        name: String,
+    },
+    /// No directory of the path holds the file.
+    #[error("texture \"{name}\" not found in the texture search path ({searched})")]
+    NotFound {
+        /// The name as written.
+        name: String,
+        /// The directories searched, `:`-separated (empty: no path was given).
+        searched: String,
+    },
+    /// The file exists but cannot be a texture.
+    #[error("texture \"{name}\" ({}): {source}", path.display())]
+    Load {
+        /// The name as written.
+        name: String,
+        /// The resolved file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: TextureError,
+    },
+    /// More channels than the texture has.
+    #[error("texture \"{name}\": channels {first}..{} requested, it has {CHANNELS}", first + count)]
+    Channels {
+        /// The name as written.
+        name: String,
+        /// First channel.
+        first: usize,
+        /// Channels read.
+        count: usize,
+    },
+    /// The filter could not read the texture's tiles.
+    #[error("texture \"{name}\": {source}")]
+    Sample {
+        /// The name as written.
+        name: String,
+        /// Why.
+        #[source]
+        source: shadermap::Error,
+    },
+}
+
+/// A texture's identity: the resolved file and the wrap modes of s and t.
+type TextureKey = (PathBuf, [Wrap; 2]);
+
+/// One registered texture.
+struct LoadedTexture {
+    cache: TileCache,
+    map: MapId,
+}
+
+/// The textures SL shaders of one scene read: the search path and every texture loaded so far.
+pub struct SlTextures {
+    dirs: Vec<PathBuf>,
+    loaded: Mutex<HashMap<TextureKey, Arc<LoadedTexture>>>,
+    filter: Filter,
+}
+
+impl std::fmt::Debug for SlTextures {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SlTextures({:?})", self.dirs)
+    }
+}
+
+impl SlTextures {
+    /// Textures found in `dirs`, searched in order.
+    pub fn new(dirs: Vec<PathBuf>) -> Self {
+        SlTextures {
+            dirs,
+            loaded: Mutex::default(),
+            filter: Filter::default(),
+        }
+    }
+
+    /// The search path.
+    pub fn dirs(&self) -> &[PathBuf] {
+        &self.dirs
+    }
+
+    /// How many (file, wrap modes) textures are loaded.
+    pub fn loaded(&self) -> usize {
+        self.loaded.lock().map_or(0, |m| m.len())
+    }
+
+    /// The file `name` resolves to on the search path.
+    pub fn resolve(&self, name: &str) -> Result<PathBuf, TextureLookupError> {
+        let rel = Path::new(name);
+        let plain = rel
+            .components()
+            .all(|c| matches!(c, Component::Normal(_) | Component::CurDir));
+        if !plain || name.is_empty() {
+            return Err(TextureLookupError::OutsidePath { name: name.into() });
+        }
+        self.dirs
+            .iter()
+            .find_map(|d| {
+                let root = d.canonicalize().ok()?;
+                let file = d.join(rel).canonicalize().ok()?;
+                (file.is_file() && file.starts_with(&root)).then_some(file)
+            })
+            .ok_or_else(|| TextureLookupError::NotFound {
+                name: name.into(),
+                searched: self
+                    .dirs
+                    .iter()
+                    .map(|d| d.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(":"),
+            })
+    }
+
+    /// A reader for one interpreter run.
+    pub fn reader(&self) -> TextureReader<'_> {
+        TextureReader {
+            set: self,
+            open: Vec::new(),
+        }
+    }
+
+    /// The texture `name` with `wrap`, loaded on first use.
+    fn open(&self, name: &str, wrap: [Wrap; 2]) -> Result<Arc<LoadedTexture>, TextureLookupError> {
+        let path = self.resolve(name)?;
+        let mut loaded = self
+            .loaded
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(t) = loaded.get(&(path.clone(), wrap)) {
+            return Ok(t.clone());
+        }
+        let load_err = |source| TextureLookupError::Load {
+            name: name.into(),
+            path: path.clone(),
+            source,
+        };
+        let image = crate::image_io::read_png(&path).map_err(|e| load_err(e.into()))?;
+        let mut cache = TileCache::new(CacheConfig::default());
+        let map = register_texture(&mut cache, name, &image, CHANNELS, (wrap[0], wrap[1]))
+            .map_err(load_err)?;
+        let t = Arc::new(LoadedTexture { cache, map });
+        loaded.insert((path, wrap), t.clone());
+        Ok(t)
+    }
+}
+
+/// One run's lookups: the textures it opened, by (name, wrap modes).
+pub struct TextureReader<'a> {
+    set: &'a SlTextures,
+    open: Vec<(String, [Wrap; 2], Arc<LoadedTexture>)>,
+}
+
+impl TextureReader<'_> {
+    /// Filter `lookup` into `out` (1 or 3 values from the lookup's channel on).
+    pub fn lookup(
+        &mut self,
+        lookup: &TextureLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), TextureLookupError> {
+        let name = lookup.name;
+        let first = lookup.channel as usize;
+        if first + out.len() > CHANNELS {
+            return Err(TextureLookupError::Channels {
+                name: name.into(),
+                first,
+                count: out.len(),
+            });
+        }
+        let wrap = lookup.wrap.map(|w| match w {
+            TextureWrap::Clamp => Wrap::Clamp,
+            TextureWrap::Periodic => Wrap::Periodic,
+        });
+        let tex = match self.open.iter().find(|o| o.0 == name && o.1 == wrap) {
+            Some(o) => o.2.clone(),
+            None => {
+                let t = self.set.open(name, wrap)?;
+                self.open.push((name.into(), wrap, t.clone()));
+                t
+            }
+        };
+        let [s, t] = lookup.st;
+        let fp = Footprint::new(
+            s,
+            t,
+            lookup.along_u[0],
+            lookup.along_u[1],
+            lookup.along_v[0],
+            lookup.along_v[1],
+        );
+        let mut texel = [0.0f32; CHANNELS];
+        let mut sampler = tex.cache.sampler();
+        sampler.lookup(tex.map, &self.set.filter, &fp, &mut texel);
+        if let Some(source) = sampler.take_error() {
+            return Err(TextureLookupError::Sample {
+                name: name.into(),
+                source,
+            });
+        }
+        out.copy_from_slice(&texel[first..first + out.len()]);
+        Ok(())
+    }
+}
