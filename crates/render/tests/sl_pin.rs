@@ -1,7 +1,7 @@
 //! The bowling pin in SL: `bowling_pin_static.sl` (reading the label and scratch textures through
 //! `texture()`) + `plastic_dynamic.sl` against the native `BowlingPinStatic` + `PlasticDynamic`,
 //! on shadermap tiles, at scattered direct-mode points, and in renders of the `bowling` scene
-//! in both modes; the unfactored `bowling_pin.sl` against the factored pair.
+//! in both modes; the unfactored `bowling_pin.sl` against the factored pair (bit for bit).
 //!
 //! Tolerance: the SL pin calls `texture()` with the native footprint (the explicit-axes form,
 //! the same chain-rule derivatives in the same f32 operations), and the renderer answers it
@@ -19,10 +19,17 @@ use render::renderer::{Mode, RenderError, RenderSettings, Renderer};
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{BowlingPinStatic, PinTextures};
+use render::shading::sl::texture::TextureReader;
 use render::shading::sl::{use_sl_shaders, ShaderPath, SlStaticPhase, SlTextures};
 use render::shading::{StaticInputs, StaticPhase};
-use sl::interp::Value;
-use std::sync::Arc;
+use render::surface::revolution::SurfaceOfRevolution;
+use render::surface::Surface;
+use sl::glam::Mat4;
+use sl::interp::{
+    BatchInterpreter, HostError, ShadingBatch, ShadingHost, StandardHost, TextureLookup, Value,
+};
+use sl::stdlib::LightSample;
+use std::sync::{Arc, OnceLock};
 
 /// Late frames: the camera is near the pins (before they fall, and as they fall).
 const FRAMES: [u32; 2] = [70, 88];
@@ -65,11 +72,15 @@ fn sl_pin() -> SlStaticPhase {
     .with_textures(textures)
 }
 
-/// The pin's inputs at (u, v) with footprint (du, dv).
+/// The pins' surface (the scene's profile), built once.
+fn pin_surface() -> &'static SurfaceOfRevolution {
+    static PIN: OnceLock<SurfaceOfRevolution> = OnceLock::new();
+    PIN.get_or_init(|| SurfaceOfRevolution::new(scenes::bowling::pin_profile()))
+}
+
+/// The pin's inputs at (u, v) with footprint (du, dv) (shader space = object space for pins).
 fn pin_at(u: f32, v: f32, du: f32, dv: f32) -> StaticInputs {
-    let scene = scenes::bowling::scene();
-    let pin = scene.objects.iter().find(|o| o.name == "pin_1").unwrap();
-    let sp = pin.surface.eval(u, v);
+    let sp = pin_surface().eval(u, v);
     StaticInputs {
         u,
         v,
@@ -245,4 +256,109 @@ fn the_label_and_the_scratches_both_show() {
     );
     println!("label changes the tile by {dl}, scratches by {ds}");
     assert!(dl > 0.05 && ds > 0.01, "label {dl}, scratches {ds}");
+}
+
+/// A test host: the standard host's lights, spaces and in-memory shadermap, and the pin's
+/// textures through the renderer's `texture()`.
+struct PinHost<'a> {
+    inner: StandardHost,
+    textures: TextureReader<'a>,
+}
+
+impl ShadingHost for PinHost<'_> {
+    fn light_samples(
+        &mut self,
+        lane: usize,
+        p: Vec3,
+        cat: Option<&str>,
+        out: &mut Vec<LightSample>,
+    ) {
+        self.inner.light_samples(lane, p, cat, out);
+    }
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        name: &str,
+        ch: u32,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        self.inner.shadermap(lane, name, ch, out)
+    }
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        name: &str,
+        ch: u32,
+        v: &[f32],
+    ) -> Result<(), HostError> {
+        self.inner.shadermap_store(lane, name, ch, v)
+    }
+    fn texture(
+        &mut self,
+        _: usize,
+        l: &TextureLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        self.textures
+            .lookup(l, out)
+            .map_err(|e| HostError(e.to_string()))
+    }
+    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
+        self.inner.space_transform(from, to)
+    }
+}
+
+/// The label tile as an interpreter grid, seen from a camera in front of the pin.
+fn label_batch() -> ShadingBatch {
+    let (tx, ty) = label_tile();
+    let xs = tile(512, 512, tx, ty);
+    let mut b = ShadingBatch::new(xs.len());
+    for (k, x) in xs.iter().enumerate() {
+        (b.p[k], b.n[k], b.ng[k]) = (x.p, x.n, x.n);
+        (b.dpdu[k], b.dpdv[k]) = (x.dpdu, x.dpdv);
+        (b.u[k], b.v[k], b.s[k], b.t[k]) = (x.u, x.v, x.u, x.v);
+        (b.du[k], b.dv[k]) = (x.du, x.dv);
+        b.i[k] = x.p - Vec3::new(0.2, -1.5, 0.3);
+    }
+    b.grid = Some((16, 16));
+    b
+}
+
+#[test]
+fn unfactored_bowling_pin_equals_the_factored_pair() {
+    let path = ShaderPath::default();
+    let original = path.compile("bowling_pin").unwrap();
+    let stat = path.compile("bowling_pin_static").unwrap();
+    let dynamic = path.compile("plastic_dynamic").unwrap();
+    let textures = SlTextures::new(vec![PinTextures::default_dir()]);
+    let lights = scenes::bowling::scene().lights;
+    let mut host = PinHost {
+        inner: StandardHost::identity_spaces(lights),
+        textures: textures.reader(),
+    };
+    let name = [("shadermap_name", Value::Str("pin".into()))];
+
+    let mut direct = label_batch();
+    BatchInterpreter::new(&original, &[])
+        .unwrap()
+        .run(&mut direct, &mut host)
+        .unwrap();
+    let mut texels = label_batch();
+    BatchInterpreter::new(&stat, &name)
+        .unwrap()
+        .run(&mut texels, &mut host)
+        .unwrap();
+    let mut shaded = label_batch();
+    BatchInterpreter::new(&dynamic, &name)
+        .unwrap()
+        .run(&mut shaded, &mut host)
+        .unwrap();
+    // The same functions of bowling_pin.h and plastic.h on the same values: bit for bit.
+    assert_eq!(direct.ci, shaded.ci);
+    assert!(direct.ci.iter().any(|c| c.max_element() > 0.05), "lit");
+    assert_eq!(
+        textures.loaded(),
+        2,
+        "label and scratches, each loaded once"
+    );
 }

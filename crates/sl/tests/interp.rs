@@ -94,6 +94,71 @@ fn factored_rings_equal_unfactored_rings() {
     assert!(direct.ci.iter().any(|c| c.max_element() > 0.05));
 }
 
+/// A 16×8 grid on a sphere of radius 0.108 (the bowling ball) with its analytic dPdu, dPdv.
+fn ball_batch() -> ShadingBatch {
+    let (nu, nv) = (16, 8);
+    let mut b = ShadingBatch::new(nu * nv);
+    let (du, dv) = (1.0 / 1024.0, 1.0 / 512.0);
+    let r = 0.108;
+    for k in 0..nu * nv {
+        let (u, v) = (0.3 + (k % nu) as f32 * du, 0.45 + (k / nu) as f32 * dv);
+        let (phi, theta) = (u * std::f32::consts::TAU, v * std::f32::consts::PI);
+        let n = Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        );
+        b.p[k] = r * n;
+        b.n[k] = n;
+        b.ng[k] = n;
+        b.dpdu[k] = std::f32::consts::TAU * Vec3::new(-b.p[k].y, b.p[k].x, 0.0);
+        b.dpdv[k] = std::f32::consts::PI
+            * r
+            * Vec3::new(
+                theta.cos() * phi.cos(),
+                theta.cos() * phi.sin(),
+                -theta.sin(),
+            );
+        b.i[k] = b.p[k] - Vec3::new(0.3, -2.0, 0.5);
+        (b.u[k], b.v[k], b.s[k], b.t[k]) = (u, v, u, v);
+        (b.du[k], b.dv[k]) = (du, dv);
+    }
+    b.grid = Some((nu, nv));
+    b
+}
+
+#[test]
+fn factored_bowling_ball_equals_unfactored_bowling_ball() {
+    let ball = compile_shader("bowling_ball.sl");
+    let stat = compile_shader("bowling_ball_static.sl");
+    let dynamic = compile_shader("bowling_ball_dynamic.sl");
+    let name = [("shadermap_name", Value::Str("ball".into()))];
+    let mut h = host();
+
+    let mut direct = ball_batch();
+    BatchInterpreter::new(&ball, &[])
+        .unwrap()
+        .run(&mut direct, &mut h)
+        .unwrap();
+    let mut texels = ball_batch();
+    BatchInterpreter::new(&stat, &name)
+        .unwrap()
+        .run(&mut texels, &mut h)
+        .unwrap();
+    let mut shaded = ball_batch();
+    BatchInterpreter::new(&dynamic, &name)
+        .unwrap()
+        .run(&mut shaded, &mut h)
+        .unwrap();
+    // The same functions of bowling_ball.h on the same values: equal bit for bit.
+    assert_eq!(direct.ci, shaded.ci);
+    // The ball is lit and not one colour: the index varies over the grid.
+    let (lo, hi) = direct.ci.iter().fold((f32::MAX, 0.0f32), |(lo, hi), c| {
+        (lo.min(c.max_element()), hi.max(c.max_element()))
+    });
+    assert!(hi > 0.05 && hi - lo > 0.01, "{lo} … {hi}");
+}
+
 #[test]
 fn rings_color_matches_a_hand_computation() {
     let stat = compile_shader("rings_static.sl");
