@@ -51,6 +51,12 @@ fn sl_scene() -> Scene {
         assert_eq!(shader.static_phase.name(), "bowling_pin_static");
         assert_eq!(shader.dynamic_phase.name(), "plastic_dynamic");
     }
+    // The gutters' constant colour under the standard plastic.
+    for o in scene.objects.iter().filter(|o| o.group == "gutters") {
+        let shader = &o.binding.shader;
+        assert_eq!(shader.static_phase.name(), "constant_static");
+        assert_eq!(shader.dynamic_phase.name(), "plastic_dynamic");
+    }
     scene
 }
 

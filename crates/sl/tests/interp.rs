@@ -160,6 +160,41 @@ fn factored_bowling_ball_equals_unfactored_bowling_ball() {
 }
 
 #[test]
+fn plastic_dynamic_is_the_standard_plastic_with_cs_from_the_shadermap() {
+    // plastic.sl with surface colour Cs and opacity 1 equals plastic_dynamic.sl reading the
+    // same Cs from a shadermap, bit for bit: both are plastic.h's illumination.
+    let standard = compile_shader("plastic.sl");
+    let dynamic = compile_shader("plastic_dynamic.sl");
+    let params = [
+        ("Kd", Value::Float(0.75)),
+        ("roughness", Value::Float(0.05)),
+    ];
+    let mut h = host();
+    let cs = |i: usize| Vec3::new(0.8, 0.3 + 0.01 * i as f32, 0.1);
+    let mut a = grid_batch(32);
+    for i in 0..32 {
+        a.cs[i] = cs(i);
+    }
+    BatchInterpreter::new(&standard, &params)
+        .unwrap()
+        .run(&mut a, &mut h)
+        .unwrap();
+    h.maps.insert(
+        ("m".into(), 0),
+        (0..32).map(|i| cs(i).to_array().to_vec()).collect(),
+    );
+    let mut b = grid_batch(32);
+    let mut with_map = params.to_vec();
+    with_map.push(("shadermap_name", Value::Str("m".into())));
+    BatchInterpreter::new(&dynamic, &with_map)
+        .unwrap()
+        .run(&mut b, &mut h)
+        .unwrap();
+    assert_eq!(a.ci, b.ci);
+    assert!(a.ci.iter().any(|c| c.max_element() > 0.05));
+}
+
+#[test]
 fn rings_color_matches_a_hand_computation() {
     let stat = compile_shader("rings_static.sl");
     let mut h = host();

@@ -14,7 +14,8 @@
 //!   scene's texture search path, each file registered once, read through the same FELINE
 //!   texture maps as native shaders.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
-//!   [`use_sl_shaders`] (swap native rings and bowling ball for the SL pairs in a scene).
+//!   [`use_sl_shaders`] (swap every native phase with an SL twin — rings, bowling ball and
+//!   pin, constant colour, plastic — for the twin, matched by name).
 //!
 //! Named spaces: the static phase's inputs are already in shader space, so "shader" and
 //! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
