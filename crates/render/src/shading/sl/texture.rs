@@ -10,25 +10,30 @@
 //!   outside the search path is ever opened.
 //! - **Registration.** Each (resolved file, wrap modes) is read once (`read_png`, linear RGB,
 //!   power-of-two sides) into a [`TextureMap`](crate::texture::TextureMap) with three channels
-//!   in a tile cache of its own, kept for the life of the [`SlTextures`]; loading happens under
-//!   the set's lock, so concurrent first lookups load a file once.
+//!   in a tile cache of its own, kept in one of the set's [`MAX_TEXTURES`] write-once slots for
+//!   the life of the [`SlTextures`]; loading happens under the set's lock, so concurrent first
+//!   lookups load a file once.
 //! - **Lookup.** The [`TextureLookup`]'s region is the footprint:
 //!   `Footprint::new(s, t, along_u, along_v)` (centre and the two axes), filtered with
 //!   [`Filter::default`] (FELINE). A float lookup reads channel `c`, a colour `c..c+3`; more
 //!   than the three channels is [`TextureLookupError::Channels`].
 //!
-//! A [`TextureReader`] is one interpreter run's view: it remembers the textures already opened
-//! by name, so a tile's lookups take the set's lock once per texture.
+//! A [`TextureReader`] is one interpreter run's view: it keeps a [`Sampler`] per texture it
+//! opened (by name and wrap modes), so a tile's lookups resolve and lock once per texture and
+//! then read through the sampler's micro-cache like the native pin's.
 
 use crate::texture::{register_texture, TextureError};
-use shadermap::{CacheConfig, Filter, Footprint, MapId, TileCache, Wrap};
+use shadermap::{CacheConfig, Filter, Footprint, MapId, Sampler, TileCache, Wrap};
 use sl::interp::{TextureLookup, TextureWrap};
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::{Mutex, OnceLock};
 
 /// Channels of every texture (images are RGB).
 const CHANNELS: usize = 3;
+
+/// Most (file, wrap modes) textures one [`SlTextures`] loads.
+pub const MAX_TEXTURES: usize = 256;
 
 /// Why a `texture()` lookup failed.
 #[derive(Debug, thiserror::Error)]
@@ -71,6 +76,12 @@ pub enum TextureLookupError {
         /// Channels read.
         count: usize,
     },
+    /// The set is full.
+    #[error("texture \"{name}\": more than {MAX_TEXTURES} textures")]
+    TooMany {
+        /// The name as written.
+        name: String,
+    },
     /// The filter could not read the texture's tiles.
     #[error("texture \"{name}\": {source}")]
     Sample {
@@ -91,10 +102,12 @@ struct LoadedTexture {
     map: MapId,
 }
 
-/// The textures SL shaders of one scene read: the search path and every texture loaded so far.
+/// The textures SL shaders of one scene read: the search path and every texture loaded so far
+/// (slot `k` is written once, under `index`'s lock, before `index` names it).
 pub struct SlTextures {
     dirs: Vec<PathBuf>,
-    loaded: Mutex<HashMap<TextureKey, Arc<LoadedTexture>>>,
+    index: Mutex<HashMap<TextureKey, usize>>,
+    slots: Vec<OnceLock<LoadedTexture>>,
     filter: Filter,
 }
 
@@ -109,7 +122,8 @@ impl SlTextures {
     pub fn new(dirs: Vec<PathBuf>) -> Self {
         SlTextures {
             dirs,
-            loaded: Mutex::default(),
+            index: Mutex::default(),
+            slots: (0..MAX_TEXTURES).map(|_| OnceLock::new()).collect(),
             filter: Filter::default(),
         }
     }
@@ -121,7 +135,7 @@ impl SlTextures {
 
     /// How many (file, wrap modes) textures are loaded.
     pub fn loaded(&self) -> usize {
-        self.loaded.lock().map_or(0, |m| m.len())
+        self.index.lock().map_or(0, |m| m.len())
     }
 
     /// The file `name` resolves to on the search path.
@@ -160,34 +174,47 @@ impl SlTextures {
     }
 
     /// The texture `name` with `wrap`, loaded on first use.
-    fn open(&self, name: &str, wrap: [Wrap; 2]) -> Result<Arc<LoadedTexture>, TextureLookupError> {
-        let path = self.resolve(name)?;
-        let mut loaded = self
-            .loaded
+    fn open(&self, name: &str, wrap: [Wrap; 2]) -> Result<&LoadedTexture, TextureLookupError> {
+        let key = (self.resolve(name)?, wrap);
+        let mut index = self
+            .index
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some(t) = loaded.get(&(path.clone(), wrap)) {
-            return Ok(t.clone());
+        if let Some(t) = index.get(&key).and_then(|&k| self.slots.get(k)?.get()) {
+            return Ok(t);
         }
+        let slot = self
+            .slots
+            .get(index.len())
+            .ok_or_else(|| TextureLookupError::TooMany { name: name.into() })?;
         let load_err = |source| TextureLookupError::Load {
             name: name.into(),
-            path: path.clone(),
+            path: key.0.clone(),
             source,
         };
-        let image = crate::image_io::read_png(&path).map_err(|e| load_err(e.into()))?;
+        let image = crate::image_io::read_png(&key.0).map_err(|e| load_err(e.into()))?;
         let mut cache = TileCache::new(CacheConfig::default());
         let map = register_texture(&mut cache, name, &image, CHANNELS, (wrap[0], wrap[1]))
             .map_err(load_err)?;
-        let t = Arc::new(LoadedTexture { cache, map });
-        loaded.insert((path, wrap), t.clone());
+        let t = slot.get_or_init(|| LoadedTexture { cache, map });
+        let k = index.len();
+        index.insert(key, k);
         Ok(t)
     }
 }
 
-/// One run's lookups: the textures it opened, by (name, wrap modes).
+/// One run's lookups: a sampler of every texture it opened, by (name, wrap modes).
 pub struct TextureReader<'a> {
     set: &'a SlTextures,
-    open: Vec<(String, [Wrap; 2], Arc<LoadedTexture>)>,
+    open: Vec<OpenTexture<'a>>,
+}
+
+/// A texture a reader opened.
+struct OpenTexture<'a> {
+    name: String,
+    wrap: [Wrap; 2],
+    map: MapId,
+    sampler: Sampler<'a>,
 }
 
 impl TextureReader<'_> {
@@ -210,14 +237,24 @@ impl TextureReader<'_> {
             TextureWrap::Clamp => Wrap::Clamp,
             TextureWrap::Periodic => Wrap::Periodic,
         });
-        let tex = match self.open.iter().find(|o| o.0 == name && o.1 == wrap) {
-            Some(o) => o.2.clone(),
+        let k = match self
+            .open
+            .iter()
+            .position(|o| o.name == name && o.wrap == wrap)
+        {
+            Some(k) => k,
             None => {
                 let t = self.set.open(name, wrap)?;
-                self.open.push((name.into(), wrap, t.clone()));
-                t
+                self.open.push(OpenTexture {
+                    name: name.into(),
+                    wrap,
+                    map: t.map,
+                    sampler: t.cache.sampler(),
+                });
+                self.open.len() - 1
             }
         };
+        let tex = &mut self.open[k];
         let [s, t] = lookup.st;
         let fp = Footprint::new(
             s,
@@ -228,9 +265,9 @@ impl TextureReader<'_> {
             lookup.along_v[1],
         );
         let mut texel = [0.0f32; CHANNELS];
-        let mut sampler = tex.cache.sampler();
-        sampler.lookup(tex.map, &self.set.filter, &fp, &mut texel);
-        if let Some(source) = sampler.take_error() {
+        tex.sampler
+            .lookup(tex.map, &self.set.filter, &fp, &mut texel);
+        if let Some(source) = tex.sampler.take_error() {
             return Err(TextureLookupError::Sample {
                 name: name.into(),
                 source,
