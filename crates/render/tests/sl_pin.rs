@@ -20,8 +20,8 @@ use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{BowlingPinStatic, PinTextures};
 use render::shading::sl::texture::TextureReader;
-use render::shading::sl::{use_sl_shaders, ShaderPath, SlStaticPhase, SlTextures};
-use render::shading::{StaticInputs, StaticPhase};
+use render::shading::sl::{use_sl_shaders, ShaderPath, SlDynamicPhase, SlStaticPhase, SlTextures};
+use render::shading::{DynamicInputs, StaticInputs, StaticPhase};
 use render::surface::revolution::SurfaceOfRevolution;
 use render::surface::Surface;
 use sl::glam::Mat4;
@@ -367,4 +367,40 @@ fn unfactored_bowling_pin_equals_the_factored_pair() {
         2,
         "label and scratches, each loaded once"
     );
+}
+
+/// FLOPs per evaluation the interpreter counts for the pin's phases (paper Table 2's counted
+/// operations): the static phase on the label tile (texture filtering is the host's and counts
+/// 0 here, like the paper's texture lookups), `plastic_dynamic` under the scene's lights.
+#[test]
+fn interpreter_flop_counts_of_the_bowling_pin() {
+    let (tx, ty) = label_tile();
+    let xs = tile(512, 512, tx, ty);
+    let mut out = vec![0.0; 3 * xs.len()];
+    let static_flops = sl_pin().run(&xs, &mut out).unwrap().flops_per_evaluation();
+
+    let path = ShaderPath::default();
+    let dy = SlDynamicPhase::new(path.compile("plastic_dynamic").unwrap(), &[]).unwrap();
+    let scene = scenes::bowling::scene();
+    let p = Vec3::new(0.0, 18.0, 0.15);
+    let lights: Vec<_> = scene.lights.iter().map(|l| l.sample(p)).collect();
+    let x = DynamicInputs {
+        p,
+        n: Vec3::new(0.0, -1.0, 0.0),
+        ng: Vec3::new(0.0, -1.0, 0.0),
+        i: Vec3::new(-0.1, 10.0, -1.0),
+        uv: glam::Vec2::new(0.75, 0.4),
+        lights: &lights,
+    };
+    let (_, stats) = dy.run(&x, &[0.8, 0.8, 0.8]).unwrap();
+    let dynamic_flops = stats.flops_per_evaluation();
+    println!(
+        "FLOPs per evaluation: bowling_pin_static {static_flops} (label tile), \
+         plastic_dynamic {dynamic_flops} ({} lights)",
+        lights.len()
+    );
+    // The interpreter's cost model (`sl::interp`, `Builtin` costs); the static count averages
+    // the label branch over the tile. Update these when the cost model changes.
+    assert_eq!(static_flops, 214.0);
+    assert_eq!(dynamic_flops, 262.0);
 }
