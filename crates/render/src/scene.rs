@@ -13,6 +13,7 @@ use crate::surface::{Surface, TessQuality, TriMesh};
 use crate::transform::Transform;
 use glam::Vec3;
 use shadermap::Wrap;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// How an object's static phase is stored: the shadermap's geometry.
@@ -111,6 +112,9 @@ pub struct Scene {
     pub fps: f32,
     /// Background colour.
     pub background: Vec3,
+    /// Directories SL shaders' `texture()` names resolve in, searched in order (nothing outside
+    /// them is read; see `shading::sl::texture`).
+    pub texture_path: Vec<PathBuf>,
 }
 
 impl Scene {

@@ -11,7 +11,7 @@
 //! modes on both frames (and on a tile of the static phase alone). The assertions leave a
 //! little room for a future interpreter that reassociates f32 arithmetic: max channel
 //! difference below 1e-5 and PSNR above 50 dB, over the whole image and over the ball's pixels
-//! alone (the rest of the image is the same native shaders in both renders). At 64×36 the ball
+//! alone (the rest of the image is the same native shaders, or their bit-identical SL twins). At 64×36 the ball
 //! covers only 13 (frame 0) and 21 (frame 3) pixels; later frames it rolls away and shrinks.
 
 use glam::Vec3;

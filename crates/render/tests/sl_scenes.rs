@@ -64,9 +64,9 @@ fn check(make: fn() -> Scene, phases: usize, frame: u32) {
 
 #[test]
 fn bowling_through_sl_twins_matches_native() {
-    // Lane, two side floors, backdrop (static and dynamic each), two gutters (static; their
-    // plastic dynamic phase has no twin here), the ball (both): 12. The pins stay native.
-    check(render::scenes::bowling::scene, 12, 10);
+    // Every phase of all 17 objects: lane, two side floors, two gutters, backdrop, ball and
+    // ten pins, static and dynamic each.
+    check(render::scenes::bowling::scene, 34, 10);
 }
 
 #[test]

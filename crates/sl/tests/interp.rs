@@ -172,6 +172,106 @@ fn unfactored_tiles_equal_factored_tiles() {
     check_unfactored_equals_factored_glossy("tiles");
 }
 
+/// A 16×8 grid on a sphere of radius 0.108 (the bowling ball) with its analytic dPdu, dPdv.
+fn ball_batch() -> ShadingBatch {
+    let (nu, nv) = (16, 8);
+    let mut b = ShadingBatch::new(nu * nv);
+    let (du, dv) = (1.0 / 1024.0, 1.0 / 512.0);
+    let r = 0.108;
+    for k in 0..nu * nv {
+        let (u, v) = (0.3 + (k % nu) as f32 * du, 0.45 + (k / nu) as f32 * dv);
+        let (phi, theta) = (u * std::f32::consts::TAU, v * std::f32::consts::PI);
+        let n = Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        );
+        b.p[k] = r * n;
+        b.n[k] = n;
+        b.ng[k] = n;
+        b.dpdu[k] = std::f32::consts::TAU * Vec3::new(-b.p[k].y, b.p[k].x, 0.0);
+        b.dpdv[k] = std::f32::consts::PI
+            * r
+            * Vec3::new(
+                theta.cos() * phi.cos(),
+                theta.cos() * phi.sin(),
+                -theta.sin(),
+            );
+        b.i[k] = b.p[k] - Vec3::new(0.3, -2.0, 0.5);
+        (b.u[k], b.v[k], b.s[k], b.t[k]) = (u, v, u, v);
+        (b.du[k], b.dv[k]) = (du, dv);
+    }
+    b.grid = Some((nu, nv));
+    b
+}
+
+#[test]
+fn factored_bowling_ball_equals_unfactored_bowling_ball() {
+    let ball = compile_shader("bowling_ball.sl");
+    let stat = compile_shader("bowling_ball_static.sl");
+    let dynamic = compile_shader("bowling_ball_dynamic.sl");
+    let name = [("shadermap_name", Value::Str("ball".into()))];
+    let mut h = host();
+
+    let mut direct = ball_batch();
+    BatchInterpreter::new(&ball, &[])
+        .unwrap()
+        .run(&mut direct, &mut h)
+        .unwrap();
+    let mut texels = ball_batch();
+    BatchInterpreter::new(&stat, &name)
+        .unwrap()
+        .run(&mut texels, &mut h)
+        .unwrap();
+    let mut shaded = ball_batch();
+    BatchInterpreter::new(&dynamic, &name)
+        .unwrap()
+        .run(&mut shaded, &mut h)
+        .unwrap();
+    // The same functions of bowling_ball.h on the same values: equal bit for bit.
+    assert_eq!(direct.ci, shaded.ci);
+    // The ball is lit and not one colour: the index varies over the grid.
+    let (lo, hi) = direct.ci.iter().fold((f32::MAX, 0.0f32), |(lo, hi), c| {
+        (lo.min(c.max_element()), hi.max(c.max_element()))
+    });
+    assert!(hi > 0.05 && hi - lo > 0.01, "{lo} … {hi}");
+}
+
+#[test]
+fn plastic_dynamic_is_the_standard_plastic_with_cs_from_the_shadermap() {
+    // plastic.sl with surface colour Cs and opacity 1 equals plastic_dynamic.sl reading the
+    // same Cs from a shadermap, bit for bit: both are plastic.h's illumination.
+    let standard = compile_shader("plastic.sl");
+    let dynamic = compile_shader("plastic_dynamic.sl");
+    let params = [
+        ("Kd", Value::Float(0.75)),
+        ("roughness", Value::Float(0.05)),
+    ];
+    let mut h = host();
+    let cs = |i: usize| Vec3::new(0.8, 0.3 + 0.01 * i as f32, 0.1);
+    let mut a = grid_batch(32);
+    for i in 0..32 {
+        a.cs[i] = cs(i);
+    }
+    BatchInterpreter::new(&standard, &params)
+        .unwrap()
+        .run(&mut a, &mut h)
+        .unwrap();
+    h.maps.insert(
+        ("m".into(), 0),
+        (0..32).map(|i| cs(i).to_array().to_vec()).collect(),
+    );
+    let mut b = grid_batch(32);
+    let mut with_map = params.to_vec();
+    with_map.push(("shadermap_name", Value::Str("m".into())));
+    BatchInterpreter::new(&dynamic, &with_map)
+        .unwrap()
+        .run(&mut b, &mut h)
+        .unwrap();
+    assert_eq!(a.ci, b.ci);
+    assert!(a.ci.iter().any(|c| c.max_element() > 0.05));
+}
+
 #[test]
 fn rings_color_matches_a_hand_computation() {
     let stat = compile_shader("rings_static.sl");
@@ -592,12 +692,10 @@ impl sl::interp::ShadingHost for CategoryHost {
     fn texture(
         &mut self,
         lane: usize,
-        name: &str,
-        s: f32,
-        t: f32,
+        lookup: &sl::interp::TextureLookup<'_>,
         out: &mut [f32],
     ) -> Result<(), sl::interp::HostError> {
-        self.inner.texture(lane, name, s, t, out)
+        self.inner.texture(lane, lookup, out)
     }
     fn space_transform(
         &mut self,

@@ -953,7 +953,9 @@ impl Run<'_, '_> {
             return Ok(Reg::F(Lanes::U(0.0)));
         };
         let uniform_channel = match channel {
-            Lanes::U(c) => Some(channel_index(*c).map_err(|m| self.host_error(span, m))?),
+            Lanes::U(c) => {
+                Some(channel_index(*c, "shadermap").map_err(|m| self.host_error(span, m))?)
+            }
             Lanes::V(_) => None,
         };
         for lane in 0..self.n {
@@ -962,7 +964,8 @@ impl Run<'_, '_> {
             }
             let c = match uniform_channel {
                 Some(c) => c,
-                None => channel_index(channel.at(lane)).map_err(|m| self.host_error(span, m))?,
+                None => channel_index(channel.at(lane), "shadermap")
+                    .map_err(|m| self.host_error(span, m))?,
             };
             let r = match value {
                 Reg::V(v) => self

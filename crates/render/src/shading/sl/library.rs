@@ -11,7 +11,11 @@
 //! either implementation, and every standard light for the RISpec standard light shader of its
 //! kind ([`use_sl_lights`]). Direct mode runs the same pair at every sample — what direct shading
 //! means for a factored shader; that the unfactored originals (`rings.sl`, `oakplank.sl`,
-//! `marble.sl`, `tiles.sl`) equal their pairs is tested in the `sl` crate (`tests/interp.rs`).
+//! `marble.sl`, `tiles.sl`, `bowling_ball.sl`, `bowling_pin.sl`) equal their pairs is tested
+//! (`crates/sl/tests/interp.rs`, `crates/render/tests/sl_pin.rs`). The `plastic` dynamic phase's
+//! twin is the RISpec standard `plastic` itself (`plastic_dynamic.sl` and `plastic.sl` share
+//! `plastic.h`). SL static phases read textures from the scene's `texture_path` through one
+//! shared [`SlTextures`].
 //!
 //! Decision: twins are matched **per phase**, by the native phase's own name, in two tables
 //! ([`SL_STATIC_TWINS`], [`SL_DYNAMIC_TWINS`]), not by (static, dynamic) pairs: the animations
@@ -20,7 +24,7 @@
 //! stays native, beside an SL partner if it has one: both sides of the boundary speak only
 //! channel counts, which the renderer checks when it builds the scene's shadermaps.
 
-use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase};
+use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase, SlTextures};
 use crate::scene::Scene;
 use crate::shading::FactoredShader;
 use sl::interp::Value;
@@ -42,6 +46,7 @@ pub const SL_STATIC_TWINS: &[(&str, &str)] = &[
     ("oakplank_static", "oakplank_static"),
     ("marble_static", "marble_static"),
     ("tiles_static", "tiles_static"),
+    ("bowling_pin_static", "bowling_pin_static"),
     ("constant", "constant_static"),
 ];
 
@@ -50,6 +55,7 @@ pub const SL_DYNAMIC_TWINS: &[(&str, &str)] = &[
     ("rings_dynamic", "rings_dynamic"),
     ("bowling_ball_dynamic", "bowling_ball_dynamic"),
     ("glossy", "glossy_dynamic"),
+    ("plastic", "plastic_dynamic"),
 ];
 
 /// Directories searched for `NAME.sl`, in order.
@@ -139,6 +145,7 @@ pub fn rings_from_sl(path: &ShaderPath) -> Result<FactoredShader, SlError> {
 /// shader of its kind too ([`use_sl_lights`]).
 pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlError> {
     use_sl_lights(scene, path)?;
+    let textures = Arc::new(SlTextures::new(scene.texture_path.clone()));
     let mut compiled: HashMap<&'static str, Arc<CompiledShader>> = HashMap::new();
     let mut twin = |table: &[(&str, &'static str)], native: &str| -> Result<_, SlError> {
         let Some(&(_, file)) = table.iter().find(|(n, _)| *n == native) else {
@@ -156,7 +163,8 @@ pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlE
         let shader = &mut o.binding.shader;
         if let Some(c) = twin(SL_STATIC_TWINS, shader.static_phase.name())? {
             let params = shader.static_phase.sl_parameters();
-            shader.static_phase = Arc::new(SlStaticPhase::new(c, &params)?);
+            let phase = SlStaticPhase::new(c, &params)?.with_textures(textures.clone());
+            shader.static_phase = Arc::new(phase);
             replaced += 1;
         }
         if let Some(c) = twin(SL_DYNAMIC_TWINS, shader.dynamic_phase.name())? {

@@ -24,7 +24,7 @@ use crate::scene::Scene;
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
 use sl::interp::light::light_samples;
-use sl::interp::{HostError, RuntimeError, ShadingHost, Value};
+use sl::interp::{HostError, RuntimeError, ShadingHost, TextureLookup, Value};
 use sl::stdlib::{LightSample, StandardLight};
 use sl::CompiledShader;
 use std::sync::Arc;
@@ -157,12 +157,10 @@ impl ShadingHost for LightHost {
     fn texture(
         &mut self,
         _: usize,
-        name: &str,
-        _: f32,
-        _: f32,
+        lookup: &TextureLookup<'_>,
         _: &mut [f32],
     ) -> Result<(), HostError> {
-        Err(no_texture(name))
+        Err(no_texture(lookup.name, "light shader"))
     }
 
     /// The light's parameters are in world space, so its "shader" space is world space.

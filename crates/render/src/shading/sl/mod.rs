@@ -14,6 +14,9 @@
 //!   [`use_sl_lights`] swaps a scene's standard lights for the standard light shaders.
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
 //!   [`use_sl_shaders`] (swap every native phase that has an SL twin for it, phase by phase).
+//! - [`texture`]: [`SlTextures`], `texture()` for static phases: names resolved only on the
+//!   scene's texture search path, each file registered once, read through the same FELINE
+//!   texture maps as native shaders.
 //!
 //! Named spaces: the static phase's inputs are already in shader space, so "shader" and
 //! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
@@ -33,12 +36,14 @@ pub mod library;
 pub mod light;
 mod program;
 pub mod static_phase;
+pub mod texture;
 
 pub use dynamic_phase::SlDynamicPhase;
 pub use flops::static_phase_flops;
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
 pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;
+pub use texture::{SlTextures, TextureLookupError};
 
 use crate::renderer::MAX_STATIC_CHANNELS;
 use sl::interp::RuntimeError;
@@ -186,7 +191,7 @@ pub(crate) fn identity_space(
     Ok(glam::Mat4::IDENTITY)
 }
 
-/// The renderer passes no textures to SL phases.
-pub(crate) fn no_texture(name: &str) -> sl::interp::HostError {
-    sl::interp::HostError(format!("no texture \"{name}\" in the renderer"))
+/// `texture("name")` where no textures are read (`phase` says which).
+pub(crate) fn no_texture(name: &str, phase: &str) -> sl::interp::HostError {
+    sl::interp::HostError(format!("texture \"{name}\": a {phase} reads no textures"))
 }
