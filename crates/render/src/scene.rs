@@ -75,23 +75,31 @@ pub struct Object {
 }
 
 impl Object {
-    /// The static inputs of the `n × n` texels at the middle of level 0 of the object's
-    /// shadermap (row-major, a grid): one tile, for benchmarks and FLOP counts.
-    pub fn level0_tile(&self, n: u32) -> Vec<StaticInputs> {
+    /// The static inputs of the `n × n` texels whose first is (`i0`, `j0`) of level `level` of
+    /// the object's shadermap, row-major (rows of equal v): one tile as a producer computes it
+    /// (the reference-pose surface at each texel centre, in shader space, with the level's
+    /// texel spacing), for benchmarks, FLOP counts and tests.
+    pub fn tile_inputs(&self, level: u32, (i0, j0): (u32, u32), n: u32) -> Vec<StaticInputs> {
         let m = &self.binding.shadermap;
-        let (w, h) = (m.width as f32, m.height as f32);
-        let (i0, j0) = ((m.width / 2) as f32, (m.height / 2) as f32);
+        let (w, h) = ((m.width >> level).max(1), (m.height >> level).max(1));
+        let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
         (0..n * n)
             .map(|k| {
-                let (i, j) = ((k % n) as f32, (k / n) as f32);
+                let (i, j) = (i0 + k % n, j0 + k / n);
                 StaticInputs::on_surface(
                     &*self.surface,
                     &self.binding.shader_from_object,
-                    ((i0 + i + 0.5) / w, (j0 + j + 0.5) / h),
-                    (1.0 / w, 1.0 / h),
+                    ((i as f32 + 0.5) * du, (j as f32 + 0.5) * dv),
+                    (du, dv),
                 )
             })
             .collect()
+    }
+
+    /// [`tile_inputs`](Self::tile_inputs) of the `n × n` texels at the middle of level 0.
+    pub fn level0_tile(&self, n: u32) -> Vec<StaticInputs> {
+        let m = &self.binding.shadermap;
+        self.tile_inputs(0, (m.width / 2, m.height / 2), n)
     }
 }
 

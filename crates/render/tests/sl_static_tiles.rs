@@ -9,9 +9,6 @@
 //! order, so they are bit-identical (measured max |Δ| = 0 on every tile); the assertion leaves
 //! 1e-5 of room for a future interpreter that reassociates f32 arithmetic.
 
-mod common;
-
-use common::tile_inputs;
 use glam::Vec3;
 use render::scene::Scene;
 use render::scenes;
@@ -37,7 +34,7 @@ fn tile_difference(scene: &Scene, object: &str, level: u32, (i0, j0): (u32, u32)
         &native.sl_parameters(),
     )
     .unwrap();
-    let xs = tile_inputs(obj, level, (i0 >> level, j0 >> level), 16);
+    let xs = obj.tile_inputs(level, (i0 >> level, j0 >> level), 16);
     let c = native.channels().len();
     assert_eq!(sl.channels().len(), c, "{object}: channel count");
     let (mut a, mut b) = (vec![0.0; xs.len() * c], vec![0.0; xs.len() * c]);
@@ -117,7 +114,7 @@ fn interpreter_flop_count_of_oakplank_static_on_the_lane() {
         &native.sl_parameters(),
     )
     .unwrap();
-    let xs = tile_inputs(lane, 0, (1000, 16000), 16);
+    let xs = lane.tile_inputs(0, (1000, 16000), 16);
     let mut out = vec![0.0; xs.len() * 4];
     let flops = sl.run(&xs, &mut out).unwrap().flops_per_evaluation();
     // The lane keeps the default warp and grain frequencies and octaves, which alone decide
