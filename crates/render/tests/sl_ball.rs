@@ -15,9 +15,7 @@
 //! covers only 13 (frame 0) and 21 (frame 3) pixels; later frames it rolls away and shrinks.
 
 use glam::Vec3;
-use render::image::Image;
-use render::metrics::{psnr, Space};
-use render::renderer::{Mode, RenderError, RenderSettings, Renderer};
+use render::renderer::Mode;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::BowlingBallStatic;
@@ -26,20 +24,11 @@ use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
 use std::sync::Arc;
 
+mod common;
+use common::{assert_agree, render};
+
 /// Frames with the ball near the camera (it starts 2.7 m ahead and rolls away from it).
 const FRAMES: [u32; 2] = [0, 3];
-
-fn settings(mode: Mode) -> RenderSettings {
-    RenderSettings::new(64, 36, 4, mode)
-}
-
-fn render(scene: Scene, mode: Mode) -> Result<Vec<Image>, RenderError> {
-    let mut r = Renderer::new(scene, settings(mode))?;
-    FRAMES
-        .iter()
-        .map(|&f| r.render_frame(f).map(|o| o.image))
-        .collect()
-}
 
 /// The bowling scene with the ball swapped for the SL pair by `use_sl_shaders`, every other
 /// object native again (`sl_scenes.rs` compares the whole SL scene).
@@ -78,57 +67,11 @@ fn white_ball_scene() -> Scene {
     scene
 }
 
-fn max_channel_diff(a: &Image, b: &Image) -> f32 {
-    a.pixels()
-        .iter()
-        .zip(b.pixels())
-        .map(|(x, y)| (*x - *y).abs().max_element())
-        .fold(0.0, f32::max)
-}
-
-/// The pixels of `img` where `mask` is set, as a 1-row image.
-fn masked(img: &Image, mask: &[bool]) -> Image {
-    let px: Vec<Vec3> = img
-        .pixels()
-        .iter()
-        .zip(mask)
-        .filter(|(_, &m)| m)
-        .map(|(p, _)| *p)
-        .collect();
-    Image::from_pixels(px.len() as u32, 1, px).unwrap()
-}
-
 fn check_agreement(mode: Mode) {
-    let native = render(scenes::bowling::scene(), mode).unwrap();
-    let sl = render(sl_ball_scene(), mode).unwrap();
-    let white = render(white_ball_scene(), mode).unwrap();
-    for (k, ((a, b), w)) in native.iter().zip(&sl).zip(&white).enumerate() {
-        let f = FRAMES[k];
-        // Ball pixels: where the white ball changes the image.
-        let mask: Vec<bool> = a
-            .pixels()
-            .iter()
-            .zip(w.pixels())
-            .map(|(x, y)| (*x - *y).abs().max_element() > 0.005)
-            .collect();
-        let ball_px = mask.iter().filter(|&&m| m).count();
-        assert!(ball_px >= 8, "frame {f}: the ball covers {ball_px} pixels");
-        let diff = max_channel_diff(a, b);
-        let db = psnr(a, b, Space::Linear).unwrap();
-        let db_ball = psnr(&masked(a, &mask), &masked(b, &mask), Space::Linear).unwrap();
-        println!(
-            "{} frame {f}: ball {ball_px} px; max channel diff {diff:e}, PSNR {db:.1} dB \
-             (image), {db_ball:.1} dB (ball pixels)",
-            mode.name()
-        );
-        assert!(diff < 1e-5, "{} frame {f}: max diff {diff}", mode.name());
-        assert!(db > 50.0, "{} frame {f}: PSNR {db}", mode.name());
-        assert!(
-            db_ball > 50.0,
-            "{} frame {f}: ball PSNR {db_ball}",
-            mode.name()
-        );
-    }
+    let native = render(scenes::bowling::scene(), mode, &FRAMES).unwrap();
+    let sl = render(sl_ball_scene(), mode, &FRAMES).unwrap();
+    let white = render(white_ball_scene(), mode, &FRAMES).unwrap();
+    assert_agree(&native, &sl, &white, (&FRAMES, mode), "ball", 8);
 }
 
 #[test]

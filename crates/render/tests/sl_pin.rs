@@ -13,9 +13,7 @@
 //! pixels alone.
 
 use glam::Vec3;
-use render::image::Image;
-use render::metrics::{psnr, Space};
-use render::renderer::{Mode, RenderError, RenderSettings, Renderer};
+use render::renderer::Mode;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{BowlingPinStatic, PinTextures};
@@ -31,16 +29,11 @@ use sl::interp::{
 use sl::stdlib::LightSample;
 use std::sync::{Arc, OnceLock};
 
+mod common;
+use common::{assert_agree, render};
+
 /// Late frames: the camera is near the pins (before they fall, and as they fall).
 const FRAMES: [u32; 2] = [70, 88];
-
-fn render(scene: Scene, mode: Mode) -> Result<Vec<Image>, RenderError> {
-    let mut r = Renderer::new(scene, RenderSettings::new(64, 36, 4, mode))?;
-    FRAMES
-        .iter()
-        .map(|&f| r.render_frame(f).map(|o| o.image))
-        .collect()
-}
 
 fn sl_scene() -> Scene {
     let mut scene = scenes::bowling::scene();
@@ -170,58 +163,13 @@ fn sl_pin_static_matches_native_at_direct_points() {
     assert!(compare(&xs, "direct points") < 1e-5);
 }
 
-fn max_channel_diff(a: &Image, b: &Image) -> f32 {
-    a.pixels()
-        .iter()
-        .zip(b.pixels())
-        .map(|(x, y)| (*x - *y).abs().max_element())
-        .fold(0.0, f32::max)
-}
-
-/// The pixels of `img` where `mask` is set, as a 1-row image.
-fn masked(img: &Image, mask: &[bool]) -> Image {
-    let px: Vec<Vec3> = img
-        .pixels()
-        .iter()
-        .zip(mask)
-        .filter(|(_, &m)| m)
-        .map(|(p, _)| *p)
-        .collect();
-    Image::from_pixels(px.len() as u32, 1, px).unwrap()
-}
-
 fn check_agreement(mode: Mode) {
-    let native = render(scenes::bowling::scene(), mode).unwrap();
-    let sl = render(sl_scene(), mode).unwrap();
+    let native = render(scenes::bowling::scene(), mode, &FRAMES).unwrap();
+    let sl = render(sl_scene(), mode, &FRAMES).unwrap();
     let mut no_pins = scenes::bowling::scene();
     no_pins.objects.retain(|o| o.group != "pins");
-    let without = render(no_pins, mode).unwrap();
-    for (k, ((a, b), w)) in native.iter().zip(&sl).zip(&without).enumerate() {
-        let f = FRAMES[k];
-        let mask: Vec<bool> = a
-            .pixels()
-            .iter()
-            .zip(w.pixels())
-            .map(|(x, y)| (*x - *y).abs().max_element() > 0.005)
-            .collect();
-        let pin_px = mask.iter().filter(|&&m| m).count();
-        assert!(pin_px >= 20, "frame {f}: the pins cover {pin_px} pixels");
-        let diff = max_channel_diff(a, b);
-        let db = psnr(a, b, Space::Linear).unwrap();
-        let db_pins = psnr(&masked(a, &mask), &masked(b, &mask), Space::Linear).unwrap();
-        println!(
-            "{} frame {f}: pins {pin_px} px; max channel diff {diff:e}, PSNR {db:.1} dB \
-             (image), {db_pins:.1} dB (pin pixels)",
-            mode.name()
-        );
-        assert!(diff < 1e-5, "{} frame {f}: max diff {diff}", mode.name());
-        assert!(db > 50.0, "{} frame {f}: PSNR {db}", mode.name());
-        assert!(
-            db_pins > 50.0,
-            "{} frame {f}: pins PSNR {db_pins}",
-            mode.name()
-        );
-    }
+    let without = render(no_pins, mode, &FRAMES).unwrap();
+    assert_agree(&native, &sl, &without, (&FRAMES, mode), "pins", 20);
 }
 
 #[test]
