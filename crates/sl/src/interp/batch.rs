@@ -26,7 +26,7 @@ use crate::stdlib::LightSample;
 
 use super::builtins::{channel_index, eval_fresnel, eval_lane, kernel, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
-use super::lanes::{run_kernel, zip, Lanes, Reg};
+use super::lanes::{run_kernel, zip, Lanes, Reg, Src};
 use super::{array_element, RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// A shader's `output` parameters after a run: name and one value per lane.
@@ -181,8 +181,8 @@ impl<'s> BatchInterpreter<'s> {
                 LocalOrigin::Global(Global::E) => Reg::V(Lanes::U(batch.e)),
                 LocalOrigin::Global(Global::Time) => Reg::F(Lanes::U(batch.time)),
                 LocalOrigin::Global(g) => match (batch.triple(g), batch.float(g)) {
-                    (Some(v), _) => Reg::V(Lanes::varying(v.clone())),
-                    (_, Some(f)) => Reg::F(Lanes::varying(f.clone())),
+                    (Some(v), _) => Reg::V(v.iter().copied().collect()),
+                    (_, Some(f)) => Reg::F(f.iter().copied().collect()),
                     _ => zero_reg(l.ty),
                 },
                 _ => zero_reg(l.ty),
@@ -711,31 +711,19 @@ impl Run<'_, '_> {
                     Reg::F(idx) => {
                         let pick = |lane: usize| slots.get(clampi(idx.at(lane)));
                         match info.ty {
-                            Ty::Float => Reg::F(Lanes::varying(
-                                (0..n)
-                                    .map(|i| match pick(i) {
-                                        Some(Reg::F(l)) => l.at(i),
-                                        _ => 0.0,
-                                    })
-                                    .collect(),
-                            )),
-                            Ty::Matrix => Reg::M(Lanes::varying(
-                                (0..n)
-                                    .map(|i| match pick(i) {
-                                        Some(Reg::M(l)) => l.at(i),
-                                        _ => Mat4::ZERO,
-                                    })
-                                    .collect(),
-                            )),
+                            Ty::Float => Reg::F(Lanes::from_iter((0..n).map(|i| match pick(i) {
+                                Some(Reg::F(l)) => l.at(i),
+                                _ => 0.0,
+                            }))),
+                            Ty::Matrix => Reg::M(Lanes::from_iter((0..n).map(|i| match pick(i) {
+                                Some(Reg::M(l)) => l.at(i),
+                                _ => Mat4::ZERO,
+                            }))),
                             Ty::String => pick(0).cloned().unwrap_or_else(|| zero_reg(Ty::String)),
-                            _ => Reg::V(Lanes::varying(
-                                (0..n)
-                                    .map(|i| match pick(i) {
-                                        Some(Reg::V(l)) => l.at(i),
-                                        _ => Vec3::ZERO,
-                                    })
-                                    .collect(),
-                            )),
+                            _ => Reg::V(Lanes::from_iter((0..n).map(|i| match pick(i) {
+                                Some(Reg::V(l)) => l.at(i),
+                                _ => Vec3::ZERO,
+                            }))),
                         }
                     }
                     _ => zero_reg(info.ty),
@@ -774,26 +762,34 @@ impl Run<'_, '_> {
                 match (c, a, b) {
                     (Lanes::U(true), a, _) => a,
                     (Lanes::U(false), _, b) => b,
-                    (c, Reg::F(x), Reg::F(y)) => Reg::F(Lanes::varying(
-                        (0..n)
-                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
-                            .collect(),
-                    )),
-                    (c, Reg::V(x), Reg::V(y)) => Reg::V(Lanes::varying(
-                        (0..n)
-                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
-                            .collect(),
-                    )),
-                    (c, Reg::M(x), Reg::M(y)) => Reg::M(Lanes::varying(
-                        (0..n)
-                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
-                            .collect(),
-                    )),
-                    (c, Reg::B(x), Reg::B(y)) => Reg::B(Lanes::varying(
-                        (0..n)
-                            .map(|i| if c.at(i) { x.at(i) } else { y.at(i) })
-                            .collect(),
-                    )),
+                    (c, Reg::F(x), Reg::F(y)) => Reg::F(Lanes::from_iter((0..n).map(|i| {
+                        if c.at(i) {
+                            x.at(i)
+                        } else {
+                            y.at(i)
+                        }
+                    }))),
+                    (c, Reg::V(x), Reg::V(y)) => Reg::V(Lanes::from_iter((0..n).map(|i| {
+                        if c.at(i) {
+                            x.at(i)
+                        } else {
+                            y.at(i)
+                        }
+                    }))),
+                    (c, Reg::M(x), Reg::M(y)) => Reg::M(Lanes::from_iter((0..n).map(|i| {
+                        if c.at(i) {
+                            x.at(i)
+                        } else {
+                            y.at(i)
+                        }
+                    }))),
+                    (c, Reg::B(x), Reg::B(y)) => Reg::B(Lanes::from_iter((0..n).map(|i| {
+                        if c.at(i) {
+                            x.at(i)
+                        } else {
+                            y.at(i)
+                        }
+                    }))),
                     (_, a, _) => a,
                 }
             }
@@ -808,36 +804,35 @@ impl Run<'_, '_> {
                     .iter()
                     .map(|&p| self.eval(p))
                     .collect::<Result<Vec<_>, _>>()?;
-                let comp = |r: &Reg, i: usize| match r {
-                    Reg::F(l) => l.at(i),
-                    _ => 0.0,
-                };
                 let uniform = regs.iter().all(Reg::is_uniform);
+                let srcs: Vec<Src<'_, f32>> = regs
+                    .iter()
+                    .map(|r| match r {
+                        Reg::F(l) => l.src(),
+                        _ => Src::U(0.0),
+                    })
+                    .collect();
                 let lanes = if uniform { 1 } else { n };
-                if regs.len() == 16 {
-                    let ms: Vec<Mat4> = (0..lanes)
-                        .map(|i| {
-                            let mut a = [0.0f32; 16];
-                            for (k, r) in regs.iter().enumerate() {
-                                a[k] = comp(r, i);
-                            }
-                            Mat4::from_cols_array(&a)
-                        })
-                        .collect();
-                    if uniform {
-                        Reg::M(Lanes::U(ms[0]))
+                if let [x, y, z] = srcs[..] {
+                    let v = (0..lanes).map(|i| Vec3::new(x.at(i), y.at(i), z.at(i)));
+                    Reg::V(if uniform {
+                        Lanes::U(v.last().unwrap_or(Vec3::ZERO))
                     } else {
-                        Reg::M(Lanes::varying(ms))
-                    }
+                        v.collect()
+                    })
                 } else {
-                    let vs: Vec<Vec3> = (0..lanes)
-                        .map(|i| Vec3::new(comp(&regs[0], i), comp(&regs[1], i), comp(&regs[2], i)))
-                        .collect();
-                    if uniform {
-                        Reg::V(Lanes::U(vs[0]))
+                    let m = (0..lanes).map(|i| {
+                        let mut a = [0.0f32; 16];
+                        for (k, s) in srcs.iter().take(16).enumerate() {
+                            a[k] = s.at(i);
+                        }
+                        Mat4::from_cols_array(&a)
+                    });
+                    Reg::M(if uniform {
+                        Lanes::U(m.last().unwrap_or(Mat4::ZERO))
                     } else {
-                        Reg::V(Lanes::varying(vs))
-                    }
+                        m.collect()
+                    })
                 }
             }
             Expr::Call(b, args) => {
@@ -1152,10 +1147,8 @@ impl Run<'_, '_> {
                 let (nu_, nv_) = (self.diff(f(0), 0), self.diff(f(0), 1));
                 let (du_, dv_) = (self.diff(f(1), 0), self.diff(f(1), 1));
                 let q = |a: f32, b: f32| if b != 0.0 { a / b } else { 0.0 };
-                Reg::F(Lanes::varying(
-                    (0..n)
-                        .map(|i| q(nu_[i], du_[i]) + q(nv_[i], dv_[i]))
-                        .collect(),
+                Reg::F(Lanes::from_iter(
+                    (0..n).map(|i| q(nu_[i], du_[i]) + q(nv_[i], dv_[i])),
                 ))
             }
             Builtin::Area => Reg::F(Lanes::varying(area(

@@ -24,8 +24,8 @@ use super::Value;
 pub enum Lanes<T> {
     /// Same on every lane.
     U(T),
-    /// One per lane (shared until written).
-    V(Rc<Vec<T>>),
+    /// One per lane (shared until written; one allocation).
+    V(Rc<[T]>),
 }
 
 /// An operand of a lane-wise operation: one value or one per lane.
@@ -49,9 +49,10 @@ impl<T: Copy> Src<'_, T> {
 }
 
 impl<T: Copy + Default> Lanes<T> {
-    /// Varying lanes from a vector (of the batch length).
+    /// Varying lanes from a vector (of the batch length). Prefer collecting an iterator into
+    /// [`Lanes`] directly, which allocates once.
     pub fn varying(v: Vec<T>) -> Self {
-        Lanes::V(Rc::new(v))
+        Lanes::V(Rc::from(v))
     }
 
     /// The value on lane `i`.
@@ -82,7 +83,7 @@ impl<T: Copy + Default> Lanes<T> {
     pub fn map<R>(&self, f: impl Fn(T) -> R) -> Lanes<R> {
         match self {
             Lanes::U(x) => Lanes::U(f(*x)),
-            Lanes::V(v) => Lanes::V(Rc::new(v.iter().map(|&x| f(x)).collect())),
+            Lanes::V(v) => v.iter().map(|&x| f(x)).collect(),
         }
     }
 
@@ -91,12 +92,11 @@ impl<T: Copy + Default> Lanes<T> {
     #[inline]
     pub fn map_active(&self, mask: Option<&[bool]>, f: impl Fn(T) -> T) -> Lanes<T> {
         match (self, mask) {
-            (Lanes::V(v), Some(m)) => Lanes::varying(
-                v.iter()
-                    .zip(m)
-                    .map(|(&x, &m)| if m { f(x) } else { T::default() })
-                    .collect(),
-            ),
+            (Lanes::V(v), Some(m)) => v
+                .iter()
+                .zip(m)
+                .map(|(&x, &m)| if m { f(x) } else { T::default() })
+                .collect(),
             _ => self.map(f),
         }
     }
@@ -108,7 +108,7 @@ impl<T: Copy + Default> Lanes<T> {
             return;
         }
         if let Lanes::U(x) = *self {
-            *self = Lanes::varying(vec![x; mask.len()]);
+            *self = mask.iter().map(|_| x).collect();
         }
         if let Lanes::V(v) = self {
             let v = Rc::make_mut(v);
@@ -132,6 +132,13 @@ impl<T: Copy + Default> Lanes<T> {
     }
 }
 
+/// Varying lanes, one allocation for exact-size iterators.
+impl<T> FromIterator<T> for Lanes<T> {
+    fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
+        Lanes::V(iter.into_iter().collect())
+    }
+}
+
 /// Lane-wise combination of two values over `n` lanes (uniform if both are).
 #[inline]
 pub fn zip<A: Copy + Default, B: Copy + Default, R>(
@@ -142,11 +149,9 @@ pub fn zip<A: Copy + Default, B: Copy + Default, R>(
 ) -> Lanes<R> {
     match (a.src(), b.src()) {
         (Src::U(x), Src::U(y)) => Lanes::U(f(x, y)),
-        (Src::V(x), Src::V(y)) => {
-            Lanes::V(Rc::new(x.iter().zip(y).map(|(&x, &y)| f(x, y)).collect()))
-        }
-        (Src::U(x), Src::V(y)) => Lanes::V(Rc::new(y.iter().map(|&y| f(x, y)).collect())),
-        (Src::V(x), Src::U(y)) => Lanes::V(Rc::new(x.iter().map(|&x| f(x, y)).collect())),
+        (Src::V(x), Src::V(y)) => x.iter().zip(y).map(|(&x, &y)| f(x, y)).collect(),
+        (Src::U(x), Src::V(y)) => y.iter().map(|&y| f(x, y)).collect(),
+        (Src::V(x), Src::U(y)) => x.iter().map(|&x| f(x, y)).collect(),
     }
     .fit(n)
 }
@@ -263,12 +268,12 @@ fn each<R: Copy + Default>(
     if uniform {
         return Lanes::U(f(0));
     }
-    Lanes::varying(match mask {
+    match mask {
         None => (0..n).map(f).collect(),
         Some(m) => (0..n)
             .map(|i| if m[i] { f(i) } else { R::default() })
             .collect(),
-    })
+    }
 }
 
 /// Runs a pure built-in's kernel over `n` lanes (the active lanes of `mask`, or all), adding
