@@ -812,26 +812,25 @@ impl Run<'_, '_> {
                         _ => Src::U(0.0),
                     })
                     .collect();
-                let lanes = if uniform { 1 } else { n };
                 if let [x, y, z] = srcs[..] {
-                    let v = (0..lanes).map(|i| Vec3::new(x.at(i), y.at(i), z.at(i)));
+                    let v = |i: usize| Vec3::new(x.at(i), y.at(i), z.at(i));
                     Reg::V(if uniform {
-                        Lanes::U(v.last().unwrap_or(Vec3::ZERO))
+                        Lanes::U(v(0))
                     } else {
-                        v.collect()
+                        (0..n).map(v).collect()
                     })
                 } else {
-                    let m = (0..lanes).map(|i| {
+                    let m = |i: usize| {
                         let mut a = [0.0f32; 16];
                         for (k, s) in srcs.iter().take(16).enumerate() {
                             a[k] = s.at(i);
                         }
                         Mat4::from_cols_array(&a)
-                    });
+                    };
                     Reg::M(if uniform {
-                        Lanes::U(m.last().unwrap_or(Mat4::ZERO))
+                        Lanes::U(m(0))
                     } else {
-                        m.collect()
+                        (0..n).map(m).collect()
                     })
                 }
             }
