@@ -42,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         let sl = SlStaticPhase::new(path.compile(shader)?, &native.sl_parameters())?;
-        let flops = static_phase_flops(obj, &path)?.ok_or("no SL twin")?;
+        let flops = static_phase_flops(obj, &scene.texture_path, &path)?.ok_or("no SL twin")?;
         let xs = obj.level0_tile(16);
         let mut out = vec![0.0f32; xs.len() * native.channels().len()];
         let n = ns_per_eval(iterations, xs.len(), || {

@@ -13,7 +13,7 @@ use glam::Vec3;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{MarbleStatic, OakplankStatic};
-use render::shading::sl::{ShaderPath, SlStaticPhase, SL_STATIC_TWINS};
+use render::shading::sl::{static_phase_flops, ShaderPath, SlStaticPhase, SL_STATIC_TWINS};
 use render::shading::StaticPhase;
 
 /// Max |native − SL| over one tile of `object` of `scene` at `level`, tile origin (`i0`, `j0`)
@@ -130,6 +130,25 @@ fn interpreter_flop_count_of_oakplank_static_on_the_lane() {
     // changes.
     assert_eq!(noise_evals, 22);
     assert_eq!(flops, 1727.0);
+}
+
+#[test]
+fn table_2_flops_are_measured_for_every_static_phase_with_a_twin() {
+    // `static_phase_flops` (the compare report's G FLOPs column) finds each phase's twin by the
+    // twin table, not by file name: the gutters' native `constant` has the twin
+    // `constant_static.sl`, while `constant.sl` is the standard surface shader.
+    let scene = scenes::bowling::scene();
+    let path = ShaderPath::default();
+    for o in &scene.objects {
+        let flops = static_phase_flops(o, &scene.texture_path, &path)
+            .unwrap()
+            .unwrap_or_else(|| panic!("{}: no SL twin", o.name));
+        let expected_zero = o.name.starts_with("gutter");
+        assert_eq!(flops == 0.0, expected_zero, "{}: {flops} FLOPs", o.name);
+    }
+    let lane = scene.objects.iter().find(|o| o.name == "lane").unwrap();
+    let at_lane = static_phase_flops(lane, &scene.texture_path, &path).unwrap();
+    assert_eq!(at_lane, Some(1727.0));
 }
 
 #[test]

@@ -435,7 +435,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         .map(|g| {
             let first = scene.objects.iter().find(|o| o.group == g);
             let flops = match first {
-                Some(o) => static_phase_flops(o, &shader_path)?,
+                Some(o) => static_phase_flops(o, &scene.texture_path, &shader_path)?,
                 None => None,
             };
             Ok((g, flops))

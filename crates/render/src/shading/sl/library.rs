@@ -58,6 +58,12 @@ pub const SL_DYNAMIC_TWINS: &[(&str, &str)] = &[
     ("plastic", "plastic_dynamic"),
 ];
 
+/// The SL twin (file stem) of the native phase called `native` in `table` ([`SL_STATIC_TWINS`]
+/// or [`SL_DYNAMIC_TWINS`]).
+pub fn twin_in(table: &[(&str, &'static str)], native: &str) -> Option<&'static str> {
+    table.iter().find(|(n, _)| *n == native).map(|&(_, t)| t)
+}
+
 /// Directories searched for `NAME.sl`, in order.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ShaderPath {
@@ -148,7 +154,7 @@ pub fn use_sl_shaders(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlE
     let textures = Arc::new(SlTextures::new(scene.texture_path.clone()));
     let mut compiled: HashMap<&'static str, Arc<CompiledShader>> = HashMap::new();
     let mut twin = |table: &[(&str, &'static str)], native: &str| -> Result<_, SlError> {
-        let Some(&(_, file)) = table.iter().find(|(n, _)| *n == native) else {
+        let Some(file) = twin_in(table, native) else {
             return Ok(None);
         };
         if let Some(c) = compiled.get(file) {
