@@ -194,6 +194,17 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
             assert!(!obj[key].is_null(), "{key}");
         }
     }
+    // Table 2's FLOP column is measured by the SL interpreter: rings_static is 39 FLOPs.
+    let rings: Vec<_> = s["costs_ns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|row| row["static_phase"] == "rings_static")
+        .collect();
+    assert!(!rings.is_empty());
+    for row in rings {
+        assert_eq!(row["G_flops"], 39.0, "{row}");
+    }
     assert_eq!(s["tile_size_study"].as_array().unwrap().len(), 4);
     // Every image the report shows is beside it.
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
