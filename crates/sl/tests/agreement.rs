@@ -32,6 +32,24 @@ fn expr() -> impl Strategy<Value = String> {
             (inner.clone(), inner.clone()).prop_map(|(x, y)| format!("mod({x}, 1 + abs({y}))")),
             (inner.clone(), inner.clone(), inner.clone())
                 .prop_map(|(c, x, y)| format!("(({c}) > 0.3 ? {x} : {y})")),
+            // Built-ins the batched interpreter runs as whole-lane kernels or once per batch.
+            (inner.clone(), inner.clone()).prop_map(|(x, y)| {
+                format!("fbm(P * ({x}), abs({y}) * 0.1 + 0.001, 3.5, 2, .5)")
+            }),
+            inner
+                .clone()
+                .prop_map(|x| format!("smoothstep(-1, 1, {x})")),
+            (inner.clone(), inner.clone())
+                .prop_map(|(x, y)| format!("length(vector({x}, {y}, s))")),
+            inner
+                .clone()
+                .prop_map(|x| { format!("comp(ctransform(\"hsl\", c1 + color({x}, t, .5)), 1)") }),
+            inner
+                .clone()
+                .prop_map(|x| format!("filteredpulsetrain(.3, 1, {x}, .05)")),
+            inner
+                .clone()
+                .prop_map(|x| format!("xcomp(transform(\"shader\", P * ({x})))")),
         ]
     })
 }
