@@ -155,3 +155,50 @@ fn shader_path_directories_come_before_the_standard_shaders() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_array_index_outside_the_array_fails_the_render_naming_shader_and_line() {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-slindex", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("rings_static.sl"),
+        "shadermap_shader rings_static(string shadermap_name; color lightwood = 0, darkwood = 0;) {\n\
+         \x20   float a[2] = {0, 1};\n\
+         \x20   float k = u * 8;\n\
+         \x20   shadermap_store(shadermap_name, 0, a[k]);\n\
+         \x20   shadermap_store(shadermap_name, 1, color(0));\n\
+         }\n",
+    )
+    .unwrap();
+    for mode in ["shadermap", "direct"] {
+        let o = shadermaps(&[
+            "render",
+            "rings",
+            "--shaders",
+            "sl",
+            "--shader-path",
+            dir.to_str().unwrap(),
+            "--mode",
+            mode,
+            "--frames",
+            "0",
+            "--size",
+            "16x9",
+            "--spp",
+            "1",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{mode}: {err}");
+        assert!(
+            err.contains("rings_static")
+                && err.contains("rings_static.sl:4:")
+                && err.contains("array index"),
+            "{mode}: {err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{mode}: one line: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
