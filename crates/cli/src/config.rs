@@ -73,6 +73,25 @@ pub enum ShadersArg {
     Sl,
 }
 
+impl ShadersArg {
+    /// Put these shaders in `scene`: for `Sl`, every SL twin found on `shader_path` (searched
+    /// before `SHADERMAPS_SHADER_PATH` and the standard shaders), with a note on stderr when the
+    /// scene has none.
+    pub fn apply(self, scene: &mut Scene, shader_path: &[PathBuf]) -> Result<()> {
+        if self == ShadersArg::Sl {
+            let mut path = ShaderPath::default();
+            path.dirs.splice(0..0, shader_path.iter().cloned());
+            if use_sl_shaders(scene, &path)? == 0 {
+                eprintln!(
+                    "shadermaps: note: scene `{}` has no shader with an SL equivalent",
+                    scene.name
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum FormatArg {
@@ -217,17 +236,7 @@ impl RenderConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: RenderArgs) -> Result<Self> {
         let mut scene = builtin_scene(&a.scene)?;
-        if a.shaders == ShadersArg::Sl {
-            let mut path = ShaderPath::default();
-            path.dirs.splice(0..0, a.shader_path.iter().cloned());
-            let n = use_sl_shaders(&mut scene, &path)?;
-            if n == 0 {
-                eprintln!(
-                    "shadermaps: note: scene `{}` has no shader with an SL equivalent",
-                    scene.name
-                );
-            }
-        }
+        a.shaders.apply(&mut scene, &a.shader_path)?;
         let (width, height) = match &a.size {
             Some(s) => parse_size(s)?,
             None => (scene.camera.width(), scene.camera.height()),

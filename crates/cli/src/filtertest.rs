@@ -1,8 +1,10 @@
 //! `shadermaps filtertest`: the torture scene (a checker plane to the horizon and a tilted one)
 //! rendered through each reconstruction filter at 1 spp, compared with a 64-spp point-sampled
-//! ground truth of the exact checker; prints PSNR and SSIM and writes every image.
+//! ground truth of the exact checker; prints PSNR and SSIM and writes every image. With
+//! `--shaders sl` every image (the truth too) is shaded by the SL twins (`checker_static.sl`,
+//! `constant_dynamic.sl`).
 
-use crate::config::{writable_dir, FilterArg};
+use crate::config::{writable_dir, FilterArg, ShadersArg};
 use anyhow::{bail, Result};
 use clap::Args;
 use render::image::Image;
@@ -20,15 +22,27 @@ pub struct FiltertestArgs {
     /// Output directory.
     #[arg(long, default_value = "out/filtertest")]
     pub out: PathBuf,
+    /// Shader implementation: native Rust, or the SL twins.
+    #[arg(long, value_enum, default_value_t = ShadersArg::Native)]
+    pub shaders: ShadersArg,
+    /// Extra SL shader directories, searched before `SHADERMAPS_SHADER_PATH` and the standard
+    /// shaders (repeatable).
+    #[arg(long)]
+    pub shader_path: Vec<PathBuf>,
 }
 
-fn render_one(size: u32, filtered: bool, mode: Mode, spp: u32, filter: FilterArg) -> Result<Image> {
-    let settings = RenderSettings {
-        filter: filter.filter(),
-        ..RenderSettings::new(size, size, spp, mode)
-    };
-    let mut r = Renderer::new(scenes::filtertest::scene(size, filtered), settings)?;
-    Ok(r.render_frame(0)?.image)
+impl FiltertestArgs {
+    /// One image of the torture scene.
+    fn render(&self, filtered: bool, mode: Mode, spp: u32, filter: FilterArg) -> Result<Image> {
+        let settings = RenderSettings {
+            filter: filter.filter(),
+            ..RenderSettings::new(self.size, self.size, spp, mode)
+        };
+        let mut scene = scenes::filtertest::scene(self.size, filtered);
+        self.shaders.apply(&mut scene, &self.shader_path)?;
+        let mut r = Renderer::new(scene, settings)?;
+        Ok(r.render_frame(0)?.image)
+    }
 }
 
 /// Run the filter test.
@@ -37,7 +51,7 @@ pub fn run(a: FiltertestArgs) -> Result<()> {
         bail!("bad --size {}: must be between 16 and 4096", a.size);
     }
     writable_dir(&a.out)?;
-    let truth = render_one(a.size, false, Mode::Direct, 64, FilterArg::Point)?;
+    let truth = a.render(false, Mode::Direct, 64, FilterArg::Point)?;
     image_io::write_png(a.out.join("truth.png"), &truth)?;
     println!(
         "filter test {0}x{0}, 1 spp, against a 64-spp point-sampled ground truth",
@@ -60,12 +74,12 @@ pub fn run(a: FiltertestArgs) -> Result<()> {
         FilterArg::Feline,
         FilterArg::Ewa,
     ] {
-        let img = render_one(a.size, true, Mode::Shadermap, 1, f)?;
+        let img = a.render(true, Mode::Shadermap, 1, f)?;
         report(&format!("shadermap-{}", f.name()), &img)?;
     }
-    let direct = render_one(a.size, true, Mode::Direct, 1, FilterArg::Point)?;
+    let direct = a.render(true, Mode::Direct, 1, FilterArg::Point)?;
     report("direct-boxfiltered", &direct)?;
-    let aliased = render_one(a.size, false, Mode::Direct, 1, FilterArg::Point)?;
+    let aliased = a.render(false, Mode::Direct, 1, FilterArg::Point)?;
     report("direct-unfiltered", &aliased)?;
     println!("images in {}", a.out.display());
     Ok(())

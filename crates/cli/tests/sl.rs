@@ -1,6 +1,7 @@
 //! `shadermaps sl check` / `sl ir` end to end (issue 5): the paper's printed rings (`normal NF;`
 //! but `Nf` used) is rejected with file:line:column and a caret under `Nf`, exit 2; the factored
-//! rings compile (exit 0); the IR is printed; `render --shaders sl` renders.
+//! rings compile (exit 0); the IR is printed; `render --shaders sl` renders; `filtertest
+//! --shaders sl` reports what the native shaders do.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -154,4 +155,40 @@ fn shader_path_directories_come_before_the_standard_shaders() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn filtertest_through_sl_twins_reports_the_native_numbers() {
+    // The SL checker and constant are bit-identical to the native ones, so every PSNR and SSIM
+    // printed is the same.
+    let run = |shaders: &str| {
+        let dir = std::env::temp_dir().join(format!(
+            "shadermaps-cli-{}-filtertest-{shaders}",
+            std::process::id()
+        ));
+        let o = shadermaps(&[
+            "filtertest",
+            "--size",
+            "32",
+            "--shaders",
+            shaders,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let (out, err) = text(&o);
+        assert!(o.status.success(), "{err}");
+        assert!(!err.contains("no shader with an SL equivalent"), "{err}");
+        assert!(dir.join("truth.png").is_file());
+        let _ = std::fs::remove_dir_all(&dir);
+        out.lines()
+            .filter(|l| !l.starts_with("images in"))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    let (native, sl) = (run("native"), run("sl"));
+    assert!(
+        native.iter().any(|l| l.starts_with("shadermap-feline")),
+        "{native:?}"
+    );
+    assert_eq!(native, sl);
 }

@@ -44,11 +44,11 @@ fn sl_scene() -> Scene {
         assert_eq!(shader.static_phase.name(), "bowling_pin_static");
         assert_eq!(shader.dynamic_phase.name(), "plastic_dynamic");
     }
-    // The gutters' constant colour under the standard plastic.
+    // The gutters' constant colour under the standard metal.
     for o in scene.objects.iter().filter(|o| o.group == "gutters") {
         let shader = &o.binding.shader;
         assert_eq!(shader.static_phase.name(), "constant_static");
-        assert_eq!(shader.dynamic_phase.name(), "plastic_dynamic");
+        assert_eq!(shader.dynamic_phase.name(), "metal_dynamic");
     }
     scene
 }

@@ -1,5 +1,5 @@
-//! The paper's animations through their SL twins: each of `bowling`, `spinning` and `walking`,
-//! after `use_sl_shaders` (every native phase with an SL twin swapped for it, the same
+//! The paper's animations and the filter torture test through their SL twins: each of
+//! `bowling`, `spinning`, `walking` and `filtertest`, after `use_sl_shaders` (every native phase with an SL twin swapped for it, the same
 //! parameters, and the scene's standard lights for the RISpec light shaders), renders like the
 //! native scene in direct and in shadermap mode, at 64×36 and 4 spp on one frame.
 //!
@@ -7,7 +7,7 @@
 //! in the same f32 operation order as the native phase (and these scenes' point, distant and
 //! ambient light shaders give the native light samples bit for bit), so the images are
 //! bit-identical:
-//! measured max channel difference 0 (PSNR ∞) for all three scenes in both modes. The
+//! measured max channel difference 0 (PSNR ∞) for all four scenes in both modes. The
 //! assertions leave room for a future interpreter that reassociates f32 arithmetic: max channel
 //! difference below 1e-4 and PSNR above 60 dB. Each test also checks which phases were swapped
 //! (so a renamed native phase cannot silently leave a scene native).
@@ -64,8 +64,9 @@ fn check(make: fn() -> Scene, phases: usize, frame: u32) {
 
 #[test]
 fn bowling_through_sl_twins_matches_native() {
-    // Every phase of all 17 objects: lane, two side floors, two gutters, backdrop, ball and
-    // ten pins, static and dynamic each.
+    // Every phase of all 17 objects, static and dynamic each: lane and two side floors
+    // (oakplank + glossy), two gutters (constant + metal), backdrop (plaster's
+    // marble_colour_static + matte), ball, and ten pins (+ plastic).
     check(render::scenes::bowling::scene, 34, 10);
 }
 
@@ -77,6 +78,13 @@ fn spinning_through_sl_twins_matches_native() {
 
 #[test]
 fn walking_through_sl_twins_matches_native() {
-    // Floor, ceiling, two wainscots, two side walls, the end wall, both phases each.
+    // Floor (tiles + glossy), ceiling (marble_colour_static + matte), two wainscots, two side
+    // walls, the end wall (marble + glossy), both phases each.
     check(render::scenes::walking::scene, 14, 20);
+}
+
+#[test]
+fn filtertest_through_sl_twins_matches_native() {
+    // Both planes: checker + constant.
+    check(|| render::scenes::filtertest::scene(64, true), 4, 0);
 }

@@ -1,5 +1,6 @@
 //! The SL twins of the animations' static phases agree with the native phases tile by tile:
-//! for each static shader (and instance) of the `bowling`, `spinning` and `walking` scenes, a
+//! for each static shader (and instance) of the `bowling`, `spinning`, `walking` and
+//! `filtertest` scenes, a
 //! 16×16 tile of its shadermap at level 0 and at level 5 (where frequency clamping, the fade of
 //! per-plank and per-tile variation and the filtered grooves and grout act), native
 //! `eval_batch` against its SL twin (`SL_STATIC_TWINS`, compiled from the shader path) with the
@@ -80,13 +81,30 @@ fn oakplank_static_matches_native_on_the_lane_side_floor_and_panelling() {
 }
 
 #[test]
-fn marble_static_matches_native_on_walls_ceiling_backdrop_and_teapot() {
+fn marble_static_matches_native_on_walls_and_teapot() {
+    // Eight knots (white marble) and six (china).
+    check(&scenes::walking::scene(), "wall_left", (16000, 2000));
+    check(&scenes::spinning::scene(), "teapot_00", (500, 500));
+}
+
+#[test]
+fn marble_colour_static_matches_native_on_ceiling_and_backdrop() {
+    // The plaster (six knots, no polish: the colour channels alone, for matte).
     let walking = scenes::walking::scene();
-    // Eight knots (white marble) and six (plaster).
-    check(&walking, "wall_left", (16000, 2000));
+    assert_eq!(
+        walking
+            .objects
+            .iter()
+            .find(|o| o.name == "ceiling")
+            .unwrap()
+            .binding
+            .shader
+            .static_phase
+            .name(),
+        "marble_colour_static"
+    );
     check(&walking, "ceiling", (16000, 2000));
     check(&scenes::bowling::scene(), "backdrop", (2000, 1000));
-    check(&scenes::spinning::scene(), "teapot_00", (500, 500));
 }
 
 #[test]
@@ -99,6 +117,17 @@ fn tiles_static_matches_native_on_both_floors() {
 #[test]
 fn constant_static_matches_native_on_the_gutter() {
     check(&scenes::bowling::scene(), "gutter_left", (100, 2000));
+}
+
+#[test]
+fn checker_static_matches_native_on_both_planes_filtered_and_exact() {
+    // Across check edges near the camera (16 texels a check at level 0) and on the tilted
+    // plane; the exact pattern is the filter test's ground truth.
+    for filtered in [true, false] {
+        let scene = scenes::filtertest::scene(64, filtered);
+        check(&scene, "ground", (16380, 100));
+        check(&scene, "tilted", (100, 100));
+    }
 }
 
 /// FLOPs per evaluation the interpreter counts for the floor (the paper's Table 2 counts by

@@ -1,9 +1,10 @@
-/* RISpec 3.2 standard surface shader `metal`: ambient plus specular tinted by the surface. */
+/* RISpec 3.2 standard surface shader `metal`: ambient plus specular tinted by the surface; the
+ * illumination is metal.h, shared with metal_dynamic.sl. */
+#include "metal.h"
+
 surface
 metal(float Ka = 1, Ks = 1, roughness = .1;)
 {
-    normal Nf = faceforward(normalize(N), I);
-    vector V = -normalize(I);
     Oi = Os;
-    Ci = Os * Cs * (Ka * ambient() + Ks * specular(Nf, V, roughness));
+    Ci = metal_illumination(Os * Cs, Ka, Ks, roughness);
 }

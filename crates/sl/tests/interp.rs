@@ -1,7 +1,8 @@
 //! Interpreter behaviour on whole shaders: the paper's factored rings (static + dynamic phase
 //! through a shadermap) reproduce the unfactored rings exactly at the same points, and so do
 //! the animations' unfactored `oakplank`, `marble` and `tiles` against their static phases
-//! followed by `glossy_dynamic`; runaway
+//! followed by `glossy_dynamic`; the standard `plastic`, `matte`, `metal` and `constant` equal
+//! their dynamic phases reading Cs from a shadermap; runaway
 //! loops stop with an error naming shader and line; FLOPs are counted per evaluation.
 
 use std::path::Path;
@@ -237,23 +238,23 @@ fn factored_bowling_ball_equals_unfactored_bowling_ball() {
     assert!(hi > 0.05 && hi - lo > 0.01, "{lo} … {hi}");
 }
 
-#[test]
-fn plastic_dynamic_is_the_standard_plastic_with_cs_from_the_shadermap() {
-    // plastic.sl with surface colour Cs and opacity 1 equals plastic_dynamic.sl reading the
-    // same Cs from a shadermap, bit for bit: both are plastic.h's illumination.
-    let standard = compile_shader("plastic.sl");
-    let dynamic = compile_shader("plastic_dynamic.sl");
-    let params = [
-        ("Kd", Value::Float(0.75)),
-        ("roughness", Value::Float(0.05)),
-    ];
+/// The standard surface shader `standard` with surface colour Cs and opacity 1 equals its
+/// dynamic phase `dynamic` reading the same Cs from a shadermap, bit for bit (both are the
+/// shared include's illumination), under `params`; the image is not black.
+fn check_dynamic_is_the_standard_with_cs_from_the_shadermap(
+    standard: &str,
+    dynamic: &str,
+    params: &[(&str, Value)],
+) {
+    let standard = compile_shader(standard);
+    let dynamic = compile_shader(dynamic);
     let mut h = host();
     let cs = |i: usize| Vec3::new(0.8, 0.3 + 0.01 * i as f32, 0.1);
     let mut a = grid_batch(32);
     for i in 0..32 {
         a.cs[i] = cs(i);
     }
-    BatchInterpreter::new(&standard, &params)
+    BatchInterpreter::new(&standard, params)
         .unwrap()
         .run(&mut a, &mut h)
         .unwrap();
@@ -270,6 +271,49 @@ fn plastic_dynamic_is_the_standard_plastic_with_cs_from_the_shadermap() {
         .unwrap();
     assert_eq!(a.ci, b.ci);
     assert!(a.ci.iter().any(|c| c.max_element() > 0.05));
+}
+
+#[test]
+fn plastic_dynamic_is_the_standard_plastic_with_cs_from_the_shadermap() {
+    check_dynamic_is_the_standard_with_cs_from_the_shadermap(
+        "plastic.sl",
+        "plastic_dynamic.sl",
+        &[
+            ("Kd", Value::Float(0.75)),
+            ("roughness", Value::Float(0.05)),
+        ],
+    );
+}
+
+#[test]
+fn matte_dynamic_is_the_standard_matte_with_cs_from_the_shadermap() {
+    check_dynamic_is_the_standard_with_cs_from_the_shadermap(
+        "matte.sl",
+        "matte_dynamic.sl",
+        &[("Ka", Value::Float(0.5)), ("Kd", Value::Float(0.7))],
+    );
+}
+
+#[test]
+fn metal_dynamic_is_the_standard_metal_with_cs_from_the_shadermap() {
+    check_dynamic_is_the_standard_with_cs_from_the_shadermap(
+        "metal.sl",
+        "metal_dynamic.sl",
+        &[
+            ("Ka", Value::Float(0.3)),
+            ("Ks", Value::Float(0.9)),
+            ("roughness", Value::Float(0.2)),
+        ],
+    );
+}
+
+#[test]
+fn constant_dynamic_is_the_standard_constant_with_cs_from_the_shadermap() {
+    check_dynamic_is_the_standard_with_cs_from_the_shadermap(
+        "constant.sl",
+        "constant_dynamic.sl",
+        &[],
+    );
 }
 
 #[test]

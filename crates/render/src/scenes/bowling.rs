@@ -3,8 +3,8 @@
 //! over. 96 frames at 24 fps, 1280×720. Units are metres, z up, the lane runs along +y.
 //!
 //! Objects (report groups): `lane` (oakplank, boards along the lane), `side_floor` (neighbouring
-//! lanes, the same shader with other colours), `gutters` (constant grey plastic), `backdrop`
-//! (plaster behind the pin deck), `ball` (bowling ball: turbulence + colour spline, one channel),
+//! lanes, the same shader with other colours), `gutters` (brushed steel: a constant grey under RISpec `metal`),
+//! `backdrop` (dark plaster behind the pin deck under RISpec `matte`), `ball` (bowling ball: turbulence + colour spline, one channel),
 //! `pins` (ten surfaces of revolution: regions + label and scratch textures).
 //!
 //! Lights: ambient, a distant key, three point lights along the lane and a spotlight over the
@@ -35,7 +35,7 @@ use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{
     BowlingBallDynamic, BowlingBallStatic, BowlingPinStatic, ConstantStatic, GlossyDynamic,
-    MarbleStatic, OakplankStatic, PinTextures, PlasticDynamic,
+    MarbleStatic, MatteDynamic, MetalDynamic, OakplankStatic, PinTextures, PlasticDynamic,
 };
 use crate::shading::FactoredShader;
 use crate::surface::revolution::{Profile, ProfileKind, SurfaceOfRevolution};
@@ -218,9 +218,14 @@ pub fn scene() -> Scene {
     )];
     let gutter_shader = FactoredShader {
         static_phase: Arc::new(ConstantStatic {
-            color: Vec3::new(0.25, 0.26, 0.28),
+            color: Vec3::new(0.62, 0.63, 0.65),
         }),
-        dynamic_phase: Arc::new(PlasticDynamic::default()),
+        // Brushed: a broader highlight than the default's.
+        dynamic_phase: Arc::new(MetalDynamic {
+            ks: 0.9,
+            roughness: 0.2,
+            ..MetalDynamic::default()
+        }),
     };
     let (gutter_w, side_w) = (0.24, 2.5);
     for (side, sign) in [("left", -1.0f32), ("right", 1.0)] {
@@ -281,7 +286,10 @@ pub fn scene() -> Scene {
                 ],
                 ..MarbleStatic::plaster()
             }),
-            dynamic_phase: Arc::new(GlossyDynamic::default()),
+            dynamic_phase: Arc::new(MatteDynamic {
+                kd: 0.7,
+                ..MatteDynamic::default()
+            }),
         },
         Transform::IDENTITY,
         map(4096, 2048, Wrap::Clamp),

@@ -4,7 +4,7 @@
 //!
 //! Objects (report groups), all bilinear patches:
 //! - `floor`: glazed tiles with filtered grout ([`TilesStatic`], 30 cm);
-//! - `ceiling`: matte plaster ([`MarbleStatic::plaster`]);
+//! - `ceiling`: plaster ([`MarbleStatic::plaster`]) under RISpec `matte` ([`MatteDynamic`]);
 //! - `wainscot`: oak panelling, vertical boards, 0–1 m on both walls
 //!   ([`OakplankStatic::panelling`]; shader space turns the wall's z onto the planks' x);
 //! - `walls`: white marble, 1–2.8 m on both walls and the end wall ([`MarbleStatic`]).
@@ -23,7 +23,9 @@ use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
 use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
-use crate::shading::native::{GlossyDynamic, MarbleStatic, OakplankStatic, TilesStatic};
+use crate::shading::native::{
+    GlossyDynamic, MarbleStatic, MatteDynamic, OakplankStatic, TilesStatic,
+};
 use crate::shading::FactoredShader;
 use crate::surface::{BilinearPatch, TessQuality};
 use crate::transform::Transform;
@@ -103,7 +105,13 @@ pub fn scene() -> Scene {
         }),
     };
     let tiles = glossy(Arc::new(TilesStatic::default()), 0.5);
-    let plaster = glossy(Arc::new(MarbleStatic::plaster()), 0.2);
+    let plaster = FactoredShader {
+        static_phase: Arc::new(MarbleStatic::plaster()),
+        dynamic_phase: Arc::new(MatteDynamic {
+            kd: 0.7,
+            ..MatteDynamic::default()
+        }),
+    };
     let panelling = glossy(Arc::new(OakplankStatic::panelling()), 0.4);
     let marble = glossy(Arc::new(MarbleStatic::default()), 0.5);
     let (y, w) = (Vec3::new(0.0, LEN, 0.0), Vec3::new(2.0 * HALF_W, 0.0, 0.0));

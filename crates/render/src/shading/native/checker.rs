@@ -1,7 +1,8 @@
 //! Test static phases with three colour channels: a constant, and a checkerboard in (u, v)
 //! box-filtered over the band-limiting width (exact for a rectangular box: the checker is the
 //! exclusive or `a + b − 2ab` of two square waves, and the box filter of a separable product is
-//! the product of the filtered factors).
+//! the product of the filtered factors). Their SL twins are `constant_static.sl` and
+//! `checker_static.sl` (`crates/sl/shaders`).
 
 use super::super::{StaticInputs, StaticPhase};
 use glam::Vec3;
@@ -77,5 +78,16 @@ impl StaticPhase for CheckerStatic {
             self.exact(x.u, x.v)
         };
         out[..3].copy_from_slice(&mix_vec3(self.a, self.b, t).to_array());
+    }
+
+    /// Every field, by its name in `checker_static.sl` (`filtered` as 1 or 0).
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("checks_u", Value::Float(self.checks_u)),
+            ("checks_v", Value::Float(self.checks_v)),
+            ("a", Value::Triple(self.a)),
+            ("b", Value::Triple(self.b)),
+            ("filtered", Value::Float(f32::from(u8::from(self.filtered)))),
+        ]
     }
 }

@@ -1,5 +1,7 @@
 //! RISpec `constant` as a dynamic phase: `Ci = Cs`, unlit, with `Cs` from three static channels.
-//! The filter torture test uses it so that only reconstruction shows in the image.
+//! The filter torture test uses it so that only reconstruction shows in the image. Its SL twin
+//! is `crates/sl/shaders/constant_dynamic.sl`, which shares its colour with the standard
+//! `constant.sl` (`constant.h`); it has no parameters.
 
 use super::super::{DynamicInputs, DynamicPhase};
 use glam::Vec3;

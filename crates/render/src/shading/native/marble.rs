@@ -8,8 +8,11 @@
 //! filter of the cosine, the stdlib's `sincbox`); `Cs = spline(index; knots…)` (Catmull-Rom).
 //!
 //! Channels `Cs.r, Cs.g, Cs.b, spec` with `spec = polish` (uniform); the dynamic phase is
-//! [`GlossyDynamic`](super::GlossyDynamic). The colour spline is static here (the whole colour is
-//! intrinsic), unlike the bowling ball, which filters its spline index instead.
+//! [`GlossyDynamic`](super::GlossyDynamic). Without a polish (`polish: None`, the plaster) the
+//! phase is `marble_colour_static`, channels `Cs.r, Cs.g, Cs.b` only, for a dynamic phase that
+//! reads just a colour ([`MatteDynamic`](super::MatteDynamic)). The colour spline is static here
+//! (the whole colour is intrinsic), unlike the bowling ball, which filters its spline index
+//! instead.
 
 use super::super::{StaticInputs, StaticPhase};
 use super::domain::clamp_domain;
@@ -36,8 +39,8 @@ pub struct MarbleStatic {
     pub distortion: f32,
     /// Colour knots, index 0 (stone) … 1 (vein); at least 4.
     pub knots: Vec<Vec3>,
-    /// Specular weight.
-    pub polish: f32,
+    /// Specular weight, stored as channel 3 (`spec`); `None` stores the colour alone.
+    pub polish: Option<f32>,
     /// Complexity knob: turbulence octaves.
     pub octaves: f32,
 }
@@ -61,14 +64,14 @@ impl Default for MarbleStatic {
                 Vec3::new(0.30, 0.34, 0.32),
                 Vec3::new(0.30, 0.34, 0.32),
             ],
-            polish: 0.6,
+            polish: Some(0.6),
             octaves: 6.0,
         }
     }
 }
 
 impl MarbleStatic {
-    /// Warm, low-contrast, matte plaster.
+    /// Warm, low-contrast, matte plaster: no polish, so the colour alone (for `matte`).
     pub fn plaster() -> Self {
         MarbleStatic {
             freq: 3.0,
@@ -82,7 +85,7 @@ impl MarbleStatic {
                 Vec3::new(0.66, 0.62, 0.55),
                 Vec3::new(0.66, 0.62, 0.55),
             ],
-            polish: 0.05,
+            polish: None,
             octaves: 5.0,
             ..MarbleStatic::default()
         }
@@ -102,7 +105,7 @@ impl MarbleStatic {
                 Vec3::new(0.08, 0.12, 0.45),
                 Vec3::new(0.08, 0.12, 0.45),
             ],
-            polish: 1.0,
+            polish: Some(1.0),
             octaves: 6.0,
             ..MarbleStatic::default()
         }
@@ -116,11 +119,17 @@ impl MarbleStatic {
 
 impl StaticPhase for MarbleStatic {
     fn name(&self) -> &str {
-        "marble_static"
+        match self.polish {
+            Some(_) => "marble_static",
+            None => "marble_colour_static",
+        }
     }
 
     fn channels(&self) -> &[&'static str] {
-        &["Cs.r", "Cs.g", "Cs.b", "spec"]
+        match self.polish {
+            Some(_) => &["Cs.r", "Cs.g", "Cs.b", "spec"],
+            None => &["Cs.r", "Cs.g", "Cs.b"],
+        }
     }
 
     #[inline]
@@ -133,13 +142,17 @@ impl StaticPhase for MarbleStatic {
         let wx = fw * (self.vein_scale + self.distortion);
         let index = (0.5 - 0.5 * (TAU * phase).cos() * sincbox(wx)).clamp(0.0, 1.0);
         let cs = spline_vec3(index, &self.knots).unwrap_or(Vec3::splat(0.5));
-        if let Some(o) = out.get_mut(..4) {
-            o.copy_from_slice(&[cs.x, cs.y, cs.z, self.polish]);
+        if let Some(o) = out.get_mut(..3) {
+            o.copy_from_slice(&cs.to_array());
+        }
+        if let (Some(polish), Some(o)) = (self.polish, out.get_mut(3)) {
+            *o = polish;
         }
     }
 
-    /// Every field, by its name in `marble_static.sl` (`crates/sl/shaders/marble.h`): the knots
-    /// as `knot0`… with their count `nknots`. The SL shader takes 4 to 8 knots; with any other
+    /// Every field, by its name in `marble_static.sl` / `marble_colour_static.sl`
+    /// (`crates/sl/shaders/marble.h`; `polish` only when there is one): the knots as `knot0`…
+    /// with their count `nknots`. The SL shader takes 4 to 8 knots; with any other
     /// count the list also names `knots`, which the SL shader lacks, so swapping it in fails
     /// with an unknown-parameter error rather than rendering other colours.
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
@@ -150,9 +163,9 @@ impl StaticPhase for MarbleStatic {
             ("vein_scale", f(self.vein_scale)),
             ("distortion", f(self.distortion)),
             ("nknots", f(self.knots.len() as f32)),
-            ("polish", f(self.polish)),
             ("octaves", f(self.octaves)),
         ];
+        params.extend(self.polish.map(|p| ("polish", f(p))));
         params.extend(
             SL_KNOTS
                 .iter()

@@ -12,9 +12,10 @@
 //! kind ([`use_sl_lights`]). Direct mode runs the same pair at every sample — what direct shading
 //! means for a factored shader; that the unfactored originals (`rings.sl`, `oakplank.sl`,
 //! `marble.sl`, `tiles.sl`, `bowling_ball.sl`, `bowling_pin.sl`) equal their pairs is tested
-//! (`crates/sl/tests/interp.rs`, `crates/render/tests/sl_pin.rs`). The `plastic` dynamic phase's
-//! twin is the RISpec standard `plastic` itself (`plastic_dynamic.sl` and `plastic.sl` share
-//! `plastic.h`). SL static phases read textures from the scene's `texture_path` through one
+//! (`crates/sl/tests/interp.rs`, `crates/render/tests/sl_pin.rs`). The `plastic`, `matte`,
+//! `metal` and `constant` dynamic phases' twins are the RISpec standard shaders themselves
+//! reading Cs from the shadermap (`plastic_dynamic.sl` and `plastic.sl` share `plastic.h`,
+//! likewise `matte.h`, `metal.h`, `constant.h`). SL static phases read textures from the scene's `texture_path` through one
 //! shared [`SlTextures`].
 //!
 //! Decision: twins are matched **per phase**, by the native phase's own name, in two tables
@@ -48,6 +49,8 @@ pub const SL_STATIC_TWINS: &[(&str, &str)] = &[
     ("tiles_static", "tiles_static"),
     ("bowling_pin_static", "bowling_pin_static"),
     ("constant", "constant_static"),
+    ("marble_colour_static", "marble_colour_static"),
+    ("checker", "checker_static"),
 ];
 
 /// Native dynamic phase name → the SL `surface` shader twin of it.
@@ -56,6 +59,9 @@ pub const SL_DYNAMIC_TWINS: &[(&str, &str)] = &[
     ("bowling_ball_dynamic", "bowling_ball_dynamic"),
     ("glossy", "glossy_dynamic"),
     ("plastic", "plastic_dynamic"),
+    ("matte", "matte_dynamic"),
+    ("metal", "metal_dynamic"),
+    ("constant", "constant_dynamic"),
 ];
 
 /// Directories searched for `NAME.sl`, in order.

@@ -1,0 +1,16 @@
+/* marble_colour_static: the static phase of marble without a polish (the hallway's plaster
+ * ceiling, the bowling backdrop), the SL twin of the native `MarbleStatic` with `polish: None`
+ * (crates/render/src/shading/native/marble.rs). Channel layout: 0-2 Cs (the stone colour from
+ * the vein spline) only; the dynamic phase is matte_dynamic.sl. The computation is marble.h's,
+ * shared with marble_static.sl and marble.sl (its polish parameter, and the spec output, are
+ * unused here). */
+#include "marble.h"
+
+shadermap_shader
+marble_colour_static(string shadermap_name; MARBLE_PARAMETERS)
+{
+    color Ct;
+    float spec;
+    marble_stone(transform("shader", P), MARBLE_FILTERWIDTH, MARBLE_ARGUMENTS, Ct, spec);
+    shadermap_store(shadermap_name, 0, Ct);
+}
