@@ -8,7 +8,6 @@ surface
 marble(MARBLE_PARAMETERS GLOSSY_PARAMETERS)
 {
     color Ct;
-    float spec;
-    marble_stone(transform("shader", P), MARBLE_FILTERWIDTH, MARBLE_ARGUMENTS, Ct, spec);
-    Ci = glossy_lighting(Ct, spec, GLOSSY_ARGUMENTS);
+    marble_stone(transform("shader", P), MARBLE_FILTERWIDTH, MARBLE_ARGUMENTS, Ct);
+    Ci = glossy_lighting(Ct, polish, GLOSSY_ARGUMENTS);
 }

@@ -9,8 +9,7 @@ shadermap_shader
 marble_static(string shadermap_name; MARBLE_PARAMETERS)
 {
     color Ct;
-    float spec;
-    marble_stone(transform("shader", P), MARBLE_FILTERWIDTH, MARBLE_ARGUMENTS, Ct, spec);
+    marble_stone(transform("shader", P), MARBLE_FILTERWIDTH, MARBLE_ARGUMENTS, Ct);
     shadermap_store(shadermap_name, 0, Ct);
-    shadermap_store(shadermap_name, 3, spec);
+    shadermap_store(shadermap_name, 3, polish);
 }
