@@ -1,10 +1,9 @@
-//! The SL twins of the animations' static phases agree with the native phases tile by tile:
-//! for each static shader (and instance) of the `bowling`, `spinning`, `walking` and
-//! `filtertest` scenes, a
-//! 16×16 tile of its shadermap at level 0 and at level 5 (where frequency clamping, the fade of
-//! per-plank and per-tile variation and the filtered grooves and grout act), native
-//! `eval_batch` against its SL twin (`SL_STATIC_TWINS`, compiled from the shader path) with the
-//! native `sl_parameters`.
+//! The SL twins of the scenes' static phases agree with the native phases tile by tile: for
+//! each static shader (and instance) of the `bowling`, `spinning`, `walking` and `filtertest`
+//! scenes, a 16×16 tile of its shadermap at level 0 and at level 5 (where frequency clamping,
+//! the fade of per-plank and per-tile variation, the filtered grooves and grout and the box
+//! filter of the checker act), native `eval_batch` against its SL twin (`SL_STATIC_TWINS`,
+//! compiled from the shader path) with the native `sl_parameters`.
 //!
 //! Tolerance: the twins call the same stdlib built-ins with the same f32 operations in the same
 //! order, so they are bit-identical (measured max |Δ| = 0 on every tile); the assertion leaves
