@@ -124,22 +124,26 @@ impl FelinePlan {
         plan.step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
         // 7. Gaussian weights on distance over M: w(t) = q^(t²) with q = exp(−α·(spacing/M)²),
         // by the recurrence w(t+1) = w(t)·r(t), r(t+1) = r(t)·q², so three exps serve n probes.
+        // The recurrence runs over the first half only and the second half mirrors it, so the
+        // weights are exactly symmetric (the recurrence's rounding grows along the run).
         let c = spacing / major;
         let half = 0.5 * (n - 1) as f32;
         let (t0, q2) = (-half, (-2.0 * params.alpha * c * c).exp());
         let mut w = (-params.alpha * (t0 * c) * (t0 * c)).exp();
         let mut r = (-params.alpha * c * c * (2.0 * t0 + 1.0)).exp();
-        let mut sum = 0.0;
-        for weight in &mut plan.weights[..n as usize] {
+        let weights = &mut plan.weights[..n as usize];
+        let first = weights.len().div_ceil(2);
+        for weight in &mut weights[..first] {
             *weight = w;
-            sum += w;
             w *= r;
             r *= q2;
         }
-        let inv = 1.0 / sum;
-        plan.weights[..n as usize]
-            .iter_mut()
-            .for_each(|w| *w *= inv);
+        let len = weights.len();
+        for k in first..len {
+            weights[k] = weights[len - 1 - k];
+        }
+        let inv = 1.0 / weights.iter().sum::<f32>();
+        weights.iter_mut().for_each(|w| *w *= inv);
         plan
     }
 
@@ -168,6 +172,17 @@ mod tests {
         prop::array::uniform4(-0.05f32..0.05)
     }
 
+    #[test]
+    fn long_runs_of_nearly_flat_weights_stay_symmetric() {
+        // Found by the property below: the recurrence alone drifted by more than 1e-6 over 41
+        // probes of an almost flat Gaussian.
+        let fp = Footprint::new(0.3, 0.6, 0.032_187_93, 0.000_162_939_67, 0.006_133_896, 0.0);
+        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(41, 0.006_685_171).unwrap());
+        let w = &plan.weights[..plan.probes as usize];
+        assert!(w.len() > 16, "{}", w.len());
+        assert!(w.iter().zip(w.iter().rev()).all(|(a, b)| a == b));
+    }
+
     proptest! {
         #[test]
         fn weights_non_negative_normalized_symmetric(j in jacobian(), probes in 1u32..=64, alpha in 0.0f32..8.0) {
@@ -179,7 +194,7 @@ mod tests {
             prop_assert!(w.iter().all(|&w| w >= 0.0 && w.is_finite()));
             prop_assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
             for k in 0..n {
-                prop_assert!((w[k] - w[n - 1 - k]).abs() < 1e-6);
+                prop_assert_eq!(w[k], w[n - 1 - k]);
             }
             // Probes are symmetric about the centre.
             let (a, b) = (plan.position(0), plan.position(plan.probes - 1));
