@@ -154,7 +154,7 @@ fn inputs() -> Vec<StaticInputs> {
 }
 
 fn static_phases() -> Vec<Arc<dyn StaticPhase>> {
-    let textures = Arc::new(PinTextures::load(&PinTextures::default_dir()).unwrap());
+    let textures = Arc::new(PinTextures::load(&render::texture::texture_dir()).unwrap());
     vec![
         Arc::new(OakplankStatic::default()),
         Arc::new(OakplankStatic::panelling()),
@@ -262,7 +262,7 @@ fn complexity_knobs_scale_the_static_phase() {
 
 #[test]
 fn pin_textures_load_and_the_label_shows_on_the_front() {
-    let textures = Arc::new(PinTextures::load(&PinTextures::default_dir()).unwrap());
+    let textures = Arc::new(PinTextures::load(&render::texture::texture_dir()).unwrap());
     let pin = BowlingPinStatic::new(textures);
     let h = pin.height;
     let at = |phi: f32, frac: f32| {

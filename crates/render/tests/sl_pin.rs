@@ -17,20 +17,17 @@ use render::renderer::Mode;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{BowlingPinStatic, PinTextures};
-use render::shading::sl::texture::TextureReader;
 use render::shading::sl::{use_sl_shaders, ShaderPath, SlDynamicPhase, SlStaticPhase, SlTextures};
 use render::shading::{DynamicInputs, StaticInputs, StaticPhase};
 use render::surface::revolution::SurfaceOfRevolution;
 use render::surface::Surface;
-use sl::glam::Mat4;
-use sl::interp::{
-    BatchInterpreter, HostError, ShadingBatch, ShadingHost, StandardHost, TextureLookup, Value,
-};
-use sl::stdlib::LightSample;
+use sl::interp::{BatchInterpreter, ShadingBatch, StandardHost, Value};
 use std::sync::{Arc, OnceLock};
 
 mod common;
+mod sl_host;
 use common::{assert_agree, render};
+use sl_host::{standard_lights, TextureHost};
 
 /// Late frames: the camera is near the pins (before they fall, and as they fall).
 const FRAMES: [u32; 2] = [70, 88];
@@ -55,13 +52,13 @@ fn sl_scene() -> Scene {
 
 fn native_pin() -> BowlingPinStatic {
     BowlingPinStatic::new(Arc::new(
-        PinTextures::load(&PinTextures::default_dir()).unwrap(),
+        PinTextures::load(&render::texture::texture_dir()).unwrap(),
     ))
 }
 
 fn sl_pin() -> SlStaticPhase {
     let path = ShaderPath::default();
-    let textures = Arc::new(SlTextures::new(vec![PinTextures::default_dir()]));
+    let textures = Arc::new(SlTextures::new(vec![render::texture::texture_dir()]));
     let native = native_pin();
     SlStaticPhase::new(
         path.compile("bowling_pin_static").unwrap(),
@@ -189,7 +186,9 @@ fn sl_pin_with(xs: &[StaticInputs], params: &[(&str, Value)]) -> Vec<f32> {
         params,
     )
     .unwrap()
-    .with_textures(Arc::new(SlTextures::new(vec![PinTextures::default_dir()])));
+    .with_textures(Arc::new(SlTextures::new(vec![
+        render::texture::texture_dir(),
+    ])));
     let mut out = vec![0.0; 3 * xs.len()];
     phase.run(xs, &mut out).unwrap();
     out
@@ -210,56 +209,6 @@ fn the_label_and_the_scratches_both_show() {
     );
     println!("label changes the tile by {dl}, scratches by {ds}");
     assert!(dl > 0.05 && ds > 0.01, "label {dl}, scratches {ds}");
-}
-
-/// A test host: the standard host's lights, spaces and in-memory shadermap, and the pin's
-/// textures through the renderer's `texture()`.
-struct PinHost<'a> {
-    inner: StandardHost,
-    textures: TextureReader<'a>,
-}
-
-impl ShadingHost for PinHost<'_> {
-    fn light_samples(
-        &mut self,
-        lane: usize,
-        p: Vec3,
-        cat: Option<&str>,
-        out: &mut Vec<LightSample>,
-    ) {
-        self.inner.light_samples(lane, p, cat, out);
-    }
-    fn shadermap(
-        &mut self,
-        lane: usize,
-        name: &str,
-        ch: u32,
-        out: &mut [f32],
-    ) -> Result<(), HostError> {
-        self.inner.shadermap(lane, name, ch, out)
-    }
-    fn shadermap_store(
-        &mut self,
-        lane: usize,
-        name: &str,
-        ch: u32,
-        v: &[f32],
-    ) -> Result<(), HostError> {
-        self.inner.shadermap_store(lane, name, ch, v)
-    }
-    fn texture(
-        &mut self,
-        _: usize,
-        l: &TextureLookup<'_>,
-        out: &mut [f32],
-    ) -> Result<(), HostError> {
-        self.textures
-            .lookup(l, out)
-            .map_err(|e| HostError(e.to_string()))
-    }
-    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
-        self.inner.space_transform(from, to)
-    }
 }
 
 /// The label tile as an interpreter grid, seen from a camera in front of the pin.
@@ -284,9 +233,9 @@ fn unfactored_bowling_pin_equals_the_factored_pair() {
     let original = path.compile("bowling_pin").unwrap();
     let stat = path.compile("bowling_pin_static").unwrap();
     let dynamic = path.compile("plastic_dynamic").unwrap();
-    let textures = SlTextures::new(vec![PinTextures::default_dir()]);
+    let textures = SlTextures::new(vec![render::texture::texture_dir()]);
     let lights = standard_lights(&scenes::bowling::scene());
-    let mut host = PinHost {
+    let mut host = TextureHost {
         inner: StandardHost::identity_spaces(lights),
         textures: textures.reader(),
     };
@@ -354,16 +303,4 @@ fn interpreter_flop_counts_of_the_bowling_pin() {
     // the label branch over the tile. Update these when the cost model changes.
     assert_eq!(static_flops, 214.0);
     assert_eq!(dynamic_flops, 262.0);
-}
-
-/// The scene's lights (all native standard lights in the built-in scenes).
-fn standard_lights(scene: &render::scene::Scene) -> Vec<sl::stdlib::StandardLight> {
-    scene
-        .lights
-        .iter()
-        .map(|l| match l {
-            render::light::Light::Standard(s) => *s,
-            other => panic!("not a standard light: {}", other.name()),
-        })
-        .collect()
 }

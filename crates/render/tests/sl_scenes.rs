@@ -79,8 +79,9 @@ fn spinning_through_sl_twins_matches_native() {
 #[test]
 fn walking_through_sl_twins_matches_native() {
     // Floor (tiles + glossy), ceiling (marble_colour_static + matte), two wainscots, two side
-    // walls, the end wall (marble + glossy), both phases each.
-    check(render::scenes::walking::scene, 14, 20);
+    // walls, the end wall (marble + glossy), the painting (paintedplastic_static + plastic),
+    // both phases each.
+    check(render::scenes::walking::scene, 16, 20);
 }
 
 #[test]

@@ -3,7 +3,8 @@
 //! scenes, a 16×16 tile of its shadermap at level 0 and at level 5 (where frequency clamping,
 //! the fade of per-plank and per-tile variation, the filtered grooves and grout and the box
 //! filter of the checker act), native `eval_batch` against its SL twin (`SL_STATIC_TWINS`,
-//! compiled from the shader path) with the native `sl_parameters`.
+//! compiled from the shader path, reading textures from the scene's texture path — the
+//! hallway's painting) with the native `sl_parameters`.
 //!
 //! Tolerance: the twins call the same stdlib built-ins with the same f32 operations in the same
 //! order, so they are bit-identical (measured max |Δ| = 0 on every tile); the assertion leaves
@@ -13,8 +14,11 @@ use glam::Vec3;
 use render::scene::Scene;
 use render::scenes;
 use render::shading::native::{MarbleStatic, OakplankStatic};
-use render::shading::sl::{static_phase_flops, ShaderPath, SlStaticPhase, SL_STATIC_TWINS};
+use render::shading::sl::{
+    static_phase_flops, ShaderPath, SlStaticPhase, SlTextures, SL_STATIC_TWINS,
+};
 use render::shading::StaticPhase;
+use std::sync::Arc;
 
 /// Max |native − SL| over one tile of `object` of `scene` at `level`, tile origin (`i0`, `j0`)
 /// in level-0 texels (scaled down to the level).
@@ -33,7 +37,8 @@ fn tile_difference(scene: &Scene, object: &str, level: u32, (i0, j0): (u32, u32)
         ShaderPath::default().compile(twin).unwrap(),
         &native.sl_parameters(),
     )
-    .unwrap();
+    .unwrap()
+    .with_textures(Arc::new(SlTextures::new(scene.texture_path.clone())));
     let xs = obj.tile_inputs(level, (i0 >> level, j0 >> level), 16);
     let c = native.channels().len();
     assert_eq!(sl.channels().len(), c, "{object}: channel count");
@@ -111,6 +116,13 @@ fn tiles_static_matches_native_on_both_floors() {
     // Across grout lines: the hallway's 30 cm tiles, the teapot floor's 1-unit tiles.
     check(&scenes::walking::scene(), "floor", (700, 1000));
     check(&scenes::spinning::scene(), "floor", (4090, 4090));
+}
+
+#[test]
+fn paintedplastic_static_matches_native_on_the_painting() {
+    // Level 0 across the gilt frame and its dark lip into the sky; level 5, the right half of
+    // the canvas (sun, hills).
+    check(&scenes::walking::scene(), "painting", (500, 30));
 }
 
 #[test]

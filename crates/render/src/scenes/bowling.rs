@@ -385,6 +385,6 @@ pub fn scene() -> Scene {
         frames: 96,
         fps: 24.0,
         background: Vec3::new(0.02, 0.02, 0.03),
-        texture_path: vec![PinTextures::default_dir()],
+        texture_path: vec![crate::texture::texture_dir()],
     }
 }

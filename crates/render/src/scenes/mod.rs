@@ -27,7 +27,7 @@ pub const SCENES: &[BuiltinScene] = &[
     },
     BuiltinScene { name: "bowling", description: "camera down an oak-plank lane; a swirled ball rolls into ten textured pins and knocks them over (96 frames)", build: bowling::scene },
     BuiltinScene { name: "spinning", description: "the Utah teapot (32 patches, blue-and-white marble) turning on a tiled floor (72 frames)", build: spinning::scene },
-    BuiltinScene { name: "walking", description: "first-person walk down a hallway: tiled floor, oak wainscot, marble walls, plaster ceiling (96 frames)", build: walking::scene },
+    BuiltinScene { name: "walking", description: "first-person walk down a hallway: tiled floor, oak wainscot, marble walls, plaster ceiling, a painting (96 frames)", build: walking::scene },
 ];
 
 /// The built-in scene called `name`.

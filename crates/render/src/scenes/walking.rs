@@ -7,7 +7,12 @@
 //! - `ceiling`: plaster ([`MarbleStatic::plaster`]) under RISpec `matte` ([`MatteDynamic`]);
 //! - `wainscot`: oak panelling, vertical boards, 0–1 m on both walls
 //!   ([`OakplankStatic::panelling`]; shader space turns the wall's z onto the planks' x);
-//! - `walls`: white marble, 1–2.8 m on both walls and the end wall ([`MarbleStatic`]).
+//! - `walls`: white marble, 1–2.8 m on both walls and the end wall ([`MarbleStatic`]);
+//! - `painting`: a framed landscape (`data/textures/painting.png`, 1 m × 0.5 m, centre at eye
+//!   height 1.7 m, y = 7 m) hung 1 cm in front of the left wall, under RISpec `paintedplastic`
+//!   factored as [`PaintedStatic`] (the texture lookup) + [`PlasticDynamic`]; (s, t) = (u, v)
+//!   runs along +y and down, so the image reads upright from the hallway. The scene's texture
+//!   path is the committed texture directory, so SL `texture()` finds the file too.
 //!
 //! The camera walks at 1.25 m/s from y = 0 with a small head bob and sway:
 //! `eye = (0.03·sin(π·f·t), 1.25·t, 1.65 + 0.02·sin(2π·f·t))`, f = 1.8 steps/s. Seven point
@@ -17,17 +22,21 @@
 //! vertical fov: 1.3 mrad per pixel, ≈ 0.78 mm per sample on a wall 1.2 m away or on the ceiling
 //! 1.15 m above the eye): floor 4096 × 32768 (0.59 × 0.64 mm), ceiling 32768 × 4096
 //! (0.64 × 0.59 mm), wainscot 32768 × 2048 (0.64 × 0.49 mm), upper walls 32768 × 4096
-//! (0.64 × 0.44 mm), end wall 4096 × 4096.
+//! (0.64 × 0.44 mm), end wall 4096 × 4096; the painting 1024 × 512 (0.98 mm texels: the
+//! nearest view, ≈ 2.3 m away at the end of the walk, has ≈ 1.5 mm samples; the image itself
+//! has 2 mm pixels).
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
 use crate::light::Light;
 use crate::scene::{Object, Scene, ShaderBinding, ShadermapSettings};
 use crate::shading::native::{
-    GlossyDynamic, MarbleStatic, MatteDynamic, OakplankStatic, TilesStatic,
+    GlossyDynamic, MarbleStatic, MatteDynamic, OakplankStatic, PaintedStatic, PlasticDynamic,
+    TilesStatic,
 };
 use crate::shading::FactoredShader;
 use crate::surface::{BilinearPatch, TessQuality};
+use crate::texture::texture_dir;
 use crate::transform::Transform;
 use glam::{Quat, Vec3};
 use shadermap::Wrap;
@@ -49,6 +58,12 @@ const LEN: f32 = 21.0;
 const SPEED: f32 = 1.25;
 /// Step frequency (1/s).
 const STEPS: f32 = 1.8;
+/// The painting's file in the texture directory.
+pub const PAINTING_FILE: &str = "painting.png";
+/// The painting's width and height (m).
+const CANVAS: (f32, f32) = (1.0, 0.5);
+/// The painting's centre: along the hallway (y) and height (z).
+const CANVAS_CENTRE: (f32, f32) = (7.0, 1.7);
 
 fn map(width: u32, height: u32) -> ShadermapSettings {
     ShadermapSettings {
@@ -175,6 +190,28 @@ pub fn scene() -> Scene {
         Transform::IDENTITY,
         map(4096, 4096),
     ));
+    let painted = FactoredShader {
+        static_phase: Arc::new(PaintedStatic::load_or_plain(&texture_dir(), PAINTING_FILE)),
+        dynamic_phase: Arc::new(PlasticDynamic {
+            ks: 0.3,
+            ..PlasticDynamic::default()
+        }),
+    };
+    let (cw, ch) = CANVAS;
+    let (cy, cz) = CANVAS_CENTRE;
+    objects.push(patch(
+        "painting",
+        "painting",
+        // Top-left corner as seen from the hallway; u along +y, v down.
+        (
+            Vec3::new(-HALF_W + 0.01, cy - 0.5 * cw, cz + 0.5 * ch),
+            Vec3::new(0.0, cw, 0.0),
+            Vec3::new(0.0, 0.0, -ch),
+        ),
+        &painted,
+        Transform::IDENTITY,
+        map(1024, 512),
+    ));
     let camera = Camera::new(
         CameraPose::LookAt {
             eye: Animated::from_fn(eye),
@@ -205,6 +242,6 @@ pub fn scene() -> Scene {
         frames: 96,
         fps: 24.0,
         background: Vec3::new(0.02, 0.02, 0.02),
-        texture_path: Vec::new(),
+        texture_path: vec![texture_dir()],
     }
 }

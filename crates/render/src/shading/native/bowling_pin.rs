@@ -24,13 +24,13 @@
 
 use super::super::{StaticInputs, StaticPhase};
 use crate::image::Image;
-use crate::texture::{register_texture, TextureError};
+use crate::texture::{register_texture, texture_dir, TextureError};
 use glam::Vec3;
 use shadermap::{CacheConfig, Filter, Footprint, MapId, Sampler, TileCache, Wrap};
 use sl::interp::Value;
 use sl::stdlib::{filterstep, mix_vec3};
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 /// File name of the label texture in the texture directory.
@@ -53,11 +53,6 @@ impl std::fmt::Debug for PinTextures {
 }
 
 impl PinTextures {
-    /// The directory the committed textures live in (`crates/render/data/textures`).
-    pub fn default_dir() -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("data/textures")
-    }
-
     /// Textures from images: the label (RGB, clamped) and the scratches (grey, periodic).
     pub fn from_images(label: &Image, scratches: &Image) -> Result<Self, TextureError> {
         let mut cache = TileCache::new(CacheConfig::default());
@@ -106,7 +101,7 @@ impl PinTextures {
 
     /// The committed textures, or [`PinTextures::blank`] if they cannot be read.
     pub fn load_default_or_blank() -> Self {
-        Self::load(&Self::default_dir()).unwrap_or_else(|_| Self::blank())
+        Self::load(&texture_dir()).unwrap_or_else(|_| Self::blank())
     }
 
     /// The texture cache (statistics).

@@ -51,6 +51,7 @@ pub const SL_STATIC_TWINS: &[(&str, &str)] = &[
     ("constant", "constant_static"),
     ("marble_colour_static", "marble_colour_static"),
     ("checker", "checker_static"),
+    ("paintedplastic_static", "paintedplastic_static"),
 ];
 
 /// Native dynamic phase name → the SL `surface` shader twin of it.

@@ -9,21 +9,22 @@
 //!   links resolved, still lies inside `dir`; none is [`TextureLookupError::NotFound`]. Nothing
 //!   outside the search path is ever opened.
 //! - **Registration.** Each (resolved file, wrap modes) is read once (`read_png`, linear RGB,
-//!   power-of-two sides) into a [`TextureMap`](crate::texture::TextureMap) with three channels
-//!   in a tile cache of its own, kept in one of the set's [`MAX_TEXTURES`] write-once slots for
+//!   power-of-two sides) into an [`ImageTexture`] with three channels (a
+//!   [`TextureMap`](crate::texture::TextureMap) in a tile cache of its own, the native
+//!   `paintedplastic_static`'s kind of texture), kept in one of the set's [`MAX_TEXTURES`] write-once slots for
 //!   the life of the [`SlTextures`]; loading happens under the set's lock, so concurrent first
 //!   lookups load a file once.
 //! - **Lookup.** The [`TextureLookup`]'s region is the footprint:
 //!   `Footprint::new(s, t, along_u, along_v)` (centre and the two axes), filtered with
-//!   [`Filter::default`] (FELINE). A float lookup reads channel `c`, a colour `c..c+3`; more
+//!   [`Filter::default`](shadermap::Filter::default) (FELINE, [`ImageTexture::lookup`]). A float lookup reads channel `c`, a colour `c..c+3`; more
 //!   than the three channels is [`TextureLookupError::Channels`].
 //!
 //! A [`TextureReader`] is one interpreter run's view: it keeps a [`Sampler`] per texture it
 //! opened (by name and wrap modes), so a tile's lookups resolve and lock once per texture and
 //! then read through the sampler's micro-cache like the native pin's.
 
-use crate::texture::{register_texture, TextureError};
-use shadermap::{CacheConfig, Filter, Footprint, MapId, Sampler, TileCache, Wrap};
+use crate::texture::{ImageTexture, TextureError};
+use shadermap::{Footprint, Sampler, Wrap};
 use sl::interp::{TextureLookup, TextureWrap};
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
@@ -96,19 +97,12 @@ pub enum TextureLookupError {
 /// A texture's identity: the resolved file and the wrap modes of s and t.
 type TextureKey = (PathBuf, [Wrap; 2]);
 
-/// One registered texture.
-struct LoadedTexture {
-    cache: TileCache,
-    map: MapId,
-}
-
 /// The textures SL shaders of one scene read: the search path and every texture loaded so far
 /// (slot `k` is written once, under `index`'s lock, before `index` names it).
 pub struct SlTextures {
     dirs: Vec<PathBuf>,
     index: Mutex<HashMap<TextureKey, usize>>,
-    slots: Vec<OnceLock<LoadedTexture>>,
-    filter: Filter,
+    slots: Vec<OnceLock<ImageTexture>>,
 }
 
 impl std::fmt::Debug for SlTextures {
@@ -124,7 +118,6 @@ impl SlTextures {
             dirs,
             index: Mutex::default(),
             slots: (0..MAX_TEXTURES).map(|_| OnceLock::new()).collect(),
-            filter: Filter::default(),
         }
     }
 
@@ -174,7 +167,7 @@ impl SlTextures {
     }
 
     /// The texture `name` with `wrap`, loaded on first use.
-    fn open(&self, name: &str, wrap: [Wrap; 2]) -> Result<&LoadedTexture, TextureLookupError> {
+    fn open(&self, name: &str, wrap: [Wrap; 2]) -> Result<&ImageTexture, TextureLookupError> {
         let key = (self.resolve(name)?, wrap);
         let mut index = self
             .index
@@ -187,16 +180,15 @@ impl SlTextures {
             .slots
             .get(index.len())
             .ok_or_else(|| TextureLookupError::TooMany { name: name.into() })?;
-        let load_err = |source| TextureLookupError::Load {
-            name: name.into(),
-            path: key.0.clone(),
-            source,
-        };
-        let image = crate::image_io::read_png(&key.0).map_err(|e| load_err(e.into()))?;
-        let mut cache = TileCache::new(CacheConfig::default());
-        let map = register_texture(&mut cache, name, &image, CHANNELS, (wrap[0], wrap[1]))
-            .map_err(load_err)?;
-        let t = slot.get_or_init(|| LoadedTexture { cache, map });
+        let t =
+            ImageTexture::load(name, &key.0, CHANNELS, (wrap[0], wrap[1])).map_err(|source| {
+                TextureLookupError::Load {
+                    name: name.into(),
+                    path: key.0.clone(),
+                    source,
+                }
+            })?;
+        let t = slot.get_or_init(|| t);
         let k = index.len();
         index.insert(key, k);
         Ok(t)
@@ -213,7 +205,7 @@ pub struct TextureReader<'a> {
 struct OpenTexture<'a> {
     name: String,
     wrap: [Wrap; 2],
-    map: MapId,
+    texture: &'a ImageTexture,
     sampler: Sampler<'a>,
 }
 
@@ -248,8 +240,8 @@ impl TextureReader<'_> {
                 self.open.push(OpenTexture {
                     name: name.into(),
                     wrap,
-                    map: t.map,
-                    sampler: t.cache.sampler(),
+                    texture: t,
+                    sampler: t.sampler(),
                 });
                 self.open.len() - 1
             }
@@ -265,8 +257,7 @@ impl TextureReader<'_> {
             lookup.along_v[1],
         );
         let mut texel = [0.0f32; CHANNELS];
-        tex.sampler
-            .lookup(tex.map, &self.set.filter, &fp, &mut texel);
+        tex.texture.lookup(&mut tex.sampler, &fp, &mut texel);
         if let Some(source) = tex.sampler.take_error() {
             return Err(TextureLookupError::Sample {
                 name: name.into(),
