@@ -12,8 +12,8 @@
 //! [`register_texture`] adds a texture to a caller-owned [`TileCache`] (kept apart from the
 //! renderer's shadermap cache, so a static phase that reads textures sees no camera or light);
 //! an [`ImageTexture`] is one image registered so in a cache of its own and read with FELINE
-//! ([`Filter::default`]) — what the native `paintedplastic_static` holds and what SL
-//! `texture()` loads each file into, so both read a file through the same path. The committed
+//! ([`Filter::default`]) — what the native pin's textures and `paintedplastic_static` hold and
+//! what SL `texture()` loads each file into, so both read a file through the same path. The committed
 //! texture files live in [`texture_dir`].
 //!
 //! Invariants: no allocation while producing; bad sizes are typed errors, never panics.

@@ -16,17 +16,18 @@
 //! Both textures are read with the *same* pyramid, tile cache and FELINE filter as shadermaps
 //! (crate [`texture`](crate::texture)). The footprint of a texel is its (du, dv) box carried into
 //! texture space by the chain rule (`ds/du = ∇s·∂P/∂u` etc.), so every shadermap level reads the
-//! texture at the matching mip level. The texture cache lives in an [`Arc`] owned by the shader
-//! (no camera or light reachable); a [`Sampler`] is made per [`StaticPhase::eval_batch`] call.
+//! texture at the matching mip level. Each texture is an [`ImageTexture`] (its own tile cache),
+//! held in an [`Arc`] owned by the shader (no camera or light reachable); a [`Sampler`] of each
+//! is made per [`StaticPhase::eval_batch`] call.
 //!
 //! The SL twin is `crates/sl/shaders/bowling_pin_static.sl` (its computation in
 //! `bowling_pin.h`), reading the same files through `texture()` with this footprint.
 
 use super::super::{StaticInputs, StaticPhase};
 use crate::image::Image;
-use crate::texture::{register_texture, texture_dir, TextureError};
+use crate::texture::{texture_dir, ImageTexture, TextureError};
 use glam::Vec3;
-use shadermap::{CacheConfig, Filter, Footprint, MapId, Sampler, TileCache, Wrap};
+use shadermap::{Footprint, Sampler, Wrap};
 use sl::interp::Value;
 use sl::stdlib::{filterstep, mix_vec3};
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
@@ -38,42 +39,25 @@ pub const LABEL_FILE: &str = "pin_label.png";
 /// File name of the scratches texture in the texture directory.
 pub const SCRATCHES_FILE: &str = "pin_scratches.png";
 
-/// The pin's two textures in their own tile cache.
+/// The pin's two textures.
+#[derive(Debug)]
 pub struct PinTextures {
-    cache: TileCache,
     /// (label, scratches); `None` only if even the blank textures failed to register.
-    maps: Option<(MapId, MapId)>,
-    filter: Filter,
-}
-
-impl std::fmt::Debug for PinTextures {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "PinTextures({} maps)", self.cache.map_count())
-    }
+    maps: Option<(ImageTexture, ImageTexture)>,
 }
 
 impl PinTextures {
     /// Textures from images: the label (RGB, clamped) and the scratches (grey, periodic).
     pub fn from_images(label: &Image, scratches: &Image) -> Result<Self, TextureError> {
-        let mut cache = TileCache::new(CacheConfig::default());
-        let label = register_texture(
-            &mut cache,
-            "pin_label",
-            label,
-            3,
-            (Wrap::Clamp, Wrap::Clamp),
-        )?;
-        let scratches = register_texture(
-            &mut cache,
+        let label = ImageTexture::new("pin_label", label, 3, (Wrap::Clamp, Wrap::Clamp))?;
+        let scratches = ImageTexture::new(
             "pin_scratches",
             scratches,
             1,
             (Wrap::Periodic, Wrap::Periodic),
         )?;
         Ok(PinTextures {
-            cache,
             maps: Some((label, scratches)),
-            filter: Filter::default(),
         })
     }
 
@@ -88,15 +72,8 @@ impl PinTextures {
     pub fn blank() -> Self {
         let white = Image::filled(1, 1, Vec3::ONE);
         let black = Image::filled(1, 1, Vec3::ZERO);
-        match Self::from_images(&white, &black) {
-            Ok(t) => t,
-            // 1×1 images and fixed names cannot fail; fall back to no textures at all.
-            Err(_) => PinTextures {
-                cache: TileCache::new(CacheConfig::default()),
-                maps: None,
-                filter: Filter::default(),
-            },
-        }
+        // 1×1 images and fixed names cannot fail; fall back to no textures at all.
+        Self::from_images(&white, &black).unwrap_or(PinTextures { maps: None })
     }
 
     /// The committed textures, or [`PinTextures::blank`] if they cannot be read.
@@ -104,9 +81,11 @@ impl PinTextures {
         Self::load(&texture_dir()).unwrap_or_else(|_| Self::blank())
     }
 
-    /// The texture cache (statistics).
-    pub fn cache(&self) -> &TileCache {
-        &self.cache
+    /// A sampler of each texture (label, scratches), for one batch.
+    fn samplers(&self) -> Option<[Sampler<'_>; 2]> {
+        self.maps
+            .as_ref()
+            .map(|(label, scratches)| [label.sampler(), scratches.sampler()])
     }
 }
 
@@ -152,8 +131,13 @@ impl BowlingPinStatic {
         }
     }
 
-    /// One point, reading textures through `sampler` (a sampler of `self.textures.cache`).
-    fn eval_with(&self, sampler: &mut Sampler<'_>, x: &StaticInputs, out: &mut [f32]) {
+    /// One point, reading the textures through `samplers` (`self.textures`' samplers).
+    fn eval_with(
+        &self,
+        samplers: Option<&mut [Sampler<'_>; 2]>,
+        x: &StaticInputs,
+        out: &mut [f32],
+    ) {
         let p = x.p;
         let hgt = self.height.max(1e-6);
         let h = p.z / hgt;
@@ -189,8 +173,9 @@ impl BowlingPinStatic {
         );
         let inside = |c: f32, w: f32| filterstep(0.0, c, w) * (1.0 - filterstep(1.0, c, w));
         let mask = inside(s, fs) * inside(t, ft);
-        let tex = &self.textures;
-        let Some((label_map, scratch_map)) = tex.maps else {
+        let (Some((label_tex, scratch_tex)), Some([label_sampler, scratch_sampler])) =
+            (&self.textures.maps, samplers)
+        else {
             if let Some(o) = out.get_mut(..3) {
                 o.copy_from_slice(&cs.to_array());
             }
@@ -207,7 +192,7 @@ impl BowlingPinStatic {
                 -dt_dv * x.dv,
             );
             let mut label = [0.0f32; 3];
-            sampler.lookup(label_map, &tex.filter, &fp, &mut label);
+            label_tex.lookup(label_sampler, &fp, &mut label);
             cs *= mix_vec3(Vec3::ONE, Vec3::from_array(label), mask);
         }
 
@@ -221,7 +206,7 @@ impl BowlingPinStatic {
             2.0 * x.dpdv.z / hgt * x.dv,
         );
         let mut scratch = [0.0f32; 1];
-        sampler.lookup(scratch_map, &tex.filter, &fp, &mut scratch);
+        scratch_tex.lookup(scratch_sampler, &fp, &mut scratch);
         cs *= 1.0 - self.scratch_amount * scratch[0].clamp(0.0, 1.0);
 
         if let Some(o) = out.get_mut(..3) {
@@ -239,16 +224,15 @@ impl StaticPhase for BowlingPinStatic {
         &["Cs.r", "Cs.g", "Cs.b"]
     }
 
-    /// One point; makes its own sampler (prefer [`StaticPhase::eval_batch`]).
+    /// One point; makes its own samplers (prefer [`StaticPhase::eval_batch`]).
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
-        let mut sampler = self.textures.cache.sampler();
-        self.eval_with(&mut sampler, x, out);
+        self.eval_batch(std::slice::from_ref(x), out);
     }
 
     fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {
-        let mut sampler = self.textures.cache.sampler();
+        let mut samplers = self.textures.samplers();
         for (x, o) in xs.iter().zip(out.chunks_exact_mut(3)) {
-            self.eval_with(&mut sampler, x, o);
+            self.eval_with(samplers.as_mut(), x, o);
         }
     }
 
