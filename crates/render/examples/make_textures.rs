@@ -95,7 +95,8 @@ fn hill_line(x: f32, base: f32, amp: f32, freq: f32, phase: f32) -> f32 {
     base - amp * ((TAU * freq * x + phase).sin() + 0.5 * (TAU * 2.3 * freq * x + 2.0 * phase).sin())
 }
 
-/// The landscape inside the frame at (x, y) of the canvas (both in [0, 1), y down).
+/// The landscape inside the frame at (x, y) of the canvas (both in [0, 1), y down): two ranges
+/// of hills over the sky.
 fn landscape(x: f32, y: f32) -> Vec3 {
     let near = hill_line(x, 0.80, 0.06, 1.1, 0.4);
     let far = hill_line(x, 0.62, 0.07, 1.7, 2.1);
@@ -106,14 +107,20 @@ fn landscape(x: f32, y: f32) -> Vec3 {
     if y > far {
         return Vec3::new(0.33, 0.42, 0.52);
     }
-    // Sun: a disc with a soft halo, over the sky's gradient.
+    sky(x, y)
+}
+
+/// The sky at (x, y) of the landscape: graded from deep blue to a pale horizon, with a sun
+/// (a disc) and its soft halo.
+fn sky(x: f32, y: f32) -> Vec3 {
     let d = Vec2::new((x - 0.72) * 2.0, y - 0.28).length();
     if d < 0.08 {
         return Vec3::new(1.0, 0.85, 0.35);
     }
-    let sky = Vec3::new(0.10, 0.25, 0.65).lerp(Vec3::new(0.85, 0.80, 0.70), (y / 0.65).min(1.0));
+    let gradient =
+        Vec3::new(0.10, 0.25, 0.65).lerp(Vec3::new(0.85, 0.80, 0.70), (y / 0.65).min(1.0));
     let halo = (1.0 - (d - 0.08) / 0.25).clamp(0.0, 1.0);
-    sky.lerp(Vec3::new(1.0, 0.80, 0.45), 0.6 * halo * halo)
+    gradient.lerp(Vec3::new(1.0, 0.80, 0.45), 0.6 * halo * halo)
 }
 
 /// The painting: the landscape inside a gilt frame `border` wide (of the height) with a dark

@@ -67,7 +67,7 @@ fn scenes_are_registered_with_descriptions_and_groups() {
             }
             "spinning" => assert_eq!(count("teapot"), 32),
             _ => {
-                for g in ["floor", "ceiling", "wainscot", "walls"] {
+                for g in ["floor", "ceiling", "wainscot", "walls", "painting"] {
                     assert!(count(g) > 0, "{g}");
                 }
             }
