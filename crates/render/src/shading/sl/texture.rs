@@ -10,14 +10,15 @@
 //!   outside the search path is ever opened.
 //! - **Registration.** Each (resolved file, wrap modes) is read once (`read_png`, linear RGB,
 //!   power-of-two sides) into an [`ImageTexture`] with three channels (a
-//!   [`TextureMap`](crate::texture::TextureMap) in a tile cache of its own, the native
-//!   `paintedplastic_static`'s kind of texture), kept in one of the set's [`MAX_TEXTURES`] write-once slots for
-//!   the life of the [`SlTextures`]; loading happens under the set's lock, so concurrent first
-//!   lookups load a file once.
+//!   [`TextureMap`](crate::texture::TextureMap) in a tile cache of its own, the native pin's
+//!   and painting's kind of texture), kept in one of the set's [`MAX_TEXTURES`] write-once
+//!   slots for the life of the [`SlTextures`]; loading happens under the set's lock, so
+//!   concurrent first lookups load a file once.
 //! - **Lookup.** The [`TextureLookup`]'s region is the footprint:
 //!   `Footprint::new(s, t, along_u, along_v)` (centre and the two axes), filtered with
-//!   [`Filter::default`](shadermap::Filter::default) (FELINE, [`ImageTexture::lookup`]). A float lookup reads channel `c`, a colour `c..c+3`; more
-//!   than the three channels is [`TextureLookupError::Channels`].
+//!   [`Filter::default`](shadermap::Filter::default) (FELINE, [`ImageTexture::lookup`]). A
+//!   float lookup reads channel `c`, a colour `c..c+3`; more than the three channels is
+//!   [`TextureLookupError::Channels`].
 //!
 //! A [`TextureReader`] is one interpreter run's view: it keeps a [`Sampler`] per texture it
 //! opened (by name and wrap modes), so a tile's lookups resolve and lock once per texture and
