@@ -26,7 +26,7 @@ use crate::stdlib::LightSample;
 
 use super::builtins::{channel_index, eval_fresnel, eval_lane, kernel, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
-use super::lanes::{run_kernel, zip, Lanes, Reg, Src};
+use super::lanes::{run_kernel, zip, zip_in_place, Lanes, Reg, Src};
 use super::{array_element, RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// A shader's `output` parameters after a run: name and one value per lane.
@@ -752,7 +752,7 @@ impl Run<'_, '_> {
                 let a = self.eval(*a)?;
                 let b = self.eval(*b)?;
                 self.stats.flops += binary_flops(*op, operand_ty) * active;
-                binary(*op, &a, &b, n)
+                binary(*op, a, b, n)
             }
             Expr::Select(c, a, b) => {
                 let c = self.eval(*c)?;
@@ -1211,15 +1211,33 @@ impl ConeTest for Option<&(Reg, Reg)> {
     }
 }
 
-/// Lane-wise binary operation on registers (types verified).
-pub(crate) fn binary(op: BinaryOp, a: &Reg, b: &Reg, n: usize) -> Reg {
+/// Lane-wise binary operation on registers (types verified); arithmetic writes into a
+/// temporary operand's lanes in place ([`zip_in_place`]).
+pub(crate) fn binary(op: BinaryOp, a: Reg, b: Reg, n: usize) -> Reg {
+    use BinaryOp as O;
+    match (a, b) {
+        (Reg::F(x), Reg::F(y)) if op.is_arithmetic() => Reg::F(match op {
+            O::Add => zip_in_place(x, y, n, |a, b| a + b),
+            O::Sub => zip_in_place(x, y, n, |a, b| a - b),
+            O::Mul => zip_in_place(x, y, n, |a, b| a * b),
+            _ => zip_in_place(x, y, n, |a, b| a / b),
+        }),
+        (Reg::V(x), Reg::V(y)) if op.is_arithmetic() => Reg::V(match op {
+            O::Add => zip_in_place(x, y, n, |a, b| a + b),
+            O::Sub => zip_in_place(x, y, n, |a, b| a - b),
+            O::Mul => zip_in_place(x, y, n, |a, b| a * b),
+            _ => zip_in_place(x, y, n, |a, b| a / b),
+        }),
+        (a, b) => compare_or_combine(op, &a, &b, n),
+    }
+}
+
+/// The binary operations that do not produce their operands' type in place: comparisons, dot
+/// and cross products, matrix and logic operations.
+fn compare_or_combine(op: BinaryOp, a: &Reg, b: &Reg, n: usize) -> Reg {
     use BinaryOp as O;
     match (a, b) {
         (Reg::F(x), Reg::F(y)) => match op {
-            O::Add => Reg::F(zip(x, y, n, |a, b| a + b)),
-            O::Sub => Reg::F(zip(x, y, n, |a, b| a - b)),
-            O::Mul => Reg::F(zip(x, y, n, |a, b| a * b)),
-            O::Div => Reg::F(zip(x, y, n, |a, b| a / b)),
             O::Lt => Reg::B(zip(x, y, n, |a, b| a < b)),
             O::Le => Reg::B(zip(x, y, n, |a, b| a <= b)),
             O::Gt => Reg::B(zip(x, y, n, |a, b| a > b)),
@@ -1229,10 +1247,6 @@ pub(crate) fn binary(op: BinaryOp, a: &Reg, b: &Reg, n: usize) -> Reg {
             _ => Reg::F(x.clone()),
         },
         (Reg::V(x), Reg::V(y)) => match op {
-            O::Add => Reg::V(zip(x, y, n, |a, b| a + b)),
-            O::Sub => Reg::V(zip(x, y, n, |a, b| a - b)),
-            O::Mul => Reg::V(zip(x, y, n, |a, b| a * b)),
-            O::Div => Reg::V(zip(x, y, n, |a, b| a / b)),
             O::Dot => Reg::F(zip(x, y, n, |a, b| a.dot(b))),
             O::Cross => Reg::V(zip(x, y, n, |a, b| a.cross(b))),
             O::Eq => Reg::B(zip(x, y, n, |a, b| a == b)),

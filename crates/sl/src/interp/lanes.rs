@@ -156,6 +156,45 @@ pub fn zip<A: Copy + Default, B: Copy + Default, R>(
     .fit(n)
 }
 
+/// Not shared: [`Rc::get_mut`] will succeed.
+fn unique<T: ?Sized>(rc: &Rc<T>) -> bool {
+    Rc::strong_count(rc) == 1 && Rc::weak_count(rc) == 0
+}
+
+/// [`zip`] for an operation closed over `T`, writing into the lanes of `a` or `b` in place when
+/// that operand is a temporary (its array is not shared), so chains of arithmetic reuse one
+/// array instead of allocating one per operation.
+#[inline]
+pub fn zip_in_place<T: Copy + Default>(
+    a: Lanes<T>,
+    b: Lanes<T>,
+    n: usize,
+    f: impl Fn(T, T) -> T,
+) -> Lanes<T> {
+    match (a, b) {
+        (Lanes::V(mut x), b) if unique(&x) => {
+            if let Some(xs) = Rc::get_mut(&mut x) {
+                match b.src() {
+                    Src::U(y) => xs.iter_mut().for_each(|x| *x = f(*x, y)),
+                    Src::V(ys) => xs.iter_mut().zip(ys).for_each(|(x, &y)| *x = f(*x, y)),
+                }
+            }
+            Lanes::V(x)
+        }
+        (a, Lanes::V(mut y)) if unique(&y) => {
+            if let Some(ys) = Rc::get_mut(&mut y) {
+                match a.src() {
+                    Src::U(x) => ys.iter_mut().for_each(|y| *y = f(x, *y)),
+                    Src::V(xs) => ys.iter_mut().zip(xs).for_each(|(y, &x)| *y = f(x, *y)),
+                }
+            }
+            Lanes::V(y)
+        }
+        (a, b) => zip(&a, &b, n, f),
+    }
+    .fit(n)
+}
+
 impl<T> Lanes<T> {
     /// Debug check of the length invariant; the value itself.
     #[inline]

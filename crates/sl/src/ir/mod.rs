@@ -272,6 +272,16 @@ pub enum BinaryOp {
     Or,
 }
 
+impl BinaryOp {
+    /// `+ − · /`: componentwise on floats and triples (the result has the operands' type).
+    pub fn is_arithmetic(self) -> bool {
+        matches!(
+            self,
+            BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div
+        )
+    }
+}
+
 /// An expression node. Children are handles into the same arena.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
@@ -279,7 +289,7 @@ pub enum Expr {
     Const(Const),
     /// Reads a (non-array) local.
     Load(Handle<Local>),
-    /// Reads an array element (index clamped to the array at run time).
+    /// Reads an array element (an index outside the array is a runtime error).
     LoadIndex(Handle<Local>, Handle<Expr>),
     /// Unary operation.
     Unary(UnaryOp, Handle<Expr>),
