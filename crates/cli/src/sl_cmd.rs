@@ -24,6 +24,8 @@ enum SlCommand {
         #[arg(short = 'I', long = "include")]
         include: Vec<PathBuf>,
     },
+    /// Print every built-in function: signature, FLOPs charged, where it may be used.
+    Builtins,
     /// Compile one shader and print its IR.
     Ir {
         /// Shader file.
@@ -46,6 +48,10 @@ fn include_dirs(mut dirs: Vec<PathBuf>) -> Vec<PathBuf> {
 pub fn run(args: SlArgs) -> Result<()> {
     match args.command {
         SlCommand::Check { files, include } => check(&files, &include_dirs(include)),
+        SlCommand::Builtins => {
+            print!("{}", sl::ir::reference::builtin_reference());
+            Ok(())
+        }
         SlCommand::Ir { file, include } => {
             match sl::compile(sl::Input::Path(&file), &include_dirs(include)) {
                 Ok(shader) => {

@@ -239,3 +239,16 @@ fn filtertest_through_sl_twins_reports_the_native_numbers() {
     );
     assert_eq!(native, sl);
 }
+
+#[test]
+fn builtins_lists_every_overload_with_its_cost() {
+    let o = shadermaps(&["sl", "builtins"]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    let fbm = out.lines().find(|l| l.starts_with("fbm(")).unwrap();
+    assert!(fbm.contains("per evaluated octave"), "{fbm}");
+    assert!(out
+        .lines()
+        .any(|l| l.starts_with("shadermap_store(string, float, float)")));
+    assert!(out.lines().any(|l| l.starts_with("spline(")));
+}

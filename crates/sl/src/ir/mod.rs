@@ -15,6 +15,7 @@ pub mod analysis;
 pub mod arena;
 pub mod builtin;
 pub mod print;
+pub mod reference;
 pub mod verify;
 
 use glam::{Mat4, Vec3};

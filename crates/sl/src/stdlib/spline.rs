@@ -54,17 +54,34 @@ pub enum SplineError {
 }
 
 impl SplineBasis {
-    /// The basis for an RSL basis name (`"catmull-rom"`, `"b-spline"`, `"bezier"`, `"hermite"`,
-    /// `"linear"`; case-insensitive).
-    pub fn from_name(name: &str) -> Result<Self, SplineError> {
-        match name.to_ascii_lowercase().as_str() {
-            "catmull-rom" | "catmullrom" => Ok(Self::CatmullRom),
-            "b-spline" | "bspline" => Ok(Self::BSpline),
-            "bezier" => Ok(Self::Bezier),
-            "hermite" => Ok(Self::Hermite),
-            "linear" => Ok(Self::Linear),
-            _ => Err(SplineError::UnknownBasis(name.to_owned())),
+    /// Every basis.
+    pub const ALL: [SplineBasis; 5] = [
+        Self::CatmullRom,
+        Self::BSpline,
+        Self::Bezier,
+        Self::Hermite,
+        Self::Linear,
+    ];
+
+    /// Its RSL name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::CatmullRom => "catmull-rom",
+            Self::BSpline => "b-spline",
+            Self::Bezier => "bezier",
+            Self::Hermite => "hermite",
+            Self::Linear => "linear",
         }
+    }
+
+    /// The basis for an RSL basis name ([`name`](Self::name), or without the hyphen;
+    /// case-insensitive).
+    pub fn from_name(name: &str) -> Result<Self, SplineError> {
+        let n = name.to_ascii_lowercase().replace('-', "");
+        Self::ALL
+            .into_iter()
+            .find(|b| b.name().replace('-', "") == n)
+            .ok_or_else(|| SplineError::UnknownBasis(name.to_owned()))
     }
 
     /// Knots the window advances per span.
