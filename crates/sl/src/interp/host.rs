@@ -44,46 +44,70 @@ pub struct TextureLookup<'a> {
     pub along_v: [f32; 2],
 }
 
-/// Services the renderer provides to shaders.
+/// Services the renderer provides to shaders. A host provides what its kind of shader may use;
+/// the others keep the default answers — no lights, and an error naming the host's
+/// [`role`](ShadingHost::role) for shadermaps and textures.
 pub trait ShadingHost {
+    /// What the host runs ("static phase", "light shader", …), for its error messages.
+    fn role(&self) -> &'static str {
+        "shader"
+    }
+
     /// Appends the light samples reaching surface point `p` of `lane` (ambient ones included,
     /// flagged) to `out`. `category` is the light category of an `illuminance("cat", …)`
     /// loop (RISpec: a name, or `"-name"` for every light not in it); `None` means all lights.
     fn light_samples(
         &mut self,
-        lane: usize,
-        p: Vec3,
-        category: Option<&str>,
-        out: &mut Vec<LightSample>,
-    );
+        _lane: usize,
+        _p: Vec3,
+        _category: Option<&str>,
+        _out: &mut Vec<LightSample>,
+    ) {
+    }
 
     /// Reconstructs channel `channel` of shadermap `name` at the lane's point into `out`
     /// (1 value for a float channel, 3 for a triple).
     fn shadermap(
         &mut self,
-        lane: usize,
+        _lane: usize,
         name: &str,
-        channel: u32,
-        out: &mut [f32],
-    ) -> Result<(), HostError>;
+        _channel: u32,
+        _out: &mut [f32],
+    ) -> Result<(), HostError> {
+        Err(HostError(format!(
+            "a {} cannot read shadermap \"{name}\"",
+            self.role()
+        )))
+    }
 
     /// Stores channel `channel` of shadermap `name` at the lane's texel (static phase).
     fn shadermap_store(
         &mut self,
-        lane: usize,
+        _lane: usize,
         name: &str,
-        channel: u32,
-        values: &[f32],
-    ) -> Result<(), HostError>;
+        _channel: u32,
+        _values: &[f32],
+    ) -> Result<(), HostError> {
+        Err(HostError(format!(
+            "a {} cannot store into shadermap \"{name}\"",
+            self.role()
+        )))
+    }
 
     /// Filtered texture lookup for the lane into `out`: 1 value (a float `texture()`) or 3 (a
     /// colour), starting at the lookup's channel.
     fn texture(
         &mut self,
-        lane: usize,
+        _lane: usize,
         lookup: &TextureLookup<'_>,
-        out: &mut [f32],
-    ) -> Result<(), HostError>;
+        _out: &mut [f32],
+    ) -> Result<(), HostError> {
+        Err(HostError(format!(
+            "texture \"{}\": a {} reads no textures",
+            lookup.name,
+            self.role()
+        )))
+    }
 
     /// The matrix taking points from space `from` to space `to` ("current", "shader",
     /// "object", "world", "camera", …).

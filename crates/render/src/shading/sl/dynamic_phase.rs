@@ -18,13 +18,11 @@
 //! here is a runtime error.
 
 use super::program::SlProgram;
-use super::{identity_space, no_texture, ChannelOffsets, SlError};
+use super::{identity_space, ChannelOffsets, SlError};
 use crate::shading::{DynamicInputs, DynamicPhase, ShadingError};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
-use sl::interp::{
-    HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
-};
+use sl::interp::{HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, Value};
 use sl::ir::analysis::shadermap_lookups;
 use sl::stdlib::LightSample;
 use sl::CompiledShader;
@@ -163,6 +161,10 @@ struct DynamicHost<'a> {
 }
 
 impl ShadingHost for DynamicHost<'_> {
+    fn role(&self) -> &'static str {
+        "dynamic phase"
+    }
+
     fn light_samples(&mut self, lane: usize, _: Vec3, _: Option<&str>, out: &mut Vec<LightSample>) {
         if let Some(x) = self.xs.get(lane) {
             out.extend_from_slice(x.lights);
@@ -191,27 +193,6 @@ impl ShadingHost for DynamicHost<'_> {
             *o = *v;
         }
         Ok(())
-    }
-
-    fn shadermap_store(
-        &mut self,
-        _: usize,
-        name: &str,
-        _: u32,
-        _: &[f32],
-    ) -> Result<(), HostError> {
-        Err(HostError(format!(
-            "a dynamic phase cannot store into shadermap \"{name}\""
-        )))
-    }
-
-    fn texture(
-        &mut self,
-        _: usize,
-        lookup: &TextureLookup<'_>,
-        _: &mut [f32],
-    ) -> Result<(), HostError> {
-        Err(no_texture(lookup.name, "dynamic phase"))
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {

@@ -18,13 +18,13 @@
 //! colour where the native lights give none.
 
 use super::program::SlProgram;
-use super::{identity_space, no_texture, ShaderPath, SlError};
+use super::{identity_space, ShaderPath, SlError};
 use crate::light::Light;
 use crate::scene::Scene;
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
 use sl::interp::light::light_samples;
-use sl::interp::{HostError, RuntimeError, ShadingHost, TextureLookup, Value};
+use sl::interp::{HostError, RuntimeError, ShadingHost, Value};
 use sl::stdlib::{LightSample, StandardLight};
 use sl::CompiledShader;
 use std::sync::Arc;
@@ -133,34 +133,8 @@ pub fn use_sl_lights(scene: &mut Scene, path: &ShaderPath) -> Result<usize, SlEr
 struct LightHost;
 
 impl ShadingHost for LightHost {
-    /// Unreachable for verified light shaders (`illuminance` is a surface-shader statement).
-    fn light_samples(&mut self, _: usize, _: Vec3, _: Option<&str>, _: &mut Vec<LightSample>) {}
-
-    fn shadermap(&mut self, _: usize, name: &str, _: u32, _: &mut [f32]) -> Result<(), HostError> {
-        Err(HostError(format!(
-            "a light shader cannot read shadermap \"{name}\""
-        )))
-    }
-
-    fn shadermap_store(
-        &mut self,
-        _: usize,
-        name: &str,
-        _: u32,
-        _: &[f32],
-    ) -> Result<(), HostError> {
-        Err(HostError(format!(
-            "a light shader cannot store into shadermap \"{name}\""
-        )))
-    }
-
-    fn texture(
-        &mut self,
-        _: usize,
-        lookup: &TextureLookup<'_>,
-        _: &mut [f32],
-    ) -> Result<(), HostError> {
-        Err(no_texture(lookup.name, "light shader"))
+    fn role(&self) -> &'static str {
+        "light shader"
     }
 
     /// The light's parameters are in world space, so its "shader" space is world space.

@@ -190,8 +190,3 @@ pub(crate) fn identity_space(
     }
     Ok(glam::Mat4::IDENTITY)
 }
-
-/// `texture("name")` where no textures are read (`phase` says which).
-pub(crate) fn no_texture(name: &str, phase: &str) -> sl::interp::HostError {
-    sl::interp::HostError(format!("texture \"{name}\": a {phase} reads no textures"))
-}

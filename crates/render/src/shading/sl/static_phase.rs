@@ -17,7 +17,7 @@
 
 use super::program::SlProgram;
 use super::texture::{SlTextures, TextureReader};
-use super::{identity_space, no_texture, ChannelOffsets, SlError, FLOAT_NAMES};
+use super::{identity_space, ChannelOffsets, SlError, FLOAT_NAMES};
 use crate::shading::{ShadingError, StaticInputs, StaticPhase};
 use glam::{Mat4, Vec3};
 use sl::front::ast::ShaderKind;
@@ -25,7 +25,6 @@ use sl::interp::{
     HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
 };
 use sl::ir::analysis::shadermap_layout;
-use sl::stdlib::LightSample;
 use sl::CompiledShader;
 use std::sync::Arc;
 
@@ -167,13 +166,8 @@ struct StaticHost<'a> {
 }
 
 impl ShadingHost for StaticHost<'_> {
-    /// Unreachable for verified static phases (lights are compile errors); no lights.
-    fn light_samples(&mut self, _: usize, _: Vec3, _: Option<&str>, _: &mut Vec<LightSample>) {}
-
-    fn shadermap(&mut self, _: usize, name: &str, _: u32, _: &mut [f32]) -> Result<(), HostError> {
-        Err(HostError(format!(
-            "a static phase cannot read shadermap \"{name}\""
-        )))
+    fn role(&self) -> &'static str {
+        "static phase"
     }
 
     fn shadermap_store(
@@ -203,10 +197,12 @@ impl ShadingHost for StaticHost<'_> {
         lookup: &TextureLookup<'_>,
         out: &mut [f32],
     ) -> Result<(), HostError> {
-        let reader = self
-            .textures
-            .as_mut()
-            .ok_or_else(|| no_texture(lookup.name, "static phase without a texture path"))?;
+        let reader = self.textures.as_mut().ok_or_else(|| {
+            HostError(format!(
+                "texture \"{}\": a static phase without a texture path reads no textures",
+                lookup.name
+            ))
+        })?;
         reader
             .lookup(lookup, out)
             .map_err(|e| HostError(e.to_string()))
