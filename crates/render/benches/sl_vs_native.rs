@@ -14,9 +14,11 @@ use render::light::sample_lights;
 use render::scene::Object;
 use render::scenes;
 use render::shading::native::{RingsDynamic, RingsStatic};
-use render::shading::sl::{use_sl_lights, ShaderPath, SlDynamicPhase, SlStaticPhase};
+use render::shading::sl::library::static_twin;
+use render::shading::sl::{use_sl_lights, ShaderPath, SlDynamicPhase};
 use render::shading::{DynamicInputs, DynamicPhase, StaticPhase};
 use std::hint::black_box;
+use std::path::PathBuf;
 
 /// Static phases benchmarked, as (scene, object): the paper's `rings_static` on the rings
 /// floor, the ball's `bowling_ball_static` and the lane's `oakplank_static` (the issue's
@@ -24,27 +26,26 @@ use std::hint::black_box;
 const STATIC_CASES: [(&str, &str); 3] =
     [("rings", "floor"), ("bowling", "ball"), ("bowling", "lane")];
 
-/// An object of a built-in scene.
-fn object(scene: &str, name: &str) -> Object {
+/// An object of a built-in scene, and the scene's texture path.
+fn object(scene: &str, name: &str) -> (Object, Vec<PathBuf>) {
     let scene = (scenes::find(scene).expect("built-in scene").build)();
-    scene
+    let obj = scene
         .objects
         .into_iter()
         .find(|o| o.name == name)
-        .expect("object of the scene")
+        .expect("object of the scene");
+    (obj, scene.texture_path)
 }
 
 fn static_phase(c: &mut Criterion) {
     let path = ShaderPath::default();
     for (scene, name) in STATIC_CASES {
-        let obj = object(scene, name);
+        let (obj, texture_path) = object(scene, name);
         let xs = obj.level0_tile(16);
         let native = &obj.binding.shader.static_phase;
-        let sl = SlStaticPhase::new(
-            path.compile(native.name()).unwrap(),
-            &native.sl_parameters(),
-        )
-        .unwrap();
+        let sl = static_twin(&**native, &texture_path, &path)
+            .unwrap()
+            .expect("an SL twin");
         let mut out = vec![0.0f32; xs.len() * native.channels().len()];
         let mut g = c.benchmark_group(format!("{}_16x16_tile", native.name()));
         g.throughput(Throughput::Elements(xs.len() as u64));
@@ -62,7 +63,7 @@ fn static_phase(c: &mut Criterion) {
 }
 
 fn lights_and_dynamic_phase(c: &mut Criterion) {
-    let tile = object("rings", "floor").level0_tile(16);
+    let tile = object("rings", "floor").0.level0_tile(16);
     let points: Vec<Vec3> = tile.iter().map(|x| x.p).collect();
     let mut statics = vec![0.0f32; tile.len() * 4];
     RingsStatic::default().eval_batch(&tile, &mut statics);

@@ -7,7 +7,8 @@
 //! bowling lane); `all` (default) runs each.
 
 use render::scenes;
-use render::shading::sl::{static_phase_flops, ShaderPath, SlStaticPhase};
+use render::shading::sl::library::static_twin;
+use render::shading::sl::{static_phase_flops, ShaderPath};
 use render::shading::StaticPhase;
 use std::hint::black_box;
 use std::time::Instant;
@@ -41,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if which != "all" && which != shader {
             continue;
         }
-        let sl = SlStaticPhase::new(path.compile(shader)?, &native.sl_parameters())?;
+        let sl = static_twin(&**native, &scene.texture_path, &path)?.ok_or("no SL twin")?;
         let flops = static_phase_flops(obj, &scene.texture_path, &path)?.ok_or("no SL twin")?;
         let xs = obj.level0_tile(16);
         let mut out = vec![0.0f32; xs.len() * native.channels().len()];

@@ -864,27 +864,29 @@ impl Run<'_, '_> {
         if b.is_shadermap_store() {
             return self.shadermap_store(regs, span);
         }
+        // The result register, `None` for a built-in called for its effect only.
+        let out = match ty {
+            Ty::Float => Some(Reg::F(Lanes::U(0.0))),
+            Ty::Matrix => Some(Reg::M(Lanes::U(Mat4::ZERO))),
+            t if t.is_triple() => Some(Reg::V(Lanes::U(Vec3::ZERO))),
+            _ => None,
+        };
         let n = self.n;
-        let once = regs.iter().all(Reg::is_uniform) && !b.is_always_varying();
-        let first_active = self.mask.iter().position(|&m| m);
+        // A value of uniform arguments is computed once; effects run on every active lane.
+        let once = out.is_some() && regs.iter().all(Reg::is_uniform) && !b.is_always_varying();
         let lanes = if once {
-            first_active.map_or(0..0, |l| l..l + 1)
+            self.mask.iter().position(|&m| m).map_or(0..0, |l| l..l + 1)
         } else {
             0..n
         };
         let active = self.active() as u64;
         let width = if once { 1 } else { n };
-        let mut out = match ty {
-            Ty::Float => Reg::F(Lanes::U(0.0)),
-            Ty::Matrix => Reg::M(Lanes::U(Mat4::ZERO)),
-            t if t.is_triple() => Reg::V(Lanes::U(Vec3::ZERO)),
-            _ => return self.call_void(b, regs, span),
-        };
         let (mut floats, mut triples, mut mats) = (Vec::new(), Vec::new(), Vec::new());
         match &out {
-            Reg::F(_) => floats.resize(width, 0.0),
-            Reg::V(_) => triples.resize(width, Vec3::ZERO),
-            _ => mats.resize(width, Mat4::ZERO),
+            Some(Reg::F(_)) => floats.resize(width, 0.0),
+            Some(Reg::V(_)) => triples.resize(width, Vec3::ZERO),
+            Some(_) => mats.resize(width, Mat4::ZERO),
+            None => {}
         }
         let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
         for lane in lanes {
@@ -905,40 +907,18 @@ impl Run<'_, '_> {
             let r = eval_lane(b, &args, &mut ctx);
             self.stats.flops += if once { flops * active } else { flops };
             match r.map_err(|m| self.host_error(span, m))? {
-                Out::F(f) => floats[slot] = f,
-                Out::V(v) => triples[slot] = v,
-                Out::M(m) => mats[slot] = m,
-                Out::Void => {}
-            }
-        }
-        match &mut out {
-            Reg::F(l) => *l = lanes_of(floats, once),
-            Reg::V(l) => *l = lanes_of(triples, once),
-            Reg::M(l) => *l = lanes_of(mats, once),
-            _ => {}
-        }
-        Ok(out)
-    }
-
-    /// A built-in called for its effect (no value): lane by lane on the active lanes.
-    fn call_void(&mut self, b: Builtin, regs: &[Reg], span: Span) -> Result<Reg, RuntimeError> {
-        let mut args: Vec<Arg<'_>> = Vec::with_capacity(regs.len());
-        for lane in 0..self.n {
-            if !self.mask[lane] {
-                continue;
-            }
-            args.clear();
-            args.extend(regs.iter().map(|r| r.arg(lane)));
-            let mut ctx = LaneCtx {
-                host: &mut *self.host,
-                lane,
-                p: self.input.p.get(lane).copied().unwrap_or(Vec3::ZERO),
-                lights: &mut self.lights,
-                flops: &mut self.stats.flops,
+                Out::F(f) => floats.get_mut(slot).map(|x| *x = f),
+                Out::V(v) => triples.get_mut(slot).map(|x| *x = v),
+                Out::M(m) => mats.get_mut(slot).map(|x| *x = m),
+                Out::Void => None,
             };
-            eval_lane(b, &args, &mut ctx).map_err(|m| self.host_error(span, m))?;
         }
-        Ok(Reg::F(Lanes::U(0.0)))
+        Ok(match out {
+            Some(Reg::F(_)) => Reg::F(lanes_of(floats, once)),
+            Some(Reg::V(_)) => Reg::V(lanes_of(triples, once)),
+            Some(Reg::M(_)) => Reg::M(lanes_of(mats, once)),
+            _ => Reg::F(Lanes::U(0.0)),
+        })
     }
 
     /// `shadermap_store(name, channel, value)` on the active lanes, straight to the host.

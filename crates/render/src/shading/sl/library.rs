@@ -27,7 +27,7 @@
 
 use super::{use_sl_lights, SlDynamicPhase, SlError, SlStaticPhase, SlTextures};
 use crate::scene::Scene;
-use crate::shading::FactoredShader;
+use crate::shading::{FactoredShader, StaticPhase};
 use sl::interp::Value;
 use sl::CompiledShader;
 use std::collections::HashMap;
@@ -69,6 +69,21 @@ pub const SL_DYNAMIC_TWINS: &[(&str, &str)] = &[
 /// or [`SL_DYNAMIC_TWINS`]).
 pub fn twin_in(table: &[(&str, &'static str)], native: &str) -> Option<&'static str> {
     table.iter().find(|(n, _)| *n == native).map(|&(_, t)| t)
+}
+
+/// The SL twin of the native static phase `native` ([`SL_STATIC_TWINS`]) compiled from `path`
+/// with the native's parameters, reading textures from `texture_path`; `None` without a twin.
+pub fn static_twin(
+    native: &dyn StaticPhase,
+    texture_path: &[PathBuf],
+    path: &ShaderPath,
+) -> Result<Option<SlStaticPhase>, SlError> {
+    let Some(twin) = twin_in(SL_STATIC_TWINS, native.name()) else {
+        return Ok(None);
+    };
+    let textures = Arc::new(SlTextures::new(texture_path.to_vec()));
+    let phase = SlStaticPhase::new(path.compile(twin)?, &native.sl_parameters())?;
+    Ok(Some(phase.with_textures(textures)))
 }
 
 /// Directories searched for `NAME.sl`, in order.
