@@ -1016,16 +1016,9 @@ impl Run<'_, '_> {
             // `transform_apply` returns its argument unchanged: share the lanes.
             return Ok(Some(Reg::V(x.clone())));
         }
-        let out = (0..self.n)
-            .map(|i| {
-                if self.mask[i] {
-                    super::builtins::transform_apply(kind, m, x.at(i))
-                } else {
-                    Vec3::ZERO
-                }
-            })
-            .collect();
-        Ok(Some(Reg::V(Lanes::varying(out))))
+        let mask = (!self.all_active()).then_some(&self.mask[..]);
+        let out = x.map_active(mask, |p| super::builtins::transform_apply(kind, m, p));
+        Ok(Some(Reg::V(out)))
     }
 
     /// `ctransform("to", c)` / `ctransform("from", "to", c)`: the colour spaces are named once
