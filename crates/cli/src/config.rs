@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use render::film::PixelFilter;
 use render::renderer::{Mode, RenderSettings};
 use render::scene::Scene;
-use render::shading::sl::{use_sl_shaders, ShaderPath};
+use scenes::sl_adapter::{use_sl_shaders, ShaderPath};
 use shadermap::{EwaParams, FelineParams, Filter};
 use std::path::PathBuf;
 
@@ -223,10 +223,10 @@ pub fn writable_dir(dir: &std::path::Path) -> Result<()> {
 
 /// Look up a built-in scene, listing the known ones when it is unknown.
 pub fn builtin_scene(name: &str) -> Result<Scene> {
-    match render::scenes::find(name) {
+    match scenes::find(name) {
         Some(s) => Ok((s.build)()),
         None => {
-            let known: Vec<&str> = render::scenes::SCENES.iter().map(|s| s.name).collect();
+            let known: Vec<&str> = scenes::builtin::SCENES.iter().map(|s| s.name).collect();
             bail!("unknown scene `{name}`; known scenes: {}", known.join(", "))
         }
     }

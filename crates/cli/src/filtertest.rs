@@ -8,9 +8,9 @@ use crate::config::{writable_dir, FilterArg, ShadersArg};
 use anyhow::{bail, Result};
 use clap::Args;
 use render::image::Image;
+use render::image_io;
 use render::metrics::{psnr, ssim, Space};
 use render::renderer::{Mode, RenderSettings, Renderer};
-use render::{image_io, scenes};
 use std::path::PathBuf;
 
 /// `shadermaps filtertest` flags.
@@ -38,7 +38,7 @@ impl FiltertestArgs {
             filter: filter.filter(),
             ..RenderSettings::new(self.size, self.size, spp, mode)
         };
-        let mut scene = scenes::filtertest::scene(self.size, filtered);
+        let mut scene = scenes::builtin::filtertest::scene(self.size, filtered);
         self.shaders.apply(&mut scene, &self.shader_path)?;
         let mut r = Renderer::new(scene, settings)?;
         Ok(r.render_frame(0)?.image)

@@ -47,7 +47,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Scenes => {
-            for s in render::scenes::SCENES {
+            for s in scenes::builtin::SCENES {
                 println!("{:10} {}", s.name, s.description);
             }
             Ok(())

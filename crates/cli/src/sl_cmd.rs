@@ -38,9 +38,7 @@ enum SlCommand {
 
 /// Include directories: the given ones, then the standard shaders.
 fn include_dirs(mut dirs: Vec<PathBuf>) -> Vec<PathBuf> {
-    dirs.push(PathBuf::from(
-        render::shading::sl::library::STANDARD_SHADERS,
-    ));
+    dirs.push(PathBuf::from(scenes::sl_adapter::library::STANDARD_SHADERS));
     dirs
 }
 

@@ -59,10 +59,8 @@ pub mod metrics;
 pub mod raster;
 pub mod renderer;
 pub mod scene;
-pub mod scenes;
 pub mod shading;
 pub mod surface;
-pub mod texture;
 pub mod transform;
 
 pub use animation::{Animated, Interpolate, Keyframes};

@@ -1,25 +1,34 @@
-//! A scene's light: a native RISpec standard light (`sl::stdlib::StandardLight`) or an SL light
-//! shader ([`SlLight`]), and [`sample_lights`], which samples all of a scene's lights at a batch
+//! A scene's light: a native RISpec standard light (`sl::stdlib::StandardLight`) or a light
+//! shader behind the [`LightShader`] trait (the content layer's SL light shaders), and
+//! [`sample_lights`], which samples all of a scene's lights at a batch
 //! of surface points into one flat buffer (point-major: the samples of point k are
 //! `out[k·n .. (k+1)·n]` for `n` lights, in light order) — what the renderer hands the dynamic
 //! phase of a batch.
 //!
-//! A native light is sampled point by point (`StandardLight::sample`); an SL light runs once over
-//! all the points (one batched-interpreter run, lanes = points).
+//! A native light is sampled point by point (`StandardLight::sample`); a light shader is called
+//! once with all the points (an SL light: one batched-interpreter run, lanes = points).
 
-use crate::shading::sl::SlLight;
+use crate::shading::ShadingError;
 use glam::Vec3;
-use sl::interp::RuntimeError;
 use sl::stdlib::{LightSample, StandardLight};
 use std::sync::Arc;
+
+/// A light shader: samples its light at a batch of world-space points at once.
+pub trait LightShader: Send + Sync + std::fmt::Debug {
+    /// Name for reports and errors (the shader's name).
+    fn name(&self) -> &str;
+
+    /// The light's sample at each of `points` (world space), in order.
+    fn samples(&self, points: &[Vec3]) -> Result<Vec<LightSample>, ShadingError>;
+}
 
 /// One light of a scene, in world space.
 #[derive(Debug, Clone)]
 pub enum Light {
     /// A native standard light.
     Standard(StandardLight),
-    /// A compiled `light` shader with its parameter values.
-    Sl(Arc<SlLight>),
+    /// A light shader (e.g. a compiled SL `light` shader with its parameter values).
+    Shader(Arc<dyn LightShader>),
 }
 
 impl From<StandardLight> for Light {
@@ -36,12 +45,12 @@ impl Light {
             Light::Standard(StandardLight::Distant(_)) => "distantlight",
             Light::Standard(StandardLight::Point(_)) => "pointlight",
             Light::Standard(StandardLight::Spot(_)) => "spotlight",
-            Light::Sl(l) => l.name(),
+            Light::Shader(l) => l.name(),
         }
     }
 }
 
-/// A light shader that failed at run time (e.g. out of fuel).
+/// A light shader that failed at run time (e.g. an SL light out of fuel).
 #[derive(Debug, thiserror::Error)]
 #[error("light `{light}` failed: {source}")]
 pub struct LightError {
@@ -49,7 +58,7 @@ pub struct LightError {
     pub light: String,
     /// What went wrong.
     #[source]
-    pub source: RuntimeError,
+    pub source: ShadingError,
 }
 
 /// The samples of every light in `lights` at every point of `points` into `out` (resized to
@@ -77,7 +86,7 @@ pub fn sample_lights(
                     *slot = l.sample(*p);
                 }
             }
-            Light::Sl(l) => {
+            Light::Shader(l) => {
                 let samples = l.samples(points).map_err(|source| LightError {
                     light: l.name().into(),
                     source,

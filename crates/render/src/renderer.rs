@@ -34,7 +34,7 @@ use crate::image::Image;
 use crate::light::{sample_lights, LightError};
 use crate::raster::{FrameRaster, RasterConfig, RasterObject, SurfaceHit, TileSamples};
 use crate::scene::{Object, Scene};
-use crate::shading::{DynamicInputs, ShadingError, StaticInputs, StaticPhase};
+use crate::shading::{DynamicInputs, ShadingError, StaticInputs, StaticPhase, MAX_STATIC_CHANNELS};
 use crate::surface::{Surface, TriMesh};
 use crate::transform::Transform;
 use glam::{Vec2, Vec3};
@@ -48,9 +48,6 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
-
-/// Most static channels a shader may pass to its dynamic phase.
-pub const MAX_STATIC_CHANNELS: usize = 16;
 
 /// Screen tile side in pixels (the shading batch).
 pub const SCREEN_TILE: u32 = 16;

@@ -121,7 +121,7 @@ pub struct Scene {
     /// Background colour.
     pub background: Vec3,
     /// Directories SL shaders' `texture()` names resolve in, searched in order (nothing outside
-    /// them is read; see `shading::sl::texture`).
+    /// them is read; the content layer (`scenes::sl_adapter::texture`) resolves them).
     pub texture_path: Vec<PathBuf>,
 }
 

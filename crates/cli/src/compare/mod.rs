@@ -17,7 +17,7 @@ use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
 use render::renderer::{Mode, ObjectCounts, RenderSettings, Renderer, Timing};
 use render::scene::Scene;
-use render::shading::sl::{static_phase_flops, ShaderPath};
+use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
 use std::path::PathBuf;
 

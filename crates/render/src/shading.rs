@@ -1,0 +1,202 @@
+//! Factored shaders: a static phase and a dynamic phase joined by a channel layout (paper §3.3–3.4,
+//! DESIGN.md §3).
+//!
+//! The **static phase** ([`StaticPhase`]) computes the intrinsic appearance from [`StaticInputs`]
+//! alone: (u, v), the surface in its reference pose in shader space (P, N, dPdu, dPdv) and the
+//! spacing du, dv it must band-limit itself to. In shadermap mode the spacing is the texel size of
+//! the level being produced; in direct mode it is the sample's screen footprint in (u, v).
+//! The **dynamic phase** ([`DynamicPhase`]) finishes the shading from [`DynamicInputs`] — the
+//! visible point in world space, the view vector and the light samples — and the static channels.
+//!
+//! Architecture invariant: [`StaticInputs`] holds no camera, light, time or screen-space quantity,
+//! and a [`StaticPhase`] is handed nothing else, so the static phase cannot depend on them: the
+//! type system enforces what the paper's factoring assumes.
+
+use crate::surface::Surface;
+use crate::transform::Transform;
+use glam::{Vec2, Vec3};
+use sl::interp::Value;
+use sl::stdlib::LightSample;
+
+/// Most static channels a shader may pass to its dynamic phase.
+pub const MAX_STATIC_CHANNELS: usize = 16;
+
+/// A shader's failure at run time (e.g. an SL shader that ran out of fuel), boxed so native and
+/// interpreted shaders share one error path; the renderer turns it into a typed render error.
+pub type ShadingError = Box<dyn std::error::Error + Send + Sync + 'static>;
+
+/// Everything a static phase may read, for one point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StaticInputs {
+    /// Surface parameter u in [0, 1].
+    pub u: f32,
+    /// Surface parameter v in [0, 1].
+    pub v: f32,
+    /// Position in shader space, reference pose.
+    pub p: Vec3,
+    /// Unit surface normal in shader space.
+    pub n: Vec3,
+    /// ∂P/∂u in shader space.
+    pub dpdu: Vec3,
+    /// ∂P/∂v in shader space.
+    pub dpdv: Vec3,
+    /// Spacing in u to band-limit to (texel spacing, or the sample footprint).
+    pub du: f32,
+    /// Spacing in v to band-limit to.
+    pub dv: f32,
+}
+
+impl StaticInputs {
+    /// The inputs at (u, v) of `surface` in its reference pose, in shader space, band-limited to
+    /// the spacing (du, dv). Both render modes use it: shadermap mode at texel centres with the
+    /// texel spacing, direct mode at the sample's (u, v) with its footprint, so both shade the
+    /// exact same surface (the tessellation only decides visibility).
+    pub fn on_surface(
+        surface: &dyn Surface,
+        shader_from_object: &Transform,
+        (u, v): (f32, f32),
+        (du, dv): (f32, f32),
+    ) -> StaticInputs {
+        let sp = surface.eval(u, v);
+        let t = shader_from_object;
+        StaticInputs {
+            u,
+            v,
+            p: t.transform_point(sp.p),
+            n: t.transform_normal(sp.n).normalize_or_zero(),
+            dpdu: t.transform_vector(sp.dpdu),
+            dpdv: t.transform_vector(sp.dpdv),
+            du,
+            dv,
+        }
+    }
+
+    /// RSL `filterwidthp(P)`: `sqrt(area(P))` with `area = |dPdu·du × dPdv·dv|`, at least 1e-6.
+    #[inline]
+    pub fn filterwidth_p(&self) -> f32 {
+        ((self.dpdu * self.du).cross(self.dpdv * self.dv))
+            .length()
+            .sqrt()
+            .max(1e-6)
+    }
+}
+
+/// The part of a shader that depends only on static appearance parameters.
+pub trait StaticPhase: Send + Sync {
+    /// Shader name, for reports.
+    fn name(&self) -> &str;
+
+    /// Names of the channels it writes, in order.
+    fn channels(&self) -> &[&'static str];
+
+    /// Evaluate one point into `out` (`channels().len()` values).
+    fn eval(&self, x: &StaticInputs, out: &mut [f32]);
+
+    /// The same shader with `octaves` octaves of noise (the cost knob of the complexity study),
+    /// or `None` if it has no such knob.
+    fn with_complexity(&self, octaves: f32) -> Option<std::sync::Arc<dyn StaticPhase>> {
+        let _ = octaves;
+        None
+    }
+
+    /// Evaluate a batch (one shadermap tile, or the samples of a screen tile) into `out`
+    /// (point-major, channels interleaved).
+    fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {
+        let c = self.channels().len();
+        for (x, o) in xs.iter().zip(out.chunks_exact_mut(c)) {
+            self.eval(x, o);
+        }
+    }
+
+    /// [`eval_batch`](Self::eval_batch) for shaders that can fail at run time (interpreted
+    /// ones); the renderer calls this. Native shaders cannot fail and keep the default.
+    fn try_eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<(), ShadingError> {
+        self.eval_batch(xs, out);
+        Ok(())
+    }
+
+    /// Instance parameters as shading-language values (`lightwood`, …), so an SL shader of the
+    /// same name can stand in for this one with the same look; empty when unknown.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        Vec::new()
+    }
+}
+
+/// Everything a dynamic phase may read, for one visible sample (world space).
+#[derive(Debug, Clone, Copy)]
+pub struct DynamicInputs<'a> {
+    /// Surface position P.
+    pub p: Vec3,
+    /// Unit shading normal N (facing the viewer on two-sided back faces).
+    pub n: Vec3,
+    /// Unit geometric normal Ng.
+    pub ng: Vec3,
+    /// Incident vector I = P − E.
+    pub i: Vec3,
+    /// (u, v) of the sample.
+    pub uv: Vec2,
+    /// The lights' samples at P.
+    pub lights: &'a [LightSample],
+}
+
+/// The part of a shader that depends on lighting and view: it completes the shading.
+pub trait DynamicPhase: Send + Sync {
+    /// Shader name, for reports.
+    fn name(&self) -> &str;
+
+    /// How many static channels it reads.
+    fn static_channels(&self) -> usize;
+
+    /// The colour `Ci` at one sample, given the static phase's channels there.
+    fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3;
+
+    /// [`shade`](Self::shade) for shaders that can fail at run time (interpreted ones); the
+    /// renderer calls this. Native shaders cannot fail and keep the default.
+    fn try_shade(&self, x: &DynamicInputs, statics: &[f32]) -> Result<Vec3, ShadingError> {
+        Ok(self.shade(x, statics))
+    }
+
+    /// The colours `Ci` of a batch of samples into `out` (one per sample), the renderer's entry
+    /// point: it passes the consecutive samples of one object in a screen tile. `statics` holds
+    /// one row of static channels per sample, all rows of one length
+    /// (`statics.len() / xs.len()`, at least [`static_channels`](Self::static_channels)).
+    /// The default shades sample after sample with [`try_shade`](Self::try_shade), which native
+    /// shaders keep; interpreted ones run the batch at once.
+    fn try_shade_batch(
+        &self,
+        xs: &[DynamicInputs],
+        statics: &[f32],
+        out: &mut [Vec3],
+    ) -> Result<(), ShadingError> {
+        let row = statics.len().checked_div(xs.len()).unwrap_or(0);
+        for (k, (x, o)) in xs.iter().zip(out).enumerate() {
+            *o = self.try_shade(x, &statics[k * row..(k + 1) * row])?;
+        }
+        Ok(())
+    }
+
+    /// Instance parameters as shading-language values (see [`StaticPhase::sl_parameters`]).
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        Vec::new()
+    }
+}
+
+/// A factored shader: static and dynamic phases, with matching channel layouts.
+#[derive(Clone)]
+pub struct FactoredShader {
+    /// The static phase (a `shadermap_shader`).
+    pub static_phase: std::sync::Arc<dyn StaticPhase>,
+    /// The dynamic phase (a surface shader reading the shadermap).
+    pub dynamic_phase: std::sync::Arc<dyn DynamicPhase>,
+}
+
+impl std::fmt::Debug for FactoredShader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "FactoredShader({} → {})",
+            self.static_phase.name(),
+            self.dynamic_phase.name()
+        )
+    }
+}

@@ -1,0 +1,36 @@
+//! The built-in scenes, by name.
+
+pub mod bowling;
+pub mod filtertest;
+pub mod rings;
+pub mod spinning;
+pub mod walking;
+
+use render::scene::Scene;
+
+/// A built-in scene: name, one-line description, builder.
+pub struct BuiltinScene {
+    /// Name on the command line.
+    pub name: &'static str,
+    /// One line for `shadermaps scenes`.
+    pub description: &'static str,
+    /// Builds the scene at its default image size.
+    pub build: fn() -> Scene,
+}
+
+/// Every built-in scene.
+pub const SCENES: &[BuiltinScene] = &[
+    BuiltinScene {
+        name: "rings",
+        description: "the paper's rings shader on a sphere, a cylinder and a floor; the camera moves and turns over 48 frames",
+        build: rings::scene,
+    },
+    BuiltinScene { name: "bowling", description: "camera down an oak-plank lane; a swirled ball rolls into ten textured pins and knocks them over (96 frames)", build: bowling::scene },
+    BuiltinScene { name: "spinning", description: "the Utah teapot (32 patches, blue-and-white marble) turning on a tiled floor (72 frames)", build: spinning::scene },
+    BuiltinScene { name: "walking", description: "first-person walk down a hallway: tiled floor, oak wainscot, marble walls, plaster ceiling, a painting (96 frames)", build: walking::scene },
+];
+
+/// The built-in scene called `name`.
+pub fn find(name: &str) -> Option<&'static BuiltinScene> {
+    SCENES.iter().find(|s| s.name == name)
+}

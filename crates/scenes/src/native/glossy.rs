@@ -1,0 +1,73 @@
+//! `glossy`: RISpec `plastic` whose specular strength is modulated by a static channel — the
+//! dynamic phase shared by the varnished-wood (`oakplank`), glazed-tile and polished-marble
+//! shaders (paper §3.3: the static phase decides *where* a surface is shiny, the dynamic phase
+//! lights it).
+//!
+//! Static channels (four): `Cs.r, Cs.g, Cs.b, spec`. With `Nf = faceforward(normalize(N), I)` and
+//! `V = −normalize(I)`:
+//! `Ci = Cs·(Ka·ambient() + Kd·diffuse(Nf)) + spec·Ks·specularcolor·specular(Nf, V, roughness)`.
+//! `spec` is a weight in [0, 1] (e.g. 0 in the grooves between planks and in tile grout); it is
+//! filtered linearly by the shadermap, which is exact because the expression is linear in it.
+
+use glam::Vec3;
+use render::shading::{DynamicInputs, DynamicPhase};
+use sl::interp::Value;
+use sl::stdlib::{ambient, diffuse, faceforward, specular};
+
+/// Plastic with a per-point specular weight read from the static phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlossyDynamic {
+    /// Ambient weight `Ka`.
+    pub ka: f32,
+    /// Diffuse weight `Kd`.
+    pub kd: f32,
+    /// Specular weight `Ks` (multiplied by the `spec` channel).
+    pub ks: f32,
+    /// Specular `roughness`.
+    pub roughness: f32,
+    /// `specularcolor`.
+    pub specularcolor: Vec3,
+}
+
+impl Default for GlossyDynamic {
+    fn default() -> Self {
+        GlossyDynamic {
+            ka: 1.0,
+            kd: 0.7,
+            ks: 0.4,
+            roughness: 0.08,
+            specularcolor: Vec3::ONE,
+        }
+    }
+}
+
+impl DynamicPhase for GlossyDynamic {
+    fn name(&self) -> &str {
+        "glossy"
+    }
+
+    fn static_channels(&self) -> usize {
+        4
+    }
+
+    #[inline]
+    fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
+        let cs = Vec3::new(s[0], s[1], s[2]);
+        let spec = s[3];
+        let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
+        let v = -x.i.normalize_or_zero();
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
+            + spec * self.ks * self.specularcolor * specular(x.lights, nf, v, self.roughness)
+    }
+
+    /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `glossy_dynamic.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("Ka", Value::Float(self.ka)),
+            ("Kd", Value::Float(self.kd)),
+            ("Ks", Value::Float(self.ks)),
+            ("roughness", Value::Float(self.roughness)),
+            ("specularcolor", Value::Triple(self.specularcolor)),
+        ]
+    }
+}

@@ -1,0 +1,67 @@
+//! RISpec `plastic` as a dynamic phase: the surface colour `Cs` comes from the static channels
+//! (three: `Cs.r, Cs.g, Cs.b`); `Ci = Cs·(Ka·ambient() + Kd·diffuse(Nf)) +
+//! specularcolor·Ks·specular(Nf, V, roughness)`, opacity 1. Its SL twin is
+//! `crates/sl/shaders/plastic_dynamic.sl`, which shares its illumination with the standard
+//! `plastic.sl` (`plastic.h`).
+
+use glam::Vec3;
+use render::shading::{DynamicInputs, DynamicPhase};
+use sl::interp::Value;
+use sl::stdlib::{ambient, diffuse, faceforward, specular};
+
+/// `plastic` reading `Cs` from a shadermap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlasticDynamic {
+    /// `float Ka = 1`.
+    pub ka: f32,
+    /// `float Kd = .5`.
+    pub kd: f32,
+    /// `float Ks = .5`.
+    pub ks: f32,
+    /// `float roughness = .1`.
+    pub roughness: f32,
+    /// `color specularcolor = 1`.
+    pub specularcolor: Vec3,
+}
+
+impl Default for PlasticDynamic {
+    fn default() -> Self {
+        PlasticDynamic {
+            ka: 1.0,
+            kd: 0.5,
+            ks: 0.5,
+            roughness: 0.1,
+            specularcolor: Vec3::ONE,
+        }
+    }
+}
+
+impl DynamicPhase for PlasticDynamic {
+    fn name(&self) -> &str {
+        "plastic"
+    }
+
+    fn static_channels(&self) -> usize {
+        3
+    }
+
+    #[inline]
+    fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
+        let cs = Vec3::new(s[0], s[1], s[2]);
+        let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
+        let v = -x.i.normalize_or_zero();
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
+            + self.specularcolor * self.ks * specular(x.lights, nf, v, self.roughness)
+    }
+
+    /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `plastic_dynamic.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![
+            ("Ka", Value::Float(self.ka)),
+            ("Kd", Value::Float(self.kd)),
+            ("Ks", Value::Float(self.ks)),
+            ("roughness", Value::Float(self.roughness)),
+            ("specularcolor", Value::Triple(self.specularcolor)),
+        ]
+    }
+}

@@ -1,0 +1,192 @@
+//! Shading-language shaders as factored shaders: the adapter between the `sl` interpreter and the
+//! renderer's [`StaticPhase`](super::StaticPhase) / [`DynamicPhase`](super::DynamicPhase)
+//! (paper §3.4 and Appendix A: a `shadermap_shader` writes channels with `shadermap_store`, a
+//! `surface` shader reads them back with `shadermap(name, channel)`).
+//!
+//! - [`static_phase`]: [`SlStaticPhase`] runs a `shadermap_shader` over a whole shadermap tile in
+//!   one interpreter batch (grid derivatives when the tile is a grid); its host writes each lane's
+//!   `shadermap_store` into the tile at the channel offsets of
+//!   [`shadermap_layout`](sl::ir::analysis::shadermap_layout).
+//! - [`dynamic_phase`]: [`SlDynamicPhase`] runs a `surface` shader over a batch of samples (one
+//!   lane each); its host answers `shadermap()` with each sample's reconstructed static channels
+//!   and `illuminance` with its light samples.
+//! - [`light`]: [`SlLight`] runs a `light` shader over a batch of points (a scene light);
+//!   [`use_sl_lights`] swaps a scene's standard lights for the standard light shaders.
+//! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
+//!   [`use_sl_shaders`] (swap every native phase that has an SL twin for it, phase by phase).
+//! - [`texture`]: [`SlTextures`], `texture()` for static phases: names resolved only on the
+//!   scene's texture search path, each file registered once, read through the same FELINE
+//!   texture maps as native shaders.
+//!
+//! Named spaces: the static phase's inputs are already in shader space, so "shader" and
+//! "current" are the identity there; the dynamic phase's inputs are in world space, so "world"
+//! and "current" are the identity there. Any other space (e.g. "object" or "camera" in a dynamic
+//! phase, whose inputs carry no object or camera transform) is a runtime error naming the space,
+//! never a silently wrong matrix.
+//!
+//! Architecture invariant: an SL shader failure (out of fuel, a host error) is a
+//! [`ShadingError`](super::ShadingError) returned from `try_eval_batch` / `try_shade_batch`, which the
+//! renderer turns into a typed render error; the infallible `eval` / `shade` write zeros (never
+//! NaN) and keep the first error for [`SlStaticPhase::take_error`] /
+//! [`SlDynamicPhase::take_error`].
+
+pub mod dynamic_phase;
+pub mod flops;
+pub mod library;
+pub mod light;
+mod program;
+pub mod static_phase;
+pub mod texture;
+
+pub use dynamic_phase::SlDynamicPhase;
+pub use flops::static_phase_flops;
+pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
+pub use light::{use_sl_lights, SlLight};
+pub use static_phase::SlStaticPhase;
+pub use texture::{SlTextures, TextureLookupError};
+
+use render::shading::MAX_STATIC_CHANNELS;
+use sl::interp::RuntimeError;
+use sl::ir::analysis::{LayoutError, MapLayout};
+use sl::ir::Shader;
+use std::path::PathBuf;
+
+/// Why an SL shader cannot be used as a static or dynamic phase.
+#[derive(Debug, thiserror::Error)]
+pub enum SlError {
+    /// No file of that name on the search path.
+    #[error("shader `{file}` not found in the shader path ({searched})")]
+    NotFound {
+        /// File name looked for (`rings_static.sl`).
+        file: String,
+        /// The directories searched, `:`-separated.
+        searched: String,
+    },
+    /// The shader does not compile; `diagnostics` is the rendered report.
+    #[error("shader `{}` does not compile:\n{diagnostics}", path.display())]
+    Compile {
+        /// The file.
+        path: PathBuf,
+        /// `Diagnostics::render_to_string()`.
+        diagnostics: String,
+    },
+    /// The shader is of the wrong kind for the phase.
+    #[error("shader `{shader}` is not a {expected}")]
+    WrongKind {
+        /// Shader name.
+        shader: String,
+        /// What the phase needs (`shadermap_shader`, `surface shader`).
+        expected: &'static str,
+    },
+    /// The shadermap layout cannot be derived.
+    #[error("shader `{shader}`: {source}")]
+    Layout {
+        /// Shader name.
+        shader: String,
+        /// Why.
+        #[source]
+        source: LayoutError,
+    },
+    /// A phase must write (or read) exactly one shadermap.
+    #[error("shader `{shader}` uses {maps} shadermaps; a phase must use exactly one")]
+    MapCount {
+        /// Shader name.
+        shader: String,
+        /// How many it uses.
+        maps: usize,
+    },
+    /// More static floats than the renderer passes between phases.
+    #[error("shader `{shader}` stores {floats} floats; at most {max} are supported")]
+    TooManyChannels {
+        /// Shader name.
+        shader: String,
+        /// Floats per texel.
+        floats: usize,
+        /// The renderer's limit.
+        max: usize,
+    },
+    /// Bad parameter values.
+    #[error(transparent)]
+    Runtime(#[from] RuntimeError),
+}
+
+/// Where each channel of a map lives in a texel: `(channel index, float offset, width)`, and the
+/// floats per texel.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct ChannelOffsets {
+    slots: Vec<(u32, usize, usize)>,
+    floats: usize,
+}
+
+/// The channel layout a phase of some kind uses (stores or lookups).
+pub(crate) type LayoutOf = fn(&Shader) -> Result<Vec<MapLayout>, LayoutError>;
+
+impl ChannelOffsets {
+    /// Offsets of the one map `shader` stores or reads (its layouts from `layout_of`; a phase
+    /// uses exactly one map).
+    pub(crate) fn of_phase(shader: &Shader, layout_of: LayoutOf) -> Result<Self, SlError> {
+        let layouts = layout_of(shader).map_err(|source| SlError::Layout {
+            shader: shader.name.clone(),
+            source,
+        })?;
+        let shader = &shader.name;
+        let [layout] = &layouts[..] else {
+            return Err(SlError::MapCount {
+                shader: shader.into(),
+                maps: layouts.len(),
+            });
+        };
+        let mut slots = Vec::with_capacity(layout.channels.len());
+        let mut floats = 0;
+        for c in &layout.channels {
+            slots.push((c.index, floats, c.width()));
+            floats += c.width();
+        }
+        if floats > MAX_STATIC_CHANNELS {
+            return Err(SlError::TooManyChannels {
+                shader: shader.into(),
+                floats,
+                max: MAX_STATIC_CHANNELS,
+            });
+        }
+        Ok(ChannelOffsets { slots, floats })
+    }
+
+    /// Floats per texel.
+    pub(crate) fn floats(&self) -> usize {
+        self.floats
+    }
+
+    /// `(offset, width)` of channel `index`.
+    pub(crate) fn slot(&self, index: u32) -> Option<(usize, usize)> {
+        self.slots
+            .iter()
+            .find(|s| s.0 == index)
+            .map(|&(_, off, w)| (off, w))
+    }
+}
+
+/// Names of the static floats handed to the renderer (`f0`, `f1`, …: the SL layout has channel
+/// indices and types, not names).
+pub(crate) const FLOAT_NAMES: [&str; MAX_STATIC_CHANNELS] = [
+    "f0", "f1", "f2", "f3", "f4", "f5", "f6", "f7", "f8", "f9", "f10", "f11", "f12", "f13", "f14",
+    "f15",
+];
+
+/// A phase's inputs live in one space (`native`), which is also "current": the transform between
+/// the two is the identity, and any other space is a runtime error naming it.
+pub(crate) fn identity_space(
+    from: &str,
+    to: &str,
+    native: &str,
+    phase: &str,
+) -> Result<glam::Mat4, sl::interp::HostError> {
+    for s in [from, to] {
+        if s != native && s != "current" {
+            return Err(sl::interp::HostError(format!(
+                "space \"{s}\" is not available to a {phase} phase (its inputs are in {native} space)"
+            )));
+        }
+    }
+    Ok(glam::Mat4::IDENTITY)
+}
