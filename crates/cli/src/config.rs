@@ -1,5 +1,6 @@
-//! Command-line flags of `shadermaps render`, and their validation into a [`RenderConfig`]
-//! before any work starts (ripgrep style: every bad value is a one-line error).
+//! Command-line flags of `shadermaps render` and `shadermaps compare`, and their validation into
+//! a [`RenderConfig`] / [`CompareConfig`] before any work starts (ripgrep style: every bad value
+//! is a one-line error). Both commands share one validator per flag.
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
@@ -221,6 +222,24 @@ pub fn writable_dir(dir: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
+/// Samples per pixel must be 1, 4, 16 or 64.
+fn check_spp(flag: &str, spp: u32) -> Result<()> {
+    if !matches!(spp, 1 | 4 | 16 | 64) {
+        bail!("bad {flag} {spp}: must be 1, 4, 16 or 64");
+    }
+    Ok(())
+}
+
+/// `--threads`: 1 to 1024, all cores by default.
+fn thread_count(threads: Option<usize>) -> Result<usize> {
+    Ok(match threads {
+        Some(0) => bail!("bad --threads 0: need at least one thread"),
+        Some(n) if n > 1024 => bail!("bad --threads {n}: at most 1024"),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    })
+}
+
 /// Look up a built-in scene, listing the known ones when it is unknown.
 pub fn builtin_scene(name: &str) -> Result<Scene> {
     match scenes::find(name) {
@@ -245,9 +264,7 @@ impl RenderConfig {
             Some(s) => parse_frames(s, scene.frames)?,
             None => (0, scene.frames),
         };
-        if !matches!(a.spp, 1 | 4 | 16 | 64) {
-            bail!("bad --spp {}: must be 1, 4, 16 or 64", a.spp);
-        }
+        check_spp("--spp", a.spp)?;
         if let Some(t) = a.tile_size {
             if !matches!(t, 8 | 16 | 32 | 64) {
                 bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
@@ -258,12 +275,7 @@ impl RenderConfig {
             Some(mb) if mb.is_finite() && mb > 0.0 => Some((mb * 1024.0 * 1024.0) as usize),
             Some(mb) => bail!("bad --cache-mb {mb}: must be a positive number of MiB"),
         };
-        let threads = match a.threads {
-            Some(0) => bail!("bad --threads 0: need at least one thread"),
-            Some(n) if n > 1024 => bail!("bad --threads {n}: at most 1024"),
-            Some(n) => n,
-            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        };
+        let threads = thread_count(a.threads)?;
         let out = a
             .out
             .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
@@ -289,6 +301,115 @@ impl RenderConfig {
             filter: a.filter,
             out,
             format: a.format,
+        })
+    }
+}
+
+/// `shadermaps compare` flags.
+#[derive(Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// Built-in scene.
+    pub scene: String,
+    /// Output directory (default: out/compare-SCENE).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Image size `WxH` (default: a quarter of the scene's size in each direction; see --full).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Render at the scene's full size (e.g. 1280x720).
+    #[arg(long)]
+    pub full: bool,
+    /// Frames `A..B` (default: all).
+    #[arg(long)]
+    pub frames: Option<String>,
+    /// Samples per pixel for both modes.
+    #[arg(long, default_value_t = 4)]
+    pub spp: u32,
+    /// Samples per pixel of the direct reference.
+    #[arg(long, default_value_t = 64)]
+    pub reference_spp: u32,
+    /// Number of frames rendered as reference (spread over the animation).
+    #[arg(long, default_value_t = 3)]
+    pub reference_frames: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Most FELINE probes per lookup (1 to 64).
+    #[arg(long, default_value_t = 16)]
+    pub max_probes: u32,
+    /// Skip the tile-size, complexity and baking studies.
+    #[arg(long)]
+    pub no_studies: bool,
+}
+
+/// A validated compare request.
+pub struct CompareConfig {
+    /// The scene.
+    pub scene: Scene,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// First frame.
+    pub first: u32,
+    /// One past the last frame.
+    pub end: u32,
+    /// Samples per pixel of both modes.
+    pub spp: u32,
+    /// Samples per pixel of the direct reference.
+    pub reference_spp: u32,
+    /// Frames rendered as reference (at least one).
+    pub reference_frames: u32,
+    /// Worker threads.
+    pub threads: usize,
+    /// FELINE with the requested probe bound.
+    pub filter: Filter,
+    /// Skip the studies.
+    pub no_studies: bool,
+    /// Output directory (exists and is writable).
+    pub out: PathBuf,
+}
+
+impl CompareConfig {
+    /// Validate flags into a configuration.
+    pub fn from_args(a: CompareArgs) -> Result<Self> {
+        let scene = builtin_scene(&a.scene)?;
+        let (width, height) = match (&a.size, a.full) {
+            (Some(_), true) => bail!("--size and --full exclude each other"),
+            (Some(s), false) => parse_size(s)?,
+            (None, true) => (scene.camera.width(), scene.camera.height()),
+            (None, false) => (
+                (scene.camera.width() / 4).max(16),
+                (scene.camera.height() / 4).max(16),
+            ),
+        };
+        let (first, end) = match &a.frames {
+            Some(s) => parse_frames(s, scene.frames)?,
+            None => (0, scene.frames),
+        };
+        check_spp("--spp", a.spp)?;
+        check_spp("--reference-spp", a.reference_spp)?;
+        if a.reference_frames == 0 {
+            bail!("bad --reference-frames 0: need at least one");
+        }
+        let threads = thread_count(a.threads)?;
+        let out = a
+            .out
+            .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
+        writable_dir(&out)?;
+        Ok(CompareConfig {
+            filter: FilterArg::Feline.with_max_probes(a.max_probes)?,
+            scene,
+            width,
+            height,
+            first,
+            end,
+            spp: a.spp,
+            reference_spp: a.reference_spp,
+            reference_frames: a.reference_frames,
+            threads,
+            no_studies: a.no_studies,
+            out,
         })
     }
 }

@@ -28,7 +28,7 @@ enum Command {
     /// Render an animation (shadermap or direct shading) to images and stats.json.
     Render(config::RenderArgs),
     /// Render an animation with and without shadermaps and write report.html and summary.json.
-    Compare(compare::CompareArgs),
+    Compare(config::CompareArgs),
     /// Render the texture-filter torture scene with each filter and print its error.
     Filtertest(filtertest::FiltertestArgs),
     /// Shading-language tools: `sl check FILE.sl…`, `sl ir FILE.sl`.
@@ -53,7 +53,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
-        Command::Compare(args) => compare::run(args),
+        Command::Compare(args) => config::CompareConfig::from_args(args).and_then(compare::run),
         Command::Filtertest(args) => filtertest::run(args),
         Command::Sl(args) => sl_cmd::run(args),
     };

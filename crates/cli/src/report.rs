@@ -1,6 +1,6 @@
 //! Run statistics: `stats.json` and the paper's Table 1 printed at the end of a run.
 
-use render::renderer::{ObjectCounts, Renderer, Timing};
+use render::renderer::{ObjectCounts, Renderer};
 use serde::Serialize;
 
 /// One row of Table 1 (a report group: an object, or all patches of the teapot).
@@ -101,43 +101,40 @@ pub struct Stats {
 impl Stats {
     /// Collect the statistics of a finished run.
     pub fn collect(r: &Renderer, first_frame: u32, threads: usize, filter: &str) -> Self {
-        let groups = r.group_counts();
-        let mut total = ObjectCounts::default();
-        groups.iter().for_each(|(_, c)| total.merge(c));
-        let t: Timing = r.timing();
-        let cs = r.cache().stats();
-        let req = cs.total.tile_requests().max(1);
-        let s = r.settings();
+        let report = r.report();
+        let total = report.total();
+        let (t, p, cache) = (&report.timing, &total.seconds, &report.cache);
         Stats {
-            scene: r.scene().name.clone(),
-            mode: s.mode.name().into(),
+            scene: report.scene.clone(),
+            mode: report.mode.name().into(),
             filter: filter.into(),
-            frames: r.frames_rendered(),
+            frames: report.frames,
             first_frame,
-            width: s.width,
-            height: s.height,
-            spp: s.spp,
+            width: report.width,
+            height: report.height,
+            spp: report.spp,
             threads,
             wall_s: t.wall_s,
-            shading_s: t.static_s + t.overhead_s + t.reconstruct_s + t.dynamic_s,
+            shading_s: p.shading_s(),
             timing: TimingJson {
                 raster_s: t.raster_s,
-                static_s: t.static_s,
-                overhead_s: t.overhead_s,
-                reconstruct_s: t.reconstruct_s,
-                dynamic_s: t.dynamic_s,
+                static_s: p.static_s,
+                overhead_s: p.overhead_s,
+                reconstruct_s: p.reconstruct_s,
+                dynamic_s: p.dynamic_s,
             },
-            objects: groups
-                .into_iter()
-                .map(|(name, c)| ObjectRow::new(name, &c))
+            objects: report
+                .groups
+                .iter()
+                .map(|g| ObjectRow::new(g.name.clone(), &g.tally.counts))
                 .collect(),
-            totals: ObjectRow::new("total".into(), &total),
+            totals: ObjectRow::new("total".into(), &total.counts),
             cache: CacheJson {
-                peak_bytes: cs.peak_bytes,
-                current_bytes: cs.current_bytes,
-                evictions: cs.total.evictions,
-                reproductions: cs.total.reproductions,
-                micro_hit_rate: cs.total.micro_hits as f64 / req as f64,
+                peak_bytes: cache.peak_bytes,
+                current_bytes: cache.current_bytes,
+                evictions: cache.evictions,
+                reproductions: cache.reproductions,
+                micro_hit_rate: cache.micro_hit_rate,
             },
         }
     }

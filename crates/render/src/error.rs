@@ -1,7 +1,8 @@
 //! Typed errors of the `render` crate, one enum per concern.
 //!
 //! Owns: [`AnimationError`], [`CameraError`], [`SurfaceError`], [`RasterError`], [`FilmError`],
-//! [`ImageError`] and [`MetricsError`].
+//! [`ImageError`], [`MetricsError`], [`LightError`] and the renderer's [`RenderError`] (which wraps the others a
+//! render can meet, the shadermap library's errors and shader and light failures).
 //!
 //! Invariant: every fallible constructor or I/O function of this crate returns one of these; hot
 //! per-sample functions (surface evaluation, rasterization of a tile, film sample writes) never
@@ -170,4 +171,69 @@ pub enum MetricsError {
     /// The image is smaller than the metric's window (SSIM needs 11×11).
     #[error("image {0}x{1} is smaller than the {2}x{2} window")]
     TooSmall(u32, u32, u32),
+}
+
+/// What can stop a render.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The camera is invalid at some time.
+    #[error("camera: {0}")]
+    Camera(#[from] CameraError),
+    /// Rasterizer setup failed.
+    #[error("rasterizer: {0}")]
+    Raster(#[from] RasterError),
+    /// Film settings are invalid.
+    #[error("film: {0}")]
+    Film(#[from] FilmError),
+    /// A shadermap could not be set up or read.
+    #[error("shadermap: {0}")]
+    Shadermap(#[from] shadermap::Error),
+    /// An object's static and dynamic phases disagree on the channels between them.
+    #[error("object `{object}`: static phase `{static_phase}` writes {written} channels but dynamic phase `{dynamic_phase}` reads {read}")]
+    ChannelMismatch {
+        /// Object name.
+        object: String,
+        /// Static phase name.
+        static_phase: String,
+        /// Dynamic phase name.
+        dynamic_phase: String,
+        /// Channels written.
+        written: usize,
+        /// Channels read.
+        read: usize,
+    },
+    /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
+    /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
+    #[error("object `{object}`: shader `{shader}` failed: {source}")]
+    Shading {
+        /// Object name.
+        object: String,
+        /// Shader (phase) name.
+        shader: String,
+        /// What went wrong.
+        #[source]
+        source: crate::shading::ShadingError,
+    },
+    /// An SL light shader failed at run time.
+    #[error(transparent)]
+    Light(#[from] LightError),
+    /// A frame outside the animation.
+    #[error("frame {frame} is outside the animation (frames 0..{frames})")]
+    BadFrame {
+        /// Requested frame.
+        frame: u32,
+        /// Frames in the scene.
+        frames: u32,
+    },
+}
+
+/// A light shader that failed at run time (e.g. an SL light out of fuel).
+#[derive(Debug, thiserror::Error)]
+#[error("light `{light}` failed: {source}")]
+pub struct LightError {
+    /// The light's name.
+    pub light: String,
+    /// What went wrong.
+    #[source]
+    pub source: crate::shading::ShadingError,
 }

@@ -66,7 +66,8 @@ pub mod transform;
 pub use animation::{Animated, Interpolate, Keyframes};
 pub use camera::{Camera, CameraFrame, CameraPose};
 pub use error::{
-    AnimationError, CameraError, FilmError, ImageError, MetricsError, RasterError, SurfaceError,
+    AnimationError, CameraError, FilmError, ImageError, LightError, MetricsError, RasterError,
+    RenderError, SurfaceError,
 };
 pub use film::{Film, PixelFilter};
 pub use image::{GrayImage, Image};

@@ -8,6 +8,7 @@
 //! A native light is sampled point by point (`StandardLight::sample`); a light shader is called
 //! once with all the points (an SL light: one batched-interpreter run, lanes = points).
 
+use crate::error::LightError;
 use crate::shading::ShadingError;
 use glam::Vec3;
 use sl::stdlib::{LightSample, StandardLight};
@@ -48,17 +49,6 @@ impl Light {
             Light::Shader(l) => l.name(),
         }
     }
-}
-
-/// A light shader that failed at run time (e.g. an SL light out of fuel).
-#[derive(Debug, thiserror::Error)]
-#[error("light `{light}` failed: {source}")]
-pub struct LightError {
-    /// The light's name.
-    pub light: String,
-    /// What went wrong.
-    #[source]
-    pub source: ShadingError,
 }
 
 /// The samples of every light in `lights` at every point of `points` into `out` (resized to

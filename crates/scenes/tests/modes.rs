@@ -117,7 +117,8 @@ fn shadermap_quality_is_no_worse_than_direct_at_the_same_spp() {
         assert!(p_sm > 25.0, "frame {}: shadermap PSNR {p_sm}", frames[k]);
     }
     // Table 1 counters: every covered sample ran the dynamic phase once.
-    let counts = r.counts();
+    let report = r.report();
+    let counts: Vec<_> = report.objects.iter().map(|o| o.tally.counts).collect();
     assert!(counts
         .iter()
         .all(|c| c.dynamic_evals > 0 && c.static_evals > 0));

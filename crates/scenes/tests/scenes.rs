@@ -91,7 +91,8 @@ fn every_scene_renders_in_both_modes_with_sane_counts() {
                     "{name} {mode:?}: {lit} pixels"
                 );
             }
-            for (group, c) in r.group_counts() {
+            for g in r.report().groups {
+                let (group, c) = (g.name, g.tally.counts);
                 assert!(c.dynamic_evals > 0, "{name}/{group} {mode:?}: {c:?}");
                 match mode {
                     Mode::Direct => assert_eq!(c.static_evals, c.dynamic_evals, "{name}/{group}"),

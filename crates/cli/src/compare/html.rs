@@ -1,12 +1,14 @@
 //! The comparison's outputs: `summary.json`, the self-contained `report.html` (tables, figures,
 //! inline SVG plots; images beside it), and the short text printed at the end.
 //!
-//! Table 2's R is the measured reconstruction time per trilinear probe over the whole run (an
-//! isotropic lookup is one probe), the same for every shader of a run since lookups of all objects
-//! are timed together per screen tile; G and O are measured per shader from its producer's clock.
+//! Every figure comes from the runs' [`RunReport`](render::renderer::RunReport)s: Table 2's R is
+//! the measured reconstruction time per trilinear probe of each group (an isotropic lookup is one
+//! probe), G and O per static evaluation from its producers' clocks, Table 3's unfactored cost the
+//! direct run's static phase per sample of the same group.
 
 use super::svg::{line_chart, Series};
 use super::{Comparison, Run};
+use render::renderer::Costs;
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -43,49 +45,40 @@ struct CostRow {
     channels: usize,
     /// FLOPs per level-0 evaluation, counted by the SL interpreter (`None`: no SL twin).
     flops: Option<f64>,
-    g: f64,
-    o: f64,
-    r: f64,
-    a: f64,
-    u: f64,
-    predicted: f64,
+    /// Measured in the shadermap run.
+    costs: Costs,
+    /// The direct run's static phase per sample of the group (ns): the unfactored cost.
+    unfactored_ns: f64,
 }
 
-/// Per group: measured G, O, R (ns), A, U and the predicted C = R·A + (G+O)/U.
+/// Per group: measured G, O, R (ns), A, U, the predicted and measured C, the unfactored cost.
 fn cost_rows(c: &Comparison) -> Vec<CostRow> {
-    let sm = &c.shadermap;
-    let t = sm.total();
-    let r_ns = sm.timing.reconstruct_s * 1e9 / t.probes.max(1) as f64;
-    sm.groups
+    c.shadermap
+        .report
+        .groups
         .iter()
-        .zip(&sm.shaders)
-        .map(|((g, counts), (shader, ch, gs, os))| {
-            let texels = counts.static_evals.max(1) as f64;
-            let (g_ns, o_ns) = (gs * 1e9 / texels, os * 1e9 / texels);
-            let (a, u) = (counts.mean_probes(), counts.ratio());
-            CostRow {
-                group: g.clone(),
-                shader: shader.clone(),
-                channels: *ch,
-                flops: c
-                    .static_flops
-                    .iter()
-                    .find(|(name, _)| name == g)
-                    .and_then(|(_, f)| *f),
-                g: g_ns,
-                o: o_ns,
-                r: r_ns,
-                a,
-                u,
-                predicted: r_ns * a + (g_ns + o_ns) / u.max(1e-9),
-            }
+        .map(|g| CostRow {
+            group: g.name.clone(),
+            shader: g.static_phase.clone(),
+            channels: g.channels,
+            flops: c
+                .static_flops
+                .iter()
+                .find(|(name, _)| *name == g.name)
+                .and_then(|(_, f)| *f),
+            costs: g.tally.costs(),
+            unfactored_ns: c
+                .direct
+                .report
+                .group_named(&g.name)
+                .map_or(f64::NAN, |d| d.tally.costs().g_ns),
         })
         .collect()
 }
 
 /// `summary.json`.
 pub fn summary_json(c: &Comparison) -> Value {
-    let sm_total = c.shadermap.total();
+    let sm_total = c.shadermap.report.total().counts;
     let (direct_s, sm_s, warm_s) = (
         sum(&c.direct.frame_s),
         sum(&c.shadermap.frame_s),
@@ -93,17 +86,19 @@ pub fn summary_json(c: &Comparison) -> Value {
     );
     let objects: Vec<Value> = c
         .shadermap
+        .report
         .groups
         .iter()
-        .map(|(g, k)| {
+        .map(|g| {
+            let k = &g.tally.counts;
             json!({
-                "name": g,
+                "name": g.name,
                 "dynamic_evals": k.dynamic_evals,
                 "static_evals": k.static_evals,
                 "ratio": k.ratio(),
                 "tiles_produced": k.tiles_produced,
                 "mean_probes": k.mean_probes(),
-                "paper_ratio": paper_ratio(&c.scene, g),
+                "paper_ratio": paper_ratio(&c.scene, &g.name),
             })
         })
         .collect();
@@ -146,8 +141,10 @@ pub fn summary_json(c: &Comparison) -> Value {
             "per_frame": c.quality,
         },
         "costs_ns": cost_rows(c).iter().map(|r| json!({
-            "group": r.group, "static_phase": r.shader, "channels": r.channels, "G_flops": r.flops, "G": r.g,
-            "O": r.o, "R": r.r, "A": r.a, "U": r.u, "C_predicted": r.predicted,
+            "group": r.group, "static_phase": r.shader, "channels": r.channels, "G_flops": r.flops,
+            "G": r.costs.g_ns, "O": r.costs.o_ns, "R": r.costs.r_ns, "A": r.costs.a, "U": r.costs.u,
+            "C_predicted": r.costs.predicted_ns(), "C_measured": r.costs.measured_ns,
+            "unfactored": r.unfactored_ns,
         })).collect::<Vec<_>>(),
         "tile_size_study": c.tiles,
         "complexity_study": c.complexity,
@@ -156,10 +153,11 @@ pub fn summary_json(c: &Comparison) -> Value {
 }
 
 fn timing_json(r: &Run) -> Value {
-    let t = &r.timing;
+    let t = &r.report.timing;
+    let p = r.report.total().seconds;
     json!({
-        "raster_s": t.raster_s, "static_s": t.static_s, "overhead_s": t.overhead_s,
-        "reconstruct_s": t.reconstruct_s, "dynamic_s": t.dynamic_s, "wall_s": t.wall_s,
+        "raster_s": t.raster_s, "static_s": p.static_s, "overhead_s": p.overhead_s,
+        "reconstruct_s": p.reconstruct_s, "dynamic_s": p.dynamic_s, "wall_s": t.wall_s,
     })
 }
 
@@ -174,7 +172,8 @@ pub fn text_summary(c: &Comparison) -> String {
         "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x), warm {:.2} s (cold/warm {:.2})\n",
         c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s, w, s / w
     );
-    for (g, k) in &c.shadermap.groups {
+    for group in &c.shadermap.report.groups {
+        let (g, k) = (&group.name, &group.tally.counts);
         let _ = writeln!(
             o,
             "  {g:<10} shader evals {:>12} static evals {:>12} ratio {:>6.1}:1 (paper {})  A {:.2}",
@@ -223,7 +222,8 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
 
     // Table 1.
     h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>static evaluations</th><th>ratio U</th><th>paper</th><th>tiles</th><th>mean probes A</th></tr>";
-    for (g, k) in &c.shadermap.groups {
+    for group in &c.shadermap.report.groups {
+        let (g, k) = (&group.name, &group.tally.counts);
         let _ = write!(
             h,
             "<tr><td>{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>",
@@ -244,36 +244,34 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
             esc(&r.group),
             esc(&r.shader),
             flops,
-            r.g,
-            r.o,
+            r.costs.g_ns,
+            r.costs.o_ns,
             r.channels,
-            r.r
+            r.costs.r_ns
         );
     }
     h += "</table>";
-    let dt = &c.direct.timing;
-    let direct_static_ns = dt.static_s * 1e9 / c.direct.total().static_evals.max(1) as f64;
-    let st = &c.shadermap.timing;
-    let smt = c.shadermap.total();
-    let measured_c =
-        (st.reconstruct_s + st.static_s + st.overhead_s) * 1e9 / smt.dynamic_evals.max(1) as f64;
-    h += "<h2>Table 3 — unfactored static cost vs C = R·A + (G+O)/U (ns per shader evaluation)</h2><table><tr><th>object</th><th>unfactored (G)</th><th>A</th><th>U</th><th>C predicted</th></tr>";
-    for r in &rows {
+    let direct = c.direct.report.total().costs();
+    let sm = c.shadermap.report.total().costs();
+    h += "<h2>Table 3 — unfactored static cost vs C = R·A + (G+O)/U (ns per shader evaluation)</h2><p class=\"note\">unfactored: the direct run's static phase per sample; C measured: the shadermap run's static phase, overhead and reconstruction per sample.</p><table><tr><th>object</th><th>unfactored</th><th>A</th><th>U</th><th>C predicted</th><th>C measured</th><th>C / unfactored</th></tr>";
+    let table3 = rows
+        .iter()
+        .map(|r| (esc(&r.group), r.unfactored_ns, r.costs))
+        .chain([("<b>all objects</b>".to_string(), direct.g_ns, sm)]);
+    for (group, unfactored, k) in table3 {
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.1}</td><td>{:.1}</td></tr>",
-            esc(&r.group),
-            r.g,
-            r.a,
-            r.u,
-            r.predicted
+            "<tr><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1}</td><td>{:.2}</td></tr>",
+            group,
+            unfactored,
+            k.a,
+            k.u,
+            k.predicted_ns(),
+            k.measured_ns,
+            k.measured_ns / unfactored
         );
     }
-    let _ = write!(
-        h,
-        "<tr><td><b>all objects</b></td><td>{direct_static_ns:.1} (direct run)</td><td>{:.2}</td><td>{:.1}</td><td>measured {measured_c:.1}</td></tr></table>",
-        smt.mean_probes(), smt.ratio()
-    );
+    h += "</table>";
 
     // Figure 2.
     h += "<h2>Figure 2 — with shadermaps, without, magnified difference (×8), reference</h2>";

@@ -9,82 +9,26 @@
 mod html;
 mod svg;
 
-use crate::config::{builtin_scene, parse_frames, parse_size, writable_dir, FilterArg};
-use anyhow::{bail, Context, Result};
-use clap::Args;
+use crate::config::CompareConfig;
+use anyhow::{Context, Result};
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
-use render::renderer::{Mode, ObjectCounts, RenderSettings, Renderer, Timing};
+use render::renderer::{Mode, RenderSettings, Renderer, RunReport};
 use render::scene::Scene;
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
-use std::path::PathBuf;
-
-/// `shadermaps compare` flags.
-#[derive(Args, Debug, Clone)]
-pub struct CompareArgs {
-    /// Built-in scene.
-    pub scene: String,
-    /// Output directory (default: out/compare-SCENE).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Image size `WxH` (default: a quarter of the scene's size in each direction; see --full).
-    #[arg(long)]
-    pub size: Option<String>,
-    /// Render at the scene's full size (e.g. 1280x720).
-    #[arg(long)]
-    pub full: bool,
-    /// Frames `A..B` (default: all).
-    #[arg(long)]
-    pub frames: Option<String>,
-    /// Samples per pixel for both modes.
-    #[arg(long, default_value_t = 4)]
-    pub spp: u32,
-    /// Samples per pixel of the direct reference.
-    #[arg(long, default_value_t = 64)]
-    pub reference_spp: u32,
-    /// Number of frames rendered as reference (spread over the animation).
-    #[arg(long, default_value_t = 3)]
-    pub reference_frames: u32,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Most FELINE probes per lookup (1 to 64).
-    #[arg(long, default_value_t = 16)]
-    pub max_probes: u32,
-    /// Skip the tile-size, complexity and baking studies.
-    #[arg(long)]
-    pub no_studies: bool,
-}
 
 /// One run of the animation.
 pub struct Run {
     /// Seconds per frame.
     pub frame_s: Vec<f64>,
-    /// Counts per report group.
-    pub groups: Vec<(String, ObjectCounts)>,
-    /// Where the time went.
-    pub timing: Timing,
-    /// Peak shadermap bytes.
-    pub peak_bytes: usize,
-    /// Finest level produced per map, and the map's geometry (for baking).
-    pub finest: Vec<(Option<usize>, shadermap::Pyramid, usize)>,
-    /// Per report group: static-phase name, channels, production seconds (G, O).
-    pub shaders: Vec<(String, usize, f64, f64)>,
+    /// What the run measured (per object, per group, in total).
+    pub report: RunReport,
 }
 
 /// A frame kept from a run: its image and, in shadermap mode, per-pixel data age.
 type KeptFrame = (u32, Image, Option<Vec<f32>>);
-
-impl Run {
-    /// Counts over all report groups.
-    pub fn total(&self) -> ObjectCounts {
-        let mut sum = ObjectCounts::default();
-        self.groups.iter().for_each(|(_, c)| sum.merge(c));
-        sum
-    }
-}
 
 fn settings(base: &RenderSettings, mode: Mode, spp: u32, tile: Option<u32>) -> RenderSettings {
     RenderSettings {
@@ -114,50 +58,11 @@ fn run_animation(
             kept.push((f, out.image, out.ages));
         }
     }
-    let run = summarize(&r, frame_s);
-    Ok((run, kept, r))
-}
-
-fn summarize(r: &Renderer, frame_s: Vec<f64>) -> Run {
-    let stats = r.cache().stats();
-    let finest = r
-        .scene()
-        .objects
-        .iter()
-        .zip(r.maps())
-        .filter_map(|(o, &map)| {
-            let s = &stats.per_map[map.index()];
-            let level = s.tiles_produced.iter().position(|&n| n > 0);
-            let pyr = r.cache().desc(map).ok()?.pyramid;
-            Some((level, pyr, o.binding.shader.static_phase.channels().len()))
-        })
-        .collect();
-    let production = r.production_seconds();
-    let shaders = r
-        .scene()
-        .groups()
-        .into_iter()
-        .map(|g| {
-            let mut entry = (String::new(), 0, 0.0, 0.0);
-            for (o, (gs, os)) in r.scene().objects.iter().zip(&production) {
-                if o.group == g {
-                    entry.0 = o.binding.shader.static_phase.name().to_string();
-                    entry.1 = o.binding.shader.static_phase.channels().len();
-                    entry.2 += gs;
-                    entry.3 += os;
-                }
-            }
-            entry
-        })
-        .collect();
-    Run {
+    let run = Run {
         frame_s,
-        shaders,
-        groups: r.group_counts(),
-        timing: r.timing(),
-        peak_bytes: stats.peak_bytes,
-        finest,
-    }
+        report: r.report(),
+    };
+    Ok((run, kept, r))
 }
 
 /// Quality of one reference frame.
@@ -264,50 +169,29 @@ fn sum(v: &[f64]) -> f64 {
 }
 
 /// Run the comparison.
-pub fn run(a: CompareArgs) -> Result<()> {
-    let scene = builtin_scene(&a.scene)?;
-    let (width, height) = match (&a.size, a.full) {
-        (Some(_), true) => bail!("--size and --full exclude each other"),
-        (Some(s), false) => parse_size(s)?,
-        (None, true) => (scene.camera.width(), scene.camera.height()),
-        (None, false) => (
-            (scene.camera.width() / 4).max(16),
-            (scene.camera.height() / 4).max(16),
-        ),
-    };
-    let (first, end) = match &a.frames {
-        Some(s) => parse_frames(s, scene.frames)?,
-        None => (0, scene.frames),
-    };
-    for (flag, spp) in [("--spp", a.spp), ("--reference-spp", a.reference_spp)] {
-        if !matches!(spp, 1 | 4 | 16 | 64) {
-            bail!("bad {flag} {spp}: must be 1, 4, 16 or 64");
-        }
-    }
-    if a.reference_frames == 0 {
-        bail!("bad --reference-frames 0: need at least one");
-    }
-    let threads = match a.threads {
-        Some(0) => bail!("bad --threads 0: need at least one thread"),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
-    writable_dir(&out)?;
+pub fn run(a: CompareConfig) -> Result<()> {
+    let CompareConfig {
+        scene,
+        width,
+        height,
+        first,
+        end,
+        threads,
+        out,
+        ..
+    } = &a;
+    let (scene, width, height, first, out) = (scene, *width, *height, *first, out.as_path());
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+        .num_threads(*threads)
         .build()
         .context("cannot start worker threads")?;
-    let frames: Vec<u32> = (first..end).collect();
+    let frames: Vec<u32> = (first..*end).collect();
     let n_ref = a.reference_frames.min(frames.len() as u32) as usize;
     let reference_frames: Vec<u32> = (0..n_ref)
         .map(|k| frames[k * (frames.len() - 1) / (n_ref - 1).max(1)])
         .collect();
     let base = RenderSettings {
-        filter: FilterArg::Feline.with_max_probes(a.max_probes)?,
+        filter: a.filter,
         ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
     let is_ref = |f: u32| reference_frames.contains(&f);
@@ -323,7 +207,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     eprintln!("  direct…");
     let (direct, direct_imgs, _) = run_animation(
         &pool,
-        &scene,
+        scene,
         settings(&base, Mode::Direct, a.spp, None),
         &frames,
         &is_ref,
@@ -331,7 +215,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     eprintln!("  shadermap (cold, then warm)…");
     let (shadermap, sm_imgs, mut warm) = run_animation(
         &pool,
-        &scene,
+        scene,
         settings(&base, Mode::Shadermap, a.spp, None),
         &frames,
         &|f| is_ref(f) || in_preview(f),
@@ -349,7 +233,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     );
     let (_, ref_imgs, _) = run_animation(
         &pool,
-        &scene,
+        scene,
         settings(&base, Mode::Direct, a.reference_spp, None),
         &reference_frames,
         &|_| true,
@@ -410,21 +294,21 @@ pub fn run(a: CompareArgs) -> Result<()> {
         for t in [8, 16, 32, 64] {
             let (run, _, _) = run_animation(
                 &pool,
-                &scene,
+                scene,
                 settings(&base, Mode::Shadermap, a.spp, Some(t)),
                 &frames,
                 &|_| false,
             )?;
-            let total = run.total();
+            let total = run.report.total().counts;
             tiles.push(TileStudy {
                 tile_size: t,
                 static_evals: total.static_evals,
                 tiles: total.tiles_produced,
-                peak_bytes: run.peak_bytes,
+                peak_bytes: run.report.cache.peak_bytes,
                 wall_s: sum(&run.frame_s),
             });
         }
-        complexity = complexity_study(&pool, &scene, &base, &frames)?;
+        complexity = complexity_study(&pool, scene, &base, &frames)?;
         baking = Some(bake_estimate(&shadermap));
     }
 
@@ -518,23 +402,27 @@ fn complexity_study(
 /// What baking every tile down to the finest level each map used would cost.
 fn bake_estimate(sm: &Run) -> Baking {
     let (mut texels, mut bytes) = (0u64, 0u64);
-    for (finest, pyr, channels) in &sm.finest {
-        let Some(finest) = finest else { continue };
-        for level in *finest as u32..pyr.levels() {
+    for o in &sm.report.objects {
+        let Some(finest) = o.finest_level else {
+            continue;
+        };
+        let pyr = &o.pyramid;
+        for level in finest..pyr.levels() {
             let (tx, ty) = pyr.tiles(level);
             let (ex, ey) = pyr.tile_extent(level);
             let n = tx as u64 * ty as u64 * ex as u64 * ey as u64;
             texels += n;
-            bytes += n * *channels as u64 * 4;
+            bytes += n * o.channels as u64 * 4;
         }
     }
-    let total = sm.total();
-    let per_texel = (sm.timing.static_s + sm.timing.overhead_s) / total.static_evals.max(1) as f64;
+    let total = sm.report.total();
+    let s = &total.seconds;
+    let per_texel = (s.static_s + s.overhead_s) / total.counts.static_evals.max(1) as f64;
     Baking {
         static_evals: texels,
         bytes,
         estimated_s: texels as f64 * per_texel,
-        on_demand_static_evals: total.static_evals,
-        on_demand_bytes: sm.peak_bytes,
+        on_demand_static_evals: total.counts.static_evals,
+        on_demand_bytes: sm.report.cache.peak_bytes,
     }
 }

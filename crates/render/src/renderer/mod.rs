@@ -1,0 +1,358 @@
+//! The frame loop: rasterize, shade in batches per screen tile (in parallel), film, statistics.
+//!
+//! Two modes on the same factored shader (paper §3.4, Fig. 1):
+//! - [`Mode::Direct`] — the unfactored, traditional shader: the static phase and then the dynamic
+//!   phase at every sample; the static phase band-limits itself to the sample's footprint in
+//!   (u, v): `du = |∂u/∂x| + |∂u/∂y|`, `dv = |∂v/∂x| + |∂v/∂y|`. Its P, N, dPdu, dPdv come from
+//!   the exact surface at the sample's (u, v), as in shadermap mode: the tessellation only decides
+//!   visibility, so both modes shade the same surface (a solid texture on interpolated triangle
+//!   positions would differ from the true surface by the chord error, visibly on the teapot at
+//!   1280×720). That surface evaluation is counted in direct mode's static time;
+//! - [`Mode::Shadermap`] — the dynamic phase reads the static channels through a filtered lookup
+//!   into the object's shadermap; missing tiles are produced on demand by the static phase over the
+//!   tile's texel grid (the surface evaluated at each texel centre in its reference pose: the
+//!   paper's "overhead"), and kept across frames.
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`settings`] | [`Mode`], [`RenderSettings`] |
+//! | `producer` | the tile producer: an object's static phase over a tile, timed as G and O |
+//! | `passes` | one screen tile: rasterize, pass 1 (static channels, one function per mode), pass 2 (dynamic phases) |
+//! | [`report`] | [`RunReport`]: counts and times per object, per group, in total |
+//!
+//! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade_batch`: a
+//! failure ends the frame with a typed error (a failed tile in shadermap mode,
+//! [`RenderError::Shading`] otherwise, [`RenderError::Light`] for a light shader); a screen tile
+//! stops at its first failure and later screen tiles are skipped.
+//!
+//! Architecture invariant: a frame's image never depends on the thread count or the cache budget:
+//! screen tiles are independent, sample positions are a hash of (pixel, sample, frame), tile
+//! contents are pure, and samples reach the film in a fixed order.
+
+mod passes;
+mod producer;
+pub mod report;
+pub mod settings;
+
+pub use crate::error::RenderError;
+pub use report::{
+    CacheSummary, Costs, GroupReport, ObjectCounts, ObjectReport, PhaseSeconds, RunReport, Tally,
+    Timing,
+};
+pub use settings::{Mode, RenderSettings, SCREEN_TILE};
+
+use crate::camera::Camera;
+use crate::film::Film;
+use crate::image::Image;
+use crate::raster::{FrameRaster, RasterConfig, RasterObject};
+use crate::scene::Scene;
+use crate::shading::MAX_STATIC_CHANNELS;
+use crate::surface::TriMesh;
+use crate::transform::Transform;
+use passes::{ObjectTileTally, ShadeFrame, TileShading, TileWork};
+use producer::{ProducerClock, StaticProducer};
+use rayon::prelude::*;
+use shadermap::{CacheConfig, ChannelLayout, MapId, Pyramid, ShadermapDesc, TileCache};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// One rendered frame.
+#[derive(Debug, Clone)]
+pub struct FrameOutput {
+    /// Frame number.
+    pub frame: u32,
+    /// The image (linear).
+    pub image: Image,
+    /// Per-pixel mean age in frames of the shadermap data read (NaN: none), shadermap mode.
+    pub ages: Option<Vec<f32>>,
+}
+
+/// Renders one scene, frame after frame, keeping its shadermaps across frames.
+pub struct Renderer {
+    scene: Scene,
+    settings: RenderSettings,
+    camera: Camera,
+    meshes: Vec<TriMesh>,
+    cache: TileCache,
+    maps: Vec<MapId>,
+    clocks: Vec<Arc<ProducerClock>>,
+    /// Per object: evaluations and times of the screen-tile passes (production is in `clocks`).
+    tallies: Vec<ObjectTileTally>,
+    timing: Timing,
+    frames_rendered: u32,
+}
+
+impl Renderer {
+    /// Prepare a scene: tessellate, register one shadermap per object, validate settings.
+    pub fn new(scene: Scene, settings: RenderSettings) -> Result<Self, RenderError> {
+        let camera = scene.camera.resized(settings.width, settings.height)?;
+        // Validate spp and pixel filter up front.
+        Film::new(
+            settings.width,
+            settings.height,
+            settings.spp,
+            settings.pixel_filter,
+            scene.background,
+        )?;
+        let mut cache = TileCache::new(CacheConfig {
+            budget_bytes: settings.cache_budget_bytes,
+        });
+        let mut maps = Vec::new();
+        let mut clocks = Vec::new();
+        for o in &scene.objects {
+            let (st, dy) = (
+                &o.binding.shader.static_phase,
+                &o.binding.shader.dynamic_phase,
+            );
+            let written = st.channels().len();
+            if written != dy.static_channels() || written > MAX_STATIC_CHANNELS {
+                return Err(RenderError::ChannelMismatch {
+                    object: o.name.clone(),
+                    static_phase: st.name().into(),
+                    dynamic_phase: dy.name().into(),
+                    written,
+                    read: dy.static_channels(),
+                });
+            }
+            let sm = o.binding.shadermap;
+            let tile = settings.tile_size.unwrap_or(sm.tile_size);
+            let desc = ShadermapDesc {
+                name: o.name.clone(),
+                channels: ChannelLayout::new(st.channels().iter().copied())?,
+                pyramid: Pyramid::new(sm.width, sm.height, tile, sm.wrap_u, sm.wrap_v)?,
+            };
+            let clock = Arc::new(ProducerClock::default());
+            let producer = StaticProducer {
+                surface: o.surface.clone(),
+                phase: st.clone(),
+                shader_from_object: o.binding.shader_from_object,
+                clock: clock.clone(),
+            };
+            maps.push(cache.register(desc, producer)?);
+            clocks.push(clock);
+        }
+        let meshes = scene
+            .objects
+            .iter()
+            .map(|o| match &o.mesh {
+                Some(mesh) => mesh.as_ref().clone(),
+                None => o.surface.tessellate(o.tessellation),
+            })
+            .collect();
+        Ok(Renderer {
+            tallies: vec![ObjectTileTally::default(); scene.objects.len()],
+            scene,
+            settings,
+            camera,
+            meshes,
+            cache,
+            maps,
+            clocks,
+            timing: Timing::default(),
+            frames_rendered: 0,
+        })
+    }
+
+    /// The scene being rendered.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &RenderSettings {
+        &self.settings
+    }
+
+    /// The shadermap cache (statistics, residency).
+    pub fn cache(&self) -> &TileCache {
+        &self.cache
+    }
+
+    /// Each object's shadermap, in object order.
+    pub fn maps(&self) -> &[MapId] {
+        &self.maps
+    }
+
+    /// Frames rendered so far.
+    pub fn frames_rendered(&self) -> u32 {
+        self.frames_rendered
+    }
+
+    /// Raster and wall time so far (the cheap part of [`report`](Self::report)).
+    pub fn timing(&self) -> Timing {
+        self.timing
+    }
+
+    /// Everything measured so far: counts and times per object, per group and in total.
+    pub fn report(&self) -> RunReport {
+        let stats = self.cache.stats();
+        let s = &self.settings;
+        let objects: Vec<ObjectReport> = self
+            .scene
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(k, o)| {
+                let m = &stats.per_map[self.maps[k].index()];
+                let t = &self.tallies[k];
+                let (g, overhead) = self.clocks[k].seconds();
+                let ns = |n: u64| n as f64 * 1e-9;
+                let (static_evals, static_s, overhead_s) = match s.mode {
+                    Mode::Direct => (t.dynamic_evals, ns(t.static_ns), 0.0),
+                    Mode::Shadermap => (m.texels(), g, overhead),
+                };
+                let st = &o.binding.shader.static_phase;
+                ObjectReport {
+                    name: o.name.clone(),
+                    group: o.group.clone(),
+                    static_phase: st.name().into(),
+                    dynamic_phase: o.binding.shader.dynamic_phase.name().into(),
+                    channels: st.channels().len(),
+                    pyramid: self
+                        .cache
+                        .desc(self.maps[k])
+                        .expect("every object's map is registered")
+                        .pyramid,
+                    finest_level: m
+                        .tiles_produced
+                        .iter()
+                        .position(|&n| n > 0)
+                        .map(|l| l as u32),
+                    tally: Tally {
+                        counts: ObjectCounts {
+                            dynamic_evals: t.dynamic_evals,
+                            static_evals,
+                            tiles_produced: m.tiles(),
+                            lookups: m.lookups,
+                            probes: m.probes,
+                        },
+                        seconds: PhaseSeconds {
+                            static_s,
+                            overhead_s,
+                            reconstruct_s: ns(t.lookup_ns),
+                            dynamic_s: ns(t.dynamic_ns),
+                        },
+                    },
+                }
+            })
+            .collect();
+        let total = &stats.total;
+        RunReport {
+            scene: self.scene.name.clone(),
+            mode: s.mode,
+            width: s.width,
+            height: s.height,
+            spp: s.spp,
+            frames: self.frames_rendered,
+            groups: RunReport::group(&objects),
+            objects,
+            timing: self.timing,
+            cache: CacheSummary {
+                peak_bytes: stats.peak_bytes,
+                current_bytes: stats.current_bytes,
+                evictions: total.evictions,
+                reproductions: total.reproductions,
+                micro_hit_rate: total.micro_hits as f64 / total.tile_requests().max(1) as f64,
+            },
+        }
+    }
+
+    /// Render frame `frame` of the animation.
+    pub fn render_frame(&mut self, frame: u32) -> Result<FrameOutput, RenderError> {
+        if frame >= self.scene.frames {
+            return Err(RenderError::BadFrame {
+                frame,
+                frames: self.scene.frames,
+            });
+        }
+        let wall = Instant::now();
+        let t = self.scene.time(frame);
+        self.cache.set_frame(frame);
+        let camera = self.camera.at(t)?;
+        let poses: Vec<Transform> = self
+            .scene
+            .objects
+            .iter()
+            .map(|o| o.world_from_object.at(t))
+            .collect();
+        let objects: Vec<RasterObject> = self
+            .scene
+            .objects
+            .iter()
+            .zip(&self.meshes)
+            .zip(&poses)
+            .map(|((o, mesh), &world_from_object)| RasterObject {
+                mesh,
+                world_from_object,
+                sidedness: o.surface.sidedness(),
+            })
+            .collect();
+        let setup = Instant::now();
+        let config = RasterConfig {
+            spp: self.settings.spp,
+            seed: frame as u64,
+            jitter: true,
+            tile_size: SCREEN_TILE,
+        };
+        let raster = FrameRaster::new(&camera, &objects, config)?;
+        let setup_s = setup.elapsed().as_secs_f64();
+
+        let shade = ShadeFrame {
+            renderer: self,
+            raster: &raster,
+            camera: &camera,
+            failed: AtomicBool::new(false),
+        };
+        let results: Vec<TileShading> = (0..raster.tiles().len())
+            .into_par_iter()
+            .map_init(
+                || (self.cache.sampler(), TileWork::default()),
+                |(sampler, work), index| shade.tile(index, sampler, work),
+            )
+            .collect();
+
+        let s = &self.settings;
+        let mut film = Film::new(
+            s.width,
+            s.height,
+            s.spp,
+            s.pixel_filter,
+            self.scene.background,
+        )?;
+        let pixels = (s.width * s.height) as usize;
+        let mut age_sum = vec![0.0f32; pixels];
+        let mut age_count = vec![0u32; pixels];
+        self.timing.raster_s += setup_s;
+        for r in results {
+            if let Some(e) = r.error {
+                return Err(e);
+            }
+            for x in r.samples {
+                film.set_sample(x.x, x.y, x.index, x.film, x.color);
+            }
+            for (pixel, age) in r.ages {
+                age_sum[pixel as usize] += age;
+                age_count[pixel as usize] += 1;
+            }
+            for (sum, t) in self.tallies.iter_mut().zip(&r.per_object) {
+                sum.dynamic_evals += t.dynamic_evals;
+                sum.static_ns += t.static_ns;
+                sum.lookup_ns += t.lookup_ns;
+                sum.dynamic_ns += t.dynamic_ns;
+            }
+            self.timing.raster_s += r.raster_ns as f64 * 1e-9;
+        }
+        let ages = (s.mode == Mode::Shadermap).then(|| {
+            age_sum
+                .iter()
+                .zip(&age_count)
+                .map(|(&a, &n)| if n == 0 { f32::NAN } else { a / n as f32 })
+                .collect()
+        });
+        let image = film.resolve();
+        self.frames_rendered += 1;
+        self.timing.wall_s += wall.elapsed().as_secs_f64();
+        Ok(FrameOutput { frame, image, ages })
+    }
+}

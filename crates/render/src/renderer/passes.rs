@@ -1,0 +1,324 @@
+//! Shading one screen tile: rasterize it, then two passes over its covered samples — pass 1
+//! reads the static channels (shadermap lookups, or the static phase itself in direct mode),
+//! pass 2 runs the dynamic phases — so each is timed without a clock read per sample.
+//!
+//! Both passes call shaders once per run of consecutive samples on one object
+//! ([`object_runs`]): a shader with per-batch setup (an interpreter run, a texture sampler) pays
+//! it once per run, and each run is timed once for the per-object report. Pass 2 samples every
+//! light over the run into one flat buffer first.
+
+use super::{Mode, Renderer};
+use crate::camera::CameraFrame;
+use crate::error::RenderError;
+use crate::light::sample_lights;
+use crate::raster::{FrameRaster, SurfaceHit, TileSamples};
+use crate::scene::Object;
+use crate::shading::{DynamicInputs, StaticInputs, MAX_STATIC_CHANNELS};
+use glam::{Vec2, Vec3};
+use shadermap::{Footprint, MapId, Sampler};
+use sl::stdlib::LightSample;
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Per-thread working memory for shading screen tiles.
+#[derive(Default)]
+pub(super) struct TileWork {
+    samples: TileSamples,
+    statics: Vec<f32>,
+    inputs: Vec<StaticInputs>,
+    batch_out: Vec<f32>,
+    /// The positions of a dynamic batch's samples.
+    points: Vec<Vec3>,
+    /// Every light's sample at each of `points` (point-major).
+    lights: Vec<LightSample>,
+    /// A dynamic batch's colours.
+    colors: Vec<Vec3>,
+    /// The covered samples: (slot in `samples`, hit).
+    hits: Vec<(u32, SurfaceHit)>,
+}
+
+/// One shaded sample, on its way to the film.
+pub(super) struct ShadedSample {
+    /// Pixel x.
+    pub x: u32,
+    /// Pixel y.
+    pub y: u32,
+    /// Sample index within the pixel.
+    pub index: u32,
+    /// Film position of the sample.
+    pub film: Vec2,
+    /// Its colour.
+    pub color: Vec3,
+}
+
+/// Nanoseconds and evaluations of one object within one screen tile.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct ObjectTileTally {
+    pub dynamic_evals: u64,
+    pub static_ns: u64,
+    pub lookup_ns: u64,
+    pub dynamic_ns: u64,
+}
+
+/// What shading one screen tile produced.
+#[derive(Default)]
+pub(super) struct TileShading {
+    pub samples: Vec<ShadedSample>,
+    /// (pixel index, data age) per shadermap lookup.
+    pub ages: Vec<(u32, f32)>,
+    pub per_object: Vec<ObjectTileTally>,
+    pub raster_ns: u64,
+    /// The failure that stopped the tile (the frame is then an error).
+    pub error: Option<RenderError>,
+}
+
+/// One frame's shared, read-only state for the parallel tile loop.
+pub(super) struct ShadeFrame<'a> {
+    pub renderer: &'a Renderer,
+    pub raster: &'a FrameRaster,
+    pub camera: &'a CameraFrame,
+    /// Set when a tile failed: the frame is an error, so later tiles are skipped.
+    pub failed: AtomicBool,
+}
+
+impl ShadeFrame<'_> {
+    /// Rasterize and shade screen tile `index`.
+    pub fn tile(
+        &self,
+        index: usize,
+        sampler: &mut Sampler<'_>,
+        work: &mut TileWork,
+    ) -> TileShading {
+        let objects = &self.renderer.scene.objects;
+        let mut out = TileShading {
+            per_object: vec![ObjectTileTally::default(); objects.len()],
+            ..TileShading::default()
+        };
+        if self.failed.load(Ordering::Relaxed) {
+            return out;
+        }
+        let t0 = Instant::now();
+        self.raster.rasterize_tile(index, &mut work.samples);
+        work.hits.clear();
+        work.hits.extend(
+            work.samples
+                .samples
+                .iter()
+                .enumerate()
+                .filter_map(|(slot, s)| s.hit.map(|h| (slot as u32, h))),
+        );
+        out.raster_ns = t0.elapsed().as_nanos() as u64;
+
+        work.statics.clear();
+        work.statics
+            .resize(work.hits.len() * MAX_STATIC_CHANNELS, 0.0);
+        let pass1 = match self.renderer.settings.mode {
+            Mode::Shadermap => self.lookup_statics(sampler, work, &mut out),
+            Mode::Direct => self.direct_statics(work, &mut out),
+        };
+        let pass2 = pass1.and_then(|()| self.dynamic_phases(work, &mut out));
+        if let Err(e) = pass2 {
+            out.error = Some(e);
+            self.failed.store(true, Ordering::Relaxed);
+        }
+        out
+    }
+
+    /// Pass 1, shadermap mode: each sample's static channels reconstructed from its object's
+    /// shadermap (tiles produced on demand; production time is the producer's, not ours).
+    fn lookup_statics(
+        &self,
+        sampler: &mut Sampler<'_>,
+        work: &mut TileWork,
+        out: &mut TileShading,
+    ) -> Result<(), RenderError> {
+        let r = self.renderer;
+        let width = r.settings.width;
+        for (o, run) in object_runs(&work.hits) {
+            let map = r.maps[o];
+            let n = r.scene.objects[o]
+                .binding
+                .shader
+                .static_phase
+                .channels()
+                .len();
+            let start = Instant::now();
+            let produced_before = produce_ns(sampler, map);
+            for (k, (slot, h)) in work.hits[run.clone()].iter().enumerate() {
+                let k = run.start + k;
+                let fp = Footprint::new(
+                    h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
+                );
+                let dst = &mut work.statics[k * MAX_STATIC_CHANNELS..][..n];
+                let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
+                let s = &work.samples.samples[*slot as usize];
+                out.ages.push((s.y * width + s.x, age));
+                // A failed tile is not cached, so stop before every later lookup retries it.
+                if let Some(e) = sampler.take_error() {
+                    return Err(e.into());
+                }
+            }
+            let produced = produce_ns(sampler, map) - produced_before;
+            out.per_object[o].lookup_ns +=
+                (start.elapsed().as_nanos() as u64).saturating_sub(produced);
+        }
+        Ok(())
+    }
+
+    /// Pass 1, direct mode: the static phase itself at every sample, one batch per run.
+    fn direct_statics(
+        &self,
+        work: &mut TileWork,
+        out: &mut TileShading,
+    ) -> Result<(), RenderError> {
+        let objects = &self.renderer.scene.objects;
+        for (o, run) in object_runs(&work.hits) {
+            let start = Instant::now();
+            let obj = &objects[o];
+            let st = &obj.binding.shader.static_phase;
+            let n = st.channels().len();
+            work.inputs.clear();
+            work.inputs.extend(
+                work.hits[run.clone()]
+                    .iter()
+                    .map(|(_, h)| direct_static_inputs(obj, h)),
+            );
+            work.batch_out.clear();
+            work.batch_out.resize(work.inputs.len() * n, 0.0);
+            st.try_eval_batch(&work.inputs, &mut work.batch_out)
+                .map_err(|source| RenderError::Shading {
+                    object: obj.name.clone(),
+                    shader: st.name().into(),
+                    source,
+                })?;
+            for (k, values) in run.zip(work.batch_out.chunks_exact(n)) {
+                work.statics[k * MAX_STATIC_CHANNELS..][..n].copy_from_slice(values);
+            }
+            out.per_object[o].static_ns += start.elapsed().as_nanos() as u64;
+        }
+        Ok(())
+    }
+
+    /// Pass 2: the dynamic phase, one batch per run, with every light sampled over the batch.
+    fn dynamic_phases(
+        &self,
+        work: &mut TileWork,
+        out: &mut TileShading,
+    ) -> Result<(), RenderError> {
+        let objects = &self.renderer.scene.objects;
+        let eye = self.camera.eye();
+        let lights = &self.renderer.scene.lights;
+        let nl = lights.len();
+        for (o, run) in object_runs(&work.hits) {
+            let start = Instant::now();
+            let hits = &work.hits[run.clone()];
+            work.points.clear();
+            work.points.extend(hits.iter().map(|(_, h)| h.p));
+            sample_lights(lights, &work.points, &mut work.lights)?;
+            let xs: Vec<DynamicInputs> = hits
+                .iter()
+                .enumerate()
+                .map(|(k, (_, h))| DynamicInputs {
+                    p: h.p,
+                    n: h.n,
+                    ng: h.ng,
+                    i: h.p - eye,
+                    uv: h.uv,
+                    lights: &work.lights[k * nl..(k + 1) * nl],
+                })
+                .collect();
+            work.colors.clear();
+            work.colors.resize(hits.len(), Vec3::ZERO);
+            let dy = &objects[o].binding.shader.dynamic_phase;
+            let statics =
+                &work.statics[run.start * MAX_STATIC_CHANNELS..run.end * MAX_STATIC_CHANNELS];
+            dy.try_shade_batch(&xs, statics, &mut work.colors)
+                .map_err(|source| RenderError::Shading {
+                    object: objects[o].name.clone(),
+                    shader: dy.name().into(),
+                    source,
+                })?;
+            for ((slot, _), &color) in hits.iter().zip(&work.colors) {
+                let s = &work.samples.samples[*slot as usize];
+                out.samples.push(ShadedSample {
+                    x: s.x,
+                    y: s.y,
+                    index: s.index,
+                    film: s.film,
+                    color,
+                });
+            }
+            let tally = &mut out.per_object[o];
+            tally.dynamic_evals += hits.len() as u64;
+            tally.dynamic_ns += start.elapsed().as_nanos() as u64;
+        }
+        Ok(())
+    }
+}
+
+/// The runs of consecutive hits on one object, as (object index, range of hits): the batches of
+/// both passes.
+fn object_runs(hits: &[(u32, SurfaceHit)]) -> impl Iterator<Item = (usize, Range<usize>)> + '_ {
+    let mut start = 0;
+    std::iter::from_fn(move || {
+        let o = hits.get(start)?.1.object;
+        let end = start
+            + hits[start..]
+                .iter()
+                .take_while(|(_, h)| h.object == o)
+                .count();
+        let run = start..end;
+        start = end;
+        Some((o as usize, run))
+    })
+}
+
+/// Producer time this sampler has seen on `map`.
+fn produce_ns(sampler: &Sampler<'_>, map: MapId) -> u64 {
+    sampler.stats(map).map_or(0, |s| s.produce_ns)
+}
+
+/// The static phase's inputs at a rasterized sample (direct mode): the exact surface at the
+/// sample's (u, v), band-limited to its footprint `du = |∂u/∂x| + |∂u/∂y|`, `dv` likewise.
+fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
+    let (dudx, dvdx, dudy, dvdy) = (h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y);
+    StaticInputs::on_surface(
+        &*obj.surface,
+        &obj.binding.shader_from_object,
+        (h.uv.x, h.uv.y),
+        (dudx.abs() + dudy.abs(), dvdx.abs() + dvdy.abs()),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(object: u32) -> (u32, SurfaceHit) {
+        let hit = SurfaceHit {
+            object,
+            triangle: 0,
+            uv: Vec2::ZERO,
+            duv_dx: Vec2::ZERO,
+            duv_dy: Vec2::ZERO,
+            p: Vec3::ZERO,
+            dpdx: Vec3::ZERO,
+            dpdy: Vec3::ZERO,
+            n: Vec3::Z,
+            ng: Vec3::Z,
+            i: -Vec3::Z,
+            depth: 1.0,
+            back_facing: false,
+        };
+        (0, hit)
+    }
+
+    #[test]
+    fn object_runs_are_maximal_runs_of_one_object() {
+        let hits: Vec<_> = [2, 2, 0, 0, 0, 2, 1].into_iter().map(hit).collect();
+        let runs: Vec<_> = object_runs(&hits).collect();
+        assert_eq!(runs, [(2, 0..2), (0, 2..5), (2, 5..6), (1, 6..7)]);
+        assert_eq!(object_runs(&[]).count(), 0);
+    }
+}

@@ -1,0 +1,264 @@
+//! The report of a run: exact counts and measured times per object, per report group and in
+//! total — what `stats.json`, the paper's Tables 1–3 and the compare report all read, so every
+//! sum is taken once, here.
+//!
+//! Counts are exact. Times are summed over threads; per object they are timed per run of
+//! consecutive samples on that object (one clock read per run, never per sample).
+
+use super::Mode;
+use shadermap::Pyramid;
+
+/// Exact counts for one object (or a group, or a run) over the frames rendered so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ObjectCounts {
+    /// Dynamic-phase evaluations (shaded samples): the paper's "shader evaluations".
+    pub dynamic_evals: u64,
+    /// Static-phase evaluations: texels produced (shadermap) or shaded samples (direct).
+    pub static_evals: u64,
+    /// Shadermap tiles produced.
+    pub tiles_produced: u64,
+    /// Shadermap lookups.
+    pub lookups: u64,
+    /// Trilinear probes over all lookups (mean anisotropy A = probes / lookups).
+    pub probes: u64,
+}
+
+impl ObjectCounts {
+    /// Reuse ratio U = dynamic / static evaluations (0 without static evaluations).
+    pub fn ratio(&self) -> f64 {
+        ratio(self.dynamic_evals as f64, self.static_evals)
+    }
+
+    /// Mean probes per lookup (A).
+    pub fn mean_probes(&self) -> f64 {
+        ratio(self.probes as f64, self.lookups)
+    }
+
+    /// Add another object's counts.
+    pub fn merge(&mut self, o: &ObjectCounts) {
+        self.dynamic_evals += o.dynamic_evals;
+        self.static_evals += o.static_evals;
+        self.tiles_produced += o.tiles_produced;
+        self.lookups += o.lookups;
+        self.probes += o.probes;
+    }
+}
+
+/// `x / n`, 0 when `n` is 0.
+fn ratio(x: f64, n: u64) -> f64 {
+    if n == 0 {
+        0.0
+    } else {
+        x / n as f64
+    }
+}
+
+/// Seconds spent in each shading phase (summed over threads).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseSeconds {
+    /// Static phase: direct evaluation at samples, or tile production (G).
+    pub static_s: f64,
+    /// Factoring overhead: surface evaluation at texel centres (O), shadermap mode only.
+    pub overhead_s: f64,
+    /// Reconstruction: shadermap lookups, production excluded (R·A).
+    pub reconstruct_s: f64,
+    /// Dynamic phase.
+    pub dynamic_s: f64,
+}
+
+impl PhaseSeconds {
+    /// Add another's seconds.
+    pub fn merge(&mut self, o: &PhaseSeconds) {
+        self.static_s += o.static_s;
+        self.overhead_s += o.overhead_s;
+        self.reconstruct_s += o.reconstruct_s;
+        self.dynamic_s += o.dynamic_s;
+    }
+
+    /// Every shading phase together.
+    pub fn shading_s(&self) -> f64 {
+        self.static_s + self.overhead_s + self.reconstruct_s + self.dynamic_s
+    }
+}
+
+/// The paper's cost terms (Tables 2 and 3), measured: nanoseconds per evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Costs {
+    /// G: static phase per static evaluation.
+    pub g_ns: f64,
+    /// O: factoring overhead per static evaluation.
+    pub o_ns: f64,
+    /// R: one isotropic (trilinear) reconstruction, i.e. per probe.
+    pub r_ns: f64,
+    /// A: mean probes per lookup.
+    pub a: f64,
+    /// U: reuse ratio.
+    pub u: f64,
+    /// Static phase + reconstruction actually spent per shader evaluation.
+    pub measured_ns: f64,
+}
+
+impl Costs {
+    /// The paper's predicted shadermap cost per shader evaluation, C = R·A + (G + O)/U.
+    pub fn predicted_ns(&self) -> f64 {
+        let amortized = if self.u > 0.0 {
+            (self.g_ns + self.o_ns) / self.u
+        } else {
+            0.0
+        };
+        self.r_ns * self.a + amortized
+    }
+}
+
+/// Counts and times of something rendered: an object, a group, or everything.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Tally {
+    /// Exact counts.
+    pub counts: ObjectCounts,
+    /// Measured seconds.
+    pub seconds: PhaseSeconds,
+}
+
+impl Tally {
+    /// Add another tally.
+    pub fn merge(&mut self, o: &Tally) {
+        self.counts.merge(&o.counts);
+        self.seconds.merge(&o.seconds);
+    }
+
+    /// The paper's cost terms from these counts and times.
+    pub fn costs(&self) -> Costs {
+        let (c, s) = (&self.counts, &self.seconds);
+        let ns = |seconds: f64, n: u64| ratio(seconds * 1e9, n);
+        Costs {
+            g_ns: ns(s.static_s, c.static_evals),
+            o_ns: ns(s.overhead_s, c.static_evals),
+            r_ns: ns(s.reconstruct_s, c.probes),
+            a: c.mean_probes(),
+            u: c.ratio(),
+            measured_ns: ns(s.static_s + s.overhead_s + s.reconstruct_s, c.dynamic_evals),
+        }
+    }
+}
+
+/// One object of the run.
+#[derive(Debug, Clone)]
+pub struct ObjectReport {
+    /// Object name (also its shadermap's name).
+    pub name: String,
+    /// Report group (Table 1 row).
+    pub group: String,
+    /// Static phase name.
+    pub static_phase: String,
+    /// Dynamic phase name.
+    pub dynamic_phase: String,
+    /// Static channels between the phases.
+    pub channels: usize,
+    /// The object's shadermap geometry.
+    pub pyramid: Pyramid,
+    /// Finest shadermap level produced (`None`: no tile produced).
+    pub finest_level: Option<u32>,
+    /// Counts and times.
+    pub tally: Tally,
+}
+
+/// One report group (Table 1 row): the objects of that group added up.
+#[derive(Debug, Clone)]
+pub struct GroupReport {
+    /// Group name.
+    pub name: String,
+    /// Static phase of the group's first object.
+    pub static_phase: String,
+    /// Its channels.
+    pub channels: usize,
+    /// Objects in the group.
+    pub objects: usize,
+    /// Counts and times, summed over the group's objects.
+    pub tally: Tally,
+}
+
+/// Wall and raster time of the run (the shading phases are in [`Tally::seconds`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timing {
+    /// Frame setup and rasterization (summed over threads for the tile part).
+    pub raster_s: f64,
+    /// Wall-clock time of whole frames.
+    pub wall_s: f64,
+}
+
+/// Shadermap cache figures of the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CacheSummary {
+    /// Peak resident bytes.
+    pub peak_bytes: usize,
+    /// Resident bytes at the end.
+    pub current_bytes: usize,
+    /// Evictions.
+    pub evictions: u64,
+    /// Re-productions after eviction.
+    pub reproductions: u64,
+    /// Micro-cache hit rate over tile requests.
+    pub micro_hit_rate: f64,
+}
+
+/// Everything a run measured, per object, per group and in total.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// Scene name.
+    pub scene: String,
+    /// Render mode.
+    pub mode: Mode,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Frames rendered.
+    pub frames: u32,
+    /// Per object, in scene order.
+    pub objects: Vec<ObjectReport>,
+    /// Per report group, in first-appearance order.
+    pub groups: Vec<GroupReport>,
+    /// Raster and wall time.
+    pub timing: Timing,
+    /// Cache figures.
+    pub cache: CacheSummary,
+}
+
+impl RunReport {
+    /// Groups `objects` by report group, in first-appearance order.
+    pub(super) fn group(objects: &[ObjectReport]) -> Vec<GroupReport> {
+        let mut groups: Vec<GroupReport> = Vec::new();
+        for o in objects {
+            let g = match groups.iter_mut().find(|g| g.name == o.group) {
+                Some(g) => g,
+                None => {
+                    groups.push(GroupReport {
+                        name: o.group.clone(),
+                        static_phase: o.static_phase.clone(),
+                        channels: o.channels,
+                        objects: 0,
+                        tally: Tally::default(),
+                    });
+                    groups.last_mut().expect("just pushed")
+                }
+            };
+            g.objects += 1;
+            g.tally.merge(&o.tally);
+        }
+        groups
+    }
+
+    /// Counts and times over every object.
+    pub fn total(&self) -> Tally {
+        let mut t = Tally::default();
+        self.objects.iter().for_each(|o| t.merge(&o.tally));
+        t
+    }
+
+    /// The group called `name`.
+    pub fn group_named(&self, name: &str) -> Option<&GroupReport> {
+        self.groups.iter().find(|g| g.name == name)
+    }
+}

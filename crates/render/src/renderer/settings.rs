@@ -1,0 +1,65 @@
+//! How a scene is rendered: the [`Mode`] (direct or shadermap) and the [`RenderSettings`].
+
+use crate::film::PixelFilter;
+use shadermap::Filter;
+
+/// Screen tile side in pixels (the shading batch).
+pub const SCREEN_TILE: u32 = 16;
+
+/// How the static phase reaches the dynamic phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Unfactored: static then dynamic phase at every sample.
+    Direct,
+    /// Static phase stored in shadermaps, read through a filter.
+    Shadermap,
+}
+
+impl Mode {
+    /// Lower-case name (`direct`, `shadermap`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Direct => "direct",
+            Mode::Shadermap => "shadermap",
+        }
+    }
+}
+
+/// How to render a scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderSettings {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel (1, 4, 16, 64, …: a perfect square).
+    pub spp: u32,
+    /// Direct or shadermap shading.
+    pub mode: Mode,
+    /// Reconstruction filter for shadermap lookups.
+    pub filter: Filter,
+    /// Override every object's shadermap tile size.
+    pub tile_size: Option<u32>,
+    /// Shadermap memory budget in bytes (`None`: unlimited).
+    pub cache_budget_bytes: Option<usize>,
+    /// Pixel filter.
+    pub pixel_filter: PixelFilter,
+}
+
+impl RenderSettings {
+    /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
+    /// FELINE with default parameters, each object's own tile size, no memory budget, the
+    /// Gaussian pixel filter.
+    pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
+        RenderSettings {
+            width,
+            height,
+            spp,
+            mode,
+            filter: Filter::default(),
+            tile_size: None,
+            cache_budget_bytes: None,
+            pixel_filter: PixelFilter::GAUSSIAN,
+        }
+    }
+}
