@@ -67,7 +67,7 @@ pub fn compile_with_loader(
     loader: &dyn SourceLoader,
 ) -> Result<CompiledShader, Diagnostics> {
     let (name, text) = match input {
-        Input::Path(p) => match std::fs::read_to_string(p) {
+        Input::Path(p) => match crate::source::read_source(p) {
             Ok(t) => (p.display().to_string(), t),
             Err(e) => {
                 let mut map = SourceMap::default();

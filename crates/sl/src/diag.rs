@@ -6,6 +6,10 @@
 //! (resolved through the [`SourceMap`]), so rendered messages name the file, line and column
 //! the user wrote, also inside `#include`d files and macro expansions.
 //!
+//! Output stays small whatever the input: at most [`MAX_REPORTED`] diagnostics are kept (the
+//! rest are counted, "N more errors"), and each shows only its labels' lines, long lines cut
+//! around the label and control characters escaped ([`excerpt`]).
+//!
 //! Invariant: a `Diagnostics` always carries the source map its labels refer to, so rendering
 //! never fails; the rendered text is plain (no colour) and deterministic, fit for snapshots.
 
@@ -13,10 +17,14 @@ use std::ops::Range;
 use std::sync::Arc;
 
 use codespan_reporting::diagnostic as cs;
-use codespan_reporting::files::SimpleFiles;
 use codespan_reporting::term;
 
 use crate::source::{FileId, SourceMap, Span};
+
+pub mod excerpt;
+
+/// Most diagnostics one compilation reports; the rest are only counted.
+pub const MAX_REPORTED: usize = 50;
 
 /// How bad a diagnostic is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,12 +122,23 @@ impl Diagnostic {
 pub struct Diagnostics {
     map: Arc<SourceMap>,
     list: Vec<Diagnostic>,
+    /// Errors and warnings beyond [`MAX_REPORTED`].
+    omitted: (usize, usize),
 }
 
 impl Diagnostics {
-    /// Wraps a list of diagnostics with its source map.
-    pub fn new(map: Arc<SourceMap>, list: Vec<Diagnostic>) -> Self {
-        Self { map, list }
+    /// Wraps a list of diagnostics with its source map, keeping the first [`MAX_REPORTED`].
+    pub fn new(map: Arc<SourceMap>, mut list: Vec<Diagnostic>) -> Self {
+        let rest = list.split_off(list.len().min(MAX_REPORTED));
+        let errors = rest
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        Self {
+            map,
+            list,
+            omitted: (errors, rest.len() - errors),
+        }
     }
 
     /// The diagnostics in report order.
@@ -127,12 +146,13 @@ impl Diagnostics {
         &self.list
     }
 
-    /// Number of errors (warnings excluded).
+    /// Number of errors (warnings excluded), also those not kept.
     pub fn error_count(&self) -> usize {
         self.list
             .iter()
             .filter(|d| d.severity == Severity::Error)
             .count()
+            + self.omitted.0
     }
 
     /// Whether any diagnostic is an error.
@@ -147,44 +167,79 @@ impl Diagnostics {
 
     /// All diagnostics rendered as plain text (what `shadermaps sl check` prints).
     pub fn render_to_string(&self) -> String {
-        let mut files = SimpleFiles::new();
-        for f in self.map.files() {
-            files.add(f.name.clone(), f.text.clone());
-        }
+        let line_starts: Vec<Vec<usize>> = self
+            .map
+            .files()
+            .iter()
+            .map(|f| {
+                std::iter::once(0)
+                    .chain(f.text.match_indices('\n').map(|(i, _)| i + 1))
+                    .collect()
+            })
+            .collect();
         let config = term::Config::default();
         let mut out = term::termcolor::NoColor::new(Vec::<u8>::new());
         for d in &self.list {
-            let sev = match d.severity {
-                Severity::Error => cs::Severity::Error,
-                Severity::Warning => cs::Severity::Warning,
-            };
+            let mut files = excerpt::Excerpts::default();
+            // One excerpt per file, showing all of that file's labels.
+            let mut mapped: Vec<Option<(usize, Range<usize>)>> = vec![None; d.labels.len()];
+            for (i, l) in d.labels.iter().enumerate() {
+                let Some(file) = self.map.file(l.file).filter(|_| mapped[i].is_none()) else {
+                    continue;
+                };
+                let same: Vec<usize> = (i..d.labels.len())
+                    .filter(|&k| d.labels[k].file == l.file)
+                    .collect();
+                let ranges: Vec<_> = same.iter().map(|&k| d.labels[k].range.clone()).collect();
+                let starts = &line_starts[l.file.0 as usize];
+                let (id, ranges) = files.add(file, starts, &ranges);
+                for (k, r) in same.into_iter().zip(ranges) {
+                    mapped[k] = Some((id, r));
+                }
+            }
             let labels = d
                 .labels
                 .iter()
+                .zip(mapped)
                 .enumerate()
-                .map(|(i, l)| {
+                .filter_map(|(i, (l, m))| {
+                    let (id, range) = m?;
                     let style = if i == 0 {
                         cs::LabelStyle::Primary
                     } else {
                         cs::LabelStyle::Secondary
                     };
-                    cs::Label::new(style, l.file.0 as usize, l.range.clone())
-                        .with_message(l.message.clone())
+                    Some(
+                        cs::Label::new(style, id, range)
+                            .with_message(excerpt::shown_message(&l.message)),
+                    )
                 })
                 .collect();
+            let sev = match d.severity {
+                Severity::Error => cs::Severity::Error,
+                Severity::Warning => cs::Severity::Warning,
+            };
             let diag = cs::Diagnostic::new(sev)
-                .with_message(d.message.clone())
+                .with_message(excerpt::shown_message(&d.message))
                 .with_labels(labels)
-                .with_notes(d.notes.clone());
+                .with_notes(d.notes.iter().map(|n| excerpt::shown_message(n)).collect());
             if term::emit(&mut out, &config, &files, &diag).is_err() {
                 // A label outside its file (should not happen): fall back to the bare message.
                 let _ = std::io::Write::write_all(
                     out.get_mut(),
-                    format!("error: {}\n", d.message).as_bytes(),
+                    format!("error: {}\n", excerpt::shown_message(&d.message)).as_bytes(),
                 );
             }
         }
-        String::from_utf8_lossy(&out.into_inner()).into_owned()
+        let mut text = String::from_utf8_lossy(&out.into_inner()).into_owned();
+        let (errors, warnings) = self.omitted;
+        if errors > 0 {
+            text.push_str(&format!("error: {errors} more error(s) not shown\n"));
+        }
+        if warnings > 0 {
+            text.push_str(&format!("warning: {warnings} more warning(s) not shown\n"));
+        }
+        text
     }
 }
 

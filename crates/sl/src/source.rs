@@ -9,8 +9,78 @@
 //! Invariants: segments are sorted by `out_start`, do not overlap, and every segment's source
 //! range lies inside its file; lookups outside any segment resolve to the nearest preceding
 //! segment (or the start of the first file), so resolving a span never fails.
+//!
+//! Reading sources ([`read_source`]): only regular files of at most [`MAX_SOURCE_BYTES`] are
+//! read (the metadata is checked before opening, and at most one byte more than the limit is
+//! read, so a device, a FIFO or a growing file cannot hang or exhaust memory); text that is not
+//! UTF-8 is decoded as Latin-1, as other RSL compilers accept it ([`decode_source`]); a file with
+//! NUL bytes is not a shader and is refused without showing its content.
 
+use std::io::Read;
 use std::ops::Range;
+use std::path::Path;
+
+/// Largest shader or include file read.
+pub const MAX_SOURCE_BYTES: u64 = 1 << 20;
+
+/// Why a source file cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// No such file.
+    #[error("no such file")]
+    NotFound,
+    /// A directory, device, FIFO or socket.
+    #[error("not a regular file")]
+    NotRegular,
+    /// Over [`MAX_SOURCE_BYTES`].
+    #[error("larger than {MAX_SOURCE_BYTES} bytes")]
+    TooLarge,
+    /// Contains NUL bytes.
+    #[error("not a text file")]
+    Binary,
+    /// The operating system refused (permissions, I/O).
+    #[error("{0}")]
+    Io(std::io::Error),
+}
+
+/// Reads a shader source file (see the module docs for the rules).
+pub fn read_source(path: &Path) -> Result<String, ReadError> {
+    let io = |e: std::io::Error| match e.kind() {
+        std::io::ErrorKind::NotFound => ReadError::NotFound,
+        _ => ReadError::Io(e),
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(ReadError::NotRegular);
+    }
+    if meta.len() > MAX_SOURCE_BYTES {
+        return Err(ReadError::TooLarge);
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    // The file may have been swapped or may grow between the check and the read.
+    let open_meta = file.metadata().map_err(io)?;
+    if !open_meta.is_file() {
+        return Err(ReadError::NotRegular);
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_SOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_SOURCE_BYTES {
+        return Err(ReadError::TooLarge);
+    }
+    decode_source(bytes)
+}
+
+/// Source bytes as text: UTF-8 when valid, Latin-1 otherwise (every byte one character);
+/// NUL bytes mean the file is not a shader.
+pub fn decode_source(bytes: Vec<u8>) -> Result<String, ReadError> {
+    if bytes.contains(&0) {
+        return Err(ReadError::Binary);
+    }
+    Ok(String::from_utf8(bytes)
+        .unwrap_or_else(|e| e.into_bytes().iter().map(|&b| char::from(b)).collect()))
+}
 
 /// A byte range in the preprocessed text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

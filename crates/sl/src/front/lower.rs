@@ -69,6 +69,7 @@ pub fn lower_shader(
         void_results: Vec::new(),
         checked: Vec::new(),
         last_call_divergent: false,
+        too_large: false,
     };
     if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
         l.error(
@@ -184,6 +185,8 @@ struct Lowerer<'a> {
     checked: Vec<*const FunctionDef>,
     /// The last inlined body returned early under a varying condition.
     last_call_divergent: bool,
+    /// [`call::MAX_IR_EXPRS`] was exceeded (reported once).
+    too_large: bool,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {

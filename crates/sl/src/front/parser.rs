@@ -20,6 +20,8 @@ use super::lexer::{Token, TokenKind};
 pub const MAX_NESTING: usize = 200;
 /// Parse errors reported before giving up.
 pub const MAX_ERRORS: usize = 50;
+/// Most elements of an array variable.
+pub const MAX_ARRAY_LEN: u32 = 65536;
 
 /// Parses a token list (ending in `Eof`) into a [`SourceUnit`].
 pub fn parse(tokens: &[Token], map: &SourceMap, diags: &mut Vec<Diagnostic>) -> SourceUnit {
@@ -344,7 +346,13 @@ impl Parser<'_> {
         let name = self.ident("variable name")?;
         let array = if self.eat_punct("[") {
             let len = match self.peek() {
-                TokenKind::Number(n) if *n >= 1.0 && n.fract() == 0.0 && *n <= 65536.0 => *n as u32,
+                TokenKind::Number(n) if *n > MAX_ARRAY_LEN as f32 && n.fract() == 0.0 => {
+                    let n = *n;
+                    return self.error(format!(
+                        "array length {n} exceeds the limit of {MAX_ARRAY_LEN} elements"
+                    ));
+                }
+                TokenKind::Number(n) if *n >= 1.0 && n.fract() == 0.0 => *n as u32,
                 _ => return self.error("array length must be a positive integer constant"),
             };
             self.bump();

@@ -4,10 +4,19 @@
 //! first, then the include path in order; angle names only the include path), object-like and
 //! function-like `#define`, `#undef`, `#if`/`#ifdef`/`#ifndef`/`#elif`/`#else`/`#endif` with
 //! integer expressions (C operators, `defined X`, `defined(X)`, unknown names are 0), `#error`,
-//! and ignores `#pragma` and `#line`. Comments are removed first (replaced by spaces so byte
-//! offsets are kept); directive lines may continue with a trailing backslash. Stringizing (`#`)
-//! and pasting (`##`) are not supported, and a function-like macro call must close its
-//! argument list on the line where it starts.
+//! `#pragma once`, and ignores other `#pragma`s and `#line`. Comments are removed first
+//! (replaced by spaces so byte offsets are kept); directive lines may continue with a trailing
+//! backslash; a function-like macro call may spread its arguments over up to
+//! [`MAX_MACRO_CALL_LINES`] lines. Stringizing (`#`) and pasting (`##`) are not supported.
+//!
+//! The include sandbox (the rules of the renderer's `texture()`): a name resolves only inside
+//! a *search directory* — the main file's folder or a directory of the include path. Absolute
+//! names are refused; a quoted name is first tried relative to the including file's folder but
+//! must stay inside the search directory that file was found in; every candidate is
+//! canonicalised ([`SourceLoader::canonicalize`]), so neither `..` nor a symbolic link can
+//! leave its search directory. Only regular text files of bounded size are read
+//! ([`crate::source::read_source`]); a file refused for what it is (device, binary, too large,
+//! outside the path) is named, never shown.
 //!
 //! Output keeps the line structure of each file (a directive line becomes an empty line) and
 //! records every byte's origin in the [`SourceMap`], so diagnostics point at the original
@@ -15,14 +24,15 @@
 //!
 //! Invariants: never panics on any input; expansion is bounded (nesting depth
 //! [`MAX_EXPANSION_DEPTH`], [`MAX_EXPANSION_BYTES`] per expansion, [`MAX_INCLUDE_DEPTH`]
-//! includes), so pathological macros end with a diagnostic, not a hang.
+//! nested includes, [`MAX_INCLUDES`] includes and [`MAX_PREPROCESSED_BYTES`] of text in all), so
+//! pathological macros and include bombs end with one diagnostic, not a hang.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
 use crate::diag::Diagnostic;
-use crate::source::{FileId, SourceMap};
+use crate::source::{read_source, FileId, ReadError, SourceMap};
 
 /// Deepest macro-in-macro expansion before an error.
 pub const MAX_EXPANSION_DEPTH: usize = 64;
@@ -30,20 +40,32 @@ pub const MAX_EXPANSION_DEPTH: usize = 64;
 pub const MAX_EXPANSION_BYTES: usize = 1 << 20;
 /// Deepest `#include` nesting before an error.
 pub const MAX_INCLUDE_DEPTH: usize = 32;
+/// Most `#include`s one compilation may perform.
+pub const MAX_INCLUDES: usize = 1000;
+/// Most text one compilation may read (all files) or produce (the preprocessed text).
+pub const MAX_PREPROCESSED_BYTES: usize = 16 << 20;
+/// Most lines the arguments of one function-like macro call may spread over.
+pub const MAX_MACRO_CALL_LINES: usize = 64;
 
 /// Where the preprocessor reads `#include`d files from.
 pub trait SourceLoader {
-    /// The text of the file at `path`, or `None` if there is none.
-    fn load(&self, path: &Path) -> Option<String>;
+    /// `path` with `.`, `..` and symbolic links resolved, or `None` if it does not exist.
+    fn canonicalize(&self, path: &Path) -> Option<PathBuf>;
+    /// The text of the file at `path` (a path [`SourceLoader::canonicalize`] returned).
+    fn load(&self, path: &Path) -> Result<String, ReadError>;
 }
 
-/// Reads files from the file system.
+/// Reads files from the file system ([`read_source`]).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FsLoader;
 
 impl SourceLoader for FsLoader {
-    fn load(&self, path: &Path) -> Option<String> {
-        std::fs::read_to_string(path).ok()
+    fn canonicalize(&self, path: &Path) -> Option<PathBuf> {
+        std::fs::canonicalize(path).ok()
+    }
+
+    fn load(&self, path: &Path) -> Result<String, ReadError> {
+        read_source(path)
     }
 }
 
@@ -62,8 +84,23 @@ impl MemoryLoader {
 }
 
 impl SourceLoader for MemoryLoader {
-    fn load(&self, path: &Path) -> Option<String> {
-        self.files.get(path).cloned()
+    /// Lexical: `.` dropped, `..` removes the component before it (there are no links).
+    fn canonicalize(&self, path: &Path) -> Option<PathBuf> {
+        let mut out = PathBuf::new();
+        for c in path.components() {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir if out.file_name().is_some() => {
+                    out.pop();
+                }
+                c => out.push(c),
+            }
+        }
+        Some(out)
+    }
+
+    fn load(&self, path: &Path) -> Result<String, ReadError> {
+        self.files.get(path).cloned().ok_or(ReadError::NotFound)
     }
 }
 
@@ -99,6 +136,44 @@ struct Cond {
     at: usize,
 }
 
+/// Where a file being preprocessed came from, for its `#include`s.
+#[derive(Clone, Debug, Default)]
+struct Origin {
+    /// Its folder (as named), where quoted includes are looked up first.
+    dir: PathBuf,
+    /// The search directory it was found in, which its quoted includes may not leave.
+    root: PathBuf,
+    /// Its canonical path, for `#pragma once` (`None` for text without a file).
+    canonical: Option<PathBuf>,
+    /// `#include` nesting depth.
+    depth: usize,
+}
+
+/// A macro expansion failure.
+struct ExpandError {
+    message: String,
+    /// Where, relative to the scanned text.
+    at: Range<usize>,
+    /// A function-like macro call whose argument list is still open at the end of the text
+    /// (more lines may close it).
+    open_call: bool,
+}
+
+impl ExpandError {
+    fn new(message: impl Into<String>, at: Range<usize>) -> Self {
+        Self {
+            message: message.into(),
+            at,
+            open_call: false,
+        }
+    }
+
+    /// The same error at another range (an enclosing invocation).
+    fn at(self, at: Range<usize>) -> Self {
+        Self { at, ..self }
+    }
+}
+
 enum Piece {
     Text(Range<usize>),
     Expanded { text: String, src: Range<usize> },
@@ -114,13 +189,37 @@ pub fn preprocess(
     let mut pp = Pp {
         loader,
         include_paths,
-        macros: HashMap::new(),
+        macros: HashMap::from([(
+            "PI".to_owned(),
+            Macro {
+                params: None,
+                body: "3.14159265358979323846".to_owned(),
+            },
+        )]),
         map: SourceMap::default(),
         out: String::new(),
         diags: Vec::new(),
+        once: HashSet::new(),
+        includes: 0,
+        read_bytes: text.len(),
+        stopped: false,
     };
     let file = pp.map.add_file(name.to_owned(), text.to_owned());
-    pp.run_file(file, Path::new(name).parent().map(Path::to_path_buf), 0);
+    let dir = Path::new(name)
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let origin = Origin {
+        root: if dir.as_os_str().is_empty() {
+            PathBuf::from(".")
+        } else {
+            dir.clone()
+        },
+        canonical: loader.canonicalize(Path::new(name)),
+        dir,
+        depth: 0,
+    };
+    pp.run_file(file, &origin);
     Preprocessed {
         text: pp.out,
         map: pp.map,
@@ -135,6 +234,14 @@ struct Pp<'a> {
     map: SourceMap,
     out: String,
     diags: Vec<Diagnostic>,
+    /// Canonical paths of files that said `#pragma once`.
+    once: HashSet<PathBuf>,
+    /// `#include`s performed.
+    includes: usize,
+    /// Bytes of all files read.
+    read_bytes: usize,
+    /// A limit of the whole compilation was hit (reported once): nothing more is processed.
+    stopped: bool,
 }
 
 fn is_ident_start(c: u8) -> bool {
@@ -232,7 +339,15 @@ impl Pp<'_> {
         self.diags.push(Diagnostic::error(msg, file, range));
     }
 
-    fn run_file(&mut self, file: FileId, dir: Option<PathBuf>, depth: usize) {
+    /// Reports a limit of the whole compilation and stops preprocessing.
+    fn stop(&mut self, msg: impl Into<String>, file: FileId, range: Range<usize>) {
+        if !self.stopped {
+            self.error(msg, file, range);
+            self.stopped = true;
+        }
+    }
+
+    fn run_file(&mut self, file: FileId, origin: &Origin) {
         let text = self
             .map
             .file(file)
@@ -251,7 +366,15 @@ impl Pp<'_> {
         let mut conds: Vec<Cond> = Vec::new();
         let mut i = 0;
         while i < lines.len() {
+            if self.stopped {
+                return;
+            }
             let (start, line) = lines[i];
+            if self.out.len() > MAX_PREPROCESSED_BYTES {
+                let msg = format!("the preprocessed shader exceeds {MAX_PREPROCESSED_BYTES} bytes");
+                self.stop(msg, file, start..start + line.trim_end().len());
+                return;
+            }
             let active = conds.iter().all(|c| c.active);
             let trimmed = line.trim_start();
             if trimmed.starts_with('#') {
@@ -275,17 +398,17 @@ impl Pp<'_> {
                 let first_line_end = start + line.trim_end().len();
                 let at = hash..first_line_end.max(hash + 1);
                 let body = logical.trim_start().get(1..).unwrap_or("");
-                self.directive(file, at, body, &mut conds, active, dir.as_deref(), depth);
+                self.directive(file, at, body, &mut conds, active, origin);
                 for &(s, l) in &lines[i..=j] {
                     if l.ends_with('\n') {
                         self.emit_verbatim("\n", file, s + l.len() - 1);
                     }
                 }
                 i = j + 1;
+            } else if active {
+                i = self.emit_lines(file, &stripped, &lines, i);
             } else {
-                if active {
-                    self.emit_line(file, start, line);
-                } else if line.ends_with('\n') {
+                if line.ends_with('\n') {
                     self.emit_verbatim("\n", file, start + line.len() - 1);
                 }
                 i += 1;
@@ -302,9 +425,51 @@ impl Pp<'_> {
         self.out.push_str(text);
     }
 
-    fn emit_line(&mut self, file: FileId, start: usize, line: &str) {
-        match self.scan_pieces(line, &mut Vec::new(), 0) {
-            Ok(pieces) => {
+    /// Emits line `i` with its macros expanded, together with the following lines while a
+    /// macro call's argument list is open (never past a directive line). Returns the index of
+    /// the next line to process.
+    fn emit_lines(
+        &mut self,
+        file: FileId,
+        stripped: &str,
+        lines: &[(usize, &str)],
+        i: usize,
+    ) -> usize {
+        let start = lines[i].0;
+        let mut j = i;
+        loop {
+            let end = lines[j].0 + lines[j].1.len();
+            let chunk = &stripped[start..end];
+            match self.scan_pieces(chunk, &mut Vec::new(), 0) {
+                Err(e)
+                    if e.open_call
+                        && j + 1 < lines.len()
+                        && j + 1 - i < MAX_MACRO_CALL_LINES
+                        && !lines[j + 1].1.trim_start().starts_with('#') =>
+                {
+                    j += 1;
+                }
+                Ok(pieces) => {
+                    self.emit_pieces(file, start, chunk, pieces);
+                    return j + 1;
+                }
+                Err(e) => {
+                    let line = lines[i].1;
+                    self.error(e.message, file, start + e.at.start..start + e.at.end);
+                    if line.ends_with('\n') {
+                        self.emit_verbatim("\n", file, start + line.len() - 1);
+                    }
+                    return i + 1;
+                }
+            }
+        }
+    }
+
+    /// Emits scanned text: verbatim pieces byte for byte; an expansion on one line, followed
+    /// by the newlines of its invocation, so later lines keep their numbers.
+    fn emit_pieces(&mut self, file: FileId, start: usize, line: &str, pieces: Vec<Piece>) {
+        {
+            {
                 for p in pieces {
                     match p {
                         Piece::Text(r) => {
@@ -312,20 +477,16 @@ impl Pp<'_> {
                             self.emit_verbatim(t, file, start + r.start);
                         }
                         Piece::Expanded { text, src } => {
-                            let src = start + src.start..start + src.end;
-                            // Keep the expansion on one line so later lines keep their numbers.
                             let text = text.replace('\n', " ");
+                            let at = start + src.start..start + src.end;
                             self.map
-                                .push_expansion(self.out.len(), text.len(), file, src);
+                                .push_expansion(self.out.len(), text.len(), file, at);
                             self.out.push_str(&text);
+                            for (k, _) in line[src.clone()].match_indices('\n') {
+                                self.emit_verbatim("\n", file, start + src.start + k);
+                            }
                         }
                     }
-                }
-            }
-            Err((msg, r)) => {
-                self.error(msg, file, start + r.start..start + r.end);
-                if line.ends_with('\n') {
-                    self.emit_verbatim("\n", file, start + line.len() - 1);
                 }
             }
         }
@@ -337,9 +498,12 @@ impl Pp<'_> {
         s: &str,
         disabled: &mut Vec<String>,
         depth: usize,
-    ) -> Result<Vec<Piece>, (String, Range<usize>)> {
+    ) -> Result<Vec<Piece>, ExpandError> {
         if depth > MAX_EXPANSION_DEPTH {
-            return Err(("macro expansion nested too deeply".into(), 0..s.len()));
+            return Err(ExpandError::new(
+                "macro expansion nested too deeply",
+                0..s.len(),
+            ));
         }
         let b = s.as_bytes();
         let mut pieces = Vec::new();
@@ -375,8 +539,9 @@ impl Pp<'_> {
                             i = j;
                             continue;
                         }
-                        let (args, end) = split_args(s, k).ok_or_else(|| {
-                            (format!("unterminated call of macro `{name}`"), i..j)
+                        let (args, end) = split_args(s, k).ok_or_else(|| ExpandError {
+                            open_call: true,
+                            ..ExpandError::new(format!("unterminated call of macro `{name}`"), i..j)
                         })?;
                         let args =
                             if params.is_empty() && args.len() == 1 && args[0].trim().is_empty() {
@@ -385,7 +550,7 @@ impl Pp<'_> {
                                 args
                             };
                         if args.len() != params.len() {
-                            return Err((
+                            return Err(ExpandError::new(
                                 format!(
                                     "macro `{name}` takes {} argument(s), {} given",
                                     params.len(),
@@ -398,7 +563,7 @@ impl Pp<'_> {
                         for a in &args {
                             expanded.push(
                                 self.expand_str(a.trim(), disabled, depth + 1)
-                                    .map_err(|(m, _)| (m, i..end))?,
+                                    .map_err(|e| e.at(i..end))?,
                             );
                         }
                         (substitute(&m.body, params, &expanded), end)
@@ -407,9 +572,12 @@ impl Pp<'_> {
                 disabled.push(name.to_owned());
                 let text = self.expand_str(&body, disabled, depth + 1);
                 disabled.pop();
-                let text = text.map_err(|(m, _)| (m, i..end))?;
+                let text = text.map_err(|e| e.at(i..end))?;
                 if text.len() > MAX_EXPANSION_BYTES {
-                    return Err((format!("expansion of macro `{name}` is too large"), i..end));
+                    return Err(ExpandError::new(
+                        format!("expansion of macro `{name}` is too large"),
+                        i..end,
+                    ));
                 }
                 pieces.push(Piece::Text(text_start..i));
                 pieces.push(Piece::Expanded { text, src: i..end });
@@ -428,7 +596,7 @@ impl Pp<'_> {
         s: &str,
         disabled: &mut Vec<String>,
         depth: usize,
-    ) -> Result<String, (String, Range<usize>)> {
+    ) -> Result<String, ExpandError> {
         let mut out = String::new();
         for p in self.scan_pieces(s, disabled, depth)? {
             match p {
@@ -436,13 +604,12 @@ impl Pp<'_> {
                 Piece::Expanded { text, .. } => out.push_str(&text),
             }
             if out.len() > MAX_EXPANSION_BYTES {
-                return Err(("macro expansion is too large".into(), 0..s.len()));
+                return Err(ExpandError::new("macro expansion is too large", 0..s.len()));
             }
         }
         Ok(out)
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn directive(
         &mut self,
         file: FileId,
@@ -450,8 +617,7 @@ impl Pp<'_> {
         body: &str,
         conds: &mut Vec<Cond>,
         active: bool,
-        dir: Option<&Path>,
-        depth: usize,
+        origin: &Origin,
     ) {
         let body = body.trim();
         let b = body.as_bytes();
@@ -527,8 +693,13 @@ impl Pp<'_> {
                     self.macros.remove(n);
                 }
             }
-            "include" => self.include(rest, file, at, dir, depth),
+            "include" => self.include(rest, file, at, origin),
             "error" => self.error(format!("#error {rest}"), file, at),
+            "pragma" if rest == "once" => {
+                if let Some(c) = &origin.canonical {
+                    self.once.insert(c.clone());
+                }
+            }
             "pragma" | "line" | "" => {}
             other => self.error(format!("unknown directive `#{other}`"), file, at),
         }
@@ -573,14 +744,7 @@ impl Pp<'_> {
         self.macros.insert(name, Macro { params, body });
     }
 
-    fn include(
-        &mut self,
-        rest: &str,
-        file: FileId,
-        at: Range<usize>,
-        dir: Option<&Path>,
-        depth: usize,
-    ) {
+    fn include(&mut self, rest: &str, file: FileId, at: Range<usize>, origin: &Origin) {
         let (name, quoted) = if let Some(r) = rest.strip_prefix('"') {
             (r.split('"').next().filter(|_| r.contains('"')), true)
         } else if let Some(r) = rest.strip_prefix('<') {
@@ -592,36 +756,89 @@ impl Pp<'_> {
             self.error("#include expects \"file\" or <file>", file, at);
             return;
         };
-        if depth >= MAX_INCLUDE_DEPTH {
-            self.error(
+        if origin.depth >= MAX_INCLUDE_DEPTH {
+            self.stop(
                 format!("#include nested more than {MAX_INCLUDE_DEPTH} deep (recursive include?)"),
                 file,
                 at,
             );
             return;
         }
+        if self.includes >= MAX_INCLUDES {
+            let msg =
+                format!("more than {MAX_INCLUDES} #includes (an include loop without a guard?)");
+            self.stop(msg, file, at);
+            return;
+        }
+        self.includes += 1;
+        let outside = || format!("include file `{name}` is outside the shader search path");
+        if Path::new(name).has_root() {
+            self.error(
+                format!("{} (absolute names are not allowed)", outside()),
+                file,
+                at,
+            );
+            return;
+        }
+        // (search directory, candidate) pairs in search order.
         let mut candidates = Vec::new();
         if quoted {
-            candidates.push(dir.map_or_else(|| PathBuf::from(name), |d| d.join(name)));
+            candidates.push((origin.root.clone(), origin.dir.join(name)));
         }
-        candidates.extend(self.include_paths.iter().map(|p| p.join(name)));
-        for path in candidates {
-            if let Some(text) = self.loader.load(&path) {
-                let id = self.map.add_file(path.display().to_string(), text);
-                let sub_dir = path.parent().map(Path::to_path_buf);
-                self.run_file(id, sub_dir, depth + 1);
+        candidates.extend(self.include_paths.iter().map(|p| (p.clone(), p.join(name))));
+        let mut left_path = false;
+        for (root, path) in candidates {
+            let (Some(root_c), Some(canonical)) = (
+                self.loader.canonicalize(&root),
+                self.loader.canonicalize(&path),
+            ) else {
+                continue;
+            };
+            if !canonical.starts_with(&root_c) {
+                left_path = true;
+                continue;
+            }
+            if self.once.contains(&canonical) {
                 return;
             }
+            let text = match self.loader.load(&canonical) {
+                Ok(t) => t,
+                Err(ReadError::NotFound) => continue,
+                Err(e) => {
+                    self.error(format!("cannot read include file `{name}`: {e}"), file, at);
+                    return;
+                }
+            };
+            self.read_bytes += text.len();
+            if self.read_bytes > MAX_PREPROCESSED_BYTES {
+                let msg = format!("the included files exceed {MAX_PREPROCESSED_BYTES} bytes");
+                self.stop(msg, file, at);
+                return;
+            }
+            let id = self.map.add_file(path.display().to_string(), text);
+            let sub = Origin {
+                dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+                root,
+                canonical: Some(canonical),
+                depth: origin.depth + 1,
+            };
+            self.run_file(id, &sub);
+            return;
         }
-        self.error(format!("cannot find include file `{name}`"), file, at);
+        let msg = if left_path {
+            outside()
+        } else {
+            format!("cannot find include file `{name}` on the shader search path")
+        };
+        self.error(msg, file, at);
     }
 
     fn eval_condition(&mut self, expr: &str, file: FileId, at: &Range<usize>) -> bool {
         let replaced = replace_defined(expr, |n| self.macros.contains_key(n));
         let expanded = match self.expand_str(&replaced, &mut Vec::new(), 0) {
             Ok(e) => e,
-            Err((m, _)) => {
-                self.error(m, file, at.clone());
+            Err(e) => {
+                self.error(e.message, file, at.clone());
                 return false;
             }
         };

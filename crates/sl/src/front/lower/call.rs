@@ -21,6 +21,10 @@ use super::{base_ty, names_of, Frame, Lowerer, H};
 
 /// Deepest chain of nested user-function calls inlined (bounds the lowering's recursion).
 pub const MAX_INLINE_DEPTH: usize = 64;
+/// Most IR expressions a shader may have after inlining (bounds the lowering's time and memory:
+/// a function calling the previous one twice, 39 deep, would inline 2³⁹ bodies). The shipped
+/// shaders have a few hundred.
+pub const MAX_IR_EXPRS: usize = 100_000;
 
 impl Lowerer<'_> {
     // ----- functions ------------------------------------------------------------------------
@@ -121,6 +125,23 @@ impl Lowerer<'_> {
             );
             return None;
         }
+        if self.exprs.len() > MAX_IR_EXPRS {
+            // Reported once, also while inlining quietly: nothing after it can succeed.
+            if !self.too_large {
+                self.too_large = true;
+                self.diags.push(Diagnostic::error_at(
+                    format!(
+                        "the shader exceeds {MAX_IR_EXPRS} IR expressions after inlining; \
+                         this call of `{}` is where it overflows (a function that calls \
+                         another several times, nested, multiplies its size)",
+                        f.name.name
+                    ),
+                    self.map,
+                    span,
+                ));
+            }
+            return None;
+        }
         if self.inlining.len() >= MAX_INLINE_DEPTH {
             self.error(
                 format!("calls nested more than {MAX_INLINE_DEPTH} functions deep"),
@@ -214,7 +235,9 @@ impl Lowerer<'_> {
         // The first inlining reports errors where they are in the function body; later ones
         // are quiet and report call-site-dependent problems at the call.
         let first = !self.checked.contains(&Rc::as_ptr(f));
-        self.checked.push(Rc::as_ptr(f));
+        if first {
+            self.checked.push(Rc::as_ptr(f));
+        }
         let quiet = u32::from(!first);
         self.quiet += quiet;
         let before = self.diags.len();
@@ -302,6 +325,23 @@ impl Lowerer<'_> {
                 return None;
             }
             _ => {}
+        }
+        if let (Some(at), "shadermap" | "shadermap_store") = (args.get(1), n) {
+            let channel = match &at.kind {
+                ExprKind::Number(v) => Some(*v),
+                ExprKind::Unary(ast::UnaryOp::Neg, e) => match e.kind {
+                    ExprKind::Number(v) => Some(-v),
+                    _ => None,
+                },
+                _ => None,
+            };
+            if let Some(v) = channel.filter(|v| *v < 0.0 || v.fract() != 0.0) {
+                self.error(
+                    format!("a shadermap channel is a non-negative integer, not {v}"),
+                    at.span,
+                );
+                return None;
+            }
         }
         match n {
             "setxcomp" | "setycomp" | "setzcomp" => return self.setcomp_named(n, args, span),
