@@ -70,10 +70,16 @@ pub fn lower_shader(
         checked: Vec::new(),
         last_call_divergent: false,
         too_large: false,
+        random_sites: 0,
     };
-    if matches!(shader.kind, ShaderKind::Volume | ShaderKind::Imager) {
+    let unsupported = match shader.kind {
+        ShaderKind::Volume => Some("shadermaps renders no atmosphere or interior volumes"),
+        ShaderKind::Imager => Some("shadermaps has no imager (pixel) pass"),
+        _ => None,
+    };
+    if let Some(why) = unsupported {
         l.error(
-            format!("{} shaders are not supported", shader.kind.keyword()),
+            format!("{} shaders are not supported: {why}", shader.kind.keyword()),
             shader.name.span,
         );
     }
@@ -187,6 +193,8 @@ struct Lowerer<'a> {
     last_call_divergent: bool,
     /// [`call::MAX_IR_EXPRS`] was exceeded (reported once).
     too_large: bool,
+    /// `random()` calls lowered so far (each call site hashes its own number).
+    random_sites: u32,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {
@@ -249,6 +257,14 @@ impl Lowerer<'_> {
 
     fn uniform(&self, h: H) -> bool {
         self.info.get(h.index()).is_some_and(|i| i.uniform)
+    }
+
+    /// Inside a function inlined under varying control flow. There its `uniform` parameters
+    /// and variables are lowered as varying (as aqsl accepts such calls): every active lane
+    /// computes the same value, and a uniform store under the caller's condition would be
+    /// illegal.
+    fn in_varying_call(&self) -> bool {
+        self.frames.last().is_some_and(|f| f.body_depth > 0)
     }
 
     fn span_of(&self, h: H) -> Span {
@@ -474,7 +490,7 @@ impl Lowerer<'_> {
             );
             return;
         }
-        let uniform = d.detail == Some(Detail::Uniform);
+        let uniform = d.detail == Some(Detail::Uniform) && !self.in_varying_call();
         if ty == Ty::String && d.detail == Some(Detail::Varying) {
             self.error("strings are always uniform", d.ty_span);
         }

@@ -36,18 +36,18 @@ pub fn global_access(kind: ShaderKind, g: Global) -> Access {
             Ci | Oi => Access::ReadWrite,
             _ => Access::None,
         },
+        // A surface may write P and N (aqsl and PRMan accept it); the renderer reads only Ci and
+        // Oi back, so the writes affect later reads within the shader only.
         ShaderKind::Surface => match g {
-            P | N | Ng | I | E | S | T | U | V | Du | Dv | DPdu | DPdv | Cs | Os | Time => {
-                Access::Read
-            }
-            Ci | Oi => Access::ReadWrite,
+            Ng | I | E | S | T | U | V | Du | Dv | DPdu | DPdv | Cs | Os | Time => Access::Read,
+            P | N | Ci | Oi => Access::ReadWrite,
             L | Cl => Access::InLightLoop,
             Ol | Ps => Access::None,
         },
         ShaderKind::Light => match g {
             P | Ps | N | Ng | E | S | T | U | V | Du | Dv | DPdu | DPdv | Time => Access::Read,
-            Cl | Ol => Access::ReadWrite,
-            L => Access::InLightLoop,
+            // `L` may also be set outside illuminate/solar (aqsl accepts it); those set it anew.
+            L | Cl | Ol => Access::ReadWrite,
             _ => Access::None,
         },
         ShaderKind::Displacement => match g {

@@ -1123,6 +1123,14 @@ impl Run<'_, '_> {
                     (0..n).map(|i| q(nu_[i], du_[i]) + q(nv_[i], dv_[i])),
                 ))
             }
+            Builtin::DerivV => {
+                let (nu_, nv_) = (self.diff(v(0), 0), self.diff(v(0), 1));
+                let (du_, dv_) = (self.diff(f(1), 0), self.diff(f(1), 1));
+                let q = |a: Vec3, b: f32| if b != 0.0 { a / b } else { Vec3::ZERO };
+                Reg::V(Lanes::from_iter(
+                    (0..n).map(|i| q(nu_[i], du_[i]) + q(nv_[i], dv_[i])),
+                ))
+            }
             Builtin::Area => Reg::F(Lanes::varying(area(
                 &self.diff(v(0), 0),
                 &self.diff(v(0), 1),

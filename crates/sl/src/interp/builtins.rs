@@ -286,6 +286,15 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         B::Determinant => Out::F(m(0).determinant()),
         B::Translate => Out::M(m(0) * Mat4::from_translation(v(1))),
         B::Rotate => Out::M(m(0) * Mat4::from_axis_angle(v(2).normalize_or_zero(), f(1))),
+        B::RotatePoint => {
+            // A degenerate axis (P0 = P1) leaves the point where it is.
+            let (q, p0, axis) = (v(0), v(2), (v(3) - v(2)).normalize_or_zero());
+            if axis == Vec3::ZERO {
+                Out::V(q)
+            } else {
+                Out::V(p0 + glam::Quat::from_axis_angle(axis, f(1)) * (q - p0))
+            }
+        }
         B::Scale => Out::M(m(0) * Mat4::from_scale(v(1))),
         B::MatrixComp => {
             // RSL comp(m, row, column) of the row-major matrix; glam stores it transposed.
@@ -317,6 +326,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         | B::DvF
         | B::DvV
         | B::Deriv
+        | B::DerivV
         | B::Area
         | B::CalculateNormal
         | B::FilterWidth
@@ -325,6 +335,16 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             return Err(format!(
                 "{b:?} needs neighbouring lanes: derivatives are only available in the batched interpreter"
             ))
+        }
+        B::Random | B::RandomV => {
+            let seed = ctx.host.random_seed();
+            let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3)].map(f32::to_bits);
+            let r = |salt: u32| sl::hash_unit(&key, seed ^ salt);
+            if b == B::Random {
+                Out::F(r(0))
+            } else {
+                Out::V(Vec3::new(r(0), r(0x9e37_79b9), r(0x7f4a_7c15)))
+            }
         }
         B::Ambient | B::Diffuse | B::Specular | B::Phong => {
             ctx.lights.clear();

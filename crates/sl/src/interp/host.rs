@@ -109,6 +109,12 @@ pub trait ShadingHost {
         )))
     }
 
+    /// The seed of `random()` (which hashes it with the lane's P, u, v): a renderer varies it
+    /// per frame, so noise differs between frames while every image stays reproducible.
+    fn random_seed(&self) -> u32 {
+        0
+    }
+
     /// The matrix taking points from space `from` to space `to` ("current", "shader",
     /// "object", "world", "camera", …).
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError>;

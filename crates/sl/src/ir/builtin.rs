@@ -129,6 +129,8 @@ pub enum Builtin {
     Determinant,
     Translate,
     Rotate,
+    /// `rotate(q, angle, P0, P1)`: `q` rotated by `angle` about the axis through P0 and P1.
+    RotatePoint,
     Scale,
     MatrixComp,
     /// `matrix "space" m`: `m` given in `space`, expressed in "current".
@@ -166,6 +168,13 @@ pub enum Builtin {
     DvF,
     DvV,
     Deriv,
+    /// `random()`: a hash of (P, u, v, call site, the host's seed) in [0, 1); the lowering
+    /// passes P, u, v and the call site.
+    Random,
+    /// `random()` as a colour or point, three hashes.
+    RandomV,
+    /// `Deriv(triple, float)`, per component.
+    DerivV,
     Area,
     CalculateNormal,
     FilterWidth,
@@ -306,6 +315,7 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "determinant"(M) -> F = B::Determinant;
     "translate"(M, P) -> M = B::Translate;
     "rotate"(M, F, P) -> M = B::Rotate;
+    "rotate"(T, F, P, P) -> SameAsTriple = B::RotatePoint;
     "scale"(M, P) -> M = B::Scale;
     "comp"(M, F, F) -> F = B::MatrixComp;
     "noise"(F) -> F = B::Noise1;
@@ -331,6 +341,9 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "Dv"(F) -> F = B::DvF;
     "Dv"(T) -> SameAsTriple = B::DvV;
     "Deriv"(F, F) -> F = B::Deriv;
+    "Deriv"(T, F) -> SameAsTriple = B::DerivV;
+    "random"(P, F, F, F) -> F = B::Random;
+    "random"(P, F, F, F) -> Triple = B::RandomV;
     "area"(P) -> F = B::Area;
     "calculatenormal"(P) -> V = B::CalculateNormal;
     "filterwidth"(F) -> F = B::FilterWidth;
@@ -372,6 +385,7 @@ impl Builtin {
             B::Determinant => 40,
             B::Translate | B::Scale => 64,
             B::Rotate => 90,
+            B::RotatePoint => 40,
             B::MatrixComp => 1,
             B::MatrixInSpace => 64,
             B::CTransformTo | B::CTransformFromTo => 20,
@@ -395,6 +409,9 @@ impl Builtin {
             B::DuF | B::DvF => 2,
             B::DuV | B::DvV => 6,
             B::Deriv => 6,
+            B::DerivV => 14,
+            B::Random => 8,
+            B::RandomV => 24,
             B::Area => 20,
             B::CalculateNormal => 18,
             B::FilterWidth => 8,
@@ -448,6 +465,7 @@ impl Builtin {
                 | B::DvF
                 | B::DvV
                 | B::Deriv
+                | B::DerivV
                 | B::Area
                 | B::CalculateNormal
                 | B::FilterWidth

@@ -45,7 +45,7 @@ pub use math::{
     smoothstep, step, PI,
 };
 pub use noise::{
-    cellnoise1, cellnoise2, cellnoise3, noise1, noise2, noise3, pnoise1, pnoise2, pnoise3,
-    psnoise3, snoise1, snoise2, snoise3, snoise3_f64, vcellnoise3, vnoise3, vsnoise3,
+    cellnoise1, cellnoise2, cellnoise3, hash_unit, noise1, noise2, noise3, pnoise1, pnoise2,
+    pnoise3, psnoise3, snoise1, snoise2, snoise3, snoise3_f64, vcellnoise3, vnoise3, vsnoise3,
 };
 pub use spline::{spline, spline_f32, spline_vec3, Knot, SplineBasis, SplineError};

@@ -149,6 +149,19 @@ fn improved_noise(x: f64, y: f64, z: f64, period: [Option<i64>; 3]) -> f64 {
     )
 }
 
+/// A hash of `key` and `seed` in [0, 1) (`random()`): the same inputs give the same value on
+/// every run, machine and thread.
+pub fn hash_unit(key: &[u32], seed: u32) -> f32 {
+    let mut h: u64 = 0x9e37_79b9_7f4a_7c15 ^ u64::from(seed);
+    for &k in key {
+        h = (h ^ u64::from(k)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h ^= h >> 31;
+    }
+    h = h.wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^= h >> 29;
+    (h >> 40) as f32 / (1u64 << 24) as f32
+}
+
 /// Signed improved noise in f64, the reference path (Perlin's Java `noise(x, y, z)`).
 #[inline]
 pub fn snoise3_f64(x: f64, y: f64, z: f64) -> f64 {

@@ -10,7 +10,7 @@ type_errors(float Kd = .5; string name = "x")
     f = p . c;
     undefinedfn(1);
     f = sqrt(1, 2);
-    N = p;
+    I = p;
     uniform float u = s;
     if (s > 0) {
         Kd = 1;

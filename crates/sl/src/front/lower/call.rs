@@ -187,14 +187,15 @@ impl Lowerer<'_> {
             } else {
                 let v = self.coerce(h, ty, a.span)?;
                 // A uniform argument gives a uniform parameter only where the call itself is
-                // not under varying control flow (the parameter is stored at the call).
+                // not under varying control flow (the parameter is stored at the call); under
+                // a varying condition a `uniform` parameter is varying (`in_varying_call`).
                 let uniform = self.varying_depth == 0
                     && (p.detail == Some(Detail::Uniform)
                         || (p.detail.is_none() && self.uniform(v)));
-                if p.detail == Some(Detail::Uniform) && !uniform {
+                if uniform && !self.uniform(v) {
                     self.error(
                         format!(
-                            "uniform parameter `{}` of `{}` called under a varying condition",
+                            "uniform parameter `{}` of `{}` given a varying value",
                             p.name.name, f.name.name
                         ),
                         a.span,
@@ -317,14 +318,19 @@ impl Lowerer<'_> {
             };
             return self.call_user(&f, args, &lowered, span);
         }
-        match n {
-            "environment" | "shadow" | "random" | "ptlined" | "depth" | "bump" | "textureinfo"
-            | "lightsource" | "attribute" | "option" | "incident" | "opposite" | "surface"
-            | "displacement" | "atmosphere" => {
-                self.error(format!("built-in `{n}` is not supported yet"), name.span);
-                return None;
+        let unsupported = match n {
+            "environment" => Some("environment maps need a renderer lookup shadermaps lacks"),
+            "shadow" => Some("shadermaps renders no shadow maps"),
+            "match" => Some("regular expressions on strings are not implemented"),
+            "ptlined" | "depth" | "bump" | "textureinfo" | "lightsource" | "attribute"
+            | "option" | "incident" | "opposite" | "surface" | "displacement" | "atmosphere" => {
+                Some("not implemented")
             }
-            _ => {}
+            _ => None,
+        };
+        if let Some(why) = unsupported {
+            self.error(format!("built-in `{n}` is not supported: {why}"), name.span);
+            return None;
         }
         if let (Some(at), "shadermap" | "shadermap_store") = (args.get(1), n) {
             let channel = match &at.kind {
@@ -369,7 +375,20 @@ impl Lowerer<'_> {
             _ => {}
         }
         let mut lowered = self.lower_args(args)?;
+        if n == "concat" {
+            return self.concat(&lowered, span);
+        }
         // Implicit arguments.
+        if n == "random" && lowered.is_empty() {
+            // Hashed with the lane's position and parameters and the call site, so each call
+            // gives its own value, the same on every run.
+            for g in [Global::P, Global::U, Global::V] {
+                let l = self.global(g, span)?;
+                lowered.push(self.load(l, span));
+            }
+            self.random_sites += 1;
+            lowered.push(self.const_f(self.random_sites as f32, span));
+        }
         if n == "faceforward" && lowered.len() == 2 {
             let ng = if global_access(self.kind, Global::Ng) == Access::None {
                 // No geometric normal (static phase): the shading normal stands in.
@@ -380,6 +399,26 @@ impl Lowerer<'_> {
             lowered.push(self.load(ng, span));
         }
         self.builtin_call(name, lowered, hint, span)
+    }
+
+    /// `concat(s1, s2, …)` of string constants, folded to one constant.
+    fn concat(&mut self, lowered: &[H], span: Span) -> Option<H> {
+        let mut out = String::new();
+        for &h in lowered {
+            match self.exprs.get(h) {
+                Some(Expr::Const(ir::Const::Str(t))) => out.push_str(t),
+                _ => {
+                    let at = self.span_of(h);
+                    self.error(
+                        "`concat` is supported for string constants only (strings are uniform \
+                         constants in this implementation)",
+                        at,
+                    );
+                    return None;
+                }
+            }
+        }
+        Some(self.const_s(&out, span))
     }
 
     pub(super) fn builtin_call(

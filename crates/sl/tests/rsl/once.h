@@ -1,0 +1,2 @@
+#pragma once
+float square (float x) { return x * x; }
