@@ -44,10 +44,10 @@
 //!   layout a static phase writes and a dynamic phase reads.
 //!
 //! # Not supported (compile errors, never silent)
-//! `environment`, `shadow`, `random`, `ptlined`, `depth`, `bump`, `textureinfo`,
+//! `environment`, `shadow`, `match`, `ptlined`, `depth`, `bump`, `textureinfo`,
 //! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
 //! (`surface()`, `displacement()`, `atmosphere()`), array parameters, volume and imager
-//! shaders. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are
+//! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are
 //! accepted with a warning and have no effect. Both operands of `?:`, `&&`
 //! and `||` are always evaluated (lane semantics), so assignments inside their conditional
 //! operands are rejected.

@@ -1,8 +1,41 @@
 //! Fuzz-style property tests: the preprocessor, lexer, parser and the whole compiler never
 //! panic (or hang) on arbitrary input; they answer with IR or diagnostics, and lowering never
-//! produces IR the verifier rejects (no "internal compiler error").
+//! produces IR the verifier rejects (no "internal compiler error"). Generated include trees
+//! (self-including, mutually including, guarded headers), macros and deep nesting must finish
+//! within [`BUDGET`] each with bounded output. A longer campaign:
+//! `PROPTEST_CASES=100000 cargo test -p sl --test fuzz --release`.
+
+use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
+use sl::front::preprocess::MemoryLoader;
+
+/// Longest one generated compilation may take (debug build, shared CI cores).
+const BUDGET: Duration = Duration::from_secs(1);
+
+/// Lines a generated header or shader is built from.
+const LINES: &[&str] = &[
+    "#include \"a.h\"",
+    "#include \"b.h\"",
+    "#include <a.h>",
+    "#include \"../a.h\"",
+    "#include \"/dev/zero\"",
+    "#pragma once",
+    "#ifndef G\n#define G\n",
+    "#endif",
+    "#define M(x, y) ((x) + (y) * M(x, y))",
+    "#define N M(N, N) N",
+    "float f(float x) { return x + f2(x) + f2(x); }",
+    "float f2(float x) { return M(x,\n x) + PI; }",
+    "surface s() { Ci = f(s) + N; }",
+    "surface s() { if (s > .5) { Ci = random(); } }",
+    "Ci = M(s,",
+    "t);",
+    "{ { { ( ( (",
+    ") ) ) } } }",
+    "\u{1b}[2J\u{7}",
+    "/* unterminated",
+];
 
 fn compile(text: &str) {
     let r = sl::compile(
@@ -97,8 +130,49 @@ const SOUP: &[&str] = &[
     "//",
 ];
 
+/// `PROPTEST_CASES` if set (a longer campaign), else `default`.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// Compiles `main` with headers `a.h` and `b.h` in memory, within [`BUDGET`].
+fn compile_tree(main: &str, a: &str, b: &str) {
+    let loader = MemoryLoader::default().with("a.h", a).with("b.h", b);
+    let t = Instant::now();
+    let r = sl::compile_with_loader(
+        sl::Input::Source {
+            name: "main.sl",
+            text: main,
+        },
+        &[std::path::PathBuf::from(".")],
+        &loader,
+    );
+    if let Err(d) = r {
+        let text = d.render_to_string();
+        assert!(!text.contains("internal compiler error"), "{text}");
+        assert!(text.len() < 1 << 20, "{} bytes of diagnostics", text.len());
+        assert!(!text.contains('\u{1b}'), "raw escape in {text:?}");
+    }
+    assert!(t.elapsed() < BUDGET, "took {:?}", t.elapsed());
+}
+
+fn lines() -> impl Strategy<Value = String> {
+    proptest::collection::vec(proptest::sample::select(LINES), 0..12).prop_map(|l| l.join("\n"))
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(200), ..ProptestConfig::default() })]
+    #[test]
+    fn include_trees_and_macros_end_quickly(main in lines(), a in lines(), b in lines()) {
+        compile_tree(&main, &a, &b);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(300), ..ProptestConfig::default() })]
     #[test]
     fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
         compile(&text);
