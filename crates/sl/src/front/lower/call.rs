@@ -21,6 +21,10 @@ use super::{base_ty, names_of, Frame, Lowerer, H};
 
 /// Deepest chain of nested user-function calls inlined (bounds the lowering's recursion).
 pub const MAX_INLINE_DEPTH: usize = 64;
+/// Most IR expressions a shader may have after inlining (bounds the lowering's time and memory:
+/// a function calling the previous one twice, 39 deep, would inline 2³⁹ bodies). The shipped
+/// shaders have a few hundred.
+pub const MAX_IR_EXPRS: usize = 100_000;
 
 impl Lowerer<'_> {
     // ----- functions ------------------------------------------------------------------------
@@ -121,6 +125,23 @@ impl Lowerer<'_> {
             );
             return None;
         }
+        if self.exprs.len() > MAX_IR_EXPRS {
+            // Reported once, also while inlining quietly: nothing after it can succeed.
+            if !self.too_large {
+                self.too_large = true;
+                self.diags.push(Diagnostic::error_at(
+                    format!(
+                        "the shader exceeds {MAX_IR_EXPRS} IR expressions after inlining; \
+                         this call of `{}` is where it overflows (a function that calls \
+                         another several times, nested, multiplies its size)",
+                        f.name.name
+                    ),
+                    self.map,
+                    span,
+                ));
+            }
+            return None;
+        }
         if self.inlining.len() >= MAX_INLINE_DEPTH {
             self.error(
                 format!("calls nested more than {MAX_INLINE_DEPTH} functions deep"),
@@ -166,14 +187,15 @@ impl Lowerer<'_> {
             } else {
                 let v = self.coerce(h, ty, a.span)?;
                 // A uniform argument gives a uniform parameter only where the call itself is
-                // not under varying control flow (the parameter is stored at the call).
+                // not under varying control flow (the parameter is stored at the call); under
+                // a varying condition a `uniform` parameter is varying (`in_varying_call`).
                 let uniform = self.varying_depth == 0
                     && (p.detail == Some(Detail::Uniform)
                         || (p.detail.is_none() && self.uniform(v)));
-                if p.detail == Some(Detail::Uniform) && !uniform {
+                if uniform && !self.uniform(v) {
                     self.error(
                         format!(
-                            "uniform parameter `{}` of `{}` called under a varying condition",
+                            "uniform parameter `{}` of `{}` given a varying value",
                             p.name.name, f.name.name
                         ),
                         a.span,
@@ -214,7 +236,9 @@ impl Lowerer<'_> {
         // The first inlining reports errors where they are in the function body; later ones
         // are quiet and report call-site-dependent problems at the call.
         let first = !self.checked.contains(&Rc::as_ptr(f));
-        self.checked.push(Rc::as_ptr(f));
+        if first {
+            self.checked.push(Rc::as_ptr(f));
+        }
         let quiet = u32::from(!first);
         self.quiet += quiet;
         let before = self.diags.len();
@@ -294,14 +318,36 @@ impl Lowerer<'_> {
             };
             return self.call_user(&f, args, &lowered, span);
         }
-        match n {
-            "environment" | "shadow" | "random" | "ptlined" | "depth" | "bump" | "textureinfo"
-            | "lightsource" | "attribute" | "option" | "incident" | "opposite" | "surface"
-            | "displacement" | "atmosphere" => {
-                self.error(format!("built-in `{n}` is not supported yet"), name.span);
+        let unsupported = match n {
+            "environment" => Some("environment maps need a renderer lookup shadermaps lacks"),
+            "shadow" => Some("shadermaps renders no shadow maps"),
+            "match" => Some("regular expressions on strings are not implemented"),
+            "ptlined" | "depth" | "bump" | "textureinfo" | "lightsource" | "attribute"
+            | "option" | "incident" | "opposite" | "surface" | "displacement" | "atmosphere" => {
+                Some("not implemented")
+            }
+            _ => None,
+        };
+        if let Some(why) = unsupported {
+            self.error(format!("built-in `{n}` is not supported: {why}"), name.span);
+            return None;
+        }
+        if let (Some(at), "shadermap" | "shadermap_store") = (args.get(1), n) {
+            let channel = match &at.kind {
+                ExprKind::Number(v) => Some(*v),
+                ExprKind::Unary(ast::UnaryOp::Neg, e) => match e.kind {
+                    ExprKind::Number(v) => Some(-v),
+                    _ => None,
+                },
+                _ => None,
+            };
+            if let Some(v) = channel.filter(|v| *v < 0.0 || v.fract() != 0.0) {
+                self.error(
+                    format!("a shadermap channel is a non-negative integer, not {v}"),
+                    at.span,
+                );
                 return None;
             }
-            _ => {}
         }
         match n {
             "setxcomp" | "setycomp" | "setzcomp" => return self.setcomp_named(n, args, span),
@@ -329,7 +375,20 @@ impl Lowerer<'_> {
             _ => {}
         }
         let mut lowered = self.lower_args(args)?;
+        if n == "concat" {
+            return self.concat(&lowered, span);
+        }
         // Implicit arguments.
+        if n == "random" && lowered.is_empty() {
+            // Hashed with the lane's position and parameters and the call site, so each call
+            // gives its own value, the same on every run.
+            for g in [Global::P, Global::U, Global::V] {
+                let l = self.global(g, span)?;
+                lowered.push(self.load(l, span));
+            }
+            self.random_sites += 1;
+            lowered.push(self.const_f(self.random_sites as f32, span));
+        }
         if n == "faceforward" && lowered.len() == 2 {
             let ng = if global_access(self.kind, Global::Ng) == Access::None {
                 // No geometric normal (static phase): the shading normal stands in.
@@ -340,6 +399,26 @@ impl Lowerer<'_> {
             lowered.push(self.load(ng, span));
         }
         self.builtin_call(name, lowered, hint, span)
+    }
+
+    /// `concat(s1, s2, …)` of string constants, folded to one constant.
+    fn concat(&mut self, lowered: &[H], span: Span) -> Option<H> {
+        let mut out = String::new();
+        for &h in lowered {
+            match self.exprs.get(h) {
+                Some(Expr::Const(ir::Const::Str(t))) => out.push_str(t),
+                _ => {
+                    let at = self.span_of(h);
+                    self.error(
+                        "`concat` is supported for string constants only (strings are uniform \
+                         constants in this implementation)",
+                        at,
+                    );
+                    return None;
+                }
+            }
+        }
+        Some(self.const_s(&out, span))
     }
 
     pub(super) fn builtin_call(
