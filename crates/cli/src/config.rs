@@ -116,6 +116,10 @@ pub struct RenderArgs {
     /// Samples per pixel: 1, 4, 16 or 64.
     #[arg(long, default_value_t = 4)]
     pub spp: u32,
+    /// Shading rate: the footprint area in pixels that shadermap lookups and direct shading filter
+    /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
+    #[arg(long, default_value_t = 1.0)]
+    pub shading_rate: f32,
     /// Shading mode.
     #[arg(long, value_enum, default_value_t = ModeArg::Shadermap)]
     pub mode: ModeArg,
@@ -230,6 +234,14 @@ fn check_spp(flag: &str, spp: u32) -> Result<()> {
     Ok(())
 }
 
+/// `--shading-rate`: a footprint area in pixels, in (0, 1024].
+fn check_shading_rate(rate: f32) -> Result<f32> {
+    if !(rate > 0.0 && rate <= render::raster::MAX_SHADING_RATE) {
+        bail!("bad --shading-rate {rate}: must be a positive area in pixels, at most 1024");
+    }
+    Ok(rate)
+}
+
 /// `--threads`: 1 to 1024, all cores by default.
 fn thread_count(threads: Option<usize>) -> Result<usize> {
     Ok(match threads {
@@ -285,6 +297,7 @@ impl RenderConfig {
                 width,
                 height,
                 spp: a.spp,
+                shading_rate: check_shading_rate(a.shading_rate)?,
                 mode: match a.mode {
                     ModeArg::Shadermap => Mode::Shadermap,
                     ModeArg::Direct => Mode::Direct,
@@ -325,6 +338,10 @@ pub struct CompareArgs {
     /// Samples per pixel for both modes.
     #[arg(long, default_value_t = 4)]
     pub spp: u32,
+    /// Shading rate: the footprint area in pixels that shadermap lookups and direct shading filter
+    /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
+    #[arg(long, default_value_t = 1.0)]
+    pub shading_rate: f32,
     /// Samples per pixel of the direct reference.
     #[arg(long, default_value_t = 64)]
     pub reference_spp: u32,
@@ -356,6 +373,8 @@ pub struct CompareConfig {
     pub end: u32,
     /// Samples per pixel of both modes.
     pub spp: u32,
+    /// Shading rate of both modes (the reference's is one sample's, 1/reference_spp).
+    pub shading_rate: f32,
     /// Samples per pixel of the direct reference.
     pub reference_spp: u32,
     /// Frames rendered as reference (at least one).
@@ -405,6 +424,7 @@ impl CompareConfig {
             first,
             end,
             spp: a.spp,
+            shading_rate: check_shading_rate(a.shading_rate)?,
             reference_spp: a.reference_spp,
             reference_frames: a.reference_frames,
             threads,

@@ -82,6 +82,8 @@ pub struct Stats {
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
+    /// Shading rate (footprint area in pixels).
+    pub shading_rate: f32,
     /// Worker threads.
     pub threads: usize,
     /// Wall-clock seconds for all frames.
@@ -113,6 +115,7 @@ impl Stats {
             width: report.width,
             height: report.height,
             spp: report.spp,
+            shading_rate: report.shading_rate,
             threads,
             wall_s: t.wall_s,
             shading_s: p.shading_s(),
@@ -142,13 +145,14 @@ impl Stats {
     /// The paper's Table 1 for this run, as text.
     pub fn table1(&self) -> String {
         let mut s = format!(
-            "Table 1 — {} ({} mode, {} frames, {}x{}, {} spp)\n{:<12} {:>18} {:>22} {:>10} {:>8}\n",
+            "Table 1 — {} ({} mode, {} frames, {}x{}, {} spp, shading rate {})\n{:<12} {:>18} {:>22} {:>10} {:>8}\n",
             self.scene,
             self.mode,
             self.frames,
             self.width,
             self.height,
             self.spp,
+            self.shading_rate,
             "Object",
             "Shader evaluations",
             "Static phase evals",

@@ -63,6 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         let config = RasterConfig {
             spp,
+            shading_rate: 1.0,
             seed: f as u64,
             jitter: true,
             tile_size: 16,

@@ -85,6 +85,9 @@ pub enum RasterError {
     /// Tile size must lie in 4..=256 pixels.
     #[error("tile size {0} is outside 4..=256")]
     BadTileSize(u32),
+    /// The shading rate (footprint area in pixels) must be positive and at most 1024.
+    #[error("shading rate {0} is not in (0, 1024]")]
+    BadShadingRate(f32),
     /// A mesh references a vertex that does not exist or has mismatched attribute arrays.
     #[error("object {object}: {message}")]
     BadMesh {

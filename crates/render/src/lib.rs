@@ -31,7 +31,7 @@
 //! let objects: Vec<RasterObject> = teapot.iter()
 //!     .map(|mesh| RasterObject { mesh, world_from_object: pose, sidedness: Sidedness::TwoSided })
 //!     .collect();
-//! let config = RasterConfig { spp: 4, seed: 7, jitter: true, tile_size: 16 };
+//! let config = RasterConfig { spp: 4, shading_rate: 1.0, seed: 7, jitter: true, tile_size: 16 };
 //! let frame = FrameRaster::new(&camera.at(t)?, &objects, config)?;
 //! let mut film = Film::new(64, 48, 4, PixelFilter::GAUSSIAN, Vec3::splat(0.1))?;
 //! let mut tile = TileSamples::new(); // one per worker thread in a rayon loop

@@ -139,6 +139,7 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
     let spp = 4;
     let config = RasterConfig {
         spp,
+        shading_rate: 1.0,
         seed: 42,
         jitter: true,
         tile_size: 16,
@@ -187,7 +188,8 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
             // Exact derivatives agree with central differences of ray-cast uv on this triangle.
             // Tolerance: the uv change over 1/1000 of a pixel (f32 geometry, grazing triangles).
             let uv = uv_on_triangle(&scene, &cam, s.film, obj, rtri);
-            let per_pixel = (hit.duv_dx.length() + hit.duv_dy.length()) * (spp as f32).sqrt();
+            // Shading rate 1: the derivatives are per pixel, whatever the spp.
+            let per_pixel = hit.duv_dx.length() + hit.duv_dy.length();
             assert!(
                 (uv - hit.uv).length() < 1e-3 * per_pixel + 1e-5,
                 "uv {uv} vs {} ({per_pixel}/px)",
@@ -197,17 +199,16 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
             let f = |dx: Vec2| uv_on_triangle(&scene, &cam, s.film + dx, obj, rtri);
             let fx = (f(Vec2::X * h) - f(-Vec2::X * h)) / (2.0 * h);
             let fy = (f(Vec2::Y * h) - f(-Vec2::Y * h)) / (2.0 * h);
-            let scale = (spp as f32).sqrt();
             let tol = 1e-2 * fx.length().max(fy.length()) + 1e-6;
             assert!(
-                (hit.duv_dx * scale - fx).length() < tol,
+                (hit.duv_dx - fx).length() < tol,
                 "du/dx {} vs {fx}",
-                hit.duv_dx * scale
+                hit.duv_dx
             );
             assert!(
-                (hit.duv_dy * scale - fy).length() < tol,
+                (hit.duv_dy - fy).length() < tol,
                 "du/dy {} vs {fy}",
-                hit.duv_dy * scale
+                hit.duv_dy
             );
 
             // The surface evaluated at the rasterized uv (reference pose, then posed) is where the

@@ -110,6 +110,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         "width": c.width,
         "height": c.height,
         "spp": c.spp,
+        "shading_rate": c.shading_rate,
         "reference_spp": c.reference_spp,
         "objects": objects,
         "totals": {

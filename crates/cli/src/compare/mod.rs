@@ -137,6 +137,8 @@ pub struct Comparison {
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
+    /// Shading rate of both modes.
+    pub shading_rate: f32,
     /// Reference spp.
     pub reference_spp: u32,
     /// Direct run.
@@ -192,6 +194,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         .collect();
     let base = RenderSettings {
         filter: a.filter,
+        shading_rate: a.shading_rate,
         ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
     let is_ref = |f: u32| reference_frames.contains(&f);
@@ -234,7 +237,11 @@ pub fn run(a: CompareConfig) -> Result<()> {
     let (_, ref_imgs, _) = run_animation(
         &pool,
         scene,
-        settings(&base, Mode::Direct, a.reference_spp, None),
+        // The ground truth of the pixel: each sample band-limited to its own footprint.
+        RenderSettings {
+            shading_rate: 1.0 / a.reference_spp as f32,
+            ..settings(&base, Mode::Direct, a.reference_spp, None)
+        },
         &reference_frames,
         &|_| true,
     )?;
@@ -332,6 +339,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         width,
         height,
         spp: a.spp,
+        shading_rate: a.shading_rate,
         reference_spp: a.reference_spp,
         direct,
         shadermap,

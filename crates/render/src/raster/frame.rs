@@ -29,10 +29,13 @@ use crate::surface::{Sidedness, TriMesh};
 use crate::transform::Transform;
 
 /// Sampling and tiling parameters of a frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RasterConfig {
     /// Samples per pixel: a perfect square, 1..=256 (1, 4, 16, 64 typical).
     pub spp: u32,
+    /// RenderMan's `ShadingRate`: the area in pixels of the shading footprint (1: the pixel),
+    /// independent of `spp`; derivatives are scaled by its square root. In (0, 1024].
+    pub shading_rate: f32,
     /// Frame seed for the jitter hash (vary per frame for temporally varying patterns).
     pub seed: u64,
     /// Jitter within strata (`false`: stratum centres, useful for tests).
@@ -45,6 +48,7 @@ impl Default for RasterConfig {
     fn default() -> Self {
         Self {
             spp: 4,
+            shading_rate: 1.0,
             seed: 0,
             jitter: true,
             tile_size: 16,
@@ -53,9 +57,10 @@ impl Default for RasterConfig {
 }
 
 impl RasterConfig {
-    /// The derivative scale `1/√spp` (one sample's share of a pixel's width).
+    /// The derivative scale `√shading_rate`: the side of the shading footprint in pixels
+    /// (DESIGN.md §4: the pixel's footprint, never the sample's).
     pub fn footprint_scale(&self) -> f32 {
-        1.0 / stratum_count(self.spp).unwrap_or(1) as f32
+        self.shading_rate.sqrt()
     }
 }
 
@@ -102,6 +107,9 @@ pub struct FrameRaster {
 
 const NO_TRIANGLE: u32 = u32::MAX;
 
+/// Largest shading rate accepted (a 32×32-pixel footprint).
+pub const MAX_SHADING_RATE: f32 = 1024.0;
+
 impl FrameRaster {
     /// Sets up a frame: transforms, clips, projects and bins all objects' triangles.
     pub fn new(
@@ -110,6 +118,10 @@ impl FrameRaster {
         config: RasterConfig,
     ) -> Result<Self, RasterError> {
         let strata = stratum_count(config.spp).ok_or(RasterError::BadSpp(config.spp))?;
+        let rate = config.shading_rate;
+        if !(rate > 0.0 && rate <= MAX_SHADING_RATE) {
+            return Err(RasterError::BadShadingRate(rate));
+        }
         if !(4..=256).contains(&config.tile_size) {
             return Err(RasterError::BadTileSize(config.tile_size));
         }
@@ -285,7 +297,7 @@ impl FrameRaster {
         }
 
         // Resolve: attributes of the visible triangle at each covered sample.
-        let scale = 1.0 / self.strata as f32;
+        let scale = self.config.footprint_scale();
         let eye = self.camera.eye();
         let mut slot = 0;
         for y in rect.y0..rect.y1 {

@@ -19,7 +19,7 @@ pub mod setup;
 #[cfg(test)]
 mod tests;
 
-pub use frame::{FrameRaster, FrameStats, RasterConfig, RasterObject};
+pub use frame::{FrameRaster, FrameStats, RasterConfig, RasterObject, MAX_SHADING_RATE};
 pub use sample::{SurfaceHit, TileRect, TileSamples, VisSample};
 pub use sampling::{jitter, sample_position, stratum_count};
 pub use setup::ScreenTriangle;

@@ -8,8 +8,9 @@
 //!
 //! Derivative convention (DESIGN.md §4): `duv_dx = (∂u/∂x, ∂v/∂x)`, `duv_dy = (∂u/∂y, ∂v/∂y)`
 //! in raster pixel units, computed exactly from the perspective-correct barycentric gradients of
-//! the triangle at the sample, then multiplied by the footprint scale `1/√spp` (one sample's
-//! share of the pixel). `dpdx`, `dpdy` (world space) use the same scale.
+//! the triangle at the sample, then multiplied by the footprint scale `√shading_rate` (the
+//! shading footprint's side in pixels, whatever the spp: RenderMan's `ShadingRate`).
+//! `dpdx`, `dpdy` (world space) use the same scale.
 
 use glam::{Vec2, Vec3};
 
@@ -52,15 +53,15 @@ pub struct SurfaceHit {
     pub triangle: u32,
     /// Surface parameters (u, v), perspective-correct.
     pub uv: Vec2,
-    /// (∂u/∂x, ∂v/∂x) per pixel, scaled by `1/√spp`.
+    /// (∂u/∂x, ∂v/∂x) per pixel, scaled by `√shading_rate`.
     pub duv_dx: Vec2,
-    /// (∂u/∂y, ∂v/∂y) per pixel, scaled by `1/√spp`.
+    /// (∂u/∂y, ∂v/∂y) per pixel, scaled by `√shading_rate`.
     pub duv_dy: Vec2,
     /// World-space position P.
     pub p: Vec3,
-    /// ∂P/∂x (world space, per pixel, scaled by `1/√spp`).
+    /// ∂P/∂x (world space, per pixel, scaled by `√shading_rate`).
     pub dpdx: Vec3,
-    /// ∂P/∂y (world space, per pixel, scaled by `1/√spp`).
+    /// ∂P/∂y (world space, per pixel, scaled by `√shading_rate`).
     pub dpdy: Vec3,
     /// Interpolated unit shading normal (world space), flipped on back faces.
     pub n: Vec3,

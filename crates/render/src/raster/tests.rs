@@ -18,6 +18,7 @@ fn camera(eye: Vec3, target: Vec3, w: u32, h: u32) -> CameraFrame {
 fn config(spp: u32, tile_size: u32) -> RasterConfig {
     RasterConfig {
         spp,
+        shading_rate: 1.0,
         seed: 11,
         jitter: true,
         tile_size,
@@ -67,9 +68,14 @@ fn tilted_plane_derivatives_match_ray_cast_differences() {
         world_from_object: Transform::IDENTITY,
         sidedness: Sidedness::TwoSided,
     }];
-    for spp in [1, 4, 16] {
-        let frame = FrameRaster::new(&cam, &objects, config(spp, 16)).unwrap();
-        let s = stratum_count(spp).unwrap() as f32;
+    // The footprint is the shading rate's (√R pixels a side), whatever the spp.
+    for (spp, rate) in [(1, 1.0), (4, 1.0), (16, 1.0), (4, 4.0), (16, 0.25)] {
+        let config = RasterConfig {
+            shading_rate: rate,
+            ..config(spp, 16)
+        };
+        let frame = FrameRaster::new(&cam, &objects, config).unwrap();
+        let s = 1.0 / f32::sqrt(rate);
         let samples = all_samples(&frame);
         let mut checked = 0;
         for smp in samples.iter() {
@@ -103,6 +109,21 @@ fn tilted_plane_derivatives_match_ray_cast_differences() {
             checked > 500 * spp as usize,
             "only {checked} samples covered"
         );
+    }
+}
+
+#[test]
+fn shading_rates_outside_the_range_are_refused() {
+    let cam = camera(Vec3::new(0.0, -5.0, 2.0), Vec3::ZERO, 32, 32);
+    for rate in [0.0, -1.0, f32::NAN, f32::INFINITY, 1025.0] {
+        let config = RasterConfig {
+            shading_rate: rate,
+            ..config(4, 16)
+        };
+        assert!(matches!(
+            FrameRaster::new(&cam, &[], config),
+            Err(RasterError::BadShadingRate(_))
+        ));
     }
 }
 

@@ -244,6 +244,7 @@ impl Renderer {
             width: s.width,
             height: s.height,
             spp: s.spp,
+            shading_rate: s.shading_rate,
             frames: self.frames_rendered,
             groups: RunReport::group(&objects),
             objects,
@@ -291,6 +292,7 @@ impl Renderer {
         let setup = Instant::now();
         let config = RasterConfig {
             spp: self.settings.spp,
+            shading_rate: self.settings.shading_rate,
             seed: frame as u64,
             jitter: true,
             tile_size: SCREEN_TILE,

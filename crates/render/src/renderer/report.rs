@@ -214,6 +214,8 @@ pub struct RunReport {
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
+    /// Shading rate (footprint area in pixels).
+    pub shading_rate: f32,
     /// Frames rendered.
     pub frames: u32,
     /// Per object, in scene order.

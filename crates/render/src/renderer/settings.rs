@@ -34,6 +34,9 @@ pub struct RenderSettings {
     pub height: u32,
     /// Samples per pixel (1, 4, 16, 64, …: a perfect square).
     pub spp: u32,
+    /// RenderMan `ShadingRate`: the footprint area in pixels that lookups and direct-mode
+    /// band-limiting filter over (1: the pixel), independent of `spp`.
+    pub shading_rate: f32,
     /// Direct or shadermap shading.
     pub mode: Mode,
     /// Reconstruction filter for shadermap lookups.
@@ -48,13 +51,14 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
-    /// FELINE with default parameters, each object's own tile size, no memory budget, the
+    /// shading rate 1, FELINE with default parameters, each object's own tile size, no memory budget, the
     /// Gaussian pixel filter.
     pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
         RenderSettings {
             width,
             height,
             spp,
+            shading_rate: 1.0,
             mode,
             filter: Filter::default(),
             tile_size: None,
