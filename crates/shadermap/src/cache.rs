@@ -11,15 +11,18 @@
 //! a tile is produced again is after it was evicted, and that is counted as a re-production.
 //! Architecture invariant: no lock is held while a producer runs, and lock order is clock → shard
 //! (the request path takes a shard lock alone, then the clock lock alone).
-//! Architecture invariant: a producer that fails or panics poisons only its own request: waiters
-//! get the error, the pending slot is removed, and a later request tries again.
+//! Architecture invariant: a producer that fails or panics poisons only its own tile, and only
+//! once: the slot keeps the failure, so waiters and every later request get the stored error at
+//! once without calling the producer again (a tile's content is a pure function of the tile, so a
+//! retry would fail the same way, at full cost — an SL static phase spinning to fuel exhaustion).
+//!
+//! Samplers, the readers of this cache, are made by [`TileCache::sampler`] (in `sampler.rs`).
 
 use crate::error::Error;
 use crate::map::{Producer, ShadermapDesc, TileGrid};
-use crate::pyramid::TileId;
-use crate::sampler::Sampler;
 use crate::stats::{CacheStats, Stats};
 use crate::tile::Tile;
+use crate::tile_id::{TileId, MAX_MAPS};
 use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
 use std::hash::{Hash, Hasher};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -55,22 +58,28 @@ pub(crate) struct MapEntry {
 enum Slot {
     Ready(Arc<Tile>),
     Pending(Arc<Pending>),
+    /// The producer failed for this tile; never retried.
+    Failed(Arc<Error>),
 }
+
+/// What a request for a tile gets: the tile, or its producer's failure (shared, so handing it to
+/// every later request allocates nothing).
+pub(crate) type TileResult = Result<Arc<Tile>, Arc<Error>>;
 
 /// A tile being produced by one thread, awaited by others.
 #[derive(Default)]
 struct Pending {
-    result: Mutex<Option<Result<Arc<Tile>, Error>>>,
+    result: Mutex<Option<TileResult>>,
     done: Condvar,
 }
 
 impl Pending {
-    fn complete(&self, r: Result<Arc<Tile>, Error>) {
+    fn complete(&self, r: TileResult) {
         *lock(&self.result) = Some(r);
         self.done.notify_all();
     }
 
-    fn wait(&self) -> Result<Arc<Tile>, Error> {
+    fn wait(&self) -> TileResult {
         let mut g = lock(&self.result);
         loop {
             if let Some(r) = g.as_ref() {
@@ -94,11 +103,11 @@ impl Drop for PendingGuard<'_> {
     fn drop(&mut self) {
         if self.armed {
             lock(self.cache.shard(self.id)).remove(&self.id);
-            self.pending.complete(Err(Error::ProducerFailed {
+            self.pending.complete(Err(Arc::new(Error::ProducerFailed {
                 map: self.cache.maps[self.id.map as usize].desc.name.clone(),
                 tile: self.id,
                 message: "the producing thread stopped before finishing the tile".into(),
-            }));
+            })));
         }
     }
 }
@@ -155,8 +164,8 @@ impl TileCache {
         if self.names.contains_key(&desc.name) {
             return Err(Error::DuplicateMap(desc.name));
         }
-        if self.maps.len() >= crate::pyramid::MAX_MAPS {
-            return Err(Error::TooManyMaps(crate::pyramid::MAX_MAPS));
+        if self.maps.len() >= MAX_MAPS {
+            return Err(Error::TooManyMaps(MAX_MAPS));
         }
         let id = MapId(self.maps.len() as u32);
         self.names.insert(desc.name.clone(), id);
@@ -197,11 +206,6 @@ impl TileCache {
     /// The current frame.
     pub fn frame(&self) -> u32 {
         self.frame.load(Ordering::Relaxed)
-    }
-
-    /// A per-thread sampler with its own micro-cache and counters.
-    pub fn sampler(&self) -> Sampler<'_> {
-        Sampler::new(self)
     }
 
     /// Bytes of tile data resident now.
@@ -245,7 +249,7 @@ impl TileCache {
 
     /// The tile `id`, producing it on this thread if no thread has. `per_map` is the requesting
     /// sampler's counters, indexed by map.
-    pub(crate) fn get(&self, id: TileId, per_map: &mut [Stats]) -> Result<Arc<Tile>, Error> {
+    pub(crate) fn get(&self, id: TileId, per_map: &mut [Stats]) -> TileResult {
         let stats = &mut per_map[id.map as usize];
         let pending = {
             let mut shard = lock(self.shard(id));
@@ -255,6 +259,7 @@ impl TileCache {
                     stats.cache_hits += 1;
                     return Ok(t.clone());
                 }
+                Some(Slot::Failed(e)) => return Err(e.clone()),
                 Some(Slot::Pending(p)) => {
                     let p = p.clone();
                     drop(shard);
@@ -275,7 +280,7 @@ impl TileCache {
             pending,
             armed: true,
         };
-        let result = self.produce(id, per_map);
+        let result = self.produce(id, per_map).map_err(Arc::new);
         let mut shard = lock(self.shard(id));
         match &result {
             Ok(tile) => {
@@ -283,8 +288,8 @@ impl TileCache {
                 drop(shard);
                 lock(&self.clock).ring.push(id);
             }
-            Err(_) => {
-                shard.remove(&id);
+            Err(e) => {
+                shard.insert(id, Slot::Failed(e.clone()));
                 drop(shard);
             }
         }

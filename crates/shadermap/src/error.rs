@@ -6,7 +6,7 @@
 //! data it could not read, and the caller collects it with [`crate::Sampler::take_error`] after a
 //! batch — the way OpenImageIO's `geterror` works.
 
-use crate::pyramid::TileId;
+use crate::tile_id::TileId;
 
 /// What a producer returns when it cannot fill a tile.
 pub type ProducerError = Box<dyn std::error::Error + Send + Sync + 'static>;
@@ -18,7 +18,7 @@ pub enum Error {
     #[error("invalid tile size {0}: must be 8, 16, 32 or 64")]
     InvalidTileSize(u32),
     /// Level-0 resolution zero, not a power of two, or too large.
-    #[error("invalid shadermap resolution {width}x{height}: each side must be a power of two between 1 and 2^{max_log2}", max_log2 = crate::pyramid::MAX_LOG2_RESOLUTION)]
+    #[error("invalid shadermap resolution {width}x{height}: each side must be a power of two between 1 and 2^{max_log2}", max_log2 = crate::tile_id::MAX_LOG2_RESOLUTION)]
     InvalidResolution {
         /// Requested level-0 width.
         width: u32,

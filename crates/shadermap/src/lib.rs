@@ -42,12 +42,14 @@ mod pyramid;
 mod sampler;
 mod stats;
 mod tile;
+mod tile_id;
 
 pub use cache::{CacheConfig, MapId, TileCache};
 pub use error::{Error, ProducerError};
 pub use filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint};
 pub use map::{ChannelLayout, Producer, ShadermapDesc, TileGrid, MAX_CHANNELS};
-pub use pyramid::{Pyramid, Texel, TileId, Wrap, MAX_LEVELS, MAX_LOG2_RESOLUTION};
+pub use pyramid::{Pyramid, Texel, Wrap};
 pub use sampler::{Sampler, MICRO_CACHE_TILES};
 pub use stats::{CacheStats, Stats};
 pub use tile::Tile;
+pub use tile_id::{TileId, MAX_LEVELS, MAX_LOG2_RESOLUTION};

@@ -12,11 +12,7 @@
 //! been wrapped into `[0, W_L) × [0, H_L)`, so `(tile, texel-in-tile)` is always valid.
 
 use crate::error::Error;
-
-/// Largest supported level-0 side, as a power of two (2^20 texels a side).
-pub const MAX_LOG2_RESOLUTION: u32 = 20;
-/// Most levels a pyramid can have (`MAX_LOG2_RESOLUTION + 1`).
-pub const MAX_LEVELS: usize = MAX_LOG2_RESOLUTION as usize + 1;
+use crate::tile_id::MAX_LOG2_RESOLUTION;
 
 /// How texel indices outside `[0, W_L)` are brought back into the level.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -36,40 +32,6 @@ impl Wrap {
             Wrap::Clamp => i.clamp(0, n as i32 - 1) as u32,
             Wrap::Periodic => (i & (n as i32 - 1)) as u32,
         }
-    }
-}
-
-/// The key of one tile: which map, which level, which tile of that level.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct TileId {
-    /// Index of the map in its cache.
-    pub map: u32,
-    /// Pyramid level (0 = finest).
-    pub level: u32,
-    /// Tile column.
-    pub tx: u32,
-    /// Tile row.
-    pub ty: u32,
-}
-
-/// Most maps one cache can hold (the map index takes 16 bits of [`TileId::packed`]).
-pub const MAX_MAPS: usize = 1 << 16;
-
-impl TileId {
-    /// The id in one integer: map (16 bits), level (5), tx (21), ty (21). Injective for every
-    /// valid id (levels ≤ 20, at most 2^20 / 8 tiles a side, fewer than [`MAX_MAPS`] maps).
-    #[inline(always)]
-    pub fn packed(&self) -> u64 {
-        ((self.map as u64) << 47)
-            | ((self.level as u64 & 31) << 42)
-            | ((self.tx as u64 & 0x1F_FFFF) << 21)
-            | (self.ty as u64 & 0x1F_FFFF)
-    }
-}
-
-impl std::fmt::Display for TileId {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "L{}({},{})", self.level, self.tx, self.ty)
     }
 }
 
@@ -300,17 +262,6 @@ mod tests {
     }
 
     proptest! {
-        #[test]
-        fn packed_tile_ids_are_injective(
-            a in (0u32..(1 << 16), 0u32..21, 0u32..(1 << 17), 0u32..(1 << 17)),
-            b in (0u32..(1 << 16), 0u32..21, 0u32..(1 << 17), 0u32..(1 << 17)),
-        ) {
-            let id = |(map, level, tx, ty)| TileId { map, level, tx, ty };
-            let (x, y) = (id(a), id(b));
-            prop_assert_eq!(x == y, x.packed() == y.packed());
-            prop_assert_ne!(x.packed(), u64::MAX);
-        }
-
         #[test]
         fn uv_level_tile_texel_round_trip(
             lw in 0u32..17, lh in 0u32..17, lt in 3u32..7,

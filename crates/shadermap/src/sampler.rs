@@ -15,9 +15,10 @@ use crate::error::Error;
 use crate::filter::ewa::EwaEllipse;
 use crate::filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint};
 use crate::map::MAX_CHANNELS;
-use crate::pyramid::{Pyramid, TileId};
+use crate::pyramid::{Pyramid, Wrap};
 use crate::stats::Stats;
 use crate::tile::Tile;
+use crate::tile_id::TileId;
 use std::sync::Arc;
 
 /// Tiles a sampler keeps at hand.
@@ -189,8 +190,8 @@ impl LevelGeom {
             hf: h as f32,
             wmax: w as i32 - 1,
             hmax: h as i32 - 1,
-            periodic_u: g.pyr.wrap_u == crate::pyramid::Wrap::Periodic,
-            periodic_v: g.pyr.wrap_v == crate::pyramid::Wrap::Periodic,
+            periodic_u: g.pyr.wrap_u == Wrap::Periodic,
+            periodic_v: g.pyr.wrap_v == Wrap::Periodic,
             log2_tile: t.trailing_zeros(),
             tile_mask: t - 1,
             key_base: TileId {
@@ -232,8 +233,15 @@ impl Drop for Sampler<'_> {
     }
 }
 
+impl TileCache {
+    /// A per-thread sampler with its own micro-cache and counters.
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler::new(self)
+    }
+}
+
 impl<'c> Sampler<'c> {
-    pub(crate) fn new(cache: &'c TileCache) -> Self {
+    fn new(cache: &'c TileCache) -> Self {
         Sampler {
             cache,
             micro: Default::default(),
@@ -394,7 +402,9 @@ impl<'c> Sampler<'c> {
                 Some(slot)
             }
             Err(e) => {
-                self.fail(e);
+                if self.error.is_none() {
+                    self.error = Some(Error::clone(&e));
+                }
                 None
             }
         }

@@ -5,7 +5,7 @@
 //! them into the cache's totals when dropped or flushed, so the merged counts are exact for any
 //! number of threads. Average anisotropy `A` (paper Table 3) is `probes / lookups`.
 
-use crate::pyramid::MAX_LEVELS;
+use crate::tile_id::MAX_LEVELS;
 use std::fmt;
 use std::time::Duration;
 

@@ -3,7 +3,7 @@
 //! Texels are stored texel-major with channels interleaved, so one texel's channels are
 //! contiguous for the filters: `data[(y * nx + x) * channels + c]`.
 
-use crate::pyramid::TileId;
+use crate::tile_id::TileId;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A resident tile. Shared as `Arc<Tile>`; a strong count above one means "in use".

@@ -225,8 +225,73 @@ fn a_panicking_producer_poisons_only_its_tile() {
     s.lookup(map, &Filter::Point, &point(0.9, 0.9), &mut v);
     assert_eq!((v[0], s.take_error()), (1.0, None));
     drop(s);
-    assert_eq!(cache.stats().total.producer_failures, 3);
+    // The panicking tile was asked for twice and produced once.
+    assert_eq!(cache.stats().total.producer_failures, 2);
     assert_eq!(produced.load(Ordering::Relaxed), 2);
+}
+
+/// Hardening issue: a failed tile fails once. A producer that always fails (an SL static phase
+/// spinning to fuel exhaustion) is called once per tile, however many lookups and probes touch
+/// the tile, from however many threads; every lookup still reports the failure.
+#[test]
+fn failed_tiles_fail_once() {
+    let calls: CallCounts = Arc::default();
+    let mut cache = TileCache::new(CacheConfig::default());
+    let pyramid = Pyramid::new(64, 64, 8, Wrap::Periodic, Wrap::Clamp).unwrap();
+    let c = calls.clone();
+    let map = cache
+        .register(
+            ShadermapDesc {
+                name: "spins".into(),
+                channels: ChannelLayout::new(["x", "y", "z", "w"]).unwrap(),
+                pyramid,
+            },
+            move |g: &TileGrid, _: &mut [f32]| {
+                *c.lock().unwrap().entry((g.level, g.x0, g.y0)).or_default() += 1;
+                Err("fuel exhausted".into())
+            },
+        )
+        .unwrap();
+    let fps: Vec<Footprint> = (0..200)
+        .map(|k| {
+            footprint(
+                (k % 20) as f32 / 20.0,
+                (k / 20) as f32 / 10.0,
+                1.5,
+                8.0,
+                0.3 * k as f64,
+                64.0,
+            )
+        })
+        .collect();
+    std::thread::scope(|s| {
+        for _ in 0..4 {
+            s.spawn(|| {
+                let mut sampler = cache.sampler();
+                for _ in 0..3 {
+                    for fp in &fps {
+                        let mut v = [1.0f32; 4];
+                        sampler.lookup(map, &Filter::default(), fp, &mut v);
+                        assert_eq!(v, [0.0; 4]);
+                        assert!(matches!(
+                            sampler.take_error(),
+                            Some(Error::ProducerFailed { message, .. }) if message.contains("fuel")
+                        ));
+                    }
+                }
+            });
+        }
+    });
+    let calls = calls.lock().unwrap();
+    assert!(
+        calls.len() > 8,
+        "the lookups touched only {} tiles",
+        calls.len()
+    );
+    assert!(calls.values().all(|&n| n == 1), "{calls:?}");
+    let st = cache.stats();
+    assert_eq!(st.total.producer_failures, calls.len() as u64);
+    assert!(st.total.probes > 4 * calls.len() as u64, "{st}");
 }
 
 #[test]
