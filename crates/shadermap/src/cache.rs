@@ -21,7 +21,7 @@
 use crate::error::Error;
 use crate::map::{Producer, ShadermapDesc, TileGrid};
 use crate::stats::{CacheStats, Stats};
-use crate::tile::Tile;
+use crate::tile::{lane_padding, Tile};
 use crate::tile_id::{TileId, MAX_MAPS};
 use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
 use std::hash::{Hash, Hasher};
@@ -318,11 +318,12 @@ impl TileCache {
         let bytes = pyr.tile_bytes(id.level, channels);
         self.reserve(bytes, per_map);
         let stats = &mut per_map[id.map as usize];
-        let mut data = vec![0.0f32; grid.texels() * channels].into_boxed_slice();
+        let len = grid.texels() * channels;
+        let mut data = vec![0.0f32; len + lane_padding(channels)].into_boxed_slice();
         let frame = self.frame();
         let start = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| {
-            entry.producer.produce(&grid, &mut data)
+            entry.producer.produce(&grid, &mut data[..len])
         }));
         stats.produce_ns += start.elapsed().as_nanos() as u64;
         let message = match outcome {

@@ -7,6 +7,13 @@
 //! return nothing: a failure is kept as a sticky error (see [`crate::Error`]) and the unreadable
 //! texels contribute zero.
 //!
+//! Two paths execute the probed filters (FELINE and trilinear): the fast path in [`simd`] (1 to 8
+//! channels as 4-wide vectors, per-level tile slots, the one-tile bilinear without bounds checks
+//! beyond one per texel), used by [`Sampler::lookup`], and the scalar *reference* here, used by
+//! [`Sampler::lookup_reference`], for more than 8 channels, and for EWA and point. The fast path
+//! is tested against the reference; for 1 to 4 channels it does the same arithmetic in the same
+//! order, so the two agree to the bit.
+//!
 //! Architecture invariant: the lookup path allocates nothing and takes a lock only on a
 //! micro-cache miss. The tiles held by the micro-cache are "in use" and cannot be evicted.
 
@@ -21,6 +28,8 @@ use crate::tile::Tile;
 use crate::tile_id::TileId;
 use std::sync::Arc;
 
+mod simd;
+
 /// Tiles a sampler keeps at hand.
 pub const MICRO_CACHE_TILES: usize = 8;
 
@@ -32,7 +41,8 @@ const EMPTY: u64 = u64::MAX;
 trait Sum: Copy {
     fn zero(channels: usize) -> Self;
     fn cleared(&self) -> Self;
-    fn add(&mut self, texel: &[f32], w: f32);
+    /// Add the texel starting at `at` in `data`, weighted `w`.
+    fn add_at(&mut self, data: &[f32], at: usize, w: f32);
     /// Add the four texels of a bilinear footprint starting at `at` in `data`, weighted `w`.
     fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]);
     fn add_scaled(&mut self, other: &Self, scale: f32);
@@ -52,8 +62,8 @@ impl<const N: usize> Sum for Fixed<N> {
         Fixed([0.0; N])
     }
     #[inline(always)]
-    fn add(&mut self, texel: &[f32], w: f32) {
-        for (s, &t) in self.0.iter_mut().zip(&texel[..N]) {
+    fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
+        for (s, &t) in self.0.iter_mut().zip(&data[at..at + N]) {
             *s += w * t;
         }
     }
@@ -94,14 +104,15 @@ impl Sum for Dynamic {
         Dynamic::zero(self.channels)
     }
     #[inline(always)]
-    fn add(&mut self, texel: &[f32], w: f32) {
+    fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
+        let texel = &data[at..at + self.channels];
         for (s, &t) in self.sum[..self.channels].iter_mut().zip(texel) {
             *s += w * t;
         }
     }
     fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
         for (&a, &w) in at.iter().zip(&w) {
-            self.add(&data[a..a + self.channels], w);
+            self.add_at(data, a, w);
         }
     }
     fn add_scaled(&mut self, other: &Self, scale: f32) {
@@ -135,7 +146,7 @@ impl<S: Sum, const AGE: bool> Accum<S, AGE> {
     /// Add one texel with weight `w` (its age separately, see [`Accum::add_age`]).
     #[inline(always)]
     fn add(&mut self, tile: &Tile, x: u32, y: u32, w: f32) {
-        self.sum.add(tile.texel(x, y), w);
+        self.sum.add_at(&tile.data, tile.offset(x, y), w);
     }
 
     /// Add weight `w` of data from `tile` to the age (once per tile read, not per texel).
@@ -212,6 +223,86 @@ impl LevelGeom {
             i.clamp(0, max) as u32
         }
     }
+
+    /// The taps of a bilinear read at (u, v) with weight `w`.
+    #[inline(always)]
+    fn taps(&self, u: f32, v: f32, w: f32) -> Taps {
+        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
+        let x = (u * self.wf - 0.5).clamp(-1.0e7, 1.0e7);
+        let y = (v * self.hf - 0.5).clamp(-1.0e7, 1.0e7);
+        let (i0, j0) = (floor_i32(x), floor_i32(y));
+        let (fx, fy) = (x - i0 as f32, y - j0 as f32);
+        Taps {
+            i: (
+                Self::wrap(i0, self.wmax, self.periodic_u),
+                Self::wrap(i0 + 1, self.wmax, self.periodic_u),
+            ),
+            j: (
+                Self::wrap(j0, self.hmax, self.periodic_v),
+                Self::wrap(j0 + 1, self.hmax, self.periodic_v),
+            ),
+            w: Taps::weights(w, fx, fy),
+        }
+    }
+
+    /// The tile (tx, ty) holding all four taps, if one does (the common case).
+    #[inline(always)]
+    fn one_tile(&self, t: &Taps) -> Option<(u32, u32)> {
+        let s = self.log2_tile;
+        let (a, b) = ((t.i.0 >> s, t.j.0 >> s), (t.i.1 >> s, t.j.1 >> s));
+        (a == b).then_some(a)
+    }
+
+    /// `TileId::packed` of tile (`tx`, `ty`) of this level.
+    #[inline(always)]
+    fn key(&self, tx: u32, ty: u32) -> u64 {
+        self.key_base | ((tx as u64) << 21) | ty as u64
+    }
+
+    #[inline(always)]
+    fn tile_id(&self, g: &MapGeom, tx: u32, ty: u32) -> TileId {
+        TileId {
+            map: g.map,
+            level: self.level,
+            tx,
+            ty,
+        }
+    }
+
+    /// Offsets in `tile.data` of the four taps, all in `tile`.
+    #[inline(always)]
+    fn offsets(&self, t: &Taps, tile: &Tile) -> [usize; 4] {
+        let m = self.tile_mask;
+        let at = |x: u32, y: u32| tile.offset(x & m, y & m);
+        [
+            at(t.i.0, t.j.0),
+            at(t.i.1, t.j.0),
+            at(t.i.0, t.j.1),
+            at(t.i.1, t.j.1),
+        ]
+    }
+}
+
+/// The four texels of a bilinear read (wrapped level indices) and their weights, in the order
+/// (i0, j0), (i1, j0), (i0, j1), (i1, j1).
+#[derive(Clone, Copy)]
+struct Taps {
+    i: (u32, u32),
+    j: (u32, u32),
+    w: [f32; 4],
+}
+
+impl Taps {
+    /// Bilinear weights, times `w`, of the four taps at fractional position (`fx`, `fy`).
+    #[inline(always)]
+    fn weights(w: f32, fx: f32, fy: f32) -> [f32; 4] {
+        [
+            w * (1.0 - fx) * (1.0 - fy),
+            w * fx * (1.0 - fy),
+            w * (1.0 - fx) * fy,
+            w * fx * fy,
+        ]
+    }
 }
 
 /// A per-thread reader of a [`TileCache`].
@@ -287,7 +378,7 @@ impl<'c> Sampler<'c> {
     /// Filter `map` over footprint `fp` into `out` (one value per channel).
     #[inline]
     pub fn lookup(&mut self, map: MapId, filter: &Filter, fp: &Footprint, out: &mut [f32]) {
-        self.lookup_impl::<false>(map, filter, fp, out);
+        self.lookup_impl::<false, true>(map, filter, fp, out);
     }
 
     /// As [`Sampler::lookup`], also returning the weighted mean age, in frames, of the data read.
@@ -299,11 +390,25 @@ impl<'c> Sampler<'c> {
         fp: &Footprint,
         out: &mut [f32],
     ) -> f32 {
-        self.lookup_impl::<true>(map, filter, fp, out)
+        self.lookup_impl::<true, true>(map, filter, fp, out)
     }
 
+    /// As [`Sampler::lookup_with_age`] on the scalar reference path: what the fast path is
+    /// tested against (and measured beside). Same reads, same counters, slower.
+    pub fn lookup_reference(
+        &mut self,
+        map: MapId,
+        filter: &Filter,
+        fp: &Footprint,
+        out: &mut [f32],
+    ) -> f32 {
+        self.lookup_impl::<true, false>(map, filter, fp, out)
+    }
+
+    /// A lookup on the fast path if `FAST` and the fast path serves the filter and channel count,
+    /// else on the reference path.
     #[inline]
-    fn lookup_impl<const AGE: bool>(
+    fn lookup_impl<const AGE: bool, const FAST: bool>(
         &mut self,
         map: MapId,
         filter: &Filter,
@@ -330,6 +435,8 @@ impl<'c> Sampler<'c> {
         };
         let now = self.cache.frame();
         let (probes, age) = match channels {
+            1..=4 if FAST => self.run_fast::<1, AGE>(&g, filter, fp, now, out),
+            5..=8 if FAST => self.run_fast::<2, AGE>(&g, filter, fp, now, out),
             1 => self.run::<Fixed<1>, AGE>(&g, filter, fp, now, out),
             2 => self.run::<Fixed<2>, AGE>(&g, filter, fp, now, out),
             3 => self.run::<Fixed<3>, AGE>(&g, filter, fp, now, out),
@@ -372,6 +479,14 @@ impl<'c> Sampler<'c> {
     /// [`Sampler::tile`] with the packed key already computed.
     #[inline(always)]
     fn tile_keyed(&mut self, id: TileId, key: u64) -> Option<&Tile> {
+        let slot = self.slot_keyed(id, key)?;
+        self.micro[slot].as_deref()
+    }
+
+    /// The micro-cache slot holding tile `id` (packed `key`), fetching it on a miss; `None` if
+    /// the tile cannot be produced (the error is recorded).
+    #[inline(always)]
+    fn slot_keyed(&mut self, id: TileId, key: u64) -> Option<usize> {
         // Packed keys are kept beside the tiles so a hit compares integers without touching
         // tile memory; the slot of the last hit is tried first.
         let hit = if self.micro_keys[self.last] == key {
@@ -387,7 +502,7 @@ impl<'c> Sampler<'c> {
             None => self.fetch(id)?,
         };
         self.last = slot;
-        self.micro[slot].as_deref()
+        Some(slot)
     }
 
     /// Bring tile `id` from the shared cache into the micro-cache; returns its slot.
@@ -440,50 +555,33 @@ impl<'c> Sampler<'c> {
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
-        u: f32,
-        v: f32,
+        (u, v): (f32, f32),
         w: f32,
         acc: &mut Accum<S, AGE>,
     ) {
-        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
-        let x = (u * lg.wf - 0.5).clamp(-1.0e7, 1.0e7);
-        let y = (v * lg.hf - 0.5).clamp(-1.0e7, 1.0e7);
-        let (i0, j0) = (floor_i32(x), floor_i32(y));
-        let (fx, fy) = (x - i0 as f32, y - j0 as f32);
-        let ia = LevelGeom::wrap(i0, lg.wmax, lg.periodic_u);
-        let ib = LevelGeom::wrap(i0 + 1, lg.wmax, lg.periodic_u);
-        let ja = LevelGeom::wrap(j0, lg.hmax, lg.periodic_v);
-        let jb = LevelGeom::wrap(j0 + 1, lg.hmax, lg.periodic_v);
-        let w00 = w * (1.0 - fx) * (1.0 - fy);
-        let w10 = w * fx * (1.0 - fy);
-        let w01 = w * (1.0 - fx) * fy;
-        let w11 = w * fx * fy;
-        let (ta, tb) = (
-            (ia >> lg.log2_tile, ja >> lg.log2_tile),
-            (ib >> lg.log2_tile, jb >> lg.log2_tile),
-        );
-        if ta == tb {
-            // Fast path: all four texels in one tile.
-            let key = lg.key_base | ((ta.0 as u64) << 21) | ta.1 as u64;
-            let id = TileId {
-                map: g.map,
-                level: lg.level,
-                tx: ta.0,
-                ty: ta.1,
-            };
-            if let Some(tile) = self.tile_keyed(id, key) {
-                let m = lg.tile_mask;
-                let (nx, c) = (tile.nx as usize, tile.channels);
-                let at = |x: u32, y: u32| ((y & m) as usize * nx + (x & m) as usize) * c;
-                let idx = [at(ia, ja), at(ib, ja), at(ia, jb), at(ib, jb)];
-                acc.sum.add4(&tile.data, idx, [w00, w10, w01, w11]);
+        let taps = lg.taps(u, v, w);
+        if let Some((tx, ty)) = lg.one_tile(&taps) {
+            if let Some(tile) = self.tile_keyed(lg.tile_id(g, tx, ty), lg.key(tx, ty)) {
+                acc.sum.add4(&tile.data, lg.offsets(&taps, tile), taps.w);
                 acc.add_age(tile, w);
             }
         } else {
-            // Across a tile edge: one tile read per row when the row stays in one tile.
-            self.bilinear_row(g, lg, (ia, ib), ja, (w00, w10), acc);
-            self.bilinear_row(g, lg, (ia, ib), jb, (w01, w11), acc);
+            self.bilinear_edge(g, lg, &taps, acc);
         }
+    }
+
+    /// A bilinear read whose texels lie in more than one tile: one tile read per row when the
+    /// row stays in one tile.
+    #[inline(never)]
+    fn bilinear_edge<S: Sum, const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        lg: &LevelGeom,
+        t: &Taps,
+        acc: &mut Accum<S, AGE>,
+    ) {
+        self.bilinear_row(g, lg, t.i, t.j.0, (t.w[0], t.w[1]), acc);
+        self.bilinear_row(g, lg, t.i, t.j.1, (t.w[2], t.w[3]), acc);
     }
 
     /// Texels (`ia`, `j`) and (`ib`, `j`) of level `lg` with weights `w`.
@@ -500,14 +598,7 @@ impl<'c> Sampler<'c> {
         let (ta, tb) = (ia >> lg.log2_tile, ib >> lg.log2_tile);
         if ta == tb {
             let ty = j >> lg.log2_tile;
-            let key = lg.key_base | ((ta as u64) << 21) | ty as u64;
-            let id = TileId {
-                map: g.map,
-                level: lg.level,
-                tx: ta,
-                ty,
-            };
-            if let Some(tile) = self.tile_keyed(id, key) {
+            if let Some(tile) = self.tile_keyed(lg.tile_id(g, ta, ty), lg.key(ta, ty)) {
                 let m = lg.tile_mask;
                 acc.add(tile, ia & m, j & m, wa);
                 acc.add(tile, ib & m, j & m, wb);
@@ -547,9 +638,9 @@ impl<'c> Sampler<'c> {
         acc: &mut Accum<S, AGE>,
     ) {
         let (fine, coarser, wf) = levels;
-        self.bilinear(g, fine, u, v, w * wf, acc);
+        self.bilinear(g, fine, (u, v), w * wf, acc);
         if let Some(c) = coarser {
-            self.bilinear(g, c, u, v, w * (1.0 - wf), acc);
+            self.bilinear(g, c, (u, v), w * (1.0 - wf), acc);
         }
     }
 
@@ -573,13 +664,20 @@ impl<'c> Sampler<'c> {
         fp: &Footprint,
         acc: &mut Accum<S, AGE>,
     ) -> u32 {
-        let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
-        let lod = crate::filter::Ellipse::from_jacobian(fp.texel_jacobian(w0, h0))
-            .map(|e| e.major.max(1.0).log2())
-            .filter(|l| l.is_finite())
-            .unwrap_or(g.pyr.coarsest() as f32);
+        let lod = Self::trilinear_lod(g, fp);
         self.probe(g, &Self::probe_levels(g, lod), fp.finite_uv(), 1.0, acc);
         1
+    }
+
+    /// The level of a trilinear lookup: log2 of the major radius (the coarsest level for
+    /// non-finite derivatives).
+    #[inline(always)]
+    fn trilinear_lod(g: &MapGeom, fp: &Footprint) -> f32 {
+        let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
+        crate::filter::Ellipse::from_jacobian(fp.texel_jacobian(w0, h0))
+            .map(|e| e.major.max(1.0).log2())
+            .filter(|l| l.is_finite())
+            .unwrap_or(g.pyr.coarsest() as f32)
     }
 
     #[inline]

@@ -1,10 +1,19 @@
 //! One produced tile: its texels, the frame it was produced in, and its clock "used" bit.
 //!
 //! Texels are stored texel-major with channels interleaved, so one texel's channels are
-//! contiguous for the filters: `data[(y * nx + x) * channels + c]`.
+//! contiguous for the filters: `data[(y * nx + x) * channels + c]`. The data ends with
+//! [`lane_padding`] zeros, so the fast path can load any texel's channels as whole 4-wide vectors
+//! (the lanes past the texel's channels read its neighbour or the padding, and are discarded).
 
 use crate::tile_id::TileId;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Zeros after a tile's texels: enough that a load of `channels` rounded up to a multiple of 4
+/// from any texel stays inside the data.
+#[inline(always)]
+pub(crate) const fn lane_padding(channels: usize) -> usize {
+    channels.next_multiple_of(4) - channels
+}
 
 /// A resident tile. Shared as `Arc<Tile>`; a strong count above one means "in use".
 #[derive(Debug)]
@@ -28,16 +37,22 @@ impl Tile {
         self.frame
     }
 
-    /// Bytes of texel data.
+    /// Bytes of texel data (the lane padding is not counted).
     pub fn bytes(&self) -> usize {
-        std::mem::size_of_val(&*self.data)
+        (self.data.len() - lane_padding(self.channels)) * std::mem::size_of::<f32>()
     }
 
     /// The channels of texel (`x`, `y`) of the tile.
     #[inline(always)]
     pub fn texel(&self, x: u32, y: u32) -> &[f32] {
-        let at = (y as usize * self.nx as usize + x as usize) * self.channels;
+        let at = self.offset(x, y);
         &self.data[at..at + self.channels]
+    }
+
+    /// Where texel (`x`, `y`)'s channels start in the data.
+    #[inline(always)]
+    pub(crate) fn offset(&self, x: u32, y: u32) -> usize {
+        (y as usize * self.nx as usize + x as usize) * self.channels
     }
 
     /// Mark the tile recently used (clock second chance).

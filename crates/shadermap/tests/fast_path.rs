@@ -1,0 +1,111 @@
+//! The fast path (`Sampler::lookup`, SIMD) against the scalar reference
+//! (`Sampler::lookup_reference`): same values, same data age, same counters, for random
+//! footprints, wrap modes, tile sizes and channel counts 1 to 8, across tile edges.
+//!
+//! Tolerance: for 1 to 4 channels the two paths do the same IEEE operations in the same order,
+//! so they must agree to the bit. For 5 to 8 channels the reference adds a tap's four texels in
+//! another order; they must agree within 1e-6 · max(1, |reference|) per channel (texels lie in
+//! [0, 1), FELINE's weights sum to one, so this is a few ulps of the result).
+
+use proptest::prelude::*;
+use shadermap::*;
+
+/// A map whose texel (level, i, j, channel) holds a hash of those four, in [0, 1): any wrong
+/// texel, level or channel shows.
+fn hashed_cache(
+    channels: usize,
+    res: (u32, u32),
+    tile: u32,
+    wrap: (Wrap, Wrap),
+) -> (TileCache, MapId) {
+    let mut cache = TileCache::new(CacheConfig::default());
+    let names: Vec<String> = (0..channels).map(|c| format!("c{c}")).collect();
+    let desc = ShadermapDesc {
+        name: "hashed".into(),
+        channels: ChannelLayout::new(names).unwrap(),
+        pyramid: Pyramid::new(res.0, res.1, tile, wrap.0, wrap.1).unwrap(),
+    };
+    let map = cache
+        .register(desc, move |g: &TileGrid, out: &mut [f32]| {
+            for (k, texel) in out.chunks_exact_mut(g.channels).enumerate() {
+                let (x, y) = (g.x0 + k as u32 % g.nx, g.y0 + k as u32 / g.nx);
+                for (c, o) in texel.iter_mut().enumerate() {
+                    let mut h = (g.level as u64) << 48 ^ (x as u64) << 32 ^ (y as u64) << 8;
+                    h = (h ^ c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                    h ^= h >> 29;
+                    *o = (h >> 40) as f32 / (1u64 << 24) as f32;
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    (cache, map)
+}
+
+fn wrap() -> impl Strategy<Value = Wrap> {
+    prop_oneof![Just(Wrap::Clamp), Just(Wrap::Periodic)]
+}
+
+fn filter() -> impl Strategy<Value = Filter> {
+    prop_oneof![
+        4 => (1u32..=32, 0.0f32..4.0).prop_map(|(n, a)| Filter::Feline(FelineParams::new(n, a).unwrap())),
+        2 => Just(Filter::Feline(FelineParams::default())),
+        2 => Just(Filter::Trilinear),
+        1 => Just(Filter::Point),
+        1 => Just(Filter::Ewa(EwaParams::default())),
+    ]
+}
+
+/// A footprint on a `res`-texel map: minor radius 0.3 to 40 texels, anisotropy 1 to 24, any
+/// angle, centred anywhere including outside [0, 1] (wrap modes at work).
+fn footprint() -> impl Strategy<Value = (f32, f32, f32, f32, f32)> {
+    (
+        -0.3f32..1.3,
+        -0.3f32..1.3,
+        0.3f32..40.0,
+        1.0f32..24.0,
+        0.0f32..std::f32::consts::PI,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn fast_path_equals_the_reference(
+        channels in 1usize..=8,
+        (lw, lh) in (3u32..9, 3u32..9),
+        tile in prop_oneof![Just(8u32), Just(16u32)],
+        wrap in (wrap(), wrap()),
+        filter in filter(),
+        fps in prop::collection::vec(footprint(), 1..12),
+    ) {
+        let res = (1 << lw, 1 << lh);
+        let (cache, map) = hashed_cache(channels, res, tile, wrap);
+        let (mut fast, mut reference) = (cache.sampler(), cache.sampler());
+        for (u, v, minor, aniso, angle) in fps {
+            let (c, s) = (angle.cos(), angle.sin());
+            let (major, w0, h0) = (minor * aniso, res.0 as f32, res.1 as f32);
+            let fp = Footprint::new(u, v, major * c / w0, major * s / h0, -minor * s / w0, minor * c / h0);
+            let (mut a, mut b) = ([0.0f32; 8], [0.0f32; 8]);
+            let age_a = fast.lookup_with_age(map, &filter, &fp, &mut a[..channels]);
+            let age_b = reference.lookup_reference(map, &filter, &fp, &mut b[..channels]);
+            if channels <= 4 {
+                prop_assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{:?} {:?}", filter, fp);
+                prop_assert_eq!(age_a.to_bits(), age_b.to_bits());
+            } else {
+                for (x, y) in a.iter().zip(&b) {
+                    prop_assert!((x - y).abs() <= 1e-6 * y.abs().max(1.0), "{a:?} vs {b:?}: {filter:?} {fp:?}");
+                }
+                prop_assert!((age_a - age_b).abs() <= 1e-6);
+            }
+        }
+        prop_assert!(fast.take_error().is_none() && reference.take_error().is_none());
+        // The same tiles asked for in the same order: the same counters.
+        let (sa, sb) = (fast.stats(map).unwrap(), reference.stats(map).unwrap());
+        prop_assert_eq!(
+            (sa.lookups, sa.probes, sa.micro_hits, sa.cache_hits + sa.misses + sa.waits),
+            (sb.lookups, sb.probes, sb.micro_hits, sb.cache_hits + sb.misses + sb.waits)
+        );
+    }
+}
