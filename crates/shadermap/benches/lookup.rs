@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the shadermap core, single thread, 4 channels (issue 2's figures):
 //! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), the
+//! scalar reference path of the same lookups (`Sampler::lookup_reference`), the
 //! reference filters, and the cache's overhead per produced tile against the producer alone.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
@@ -90,6 +91,17 @@ fn lookups(c: &mut Criterion) {
                     black_box(out)
                 })
             });
+            if name == "feline" {
+                // The scalar reference path, for before/after in one run.
+                group.bench_function(format!("feline_reference/aniso_{aniso}"), |b| {
+                    b.iter(|| {
+                        for fp in &fps {
+                            s.lookup_reference(map, &filter, black_box(fp), &mut out);
+                        }
+                        black_box(out)
+                    })
+                });
+            }
         }
     }
     group.finish();

@@ -30,6 +30,8 @@ use std::sync::Arc;
 
 mod simd;
 
+use simd::Lanes;
+
 /// Tiles a sampler keeps at hand.
 pub const MICRO_CACHE_TILES: usize = 8;
 
@@ -283,6 +285,20 @@ impl LevelGeom {
     }
 }
 
+/// Where a run of reads of one level expects its next tile in the micro-cache (the slot of its
+/// last tile), and how many reads found it there (added to `micro_hits` at the end of the run).
+struct Hint {
+    slot: usize,
+    hits: u64,
+}
+
+impl Hint {
+    #[inline(always)]
+    fn new(slot: usize) -> Self {
+        Hint { slot, hits: 0 }
+    }
+}
+
 /// The four texels of a bilinear read (wrapped level indices) and their weights, in the order
 /// (i0, j0), (i1, j0), (i0, j1), (i1, j1).
 #[derive(Clone, Copy)]
@@ -435,13 +451,13 @@ impl<'c> Sampler<'c> {
         };
         let now = self.cache.frame();
         let (probes, age) = match channels {
-            1..=4 if FAST => self.run_fast::<1, AGE>(&g, filter, fp, now, out),
-            5..=8 if FAST => self.run_fast::<2, AGE>(&g, filter, fp, now, out),
-            1 => self.run::<Fixed<1>, AGE>(&g, filter, fp, now, out),
-            2 => self.run::<Fixed<2>, AGE>(&g, filter, fp, now, out),
-            3 => self.run::<Fixed<3>, AGE>(&g, filter, fp, now, out),
-            4 => self.run::<Fixed<4>, AGE>(&g, filter, fp, now, out),
-            _ => self.run::<Dynamic, AGE>(&g, filter, fp, now, out),
+            1..=4 if FAST => self.run::<Lanes<1>, AGE, true>(&g, filter, fp, now, out),
+            5..=8 if FAST => self.run::<Lanes<2>, AGE, true>(&g, filter, fp, now, out),
+            1 => self.run::<Fixed<1>, AGE, false>(&g, filter, fp, now, out),
+            2 => self.run::<Fixed<2>, AGE, false>(&g, filter, fp, now, out),
+            3 => self.run::<Fixed<3>, AGE, false>(&g, filter, fp, now, out),
+            4 => self.run::<Fixed<4>, AGE, false>(&g, filter, fp, now, out),
+            _ => self.run::<Dynamic, AGE, false>(&g, filter, fp, now, out),
         };
         let s = &mut self.stats[map.index()];
         s.lookups += 1;
@@ -449,9 +465,10 @@ impl<'c> Sampler<'c> {
         age
     }
 
-    /// Run `filter` with accumulator `S`; returns (probes, age).
+    /// Run `filter` with accumulator `S`, probing FELINE and trilinear on the fast path if
+    /// `FAST`; returns (probes, age).
     #[inline(always)]
-    fn run<S: Sum, const AGE: bool>(
+    fn run<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom,
         filter: &Filter,
@@ -462,7 +479,9 @@ impl<'c> Sampler<'c> {
         let mut acc = Accum::<S, AGE>::new(out.len(), now);
         let probes = match filter {
             Filter::Point => self.point(g, fp, &mut acc),
+            Filter::Trilinear if FAST => self.trilinear_fast(g, fp, &mut acc),
             Filter::Trilinear => self.trilinear(g, fp, &mut acc),
+            Filter::Feline(p) if FAST => self.feline_fast(g, fp, p, &mut acc),
             Filter::Feline(p) => self.feline(g, fp, p, &mut acc),
             Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
         };
@@ -566,7 +585,9 @@ impl<'c> Sampler<'c> {
                 acc.add_age(tile, w);
             }
         } else {
-            self.bilinear_edge(g, lg, &taps, acc);
+            let mut hint = Hint::new(self.last);
+            self.bilinear_edge(g, lg, &taps, &mut hint, acc);
+            self.stats[g.map as usize].micro_hits += hint.hits;
         }
     }
 
@@ -578,14 +599,16 @@ impl<'c> Sampler<'c> {
         g: &MapGeom,
         lg: &LevelGeom,
         t: &Taps,
+        hint: &mut Hint,
         acc: &mut Accum<S, AGE>,
     ) {
-        self.bilinear_row(g, lg, t.i, t.j.0, (t.w[0], t.w[1]), acc);
-        self.bilinear_row(g, lg, t.i, t.j.1, (t.w[2], t.w[3]), acc);
+        self.bilinear_row(g, lg, t.i, t.j.0, (t.w[0], t.w[1]), hint, acc);
+        self.bilinear_row(g, lg, t.i, t.j.1, (t.w[2], t.w[3]), hint, acc);
     }
 
     /// Texels (`ia`, `j`) and (`ib`, `j`) of level `lg` with weights `w`.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn bilinear_row<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
@@ -593,21 +616,43 @@ impl<'c> Sampler<'c> {
         (ia, ib): (u32, u32),
         j: u32,
         (wa, wb): (f32, f32),
+        hint: &mut Hint,
         acc: &mut Accum<S, AGE>,
     ) {
-        let (ta, tb) = (ia >> lg.log2_tile, ib >> lg.log2_tile);
+        let (ta, tb, ty) = (ia >> lg.log2_tile, ib >> lg.log2_tile, j >> lg.log2_tile);
+        let m = lg.tile_mask;
         if ta == tb {
-            let ty = j >> lg.log2_tile;
-            if let Some(tile) = self.tile_keyed(lg.tile_id(g, ta, ty), lg.key(ta, ty)) {
-                let m = lg.tile_mask;
+            if let Some(tile) = self.tile_hinted(g, lg, (ta, ty), hint) {
                 acc.add(tile, ia & m, j & m, wa);
                 acc.add(tile, ib & m, j & m, wb);
                 acc.add_age(tile, wa + wb);
             }
         } else {
-            self.texel(g, lg.level, ia, j, wa, acc);
-            self.texel(g, lg.level, ib, j, wb, acc);
+            for (i, t, w) in [(ia, ta, wa), (ib, tb, wb)] {
+                if let Some(tile) = self.tile_hinted(g, lg, (t, ty), hint) {
+                    acc.add(tile, i & m, j & m, w);
+                    acc.add_age(tile, w);
+                }
+            }
         }
+    }
+
+    /// Tile (`tx`, `ty`) of level `lg`, trying the `hint`ed micro-cache slot first.
+    #[inline(always)]
+    fn tile_hinted(
+        &mut self,
+        g: &MapGeom,
+        lg: &LevelGeom,
+        (tx, ty): (u32, u32),
+        hint: &mut Hint,
+    ) -> Option<&Tile> {
+        let key = lg.key(tx, ty);
+        if self.micro_keys[hint.slot] == key {
+            hint.hits += 1;
+        } else {
+            hint.slot = self.slot_keyed(lg.tile_id(g, tx, ty), key)?;
+        }
+        self.micro[hint.slot].as_deref()
     }
 
     /// The levels a trilinear probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or the coarsest alone)

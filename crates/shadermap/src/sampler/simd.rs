@@ -11,7 +11,7 @@
 //! Counters are the reference's too: the same tiles are asked for in the same order, and hits
 //! on a level's slot are added to `micro_hits` once per lookup.
 
-use super::{Accum, FelinePlan, Filter, Footprint, LevelGeom, MapGeom, Sampler, Sum, Taps};
+use super::{Accum, FelinePlan, Footprint, Hint, LevelGeom, MapGeom, Sampler, Sum, Taps};
 use crate::filter::FelineParams;
 use wide::{f32x4, i32x4, CmpEq, CmpGt};
 
@@ -70,38 +70,27 @@ impl<const G: usize> Sum for Lanes<G> {
 }
 
 impl Sampler<'_> {
-    /// Run `filter` on the fast path with `G` vectors of channels; returns (probes, age).
+    /// A trilinear lookup on the fast path.
     #[inline(always)]
-    pub(super) fn run_fast<const G: usize, const AGE: bool>(
+    pub(super) fn trilinear_fast<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
-        filter: &Filter,
         fp: &Footprint,
-        now: u32,
-        out: &mut [f32],
-    ) -> (u32, f32) {
-        let mut acc = Accum::<Lanes<G>, AGE>::new(out.len(), now);
-        let probes = match filter {
-            Filter::Feline(p) => self.feline_fast(g, fp, p, &mut acc),
-            Filter::Trilinear => {
-                let lod = Self::trilinear_lod(g, fp);
-                self.probes_fast(g, lod, 1, |_| (fp.finite_uv(), 1.0), &mut acc);
-                1
-            }
-            Filter::Point => self.point(g, fp, &mut acc),
-            Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
-        };
-        acc.sum.write(out);
-        (probes, acc.age)
+        acc: &mut Accum<S, AGE>,
+    ) -> u32 {
+        let lod = Self::trilinear_lod(g, fp);
+        self.probes_fast(g, lod, 1, |_| (fp.finite_uv(), 1.0), acc);
+        1
     }
 
+    /// A FELINE lookup on the fast path.
     #[inline(always)]
-    fn feline_fast<const G: usize, const AGE: bool>(
+    pub(super) fn feline_fast<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         fp: &Footprint,
         params: &FelineParams,
-        acc: &mut Accum<Lanes<G>, AGE>,
+        acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let plan = FelinePlan::new(&g.pyr, fp, params);
         let probe = |k: u32| (plan.position(k), plan.weights[k as usize]);
@@ -111,62 +100,50 @@ impl Sampler<'_> {
 
     /// `n` trilinear probes at `lod`; probe `k` at `probe(k).0` with weight `probe(k).1`.
     #[inline(always)]
-    fn probes_fast<const G: usize, const AGE: bool>(
+    fn probes_fast<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         lod: f32,
         n: u32,
         probe: impl Fn(u32) -> ((f32, f32), f32),
-        acc: &mut Accum<Lanes<G>, AGE>,
+        acc: &mut Accum<S, AGE>,
     ) {
         let (fine, coarser, wf) = Self::probe_levels(g, lod);
         let pair = LevelPair::new(&fine, coarser.as_ref().unwrap_or(&fine));
-        let mut slots = [self.last; 2];
-        let mut hits = 0;
+        let mut hints = [Hint::new(self.last), Hint::new(self.last)];
         for k in 0..n {
             let ((u, v), w) = probe(k);
             let (w_fine, w_coarse) = (w * wf, w * (1.0 - wf));
             let (taps, one_tile) = pair.taps(u, v, [w_fine, w_coarse]);
-            let one = |level: usize| one_tile & (0b11 << (2 * level)) == 0b11 << (2 * level);
-            let (t, s) = (&taps, &mut slots);
-            self.bilinear_fast(g, &fine, &t[0], one(0), &mut s[0], &mut hits, w_fine, acc);
+            let [hf, hc] = &mut hints;
+            self.bilinear_fast(g, &fine, &taps[0], one_tile[0], hf, w_fine, acc);
             if let Some(c) = &coarser {
-                self.bilinear_fast(g, c, &t[1], one(1), &mut s[1], &mut hits, w_coarse, acc);
+                self.bilinear_fast(g, c, &taps[1], one_tile[1], hc, w_coarse, acc);
             }
         }
-        self.stats[g.map as usize].micro_hits += hits;
+        self.stats[g.map as usize].micro_hits += hints[0].hits + hints[1].hits;
     }
 
     /// [`Sampler::bilinear`] of `taps` (all in one tile if `one_tile`, weights summing to `w`),
-    /// with level `lg`'s own micro-cache `slot` tried first (`hits` counts the hits on it).
+    /// trying the level's `hint`ed micro-cache slot first.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn bilinear_fast<const G: usize, const AGE: bool>(
+    fn bilinear_fast<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
         taps: &Taps,
         one_tile: bool,
-        slot: &mut usize,
-        hits: &mut u64,
+        hint: &mut Hint,
         w: f32,
-        acc: &mut Accum<Lanes<G>, AGE>,
+        acc: &mut Accum<S, AGE>,
     ) {
         if !one_tile {
-            *acc = self.bilinear_edge_by_value(g, lg, taps, *acc);
+            *acc = self.bilinear_edge_by_value(g, lg, taps, hint, *acc);
             return;
         }
-        let (tx, ty) = (taps.i.0 >> lg.log2_tile, taps.j.0 >> lg.log2_tile);
-        let key = lg.key(tx, ty);
-        if self.micro_keys[*slot] == key {
-            *hits += 1;
-        } else {
-            match self.slot_keyed(lg.tile_id(g, tx, ty), key) {
-                Some(s) => *slot = s,
-                None => return,
-            }
-        }
-        if let Some(tile) = self.micro[*slot].as_deref() {
+        let tile_xy = (taps.i.0 >> lg.log2_tile, taps.j.0 >> lg.log2_tile);
+        if let Some(tile) = self.tile_hinted(g, lg, tile_xy, hint) {
             acc.sum.add4(&tile.data, lg.offsets(taps, tile), taps.w);
             acc.add_age(tile, w);
         }
@@ -177,14 +154,15 @@ impl Sampler<'_> {
     /// [`Sampler::bilinear_edge`] taking and returning the sum, so that the hot path's sum
     /// never has its address taken and stays in registers.
     #[inline(never)]
-    fn bilinear_edge_by_value<const G: usize, const AGE: bool>(
+    fn bilinear_edge_by_value<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
         taps: &Taps,
-        mut acc: Accum<Lanes<G>, AGE>,
-    ) -> Accum<Lanes<G>, AGE> {
-        self.bilinear_edge(g, lg, taps, &mut acc);
+        hint: &mut Hint,
+        mut acc: Accum<S, AGE>,
+    ) -> Accum<S, AGE> {
+        self.bilinear_edge(g, lg, taps, hint, &mut acc);
         acc
     }
 }
@@ -218,11 +196,11 @@ impl LevelPair {
         }
     }
 
-    /// The taps of both levels at (u, v) with weights `w` (finer, coarser), and a mask whose
-    /// bits 0–1 (finer) and 2–3 (coarser) are set where the level's taps share one tile along
-    /// x and y. The same operations as [`LevelGeom::taps`], four lanes at a time.
+    /// The taps of both levels at (u, v) with weights `w` (finer, coarser), and whether each
+    /// level's taps lie in one tile. The same operations as [`LevelGeom::taps`] and
+    /// [`LevelGeom::one_tile`], four lanes at a time.
     #[inline(always)]
-    fn taps(&self, u: f32, v: f32, w: [f32; 2]) -> ([Taps; 2], i32) {
+    fn taps(&self, u: f32, v: f32, w: [f32; 2]) -> ([Taps; 2], [bool; 2]) {
         // Continuous texel coordinates, clamped where i32 arithmetic is exact (the positions
         // FELINE plans are never NaN, so max/min clamp exactly as f32::clamp).
         let x = (f32x4::from([u, v, u, v]) * self.scale - f32x4::splat(0.5))
@@ -249,6 +227,7 @@ impl LevelPair {
             j: (a[2 * l + 1], b[2 * l + 1]),
             w: Taps::weights(w[l], frac[2 * l], frac[2 * l + 1]),
         };
-        ([level(0), level(1)], one_tile)
+        let both = |l: usize| one_tile & (0b11 << (2 * l)) == 0b11 << (2 * l);
+        ([level(0), level(1)], [both(0), both(1)])
     }
 }
