@@ -154,7 +154,7 @@ impl ShadeFrame<'_> {
                 let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
                 let s = &work.samples.samples[*slot as usize];
                 out.ages.push((s.y * width + s.x, age));
-                // A failed tile is not cached, so stop before every later lookup retries it.
+                // A failed tile fails the frame: stop at the first lookup that met one.
                 if let Some(e) = sampler.take_error() {
                     return Err(e.into());
                 }
