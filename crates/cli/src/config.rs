@@ -6,8 +6,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use render::film::PixelFilter;
 use render::renderer::{Mode, RenderSettings};
-use render::scene::Scene;
-use scenes::sl_adapter::{use_sl_shaders, ShaderPath};
+use render::scene::{Binding, Scene};
+use scenes::sl_adapter::{count_static_flops, use_sl_shaders, ShaderPath};
 use shadermap::{EwaParams, FelineParams, Filter};
 use std::path::PathBuf;
 
@@ -93,6 +93,31 @@ impl ShadersArg {
     }
 }
 
+/// Binding flag: how objects' static phases reach their dynamic phases in shadermap mode.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum BindingArg {
+    /// Each object decided from its measured counts and its static phase's FLOPs.
+    Auto,
+    /// Every object through its shadermap.
+    Shadermap,
+    /// Every object's static phase at every sample (like `--mode direct`).
+    Direct,
+}
+
+impl BindingArg {
+    /// The renderer's binding, with each static phase's FLOPs counted for `auto`.
+    pub fn apply(self, scene: &mut Scene) -> Result<Binding> {
+        Ok(match self {
+            BindingArg::Auto => {
+                count_static_flops(scene, &ShaderPath::default())?;
+                Binding::Auto
+            }
+            BindingArg::Shadermap => Binding::Shadermap,
+            BindingArg::Direct => Binding::Direct,
+        })
+    }
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum FormatArg {
@@ -120,6 +145,10 @@ pub struct RenderArgs {
     /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
     #[arg(long, default_value_t = 1.0)]
     pub shading_rate: f32,
+    /// How static phases reach dynamic phases in shadermap mode: auto (shadermap only where
+    /// the paper's cost model says it pays), shadermap, or direct.
+    #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
+    pub binding: BindingArg,
     /// Shading mode.
     #[arg(long, value_enum, default_value_t = ModeArg::Shadermap)]
     pub mode: ModeArg,
@@ -267,6 +296,7 @@ impl RenderConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: RenderArgs) -> Result<Self> {
         let mut scene = builtin_scene(&a.scene)?;
+        let binding = a.binding.apply(&mut scene)?;
         a.shaders.apply(&mut scene, &a.shader_path)?;
         let (width, height) = match &a.size {
             Some(s) => parse_size(s)?,
@@ -306,6 +336,7 @@ impl RenderConfig {
                 tile_size: a.tile_size,
                 cache_budget_bytes,
                 pixel_filter: PixelFilter::GAUSSIAN,
+                binding: Some(binding),
             },
             scene,
             first,
@@ -342,6 +373,10 @@ pub struct CompareArgs {
     /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
     #[arg(long, default_value_t = 1.0)]
     pub shading_rate: f32,
+    /// How static phases reach dynamic phases in shadermap mode: auto (shadermap only where
+    /// the paper's cost model says it pays), shadermap, or direct.
+    #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
+    pub binding: BindingArg,
     /// Samples per pixel of the direct reference.
     #[arg(long, default_value_t = 64)]
     pub reference_spp: u32,
@@ -375,6 +410,8 @@ pub struct CompareConfig {
     pub spp: u32,
     /// Shading rate of both modes (the reference's is one sample's, 1/reference_spp).
     pub shading_rate: f32,
+    /// Binding of the shadermap runs.
+    pub binding: Binding,
     /// Samples per pixel of the direct reference.
     pub reference_spp: u32,
     /// Frames rendered as reference (at least one).
@@ -392,7 +429,8 @@ pub struct CompareConfig {
 impl CompareConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: CompareArgs) -> Result<Self> {
-        let scene = builtin_scene(&a.scene)?;
+        let mut scene = builtin_scene(&a.scene)?;
+        let binding = a.binding.apply(&mut scene)?;
         let (width, height) = match (&a.size, a.full) {
             (Some(_), true) => bail!("--size and --full exclude each other"),
             (Some(s), false) => parse_size(s)?,
@@ -425,6 +463,7 @@ impl CompareConfig {
             end,
             spp: a.spp,
             shading_rate: check_shading_rate(a.shading_rate)?,
+            binding,
             reference_spp: a.reference_spp,
             reference_frames: a.reference_frames,
             threads,

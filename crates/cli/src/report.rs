@@ -18,11 +18,17 @@ pub struct ObjectRow {
     pub tiles_produced: u64,
     /// Mean probes per lookup (A).
     pub mean_probes: f64,
+    /// Objects of the row shaded directly (the others through their shadermaps).
+    pub direct_objects: usize,
+    /// Why (the binding decision of the row's first object).
+    pub binding: String,
 }
 
 impl ObjectRow {
-    fn new(name: String, c: &ObjectCounts) -> Self {
+    fn new(name: String, c: &ObjectCounts, direct_objects: usize, binding: String) -> Self {
         ObjectRow {
+            direct_objects,
+            binding,
             name,
             dynamic_evals: c.dynamic_evals,
             static_evals: c.static_evals,
@@ -129,9 +135,21 @@ impl Stats {
             objects: report
                 .groups
                 .iter()
-                .map(|g| ObjectRow::new(g.name.clone(), &g.tally.counts))
+                .map(|g| {
+                    ObjectRow::new(
+                        g.name.clone(),
+                        &g.tally.counts,
+                        g.direct_objects,
+                        g.decision.clone(),
+                    )
+                })
                 .collect(),
-            totals: ObjectRow::new("total".into(), &total.counts),
+            totals: ObjectRow::new(
+                "total".into(),
+                &total.counts,
+                report.groups.iter().map(|g| g.direct_objects).sum(),
+                String::new(),
+            ),
             cache: CacheJson {
                 peak_bytes: cache.peak_bytes,
                 current_bytes: cache.current_bytes,
@@ -168,6 +186,9 @@ impl Stats {
                 row.ratio,
                 row.mean_probes
             );
+        }
+        for row in &self.objects {
+            s += &format!("  {}: {}\n", row.name, row.binding);
         }
         s
     }

@@ -43,6 +43,31 @@ impl Default for ShadermapSettings {
     }
 }
 
+/// How an object's static phase reaches its dynamic phase when rendering with shadermaps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Binding {
+    /// Through the object's shadermap.
+    #[default]
+    Shadermap,
+    /// The static phase at every sample, as in direct mode (for static phases cheaper than
+    /// their reconstruction: constants, the paper's pins).
+    Direct,
+    /// Decided by the renderer from the measured counts and the static phase's FLOP cost
+    /// (see `renderer::binding`).
+    Auto,
+}
+
+impl Binding {
+    /// Lower-case name (`shadermap`, `direct`, `auto`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Binding::Shadermap => "shadermap",
+            Binding::Direct => "direct",
+            Binding::Auto => "auto",
+        }
+    }
+}
+
 /// A factored shader bound to an object: the phases, where shader space is, and its shadermap.
 #[derive(Debug, Clone)]
 pub struct ShaderBinding {
@@ -52,6 +77,29 @@ pub struct ShaderBinding {
     pub shader_from_object: Transform,
     /// The object's shadermap.
     pub shadermap: ShadermapSettings,
+    /// Shadermap, direct, or decided from measurements.
+    pub binding: Binding,
+    /// The static phase's cost in FLOPs per evaluation (counted by the shading-language
+    /// interpreter, or `None` when unknown): what [`Binding::Auto`] weighs against
+    /// reconstruction.
+    pub static_flops: Option<f64>,
+}
+
+impl ShaderBinding {
+    /// `shader` on its shadermap, bound [`Binding::Shadermap`], cost unknown.
+    pub fn new(
+        shader: FactoredShader,
+        shader_from_object: Transform,
+        shadermap: ShadermapSettings,
+    ) -> Self {
+        ShaderBinding {
+            shader,
+            shader_from_object,
+            shadermap,
+            binding: Binding::Shadermap,
+            static_flops: None,
+        }
+    }
 }
 
 /// One object: a surface in its reference pose, how it moves, how it is shaded.

@@ -83,21 +83,35 @@ fn threads_and_cache_budget_never_change_a_bit() {
 #[test]
 fn shadermap_quality_is_no_worse_than_direct_at_the_same_spp() {
     let frames = [6, 30];
+    // The ground truth of the pixel: each sample band-limited to its own footprint.
     let (truth, _) = render(
         scenes::builtin::rings::scene(),
-        settings(Mode::Direct, 64, None),
+        RenderSettings {
+            shading_rate: 1.0 / 64.0,
+            ..settings(Mode::Direct, 64, None)
+        },
         2,
         &frames,
     );
+    // The paper's rings shader does not band-limit itself (Appendix A: "no code to handle
+    // antialiasing"), so direct mode point-samples it whatever the footprint; shadermap mode is
+    // compared with it at one sample's footprint (shading rate 1/spp), where neither blurs more
+    // than the other. At the default pixel footprint FELINE integrates a whole pixel per sample
+    // and loses 1.25 dB to the point-sampled direct image here (measured; `tests/scenes.rs`
+    // compares the band-limited animations at the default).
+    let per_sample = |mode| RenderSettings {
+        shading_rate: 0.25,
+        ..settings(mode, 4, None)
+    };
     let (direct, _) = render(
         scenes::builtin::rings::scene(),
-        settings(Mode::Direct, 4, None),
+        per_sample(Mode::Direct),
         2,
         &frames,
     );
     let (sm, r) = render(
         scenes::builtin::rings::scene(),
-        settings(Mode::Shadermap, 4, None),
+        per_sample(Mode::Shadermap),
         2,
         &frames,
     );

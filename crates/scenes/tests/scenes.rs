@@ -14,13 +14,15 @@ use scenes::native::{
 };
 use std::sync::Arc;
 
-/// How much worse (dB) shadermap shading may be than direct shading at the same spp (4), both
-/// against a 16-spp direct reference at 64×36. Measured when this test was written: bowling
-/// 37.2 (direct) / 38.5 (shadermap), spinning 31.9 / 35.3, walking 35.0 / 38.1 — shadermaps are
-/// *better* here, because FELINE integrates each sample's whole footprint while direct shading
-/// band-limits to it but still point-samples. The tolerance only guards against regressions
-/// that make shadermap mode blur or alias beyond direct shading; 0.5 dB is well above the
-/// run-to-run noise (none: rendering is deterministic) and below any visible change.
+/// How much worse (dB) shadermap shading may be than direct shading at the same spp (4) and
+/// shading rate (1, the pixel), both against a 16-spp direct reference whose samples keep their
+/// own footprint (shading rate 1/16: the ground truth of the pixel) at 64×36. Measured with the
+/// pixel-footprint shading rate: bowling 37.5 (direct) / 38.1 (shadermap), spinning 27.9 / 30.7,
+/// walking 29.0 / 32.0 — shadermaps are *better*, because FELINE integrates each sample's whole
+/// footprint while direct shading band-limits to it but still point-samples. The tolerance only
+/// guards against regressions that make shadermap mode blur or alias beyond direct shading;
+/// 0.5 dB is well above the run-to-run noise (none: rendering is deterministic) and below any
+/// visible change.
 const PSNR_TOLERANCE_DB: f64 = 0.5;
 
 const NEW_SCENES: [&str; 3] = ["bowling", "spinning", "walking"];
@@ -119,7 +121,12 @@ fn every_scene_renders_in_both_modes_with_sane_counts() {
 fn shadermap_quality_is_within_tolerance_of_direct() {
     for name in NEW_SCENES {
         let frame = [build(name).frames / 2];
-        let (reference, _) = render(name, settings(Mode::Direct, 64, 36, 16), &frame);
+        // The ground truth of the pixel: each sample band-limited to its own footprint.
+        let truth = RenderSettings {
+            shading_rate: 1.0 / 16.0,
+            ..settings(Mode::Direct, 64, 36, 16)
+        };
+        let (reference, _) = render(name, truth, &frame);
         let (direct, _) = render(name, settings(Mode::Direct, 64, 36, 4), &frame);
         let (shadermap, _) = render(name, settings(Mode::Shadermap, 64, 36, 4), &frame);
         let d = psnr(&reference[0], &direct[0], Space::Srgb).unwrap();

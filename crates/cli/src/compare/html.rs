@@ -149,6 +149,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         })).collect::<Vec<_>>(),
         "tile_size_study": c.tiles,
         "complexity_study": c.complexity,
+        "probe_budget_study": c.probes,
         "baking": c.baking,
     })
 }
@@ -222,14 +223,15 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
     );
 
     // Table 1.
-    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>static evaluations</th><th>ratio U</th><th>paper</th><th>tiles</th><th>mean probes A</th></tr>";
+    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>static evaluations</th><th>ratio U</th><th>paper</th><th>tiles</th><th>mean probes A</th><th>binding</th></tr>";
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>",
+            "<tr><td>{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
             esc(g), k.dynamic_evals as f64, k.static_evals as f64, k.ratio(),
-            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")), k.tiles_produced, k.mean_probes()
+            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")), k.tiles_produced, k.mean_probes(),
+            esc(&group.decision)
         );
     }
     h += "</table>";
@@ -401,6 +403,17 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
         );
     } else if !c.tiles.is_empty() {
         h += "<p class=\"note\">No object in this scene has a complexity knob; no complexity study.</p>";
+    }
+    if !c.probes.is_empty() {
+        h += "<h2>Probe-budget study — FELINE's most probes per lookup</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference; reconstruction time per lookup summed over threads.</p><table><tr><th>max probes</th><th>mean probes A</th><th>ns per lookup</th><th>PSNR dB</th><th>FLIP</th></tr>";
+        for p in &c.probes {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{:.4}</td></tr>",
+                p.max_probes, p.mean_probes, p.ns_per_lookup, p.psnr_db, p.flip
+            );
+        }
+        h += "</table>";
     }
     if let Some(b) = &c.baking {
         let _ = write!(h, "<h2>Baking every level down to the finest used, vs on demand</h2><table><tr><th></th><th>static evaluations</th><th>memory MiB</th></tr>\

@@ -9,13 +9,13 @@
 mod html;
 mod svg;
 
-use crate::config::CompareConfig;
+use crate::config::{CompareConfig, FilterArg};
 use anyhow::{Context, Result};
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
 use render::renderer::{Mode, RenderSettings, Renderer, RunReport};
-use render::scene::Scene;
+use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
 
@@ -110,6 +110,21 @@ pub struct ComplexityStudy {
     pub shadermap_s_per_frame: f64,
 }
 
+/// One probe budget of the probe-budget study (FELINE's `max_probes`).
+#[derive(Debug, Serialize)]
+pub struct ProbeStudy {
+    /// Most probes per lookup.
+    pub max_probes: u32,
+    /// Mean probes per lookup measured (A).
+    pub mean_probes: f64,
+    /// Reconstruction nanoseconds per lookup (R·A, summed over threads).
+    pub ns_per_lookup: f64,
+    /// Mean PSNR against the reference frames (dB, sRGB).
+    pub psnr_db: f64,
+    /// Mean FLIP against the reference frames.
+    pub flip: f64,
+}
+
 /// Baking every tile of every level down to the finest level used, against on demand.
 #[derive(Debug, Serialize)]
 pub struct Baking {
@@ -153,6 +168,8 @@ pub struct Comparison {
     pub tiles: Vec<TileStudy>,
     /// Complexity study.
     pub complexity: Vec<ComplexityStudy>,
+    /// Probe-budget study.
+    pub probes: Vec<ProbeStudy>,
     /// Baking.
     pub baking: Option<Baking>,
     /// Images written, relative to the report.
@@ -195,6 +212,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
     let base = RenderSettings {
         filter: a.filter,
         shading_rate: a.shading_rate,
+        binding: Some(a.binding),
         ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
     let is_ref = |f: u32| reference_frames.contains(&f);
@@ -295,7 +313,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
         (scene.fps / step as f32).round() as u16,
     )?;
 
-    let (mut tiles, mut complexity, mut baking) = (Vec::new(), Vec::new(), None);
+    let (mut tiles, mut complexity, mut probes, mut baking) =
+        (Vec::new(), Vec::new(), Vec::new(), None);
     if !a.no_studies {
         eprintln!("  tile-size study…");
         for t in [8, 16, 32, 64] {
@@ -316,6 +335,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
             });
         }
         complexity = complexity_study(&pool, scene, &base, &frames)?;
+        probes = probe_study(&pool, scene, &base, &ref_imgs)?;
         baking = Some(bake_estimate(&shadermap));
     }
 
@@ -347,6 +367,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         quality,
         tiles,
         complexity,
+        probes,
         baking,
         figures,
         ages,
@@ -402,6 +423,42 @@ fn complexity_study(
             octaves,
             direct_s_per_frame: per_frame(Mode::Direct)?,
             shadermap_s_per_frame: per_frame(Mode::Shadermap)?,
+        });
+    }
+    Ok(out)
+}
+
+/// Quality and reconstruction cost as FELINE's probe budget grows: the reference frames
+/// rendered in shadermap mode (every object through its shadermap) at max probes 1 to 16.
+fn probe_study(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    base: &RenderSettings,
+    references: &[KeptFrame],
+) -> Result<Vec<ProbeStudy>> {
+    let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
+    let mut out = Vec::new();
+    for max_probes in [1, 2, 4, 8, 16] {
+        eprintln!("  probe-budget study: {max_probes} probes…");
+        let s = RenderSettings {
+            filter: FilterArg::Feline.with_max_probes(max_probes)?,
+            binding: Some(Binding::Shadermap),
+            ..settings(base, Mode::Shadermap, base.spp, None)
+        };
+        let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
+        let (mut psnr_sum, mut flip_sum) = (0.0, 0.0);
+        for ((_, img, _), (_, reference, _)) in images.iter().zip(references) {
+            psnr_sum += psnr(img, reference, Space::Srgb)?;
+            flip_sum += flip(reference, img)?;
+        }
+        let total = run.report.total();
+        let n = images.len().max(1) as f64;
+        out.push(ProbeStudy {
+            max_probes,
+            mean_probes: total.counts.mean_probes(),
+            ns_per_lookup: total.seconds.reconstruct_s * 1e9 / total.counts.lookups.max(1) as f64,
+            psnr_db: psnr_sum / n,
+            flip: flip_sum / n,
         });
     }
     Ok(out)

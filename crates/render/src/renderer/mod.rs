@@ -16,6 +16,7 @@
 //! | module | owns |
 //! |---|---|
 //! | [`settings`] | [`Mode`], [`RenderSettings`] |
+//! | [`binding`] | each object's binding resolved to a [`BindingDecision`] (auto: from exact counts and FLOPs) |
 //! | `producer` | the tile producer: an object's static phase over a tile, timed as G and O |
 //! | `passes` | one screen tile: rasterize, pass 1 (static channels, one function per mode), pass 2 (dynamic phases) |
 //! | [`report`] | [`RunReport`]: counts and times per object, per group, in total |
@@ -29,12 +30,14 @@
 //! screen tiles are independent, sample positions are a hash of (pixel, sample, frame), tile
 //! contents are pure, and samples reach the film in a fixed order.
 
+pub mod binding;
 mod passes;
 mod producer;
 pub mod report;
 pub mod settings;
 
 pub use crate::error::RenderError;
+pub use binding::BindingDecision;
 pub use report::{
     CacheSummary, Costs, GroupReport, ObjectCounts, ObjectReport, PhaseSeconds, RunReport, Tally,
     Timing,
@@ -45,7 +48,7 @@ use crate::camera::Camera;
 use crate::film::Film;
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject};
-use crate::scene::Scene;
+use crate::scene::{Binding, Scene};
 use crate::shading::MAX_STATIC_CHANNELS;
 use crate::surface::TriMesh;
 use crate::transform::Transform;
@@ -79,6 +82,14 @@ pub struct Renderer {
     clocks: Vec<Arc<ProducerClock>>,
     /// Per object: evaluations and times of the screen-tile passes (production is in `clocks`).
     tallies: Vec<ObjectTileTally>,
+    /// Per object: its binding (the settings' override or its own).
+    policies: Vec<Binding>,
+    /// Per object: shaded directly or through its shadermap, and why.
+    decisions: Vec<BindingDecision>,
+    /// Per object: the counts after the previous frame (for the next decision).
+    counts_before: Vec<ObjectCounts>,
+    /// Per object: frames it was looked up in so far (the first, all cold start, is not judged).
+    frames_seen: Vec<u32>,
     timing: Timing,
     frames_rendered: u32,
 }
@@ -140,8 +151,20 @@ impl Renderer {
                 None => o.surface.tessellate(o.tessellation),
             })
             .collect();
+        let policies: Vec<Binding> = scene
+            .objects
+            .iter()
+            .map(|o| settings.binding.unwrap_or(o.binding.binding))
+            .collect();
         Ok(Renderer {
             tallies: vec![ObjectTileTally::default(); scene.objects.len()],
+            decisions: policies
+                .iter()
+                .map(|&p| BindingDecision::initial(p, settings.mode))
+                .collect(),
+            counts_before: vec![ObjectCounts::default(); scene.objects.len()],
+            frames_seen: vec![0; scene.objects.len()],
+            policies,
             scene,
             settings,
             camera,
@@ -198,10 +221,6 @@ impl Renderer {
                 let t = &self.tallies[k];
                 let (g, overhead) = self.clocks[k].seconds();
                 let ns = |n: u64| n as f64 * 1e-9;
-                let (static_evals, static_s, overhead_s) = match s.mode {
-                    Mode::Direct => (t.dynamic_evals, ns(t.static_ns), 0.0),
-                    Mode::Shadermap => (m.texels(), g, overhead),
-                };
                 let st = &o.binding.shader.static_phase;
                 ObjectReport {
                     name: o.name.clone(),
@@ -219,17 +238,13 @@ impl Renderer {
                         .iter()
                         .position(|&n| n > 0)
                         .map(|l| l as u32),
+                    binding: self.policies[k],
+                    decision: self.decisions[k].clone(),
                     tally: Tally {
-                        counts: ObjectCounts {
-                            dynamic_evals: t.dynamic_evals,
-                            static_evals,
-                            tiles_produced: m.tiles(),
-                            lookups: m.lookups,
-                            probes: m.probes,
-                        },
+                        counts: self.counts_of(k, m),
                         seconds: PhaseSeconds {
-                            static_s,
-                            overhead_s,
+                            static_s: g + ns(t.static_ns),
+                            overhead_s: overhead,
                             reconstruct_s: ns(t.lookup_ns),
                             dynamic_s: ns(t.dynamic_ns),
                         },
@@ -256,6 +271,53 @@ impl Renderer {
                 reproductions: total.reproductions,
                 micro_hit_rate: total.micro_hits as f64 / total.tile_requests().max(1) as f64,
             },
+        }
+    }
+
+    /// Object `k`'s exact counts so far, given its map's cache statistics `m`: static
+    /// evaluations are the texels produced plus the samples shaded directly.
+    fn counts_of(&self, k: usize, m: &shadermap::Stats) -> ObjectCounts {
+        let t = &self.tallies[k];
+        ObjectCounts {
+            dynamic_evals: t.dynamic_evals,
+            static_evals: m.texels() + t.direct_static_evals,
+            tiles_produced: m.tiles(),
+            lookups: m.lookups,
+            probes: m.probes,
+        }
+    }
+
+    /// After a frame: revise the decision of every `Auto` object read from its shadermap, from
+    /// that frame's counts — except on the first frame it is seen in, whose cold start (every
+    /// tile new) any animation pays once.
+    fn revise_bindings(&mut self) {
+        let stats = self.cache.stats();
+        for k in 0..self.scene.objects.len() {
+            let now = self.counts_of(k, &stats.per_map[self.maps[k].index()]);
+            let before = std::mem::replace(&mut self.counts_before[k], now);
+            if self.policies[k] != Binding::Auto || self.decisions[k].direct {
+                continue;
+            }
+            let frame = ObjectCounts {
+                dynamic_evals: now.dynamic_evals - before.dynamic_evals,
+                static_evals: now.static_evals - before.static_evals,
+                tiles_produced: now.tiles_produced - before.tiles_produced,
+                lookups: now.lookups - before.lookups,
+                probes: now.probes - before.probes,
+            };
+            if frame.lookups == 0 {
+                continue;
+            }
+            self.frames_seen[k] += 1;
+            if self.frames_seen[k] == 1 {
+                continue;
+            }
+            let b = &self.scene.objects[k].binding;
+            self.decisions[k] = BindingDecision::revise(
+                b.static_flops,
+                b.shader.static_phase.channels().len(),
+                &frame,
+            );
         }
     }
 
@@ -338,10 +400,7 @@ impl Renderer {
                 age_count[pixel as usize] += 1;
             }
             for (sum, t) in self.tallies.iter_mut().zip(&r.per_object) {
-                sum.dynamic_evals += t.dynamic_evals;
-                sum.static_ns += t.static_ns;
-                sum.lookup_ns += t.lookup_ns;
-                sum.dynamic_ns += t.dynamic_ns;
+                sum.merge(t);
             }
             self.timing.raster_s += r.raster_ns as f64 * 1e-9;
         }
@@ -353,6 +412,7 @@ impl Renderer {
                 .collect()
         });
         let image = film.resolve();
+        self.revise_bindings();
         self.frames_rendered += 1;
         self.timing.wall_s += wall.elapsed().as_secs_f64();
         Ok(FrameOutput { frame, image, ages })

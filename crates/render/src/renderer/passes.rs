@@ -1,5 +1,6 @@
 //! Shading one screen tile: rasterize it, then two passes over its covered samples — pass 1
-//! reads the static channels (shadermap lookups, or the static phase itself in direct mode),
+//! reads the static channels (shadermap lookups, or the static phase itself for objects shaded
+//! directly: all of them in direct mode),
 //! pass 2 runs the dynamic phases — so each is timed without a clock read per sample.
 //!
 //! Both passes call shaders once per run of consecutive samples on one object
@@ -7,7 +8,7 @@
 //! it once per run, and each run is timed once for the per-object report. Pass 2 samples every
 //! light over the run into one flat buffer first.
 
-use super::{Mode, Renderer};
+use super::Renderer;
 use crate::camera::CameraFrame;
 use crate::error::RenderError;
 use crate::light::sample_lights;
@@ -36,6 +37,8 @@ pub(super) struct TileWork {
     colors: Vec<Vec3>,
     /// The covered samples: (slot in `samples`, hit).
     hits: Vec<(u32, SurfaceHit)>,
+    /// Their runs of one object (pass 1's batches).
+    runs: Vec<(usize, Range<usize>)>,
 }
 
 /// One shaded sample, on its way to the film.
@@ -56,9 +59,22 @@ pub(super) struct ShadedSample {
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct ObjectTileTally {
     pub dynamic_evals: u64,
+    /// Static-phase evaluations at samples (objects shaded directly).
+    pub direct_static_evals: u64,
     pub static_ns: u64,
     pub lookup_ns: u64,
     pub dynamic_ns: u64,
+}
+
+impl ObjectTileTally {
+    /// Add another tally.
+    pub fn merge(&mut self, o: &ObjectTileTally) {
+        self.dynamic_evals += o.dynamic_evals;
+        self.direct_static_evals += o.direct_static_evals;
+        self.static_ns += o.static_ns;
+        self.lookup_ns += o.lookup_ns;
+        self.dynamic_ns += o.dynamic_ns;
+    }
 }
 
 /// What shading one screen tile produced.
@@ -113,10 +129,7 @@ impl ShadeFrame<'_> {
         work.statics.clear();
         work.statics
             .resize(work.hits.len() * MAX_STATIC_CHANNELS, 0.0);
-        let pass1 = match self.renderer.settings.mode {
-            Mode::Shadermap => self.lookup_statics(sampler, work, &mut out),
-            Mode::Direct => self.direct_statics(work, &mut out),
-        };
+        let pass1 = self.static_channels(sampler, work, &mut out);
         let pass2 = pass1.and_then(|()| self.dynamic_phases(work, &mut out));
         if let Err(e) = pass2 {
             out.error = Some(e);
@@ -125,78 +138,101 @@ impl ShadeFrame<'_> {
         out
     }
 
-    /// Pass 1, shadermap mode: each sample's static channels reconstructed from its object's
-    /// shadermap (tiles produced on demand; production time is the producer's, not ours).
-    fn lookup_statics(
+    /// Pass 1: every covered sample's static channels, run by run: reconstructed from the
+    /// object's shadermap, or the static phase itself for objects shaded directly.
+    fn static_channels(
         &self,
+        sampler: &mut Sampler<'_>,
+        work: &mut TileWork,
+        out: &mut TileShading,
+    ) -> Result<(), RenderError> {
+        let mut runs = std::mem::take(&mut work.runs);
+        runs.clear();
+        runs.extend(object_runs(&work.hits));
+        let result = runs.iter().try_for_each(|(o, run)| {
+            if self.renderer.decisions[*o].direct {
+                self.direct_run(*o, run.clone(), work, out)
+            } else {
+                self.lookup_run(*o, run.clone(), sampler, work, out)
+            }
+        });
+        work.runs = runs;
+        result
+    }
+
+    /// The static channels of a run reconstructed from its object's shadermap (tiles produced
+    /// on demand; production time is the producer's, not ours).
+    fn lookup_run(
+        &self,
+        o: usize,
+        run: Range<usize>,
         sampler: &mut Sampler<'_>,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
         let r = self.renderer;
         let width = r.settings.width;
-        for (o, run) in object_runs(&work.hits) {
-            let map = r.maps[o];
-            let n = r.scene.objects[o]
-                .binding
-                .shader
-                .static_phase
-                .channels()
-                .len();
-            let start = Instant::now();
-            let produced_before = produce_ns(sampler, map);
-            for (k, (slot, h)) in work.hits[run.clone()].iter().enumerate() {
-                let k = run.start + k;
-                let fp = Footprint::new(
-                    h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
-                );
-                let dst = &mut work.statics[k * MAX_STATIC_CHANNELS..][..n];
-                let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
-                let s = &work.samples.samples[*slot as usize];
-                out.ages.push((s.y * width + s.x, age));
-                // A failed tile fails the frame: stop at the first lookup that met one.
-                if let Some(e) = sampler.take_error() {
-                    return Err(e.into());
-                }
+        let map = r.maps[o];
+        let n = r.scene.objects[o]
+            .binding
+            .shader
+            .static_phase
+            .channels()
+            .len();
+        let start = Instant::now();
+        let produced_before = produce_ns(sampler, map);
+        for (k, (slot, h)) in work.hits[run.clone()].iter().enumerate() {
+            let k = run.start + k;
+            let fp = Footprint::new(
+                h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
+            );
+            let dst = &mut work.statics[k * MAX_STATIC_CHANNELS..][..n];
+            let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
+            let s = &work.samples.samples[*slot as usize];
+            out.ages.push((s.y * width + s.x, age));
+            // A failed tile fails the frame: stop at the first lookup that met one.
+            if let Some(e) = sampler.take_error() {
+                return Err(e.into());
             }
-            let produced = produce_ns(sampler, map) - produced_before;
-            out.per_object[o].lookup_ns +=
-                (start.elapsed().as_nanos() as u64).saturating_sub(produced);
         }
+        let produced = produce_ns(sampler, map) - produced_before;
+        out.per_object[o].lookup_ns += (start.elapsed().as_nanos() as u64).saturating_sub(produced);
         Ok(())
     }
 
-    /// Pass 1, direct mode: the static phase itself at every sample, one batch per run.
-    fn direct_statics(
+    /// The static channels of a run from the static phase itself at every sample (one batch).
+    fn direct_run(
         &self,
+        o: usize,
+        run: Range<usize>,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
-        let objects = &self.renderer.scene.objects;
-        for (o, run) in object_runs(&work.hits) {
-            let start = Instant::now();
-            let obj = &objects[o];
-            let st = &obj.binding.shader.static_phase;
-            let n = st.channels().len();
-            work.inputs.clear();
-            work.inputs.extend(
-                work.hits[run.clone()]
-                    .iter()
-                    .map(|(_, h)| direct_static_inputs(obj, h)),
-            );
-            work.batch_out.clear();
-            work.batch_out.resize(work.inputs.len() * n, 0.0);
-            st.try_eval_batch(&work.inputs, &mut work.batch_out)
-                .map_err(|source| RenderError::Shading {
-                    object: obj.name.clone(),
-                    shader: st.name().into(),
-                    source,
-                })?;
-            for (k, values) in run.zip(work.batch_out.chunks_exact(n)) {
-                work.statics[k * MAX_STATIC_CHANNELS..][..n].copy_from_slice(values);
-            }
-            out.per_object[o].static_ns += start.elapsed().as_nanos() as u64;
+        let start = Instant::now();
+        let obj = &self.renderer.scene.objects[o];
+        let st = &obj.binding.shader.static_phase;
+        let n = st.channels().len();
+        work.inputs.clear();
+        work.inputs.extend(
+            work.hits[run.clone()]
+                .iter()
+                .map(|(_, h)| direct_static_inputs(obj, h)),
+        );
+        work.batch_out.clear();
+        work.batch_out.resize(work.inputs.len() * n, 0.0);
+        st.try_eval_batch(&work.inputs, &mut work.batch_out)
+            .map_err(|source| RenderError::Shading {
+                object: obj.name.clone(),
+                shader: st.name().into(),
+                source,
+            })?;
+        let evals = run.len() as u64;
+        for (k, values) in run.zip(work.batch_out.chunks_exact(n)) {
+            work.statics[k * MAX_STATIC_CHANNELS..][..n].copy_from_slice(values);
         }
+        let tally = &mut out.per_object[o];
+        tally.direct_static_evals += evals;
+        tally.static_ns += start.elapsed().as_nanos() as u64;
         Ok(())
     }
 

@@ -5,7 +5,8 @@
 //! Counts are exact. Times are summed over threads; per object they are timed per run of
 //! consecutive samples on that object (one clock read per run, never per sample).
 
-use super::Mode;
+use super::{BindingDecision, Mode};
+use crate::scene::Binding;
 use shadermap::Pyramid;
 
 /// Exact counts for one object (or a group, or a run) over the frames rendered so far.
@@ -158,6 +159,10 @@ pub struct ObjectReport {
     pub pyramid: Pyramid,
     /// Finest shadermap level produced (`None`: no tile produced).
     pub finest_level: Option<u32>,
+    /// Its binding policy.
+    pub binding: Binding,
+    /// Where its static phase is read from now, and why.
+    pub decision: BindingDecision,
     /// Counts and times.
     pub tally: Tally,
 }
@@ -173,6 +178,10 @@ pub struct GroupReport {
     pub channels: usize,
     /// Objects in the group.
     pub objects: usize,
+    /// Of them, shaded directly at the end of the run.
+    pub direct_objects: usize,
+    /// The binding decision of the group's first object, for the report.
+    pub decision: String,
     /// Counts and times, summed over the group's objects.
     pub tally: Tally,
 }
@@ -241,12 +250,15 @@ impl RunReport {
                         static_phase: o.static_phase.clone(),
                         channels: o.channels,
                         objects: 0,
+                        direct_objects: 0,
+                        decision: o.decision.reason.clone(),
                         tally: Tally::default(),
                     });
                     groups.last_mut().expect("just pushed")
                 }
             };
             g.objects += 1;
+            g.direct_objects += usize::from(o.decision.direct);
             g.tally.merge(&o.tally);
         }
         groups

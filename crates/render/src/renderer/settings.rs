@@ -1,6 +1,7 @@
 //! How a scene is rendered: the [`Mode`] (direct or shadermap) and the [`RenderSettings`].
 
 use crate::film::PixelFilter;
+use crate::scene::Binding;
 use shadermap::Filter;
 
 /// Screen tile side in pixels (the shading batch).
@@ -47,11 +48,13 @@ pub struct RenderSettings {
     pub cache_budget_bytes: Option<usize>,
     /// Pixel filter.
     pub pixel_filter: PixelFilter,
+    /// Override every object's binding (`None`: each object's own).
+    pub binding: Option<Binding>,
 }
 
 impl RenderSettings {
     /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
-    /// shading rate 1, FELINE with default parameters, each object's own tile size, no memory budget, the
+    /// shading rate 1, FELINE with default parameters, each object's own tile size and binding, no memory budget, the
     /// Gaussian pixel filter.
     pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
         RenderSettings {
@@ -64,6 +67,7 @@ impl RenderSettings {
             tile_size: None,
             cache_budget_bytes: None,
             pixel_filter: PixelFilter::GAUSSIAN,
+            binding: None,
         }
     }
 }

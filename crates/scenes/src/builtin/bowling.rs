@@ -90,11 +90,7 @@ fn object(
         tessellation: TessQuality::default(),
         mesh: None,
         world_from_object,
-        binding: ShaderBinding {
-            shader,
-            shader_from_object,
-            shadermap,
-        },
+        binding: ShaderBinding::new(shader, shader_from_object, shadermap),
     }
 }
 

@@ -37,17 +37,17 @@ pub fn scene(size: u32, filtered: bool) -> Scene {
         },
         mesh: None,
         world_from_object: Animated::Constant(pose),
-        binding: ShaderBinding {
-            shader: checker(checks),
-            shader_from_object: Transform::IDENTITY,
-            shadermap: ShadermapSettings {
+        binding: ShaderBinding::new(
+            checker(checks),
+            Transform::IDENTITY,
+            ShadermapSettings {
                 width: res,
                 height: res,
                 tile_size: 16,
                 wrap_u: Wrap::Clamp,
                 wrap_v: Wrap::Clamp,
             },
-        },
+        ),
     };
     // 2000 × 2000 units with one check per unit: 16 texels per check at level 0.
     let ground = plane(

@@ -48,16 +48,16 @@ pub fn scene() -> Scene {
         tessellation: TessQuality::default(),
         mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
-        binding: ShaderBinding {
-            shader: wood.clone(),
+        binding: ShaderBinding::new(
+            wood.clone(),
             // Rings around a trunk lying along y, 0.35 units apart.
-            shader_from_object: Transform::new(
+            Transform::new(
                 Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
                 1.0 / 0.35,
                 Vec3::new(0.0, 0.0, 7.0),
             ),
-            shadermap: map(8192, 8192, Wrap::Clamp),
-        },
+            map(8192, 8192, Wrap::Clamp),
+        ),
     };
     let sphere = Object {
         name: "sphere".into(),
@@ -72,15 +72,11 @@ pub fn scene() -> Scene {
                 Vec3::new(-1.3, 0.5, 1.0),
             )
         }),
-        binding: ShaderBinding {
-            shader: pale,
-            shader_from_object: Transform::new(
-                Quat::from_rotation_y(0.5),
-                3.0,
-                Vec3::new(0.4, 0.0, 0.0),
-            ),
-            shadermap: map(4096, 2048, Wrap::Periodic),
-        },
+        binding: ShaderBinding::new(
+            pale,
+            Transform::new(Quat::from_rotation_y(0.5), 3.0, Vec3::new(0.4, 0.0, 0.0)),
+            map(4096, 2048, Wrap::Periodic),
+        ),
     };
     let cylinder = Object {
         name: "cylinder".into(),
@@ -97,15 +93,11 @@ pub fn scene() -> Scene {
         world_from_object: Animated::Constant(Transform::from_translation(Vec3::new(
             1.6, 1.2, 0.0,
         ))),
-        binding: ShaderBinding {
-            shader: wood,
-            shader_from_object: Transform::new(
-                Quat::from_rotation_x(1.2),
-                2.5,
-                Vec3::new(0.3, 0.2, 0.0),
-            ),
-            shadermap: map(4096, 2048, Wrap::Periodic),
-        },
+        binding: ShaderBinding::new(
+            wood,
+            Transform::new(Quat::from_rotation_x(1.2), 2.5, Vec3::new(0.3, 0.2, 0.0)),
+            map(4096, 2048, Wrap::Periodic),
+        ),
     };
     let eye = Animated::from_fn(|t: f32| {
         let a = -1.9 + 0.35 * t;

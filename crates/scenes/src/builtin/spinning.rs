@@ -66,11 +66,7 @@ pub fn scene() -> Scene {
             world_from_object: Animated::from_fn(|t| {
                 Transform::from_axis_angle(Vec3::Z, SPIN_RATE * t)
             }),
-            binding: ShaderBinding {
-                shader: china.clone(),
-                shader_from_object: Transform::IDENTITY,
-                shadermap: map(1024),
-            },
+            binding: ShaderBinding::new(china.clone(), Transform::IDENTITY, map(1024)),
         })
         .collect();
     objects.push(Object {
@@ -84,8 +80,8 @@ pub fn scene() -> Scene {
         tessellation: TessQuality::default(),
         mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
-        binding: ShaderBinding {
-            shader: FactoredShader {
+        binding: ShaderBinding::new(
+            FactoredShader {
                 static_phase: Arc::new(TilesStatic {
                     size: 1.0,
                     groutwidth: 0.03,
@@ -94,9 +90,9 @@ pub fn scene() -> Scene {
                 }),
                 dynamic_phase: Arc::new(GlossyDynamic::default()),
             },
-            shader_from_object: Transform::from_translation(Vec3::new(0.5, 0.5, 0.0)),
-            shadermap: map(8192),
-        },
+            Transform::from_translation(Vec3::new(0.5, 0.5, 0.0)),
+            map(8192),
+        ),
     });
     let camera = Camera::new(
         CameraPose::LookAt {

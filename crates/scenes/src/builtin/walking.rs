@@ -93,11 +93,7 @@ fn patch(
         tessellation: TessQuality::default(),
         mesh: None,
         world_from_object: Animated::Constant(Transform::IDENTITY),
-        binding: ShaderBinding {
-            shader: shader.clone(),
-            shader_from_object,
-            shadermap,
-        },
+        binding: ShaderBinding::new(shader.clone(), shader_from_object, shadermap),
     }
 }
 

@@ -7,9 +7,10 @@
 
 use super::library::static_twin;
 use super::{ShaderPath, SlError};
-use render::scene::Object;
+use render::scene::{Object, Scene};
 use render::shading::StaticPhase;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// FLOPs per evaluation of `object`'s static phase at level 0 (textures read from
 /// `texture_path`, the scene's); `None` when the phase has no SL twin.
@@ -24,4 +25,29 @@ pub fn static_phase_flops(
     let xs = object.level0_tile(16);
     let mut out = vec![0.0f32; xs.len() * sl.channels().len()];
     Ok(Some(sl.run(&xs, &mut out)?.flops_per_evaluation()))
+}
+
+/// Fill in every object's unknown [`static_flops`](render::scene::ShaderBinding::static_flops)
+/// with [`static_phase_flops`] (what the auto binding weighs), counting each distinct static
+/// phase once (the 32 teapot patches share one). Count before swapping phases for their SL
+/// twins, so native and SL renders decide alike.
+pub fn count_static_flops(scene: &mut Scene, path: &ShaderPath) -> Result<(), SlError> {
+    let mut counted: Vec<(*const (), Option<f64>)> = Vec::new();
+    for k in 0..scene.objects.len() {
+        let o = &scene.objects[k];
+        if o.binding.static_flops.is_some() {
+            continue;
+        }
+        let key = Arc::as_ptr(&o.binding.shader.static_phase) as *const ();
+        let flops = match counted.iter().find(|(p, _)| *p == key) {
+            Some(&(_, f)) => f,
+            None => {
+                let f = static_phase_flops(o, &scene.texture_path, path)?;
+                counted.push((key, f));
+                f
+            }
+        };
+        scene.objects[k].binding.static_flops = flops;
+    }
+    Ok(())
 }
