@@ -232,14 +232,10 @@ fn complexity_knobs_scale_the_static_phase() {
         dv: 1e-7,
         ..StaticInputs::default()
     };
-    let oak = |o| {
-        OakplankStatic::default()
-            .with_complexity(o)
-            .noise_evals(&fine)
-    };
+    let oak = |o| OakplankStatic::default().with_octaves(o).noise_evals(&fine);
     let ball = |o| {
         BowlingBallStatic::default()
-            .with_complexity(o)
+            .with_octaves(o)
             .noise_evals(&fine)
     };
     let marble = |o| {
@@ -263,8 +259,20 @@ fn complexity_knobs_scale_the_static_phase() {
         dv: 1e-2,
         ..fine
     };
-    let o16 = OakplankStatic::default().with_complexity(16.0);
+    let o16 = OakplankStatic::default().with_octaves(16.0);
     assert!(o16.noise_evals(&coarse) < o16.noise_evals(&fine));
+    // The complexity study's knob, layers, multiplies the work at any footprint, coarse too.
+    for x in [fine, coarse] {
+        let warp = |layers| {
+            OakplankStatic {
+                layers,
+                ..OakplankStatic::default()
+            }
+            .noise_evals(&x)
+        };
+        assert_eq!(warp(8) - warp(1), 7 * (warp(2) - warp(1)));
+        assert!(warp(8) >= 4 * warp(1), "{} vs {}", warp(8), warp(1));
+    }
 }
 
 #[test]

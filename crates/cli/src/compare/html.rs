@@ -377,16 +377,16 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
         );
     }
     if !c.complexity.is_empty() {
-        h += "<h2>Complexity study — octaves of noise in the static phase</h2>";
+        h += "<h2>Complexity study — independent noise layers in the static phases (work ×1 to ×8)</h2>";
         let pts = |f: fn(&super::ComplexityStudy) -> f64| {
             c.complexity
                 .iter()
-                .map(|k| (k.octaves as f64, f(k)))
+                .map(|k| (k.layers as f64, f(k)))
                 .collect()
         };
         h += &line_chart(
-            "seconds per frame vs octaves",
-            "octaves",
+            "seconds per frame vs noise layers",
+            "layers",
             "s / frame",
             &[
                 Series {

@@ -102,8 +102,8 @@ pub struct TileStudy {
 /// One point of the complexity study.
 #[derive(Debug, Serialize)]
 pub struct ComplexityStudy {
-    /// Noise octaves.
-    pub octaves: f32,
+    /// Independent noise layers in the static phases (the work multiplier).
+    pub layers: u32,
     /// Direct seconds per frame.
     pub direct_s_per_frame: f64,
     /// Shadermap seconds per frame.
@@ -386,8 +386,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
     Ok(())
 }
 
-/// Direct and shadermap seconds per frame as the static phase's octaves grow, on objects whose
-/// shader has a complexity knob (a few frames).
+/// Direct and shadermap seconds per frame as the static phases' work grows (independent noise
+/// layers, 1 to 8), on objects whose shader has a complexity knob (a few frames).
 fn complexity_study(
     pool: &rayon::ThreadPool,
     scene: &Scene,
@@ -396,11 +396,11 @@ fn complexity_study(
 ) -> Result<Vec<ComplexityStudy>> {
     let sample: Vec<u32> = frames.iter().copied().take(6).collect();
     let mut out = Vec::new();
-    for octaves in [2.0f32, 4.0, 8.0, 12.0, 16.0] {
+    for layers in [1, 2, 4, 8] {
         let mut s = scene.clone();
         let mut any = false;
         for o in &mut s.objects {
-            if let Some(p) = o.binding.shader.static_phase.with_complexity(octaves) {
+            if let Some(p) = o.binding.shader.static_phase.with_complexity(layers) {
                 o.binding.shader.static_phase = p;
                 any = true;
             }
@@ -408,7 +408,7 @@ fn complexity_study(
         if !any {
             return Ok(Vec::new());
         }
-        eprintln!("  complexity study: {octaves} octaves…");
+        eprintln!("  complexity study: {layers} noise layers…");
         let per_frame = |mode| -> Result<f64> {
             let (run, _, _) = run_animation(
                 pool,
@@ -420,7 +420,7 @@ fn complexity_study(
             Ok(sum(&run.frame_s) / sample.len() as f64)
         };
         out.push(ComplexityStudy {
-            octaves,
+            layers,
             direct_s_per_frame: per_frame(Mode::Direct)?,
             shadermap_s_per_frame: per_frame(Mode::Shadermap)?,
         });

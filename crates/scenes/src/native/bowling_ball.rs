@@ -16,6 +16,7 @@
 //! single channel), not colour.
 
 use super::domain::clamp_domain;
+use super::layers::layered;
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -31,8 +32,10 @@ pub struct BowlingBallStatic {
     pub freq: f32,
     /// Contrast of the turbulence around its mean.
     pub gain: f32,
-    /// Complexity knob: turbulence octaves (fractional allowed).
+    /// Turbulence octaves (fractional allowed; frequency-clamped).
     pub octaves: f32,
+    /// Complexity knob: independent turbulence layers (1: the shader as written).
+    pub layers: u32,
 }
 
 impl Default for BowlingBallStatic {
@@ -41,20 +44,21 @@ impl Default for BowlingBallStatic {
             freq: 14.0,
             gain: 2.2,
             octaves: 6.0,
+            layers: 1,
         }
     }
 }
 
 impl BowlingBallStatic {
     /// This instance with `octaves` turbulence octaves.
-    pub fn with_complexity(self, octaves: f32) -> Self {
+    pub fn with_octaves(self, octaves: f32) -> Self {
         BowlingBallStatic { octaves, ..self }
     }
 
     /// Noise evaluations one [`StaticPhase::eval`] at `x` makes.
     pub fn noise_evals(&self, x: &StaticInputs) -> u32 {
         let fw = x.filterwidth_p() * self.freq;
-        OctaveSchedule::new(fw, self.octaves, 2.0, 0.5).count() as u32 + 1
+        OctaveSchedule::new(fw, self.octaves, 2.0, 0.5).count() as u32 * self.layers.max(1) + 1
     }
 }
 
@@ -63,10 +67,8 @@ impl StaticPhase for BowlingBallStatic {
         "bowling_ball_static"
     }
 
-    fn with_complexity(&self, octaves: f32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(BowlingBallStatic::with_complexity(
-            *self, octaves,
-        )))
+    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
+        Some(std::sync::Arc::new(BowlingBallStatic { layers, ..*self }))
     }
 
     fn channels(&self) -> &[&'static str] {
@@ -77,7 +79,9 @@ impl StaticPhase for BowlingBallStatic {
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         let fw = x.filterwidth_p() * self.freq;
         let p = clamp_domain(x.p) * self.freq;
-        let t = turbulence(p, fw, self.octaves, 2.0, 0.5);
+        let t = layered(self.layers, p, |q| {
+            turbulence(q, fw, self.octaves, 2.0, 0.5)
+        });
         let swirl = 0.25 * filteredsnoise(p * 0.7 + Vec3::splat(5.3), fw * 0.7);
         let index = (0.5 + self.gain * (t - 0.35) + swirl).clamp(0.0, 1.0);
         if let Some(o) = out.first_mut() {

@@ -13,7 +13,8 @@
 //! 3. **Rings** from the distance to the plank's own trunk axis, a line along x below the
 //!    surface at `(y_c, z_c)` from `vcellnoise(c, r)`, tilted by `trunk_tilt` along the plank
 //!    (the cathedral arches), wobbling with low-frequency noise (trunk wobble). The position is
-//!    domain-warped by a vector fBm of `octaves` octaves (the **complexity** knob): 3 fBm calls.
+//!    domain-warped by a vector fBm of `octaves` octaves: 3 fBm calls, each the mean of `layers`
+//!    independent layers (the **complexity** knob, 1 by default).
 //!    The radius wobbles with the angle around the axis (angular wobble), `rr = ringfreq·r` is
 //!    made uneven by noise along r, and the ring profile is
 //!    `ring = ½·(1 − filteredpulsetrain(0.35, 1, rr, wr)) + ½·(½ − ½·cos(2π·rr)·sinc(wr))`
@@ -43,6 +44,7 @@
 //! `rings`; grooves are matte). The dynamic phase is [`GlossyDynamic`](super::GlossyDynamic).
 
 use super::domain::clamp_domain;
+use super::layers::layered;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -106,8 +108,10 @@ pub struct OakplankStatic {
     pub shine_light: f32,
     /// Specular weight of dark wood.
     pub shine_dark: f32,
-    /// Complexity knob: octaves of the domain-warp fBm (fractional allowed).
+    /// Octaves of the domain-warp fBm (fractional allowed; frequency-clamped).
     pub octaves: f32,
+    /// Complexity knob: independent layers of the domain warp (1: the shader as written).
+    pub layers: u32,
 }
 
 impl Default for OakplankStatic {
@@ -137,6 +141,7 @@ impl Default for OakplankStatic {
             shine_light: 0.4,
             shine_dark: 1.0,
             octaves: 6.0,
+            layers: 1,
         }
     }
 }
@@ -159,8 +164,8 @@ impl OakplankStatic {
         }
     }
 
-    /// This instance with `octaves` warp octaves (the complexity knob).
-    pub fn with_complexity(self, octaves: f32) -> Self {
+    /// This instance with `octaves` warp octaves.
+    pub fn with_octaves(self, octaves: f32) -> Self {
         OakplankStatic { octaves, ..self }
     }
 
@@ -171,7 +176,7 @@ impl OakplankStatic {
         let warp = OctaveSchedule::new(fw * self.warp_freq, self.octaves, 2.0, 0.5).count();
         let grain = OctaveSchedule::new(fw * self.grain_freq, 2.0, 2.0, 0.5).count();
         // Trunk wobble, angular wobble, ring unevenness.
-        (3 * warp + grain + 3) as u32
+        (3 * warp * self.layers.max(1) as usize + grain + 3) as u32
     }
 }
 
@@ -180,10 +185,8 @@ impl StaticPhase for OakplankStatic {
         "oakplank_static"
     }
 
-    fn with_complexity(&self, octaves: f32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(OakplankStatic::with_complexity(
-            *self, octaves,
-        )))
+    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
+        Some(std::sync::Arc::new(OakplankStatic { layers, ..*self }))
     }
 
     fn channels(&self) -> &[&'static str] {
@@ -219,9 +222,15 @@ impl StaticPhase for OakplankStatic {
         let pw = (q + seed) * self.warp_freq;
         let ww = fw * self.warp_freq;
         let warp = Vec3::new(
-            fbm(pw + WARP_OFFSETS[0], ww, self.octaves, 2.0, 0.5),
-            fbm(pw + WARP_OFFSETS[1], ww, self.octaves, 2.0, 0.5),
-            fbm(pw + WARP_OFFSETS[2], ww, self.octaves, 2.0, 0.5),
+            layered(self.layers, pw + WARP_OFFSETS[0], |q| {
+                fbm(q, ww, self.octaves, 2.0, 0.5)
+            }),
+            layered(self.layers, pw + WARP_OFFSETS[1], |q| {
+                fbm(q, ww, self.octaves, 2.0, 0.5)
+            }),
+            layered(self.layers, pw + WARP_OFFSETS[2], |q| {
+                fbm(q, ww, self.octaves, 2.0, 0.5)
+            }),
         );
         let qw = q + self.warp_amp * warp;
         let (dy, dz) = (qw.y - y_c, qw.z - z_c);
