@@ -6,6 +6,7 @@
 mod compare;
 mod config;
 mod filtertest;
+mod paper;
 mod render_cmd;
 mod report;
 mod sl_cmd;

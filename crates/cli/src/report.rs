@@ -1,5 +1,6 @@
 //! Run statistics: `stats.json` and the paper's Table 1 printed at the end of a run.
 
+use crate::paper;
 use render::renderer::{ObjectCounts, Renderer};
 use serde::Serialize;
 
@@ -22,13 +23,33 @@ pub struct ObjectRow {
     pub direct_objects: usize,
     /// Why (the binding decision of the row's first object).
     pub binding: String,
+    /// Share of the run's shader evaluations.
+    pub share: f64,
+    /// The paper's object this row belongs to (Table 1), where it lists one.
+    pub paper_object: Option<&'static str>,
+    /// The paper's share of its animation's shader evaluations for that object.
+    pub paper_share: Option<f64>,
+    /// The paper's ratio U for that object.
+    pub paper_ratio: Option<f64>,
 }
 
 impl ObjectRow {
-    fn new(name: String, c: &ObjectCounts, direct_objects: usize, binding: String) -> Self {
+    fn new(
+        scene: &str,
+        name: String,
+        c: &ObjectCounts,
+        total: &ObjectCounts,
+        direct_objects: usize,
+        binding: String,
+    ) -> Self {
+        let paper = paper::row_of(scene, &name);
         ObjectRow {
             direct_objects,
             binding,
+            share: c.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64,
+            paper_object: paper.map(|r| r.object),
+            paper_share: paper.map(paper::share),
+            paper_ratio: paper.map(|r| r.ratio),
             name,
             dynamic_evals: c.dynamic_evals,
             static_evals: c.static_evals,
@@ -102,6 +123,8 @@ pub struct Stats {
     pub objects: Vec<ObjectRow>,
     /// Table 1 totals.
     pub totals: ObjectRow,
+    /// The paper's mean anisotropy A for this animation (Bowling: 2.5), where it gives one.
+    pub paper_mean_probes: Option<f64>,
     /// Cache figures.
     pub cache: CacheJson,
 }
@@ -137,19 +160,24 @@ impl Stats {
                 .iter()
                 .map(|g| {
                     ObjectRow::new(
+                        &report.scene,
                         g.name.clone(),
                         &g.tally.counts,
+                        &total.counts,
                         g.direct_objects,
                         g.decision.clone(),
                     )
                 })
                 .collect(),
             totals: ObjectRow::new(
+                &report.scene,
                 "total".into(),
+                &total.counts,
                 &total.counts,
                 report.groups.iter().map(|g| g.direct_objects).sum(),
                 String::new(),
             ),
+            paper_mean_probes: paper::mean_probes(&report.scene),
             cache: CacheJson {
                 peak_bytes: cache.peak_bytes,
                 current_bytes: cache.current_bytes,
@@ -160,10 +188,11 @@ impl Stats {
         }
     }
 
-    /// The paper's Table 1 for this run, as text.
+    /// The paper's Table 1 for this run, as text, with each row's share of the shader
+    /// evaluations and the paper's share, ratio and (Bowling) mean anisotropy beside ours.
     pub fn table1(&self) -> String {
         let mut s = format!(
-            "Table 1 — {} ({} mode, {} frames, {}x{}, {} spp, shading rate {})\n{:<12} {:>18} {:>22} {:>10} {:>8}\n",
+            "Table 1 — {} ({} mode, {} frames, {}x{}, {} spp, shading rate {})\n{:<12} {:>12} {:>12} {:>8} {:>7} {:>7} {:>6} {:>9}\n",
             self.scene,
             self.mode,
             self.frames,
@@ -172,20 +201,31 @@ impl Stats {
             self.spp,
             self.shading_rate,
             "Object",
-            "Shader evaluations",
-            "Static phase evals",
+            "Shader ev.",
+            "Static ev.",
             "Ratio",
-            "A"
+            "A",
+            "Share",
+            "Paper",
+            "Paper U"
         );
+        let pct = |x: Option<f64>| x.map_or("—".to_string(), |x| format!("{:.0}%", 100.0 * x));
         for row in self.objects.iter().chain(std::iter::once(&self.totals)) {
             s += &format!(
-                "{:<12} {:>18.3e} {:>22.3e} {:>8.1}:1 {:>8.2}\n",
+                "{:<12} {:>12.3e} {:>12.3e} {:>6.1}:1 {:>7.2} {:>7} {:>6} {:>9}\n",
                 row.name,
                 row.dynamic_evals as f64,
                 row.static_evals as f64,
                 row.ratio,
-                row.mean_probes
+                row.mean_probes,
+                pct(Some(row.share)),
+                pct(row.paper_share),
+                row.paper_ratio
+                    .map_or("—".to_string(), |u| format!("{u}:1")),
             );
+        }
+        if let Some(a) = self.paper_mean_probes {
+            s += &format!("Paper: mean anisotropy A = {a}\n");
         }
         for row in &self.objects {
             s += &format!("  {}: {}\n", row.name, row.binding);

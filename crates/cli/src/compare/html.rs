@@ -8,22 +8,10 @@
 
 use super::svg::{line_chart, Series};
 use super::{Comparison, Run};
+use crate::paper;
 use render::renderer::Costs;
 use serde_json::{json, Value};
 use std::fmt::Write;
-
-/// The paper's Table 1 ratios, by scene and group.
-fn paper_ratio(scene: &str, group: &str) -> Option<f64> {
-    match (scene, group) {
-        ("bowling", "floor") => Some(19.0),
-        ("bowling", "pins") => Some(13.0),
-        ("bowling", "ball") => Some(24.0),
-        ("spinning", "teapot") => Some(8.0),
-        ("spinning", "floor") => Some(36.0),
-        ("walking", "walls") => Some(8.0),
-        _ => None,
-    }
-}
 
 fn sum(v: &[f64]) -> f64 {
     v.iter().sum()
@@ -98,7 +86,10 @@ pub fn summary_json(c: &Comparison) -> Value {
                 "ratio": k.ratio(),
                 "tiles_produced": k.tiles_produced,
                 "mean_probes": k.mean_probes(),
-                "paper_ratio": paper_ratio(&c.scene, &g.name),
+                "share": k.dynamic_evals as f64 / sm_total.dynamic_evals.max(1) as f64,
+                "paper_object": paper::row_of(&c.scene, &g.name).map(|r| r.object),
+                "paper_share": paper::row_of(&c.scene, &g.name).map(paper::share),
+                "paper_ratio": paper::row_of(&c.scene, &g.name).map(|r| r.ratio),
             })
         })
         .collect();
@@ -182,7 +173,7 @@ pub fn text_summary(c: &Comparison) -> String {
             k.dynamic_evals,
             k.static_evals,
             k.ratio(),
-            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")),
+            paper::row_of(&c.scene, g).map_or("—".into(), |r| format!("{}:1", r.ratio)),
             k.mean_probes()
         );
     }
@@ -223,18 +214,60 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
     );
 
     // Table 1.
-    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>static evaluations</th><th>ratio U</th><th>paper</th><th>tiles</th><th>mean probes A</th><th>binding</th></tr>";
+    let total = c.shadermap.report.total().counts;
+    let pct = |x: f64| format!("{:.0}%", 100.0 * x);
+    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>share</th><th>paper share</th><th>static evaluations</th><th>ratio U</th><th>paper U</th><th>tiles</th><th>mean probes A</th><th>binding</th></tr>";
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
+        let paper = paper::row_of(&c.scene, g);
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
-            esc(g), k.dynamic_evals as f64, k.static_evals as f64, k.ratio(),
-            paper_ratio(&c.scene, g).map_or("—".into(), |r| format!("{r}:1")), k.tiles_produced, k.mean_probes(),
+            "<tr><td>{}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
+            esc(g), k.dynamic_evals as f64,
+            pct(k.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64),
+            paper.map_or("—".into(), |r| format!("{} {}", r.object, pct(paper::share(r)))),
+            k.static_evals as f64, k.ratio(),
+            paper.map_or("—".into(), |r| format!("{}:1", r.ratio)), k.tiles_produced, k.mean_probes(),
             esc(&group.decision)
         );
     }
-    h += "</table>";
+    let _ = write!(
+        h,
+        "<tr><td><b>total</b></td><td>{:.3e}</td><td>100%</td><td></td><td>{:.3e}</td><td>{:.1}:1</td><td></td><td>{}</td><td>{:.2}{}</td><td></td></tr></table>",
+        total.dynamic_evals as f64, total.static_evals as f64, total.ratio(), total.tiles_produced, total.mean_probes(),
+        paper::mean_probes(&c.scene).map_or(String::new(), |a| format!(" (paper {a})"))
+    );
+    let paper_rows: Vec<_> = paper::rows(&c.scene).collect();
+    if !paper_rows.is_empty() {
+        h += "<h3>The paper's Table 1 columns, ours beside theirs</h3><table><tr><th>object</th><th>shader evaluations</th><th>paper</th><th>static evaluations</th><th>paper</th><th>ratio</th><th>paper</th></tr>";
+        for r in paper_rows {
+            let mut ours = render::renderer::ObjectCounts::default();
+            for g in c
+                .shadermap
+                .report
+                .groups
+                .iter()
+                .filter(|g| r.groups.contains(&g.name.as_str()))
+            {
+                ours.merge(&g.tally.counts);
+            }
+            let _ = write!(
+                h,
+                "<tr><td>{} ({})</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.1}:1</td><td>{}:1</td></tr>",
+                r.object, esc(&r.groups.join(" + ")), ours.dynamic_evals as f64, r.shader_evals,
+                ours.static_evals as f64, r.static_evals, ours.ratio(), r.ratio
+            );
+        }
+        let _ = write!(
+            h,
+            "</table><p class=\"note\">Why the counts differ: resolution ({}×{} here against the paper's ≈ 2 Mpixels), \
+samples ({} spp with one shader evaluation per sample), the shot (our camera path and timing after the paper's description), \
+and the shader (ours, after the paper's description; reuse depends on the view and the parameterization, not the shader). \
+Shares of shader evaluations and reuse ratios are the comparable figures; where U falls short, the data-age pictures \
+(Figure 3) show which parts are new each frame.</p>",
+            c.width, c.height, c.spp
+        );
+    }
 
     // Tables 2 and 3.
     let rows = cost_rows(c);
