@@ -57,6 +57,21 @@ const BALL_SPEED: f32 = 7.0;
 const BALL_Y0: f32 = 0.5;
 /// Ball path x (in the 1–3 pocket).
 const BALL_X: f32 = 0.06;
+/// The strike shot's slow motion: ball action seconds per scene second (the ball crosses the
+/// pin deck at 0.53 m/s).
+const STRIKE_SLOW: f32 = 0.075;
+/// The strike shot's slow motion for a pin once hit (a pin falls in 0.9 s).
+const STRIKE_PIN_SLOW: f32 = 0.5;
+/// Frame at which, in the strike shot, the ball reaches the head pin.
+const STRIKE_HIT_FRAME: f32 = 40.0;
+/// The strike shot's pin deck ends (the pit begins) 3 in behind the back row, as on a real lane.
+const STRIKE_DECK_END: f32 = 19.05;
+/// y of the wall behind the pit (the backdrop).
+const BACK_WALL_Y: f32 = 20.0;
+/// Frames of either shot.
+const FRAMES: u32 = 96;
+/// Frames per second.
+const FPS: f32 = 24.0;
 /// Pin spacing (12 in).
 const PIN_SPACING: f32 = 0.3048;
 /// Pin base radius (its tipping pivot).
@@ -138,26 +153,70 @@ pub fn pin_positions() -> Vec<Vec2> {
         .collect()
 }
 
-/// Ball centre y at time t.
-fn ball_y(t: f32) -> f32 {
-    BALL_Y0 + BALL_SPEED * t
+/// Which shot of the bowling set a scene is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shot {
+    /// `bowling`: the close-up at the pin deck after *Textbook Strike*.
+    Strike,
+    /// `bowling-approach`: the long approach down the lane at a grazing angle.
+    Approach,
 }
 
-/// `world_from_object` of the ball at time t: rolling, then dropping into the pit.
-fn ball_pose(t: f32) -> Transform {
-    let y = ball_y(t);
-    let rolled = (y - BALL_Y0) / BALL_RADIUS;
-    let drop = (y - (HEAD_PIN_Y + 1.1)).max(0.0) * 0.8;
-    Transform::new(
-        Quat::from_axis_angle(Vec3::NEG_X, rolled),
-        1.0,
-        Vec3::new(BALL_X, y, BALL_RADIUS - drop),
-    )
+/// The ball's and the pins' timing: `t` is scene time; the motion runs on action time
+/// `slow·t`, so the strike shot is the approach's action in slow motion.
+#[derive(Clone, Copy, Debug)]
+struct Timing {
+    /// Ball centre y at action time 0.
+    ball_y0: f32,
+    /// Ball speed along the lane (m per action second).
+    ball_speed: f32,
+    /// Action seconds per scene second, for the ball.
+    slow: f32,
+    /// Action seconds per scene second, for a pin once hit.
+    pin_slow: f32,
+    /// y past which the ball drops into the pit.
+    pit_y: f32,
 }
 
-/// `world_from_object` of a pin standing at `at`, hit at `t_hit`, falling towards `dir`.
-fn pin_pose(at: Vec2, t_hit: f32, dir: Vec2, spin: f32, t: f32) -> Transform {
-    let tau = t - t_hit;
+impl Timing {
+    /// Ball centre y at action time `a`.
+    fn ball_y(&self, a: f32) -> f32 {
+        self.ball_y0 + self.ball_speed * a
+    }
+
+    /// `world_from_object` of the ball at scene time t: rolling, then dropping into the pit.
+    fn ball_pose(&self, t: f32) -> Transform {
+        let y = self.ball_y(self.slow * t);
+        let rolled = (y - self.ball_y0) / BALL_RADIUS;
+        let drop = (y - self.pit_y).max(0.0) * 0.8;
+        Transform::new(
+            Quat::from_axis_angle(Vec3::NEG_X, rolled),
+            1.0,
+            Vec3::new(BALL_X, y, BALL_RADIUS - drop),
+        )
+    }
+
+    /// Scene time at which a pin is hit: the ball's arrival at its row (ball action time
+    /// `arrival`) plus the delay (pin action time `delay`) for the front pins to reach it.
+    fn hit_time(&self, arrival: f32, delay: f32) -> f32 {
+        arrival / self.slow + delay / self.pin_slow
+    }
+
+    /// `world_from_object` of a pin hit at scene time `hit`, at scene time t.
+    fn pin_pose(&self, at: Vec2, hit: f32, dir: Vec2, spin: f32, t: f32) -> Transform {
+        pin_pose(at, hit * self.pin_slow, dir, spin, t * self.pin_slow)
+    }
+
+    /// Action time at which the ball's front touches the belly of a pin at row `y`.
+    fn arrival(&self, y: f32) -> f32 {
+        (y - BALL_RADIUS - PIN_BELLY_R - self.ball_y0) / self.ball_speed
+    }
+}
+
+/// `world_from_object` of a pin standing at `at`, hit at action time `t_hit`, falling towards
+/// `dir`, at action time `a`.
+fn pin_pose(at: Vec2, t_hit: f32, dir: Vec2, spin: f32, a: f32) -> Transform {
+    let tau = a - t_hit;
     if tau <= 0.0 {
         return Transform::from_translation(at.extend(0.0));
     }
@@ -173,8 +232,99 @@ fn pin_pose(at: Vec2, t_hit: f32, dir: Vec2, spin: f32, t: f32) -> Transform {
     Transform::new(rot, 1.0, pivot - rot * pivot + offset)
 }
 
-/// The `bowling` scene at 1280×720.
+/// What differs between the shots: the action's timing, where the lane ends, the backdrop's
+/// bottom edge, the shadermap resolutions (level 0 as fine as the shot's finest sample
+/// footprint; see the file header) and the camera.
+struct ShotSetup {
+    name: &'static str,
+    timing: Timing,
+    /// y of the far end of the lane, gutters and side floors.
+    lane_end: f32,
+    /// z of the backdrop's bottom edge.
+    backdrop_z0: f32,
+    lane_map: (u32, u32),
+    side_map: (u32, u32),
+    ball_map: (u32, u32),
+    pin_map: (u32, u32),
+    eye: Animated<Vec3>,
+    target: Animated<Vec3>,
+    /// Vertical field of view, degrees.
+    fov: f32,
+}
+
+impl ShotSetup {
+    fn new(shot: Shot) -> ShotSetup {
+        match shot {
+            Shot::Approach => ShotSetup {
+                name: "bowling-approach",
+                timing: Timing {
+                    ball_y0: BALL_Y0,
+                    ball_speed: BALL_SPEED,
+                    slow: 1.0,
+                    pin_slow: 1.0,
+                    pit_y: HEAD_PIN_Y + 1.1,
+                },
+                lane_end: BACK_WALL_Y,
+                backdrop_z0: 0.0,
+                lane_map: (2048, 32768),
+                side_map: (4096, 32768),
+                ball_map: (1024, 512),
+                pin_map: (512, 512),
+                eye: Animated::from_fn(|t: f32| Vec3::new(0.15, -2.2 + 3.4 * t, 1.25 - 0.15 * t)),
+                target: Animated::from_fn(|t: f32| {
+                    Vec3::new(0.0, HEAD_PIN_Y + 0.4, 0.25 - 0.02 * t)
+                }),
+                fov: 40.0,
+            },
+            Shot::Strike => {
+                let hit = STRIKE_HIT_FRAME / FPS;
+                let move_t = FRAMES as f32 / FPS;
+                ShotSetup {
+                    name: "bowling",
+                    timing: Timing {
+                        ball_y0: HEAD_PIN_Y
+                            - BALL_RADIUS
+                            - PIN_BELLY_R
+                            - BALL_SPEED * STRIKE_SLOW * hit,
+                        ball_speed: BALL_SPEED,
+                        slow: STRIKE_SLOW,
+                        pin_slow: STRIKE_PIN_SLOW,
+                        pit_y: STRIKE_DECK_END - 0.1,
+                    },
+                    lane_end: STRIKE_DECK_END,
+                    backdrop_z0: 0.8,
+                    lane_map: (4096, 65536),
+                    side_map: (8192, 65536),
+                    ball_map: (4096, 2048),
+                    pin_map: (2048, 2048),
+                    eye: Animated::from_fn(move |t: f32| {
+                        Vec3::new(-0.05, 16.85, 0.70)
+                            .lerp(Vec3::new(-0.05, 17.70, 0.58), t / move_t)
+                    }),
+                    target: Animated::from_fn(move |t: f32| {
+                        Vec3::new(0.02, 18.4, 0.17).lerp(Vec3::new(0.02, 18.4, 0.27), t / move_t)
+                    }),
+                    fov: 21.0,
+                }
+            }
+        }
+    }
+}
+
+/// The `bowling` scene at 1280×720: the strike close-up.
 pub fn scene() -> Scene {
+    build(Shot::Strike)
+}
+
+/// The `bowling-approach` scene at 1280×720: down the lane at a grazing angle.
+pub fn approach() -> Scene {
+    build(Shot::Approach)
+}
+
+/// One shot of the bowling set at 1280×720.
+pub fn build(shot: Shot) -> Scene {
+    let set = ShotSetup::new(shot);
+    let timing = set.timing;
     let lane_wood = OakplankStatic {
         plankwidth: 0.106,
         planklength: 2.6,
@@ -202,7 +352,8 @@ pub fn scene() -> Scene {
     };
     // Planks run along shader x: turn the lane's y onto it.
     let along_y = Transform::from_rotation(Quat::from_rotation_z(-FRAC_PI_2));
-    let (lane_w, lane_y0, lane_len) = (1.06, -3.0, 23.0);
+    let (lane_w, lane_y0) = (1.06, -3.0);
+    let lane_len = set.lane_end - lane_y0;
     let mut objects = vec![object(
         "lane",
         "lane",
@@ -214,7 +365,7 @@ pub fn scene() -> Scene {
         Animated::Constant(Transform::IDENTITY),
         glossy(lane_wood),
         along_y,
-        map(2048, 32768, Wrap::Clamp),
+        map(set.lane_map.0, set.lane_map.1, Wrap::Clamp),
     )];
     let gutter_shader = FactoredShader {
         static_phase: Arc::new(ConstantStatic {
@@ -261,17 +412,18 @@ pub fn scene() -> Scene {
                 1.0,
                 Vec3::new(0.0, 7.3, 0.0),
             ),
-            map(4096, 32768, Wrap::Clamp),
+            map(set.side_map.0, set.side_map.1, Wrap::Clamp),
         ));
     }
+    let backdrop_z0 = set.backdrop_z0;
     let backdrop_w = 2.0 * (0.5 * lane_w + gutter_w + side_w);
     objects.push(object(
         "backdrop",
         "backdrop",
         Arc::new(BilinearPatch::parallelogram(
-            Vec3::new(-0.5 * backdrop_w, lane_y0 + lane_len, 0.0),
+            Vec3::new(-0.5 * backdrop_w, BACK_WALL_Y, backdrop_z0),
             Vec3::new(backdrop_w, 0.0, 0.0),
-            Vec3::new(0.0, 0.0, 3.3),
+            Vec3::new(0.0, 0.0, 3.3 - backdrop_z0),
         )),
         Animated::Constant(Transform::IDENTITY),
         FactoredShader {
@@ -298,13 +450,13 @@ pub fn scene() -> Scene {
         "ball",
         "ball",
         Arc::new(Sphere::new(BALL_RADIUS)),
-        Animated::from_fn(ball_pose),
+        Animated::from_fn(move |t| timing.ball_pose(t)),
         FactoredShader {
             static_phase: Arc::new(BowlingBallStatic::default()),
             dynamic_phase: Arc::new(BowlingBallDynamic::default()),
         },
         Transform::IDENTITY,
-        map(1024, 512, Wrap::Periodic),
+        map(set.ball_map.0, set.ball_map.1, Wrap::Periodic),
     ));
     let pin_shader = FactoredShader {
         static_phase: Arc::new(BowlingPinStatic::new(Arc::new(
@@ -319,31 +471,30 @@ pub fn scene() -> Scene {
     };
     let pin_surface: Arc<dyn Surface> = Arc::new(SurfaceOfRevolution::new(pin_profile()));
     // The ball reaches a pin's row when its front touches the pin's belly.
-    let arrival = |y: f32| (y - BALL_RADIUS - PIN_BELLY_R - BALL_Y0) / BALL_SPEED;
     for (k, at) in pin_positions().into_iter().enumerate() {
         let off = at.x - BALL_X;
-        let t_hit = arrival(at.y) + 0.12 * (off.abs() - 0.1).max(0.0) / PIN_SPACING;
+        let delay = 0.12 * (off.abs() - 0.1).max(0.0) / PIN_SPACING;
+        let hit = timing.hit_time(timing.arrival(at.y), delay);
         let dir = Vec2::new(off * 1.6 + 0.05 * (k as f32 - 4.5), 1.0).normalize();
         let spin = if k % 2 == 0 { 2.5 } else { -3.0 };
         objects.push(object(
             &format!("pin_{}", k + 1),
             "pins",
             pin_surface.clone(),
-            Animated::from_fn(move |t| pin_pose(at, t_hit, dir, spin, t)),
+            Animated::from_fn(move |t| timing.pin_pose(at, hit, dir, spin, t)),
             pin_shader.clone(),
             Transform::IDENTITY,
-            map(512, 512, Wrap::Periodic),
+            map(set.pin_map.0, set.pin_map.1, Wrap::Periodic),
         ));
     }
-    let eye = Animated::from_fn(|t: f32| Vec3::new(0.15, -2.2 + 3.4 * t, 1.25 - 0.15 * t));
-    let target = Animated::from_fn(|t: f32| Vec3::new(0.0, HEAD_PIN_Y + 0.4, 0.25 - 0.02 * t));
+    let (eye, target, fov) = (set.eye, set.target, set.fov);
     let camera = Camera::new(
         CameraPose::LookAt {
             eye,
             target,
             up: Vec3::Z,
         },
-        40.0,
+        fov,
         1280,
         720,
     )
@@ -378,12 +529,12 @@ pub fn scene() -> Scene {
         beamdistribution: 2.0,
     }));
     Scene {
-        name: "bowling".into(),
+        name: set.name.into(),
         camera,
         lights: lights.into_iter().map(Light::from).collect(),
         objects,
-        frames: 96,
-        fps: 24.0,
+        frames: FRAMES,
+        fps: FPS,
         background: Vec3::new(0.02, 0.02, 0.03),
         texture_path: vec![crate::texture::texture_dir()],
     }

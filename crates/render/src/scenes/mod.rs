@@ -25,7 +25,8 @@ pub const SCENES: &[BuiltinScene] = &[
         description: "the paper's rings shader on a sphere, a cylinder and a floor; the camera moves and turns over 48 frames",
         build: rings::scene,
     },
-    BuiltinScene { name: "bowling", description: "camera down an oak-plank lane; a swirled ball rolls into ten textured pins and knocks them over (96 frames)", build: bowling::scene },
+    BuiltinScene { name: "bowling", description: "after Textbook Strike: a low close-up at the pin deck, the camera creeping forward as a swirled ball strikes ten textured pins in slow motion (96 frames)", build: bowling::scene },
+    BuiltinScene { name: "bowling-approach", description: "stress case: camera down an oak-plank lane at a grazing angle; a swirled ball rolls into ten distant pins and knocks them over (96 frames)", build: bowling::approach },
     BuiltinScene { name: "spinning", description: "the Utah teapot (32 patches, blue-and-white marble) turning on a tiled floor (72 frames)", build: spinning::scene },
     BuiltinScene { name: "walking", description: "first-person walk down a hallway: tiled floor, oak wainscot, marble walls, plaster ceiling, a painting (96 frames)", build: walking::scene },
 ];
