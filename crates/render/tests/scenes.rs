@@ -1,5 +1,6 @@
-//! The paper's animations as built-in scenes (issue 4): `bowling`, `spinning` and `walking`
-//! render in both modes with sane paper-Table-1 counts; shadermap quality against a 16-spp
+//! The paper's animations as built-in scenes (issue 4): `bowling` (and its stress shot
+//! `bowling-approach`), `spinning` and `walking` render in both modes with sane paper-Table-1
+//! counts and are composed like the paper's Table 1 (shares of shader evaluations); shadermap quality against a 16-spp
 //! direct reference is within [`PSNR_TOLERANCE_DB`] of direct shading at the same spp; every
 //! static phase is pure (same inputs, same bits; batch = one by one) and survives bad input; the
 //! complexity knobs scale the static phase's noise evaluations; the pin textures load and show.
@@ -17,14 +18,16 @@ use std::sync::Arc;
 
 /// How much worse (dB) shadermap shading may be than direct shading at the same spp (4), both
 /// against a 16-spp direct reference at 64×36. Measured when this test was written: bowling
-/// 37.2 (direct) / 38.5 (shadermap), spinning 31.9 / 35.3, walking 35.0 / 38.1 — shadermaps are
+/// 37.2 (direct) / 38.5 (shadermap), spinning 31.9 / 35.3, walking 35.0 / 38.1; after the
+/// re-shoot, bowling (the strike) 35.8 / 36.5, bowling-approach 38.0 / 39.2, spinning (closer)
+/// 30.5 / 33.8, walking 34.9 / 38.1 — shadermaps are
 /// *better* here, because FELINE integrates each sample's whole footprint while direct shading
 /// band-limits to it but still point-samples. The tolerance only guards against regressions
 /// that make shadermap mode blur or alias beyond direct shading; 0.5 dB is well above the
 /// run-to-run noise (none: rendering is deterministic) and below any visible change.
 const PSNR_TOLERANCE_DB: f64 = 0.5;
 
-const NEW_SCENES: [&str; 3] = ["bowling", "spinning", "walking"];
+const NEW_SCENES: [&str; 4] = ["bowling", "bowling-approach", "spinning", "walking"];
 
 fn settings(mode: Mode, width: u32, height: u32, spp: u32) -> RenderSettings {
     RenderSettings::new(width, height, spp, mode)
@@ -60,10 +63,13 @@ fn scenes_are_registered_with_descriptions_and_groups() {
         );
         let count = |g: &str| scene.objects.iter().filter(|o| o.group == g).count();
         match name {
-            "bowling" => {
+            "bowling" | "bowling-approach" => {
                 assert_eq!(count("pins"), 10);
                 assert_eq!(count("ball"), 1);
                 assert_eq!(count("lane"), 1);
+                for g in ["gutters", "side_floor", "backdrop"] {
+                    assert!(count(g) > 0, "{name}: {g}");
+                }
             }
             "spinning" => assert_eq!(count("teapot"), 32),
             _ => {
@@ -93,6 +99,12 @@ fn every_scene_renders_in_both_modes_with_sane_counts() {
                 );
             }
             for (group, c) in r.group_counts() {
+                // The strike close-up keeps the set around the deck, out of its frame.
+                let out_of_frame =
+                    name == "bowling" && ["backdrop", "side_floor"].contains(&&*group);
+                if out_of_frame {
+                    continue;
+                }
                 assert!(c.dynamic_evals > 0, "{name}/{group} {mode:?}: {c:?}");
                 match mode {
                     Mode::Direct => assert_eq!(c.static_evals, c.dynamic_evals, "{name}/{group}"),
@@ -128,6 +140,88 @@ fn shadermap_quality_is_within_tolerance_of_direct() {
         assert!(
             s >= d - PSNR_TOLERANCE_DB,
             "{name}: shadermap {s:.2} dB vs direct {d:.2} dB"
+        );
+    }
+}
+
+/// Shares of shader evaluations (dynamic-phase evaluations, i.e. shaded samples, summed over
+/// `frames`) per report group, in percent of all of them, and each group's mean FELINE probes.
+fn composition(name: &str, frames: impl Iterator<Item = u32>) -> Vec<(String, f64, f64)> {
+    let mut r = Renderer::new(build(name), settings(Mode::Shadermap, 64, 36, 1)).unwrap();
+    for f in frames {
+        r.render_frame(f).unwrap();
+    }
+    let groups = r.group_counts();
+    let total: u64 = groups.iter().map(|(_, c)| c.dynamic_evals).sum();
+    groups
+        .into_iter()
+        .map(|(g, c)| {
+            let share = 100.0 * c.dynamic_evals as f64 / total as f64;
+            (g, share, c.mean_probes())
+        })
+        .collect()
+}
+
+fn share(shares: &[(String, f64, f64)], group: &str) -> (f64, f64) {
+    let (_, s, a) = shares.iter().find(|(g, ..)| g == group).unwrap();
+    (*s, *a)
+}
+
+/// `bowling` is the paper's shot (Table 1: pins 61%, floor 29%, ball 11% of the shader
+/// evaluations; Table 3: mean anisotropy 2.5 on the floor): counted exactly at 64×36, 1 spp,
+/// every fourth frame (the shares do not depend on the image size: 320×180 over all frames
+/// gives pins 61.8%, lane 32.5%, ball 5.7%, A 2.75; here 61.8 / 32.5 / 5.6, A 2.76). Each share within
+/// 8 points of the paper's, the rest (gutters, side floors, backdrop) at most 15%, and the
+/// lane's mean probes between 2 and 3. The approach is not: its floors dominate.
+#[test]
+fn bowling_is_composed_like_the_papers_table_1() {
+    let shares = composition("bowling", (0..96).step_by(4));
+    eprintln!("bowling: {shares:.2?}");
+    let (pins, _) = share(&shares, "pins");
+    let (lane, a) = share(&shares, "lane");
+    let (ball, _) = share(&shares, "ball");
+    let main = pins + lane + ball;
+    for (group, s, paper) in [
+        ("pins", pins, 61.0),
+        ("lane", lane, 29.0),
+        ("ball", ball, 11.0),
+    ] {
+        let s = 100.0 * s / main;
+        assert!(
+            (s - paper).abs() <= 8.0,
+            "{group}: {s:.1}% (paper {paper}%)"
+        );
+    }
+    assert!(100.0 - main <= 15.0, "others {:.1}%", 100.0 - main);
+    assert!((2.0..=3.0).contains(&a), "lane A {a:.2}");
+
+    let approach = composition("bowling-approach", (0..96).step_by(12));
+    eprintln!("bowling-approach: {approach:.2?}");
+    let (pins, _) = share(&approach, "pins");
+    let (lane, _) = share(&approach, "lane");
+    assert!(pins < 5.0 && lane > 5.0 * pins, "{approach:?}");
+}
+
+/// `spinning`: teapot 68%, floor 32% (Table 1), within 8 points; `walking`: the walls (with
+/// the wainscot) take most of the shader evaluations (the paper lists only the walls).
+#[test]
+fn spinning_and_walking_are_composed_like_the_papers_table_1() {
+    let shares = composition("spinning", (0..72).step_by(6));
+    eprintln!("spinning: {shares:.2?}");
+    let (teapot, _) = share(&shares, "teapot");
+    let (floor, _) = share(&shares, "floor");
+    assert!((teapot - 68.0).abs() <= 8.0, "teapot {teapot:.1}%");
+    assert!((floor - 32.0).abs() <= 8.0, "floor {floor:.1}%");
+
+    let shares = composition("walking", (0..96).step_by(8));
+    eprintln!("walking: {shares:.2?}");
+    let (walls, _) = share(&shares, "walls");
+    let (wainscot, _) = share(&shares, "wainscot");
+    assert!(walls + wainscot > 50.0, "{shares:?}");
+    for (g, s, _) in &shares {
+        assert!(
+            g == "walls" || *s < walls,
+            "{g} {s:.1}% vs walls {walls:.1}%"
         );
     }
 }

@@ -1,6 +1,22 @@
-//! `bowling`: the paper's "Bowling" animation (§4, Fig. 3; DESIGN.md §8) — the camera moves
-//! forward down a lane of oak planks while a swirled ball rolls into ten pins and knocks them
-//! over. 96 frames at 24 fps, 1280×720. Units are metres, z up, the lane runs along +y.
+//! `bowling` and `bowling-approach`: the paper's "Bowling" animation (§4, Fig. 2–3; DESIGN.md
+//! §8) and a stress shot of the same set. 96 frames at 24 fps, 1280×720. Units are metres, z
+//! up, the lane runs along +y. One builder ([`build`]) makes both from a [`Shot`].
+//!
+//! - `bowling` ([`Shot::Strike`], after *Textbook Strike*, the cover of *The RenderMan
+//!   Companion*): a low close-up at the pin deck. The camera creeps forward along the lane's
+//!   axis, from (−0.05, 16.85, 0.70) to (−0.05, 17.70, 0.58) — 1.15 m to 0.3 m in front of
+//!   the head pin — looking down at the rack (target (0.02, 18.4, 0.17 → 0.27), vertical fov
+//!   21°, so the floor is seen ≈ 20–35° above its plane); the ball rolls in from under the
+//!   camera in slow motion (action × 0.075: 0.53 m/s), reaches the head pin at frame 40 and
+//!   drives through the rack into the pit; the pins fall in slow motion too (action × 0.5).
+//!   The deck ends at y = 19.05, and the backdrop starts 0.8 m up, so the pit behind the pins
+//!   is dark (the background), as on the cover. Composition (320×180, 1 spp, all frames):
+//!   shader evaluations pins 61.8%, lane 32.5%, ball 5.7% (paper Table 1: 61 / 29 / 11),
+//!   gutters 1.6%, side floors and backdrop 0.0%; mean FELINE probes on the lane A = 2.75
+//!   (paper: 2.5).
+//! - `bowling-approach` ([`Shot::Approach`]): the camera moves forward down the lane at a
+//!   grazing angle while the ball rolls at full speed into ten distant pins (floors seen with
+//!   anisotropy 5–9; pins and ball a few thousand samples).
 //!
 //! Objects (report groups): `lane` (oakplank, boards along the lane), `side_floor` (neighbouring
 //! lanes, the same shader with other colours), `gutters` (brushed steel: a constant grey under RISpec `metal`),
@@ -10,24 +26,37 @@
 //! Lights: ambient, a distant key, three point lights along the lane and a spotlight over the
 //! pin deck (so every RISpec standard light runs when `--shaders sl` swaps in the `.sl` lights).
 //!
-//! Motion, all scripted with [`Animated::from_fn`]:
-//! - ball centre `(x_b, y(t), R)` with `y(t) = y₀ + v·t`; it rolls without slipping, i.e. it
-//!   turns about −x by `(y(t) − y₀)/R`, so its reference-pose texture turns with it; past the pin
+//! Motion, all scripted with [`Animated::from_fn`] on *action time* (scene time × the shot's
+//! slow-motion factor, one for the ball and one for a pin once hit; 1 in the approach):
+//! - ball centre `(x_b, y(a), R)` with `y(a) = y₀ + v·a`; it rolls without slipping, i.e. it
+//!   turns about −x by `(y(a) − y₀)/R`, so its reference-pose texture turns with it; past the pin
 //!   deck it drops into the pit;
-//! - pin k is hit at `t_k` (when the ball, or for back pins the front pins, reach it: the ball's
-//!   arrival plus a delay growing with the distance from the ball's path); it then tips about its
-//!   base edge away from the ball, by `θ(τ) = ½π·min(1, (τ/0.45)²)`, slides back
+//! - pin k is hit when the ball, or for back pins the front pins, reach it: the ball's
+//!   arrival at its row plus a delay growing with the distance from the ball's path; it then
+//!   tips about its base edge away from the ball, by `θ(τ) = ½π·min(1, (τ/0.45)²)`, slides back
 //!   `s(τ) = 1.1·(τ' − τ'²/1.6)` with `τ' = min(τ, 0.8)`, spins about z and lifts by its belly radius
 //!   as it lies down. Pose: `P ↦ R·(P − c) + c + offset`, c = the base pivot.
 //!
 //! Shadermap resolutions give level-0 texels at least as fine as the finest 4-spp sample
-//! footprint at 1280×720 (vertical fov 40°: 1.0 mrad per pixel, 0.5 mm per sample at 1 m; the
-//! nearest visible lane point is 1.6 m away at the end of the move, 0.8 mm per sample across
-//! the lane): lane 2048 × 32768 (0.52 mm across × 0.70 mm along, where the footprint is
-//! stretched by the grazing view), side floors 4096 × 32768 (0.61 × 0.70 mm), ball 1024 × 512
-//! (0.67 mm; nearest 2.9 m, 1.5 mm per sample; periodic in u), pins 512 × 512 (0.74 mm around;
-//! nearest 6.6 m; periodic in u), backdrop 4096 × 2048 (1.6 mm; nearest 8.6 m), gutters
-//! 256 × 4096 (a constant colour).
+//! footprint at 1280×720.
+//! - Strike (vertical fov 21°: 0.52 mrad per pixel, 0.26 mm per sample at 1 m): the nearest
+//!   visible lane point is 1.03 m away at the end of the move, seen 34° above the floor, so
+//!   samples are 0.27 mm across × 0.47 mm along the lane: lane 4096 × 65536 (0.26 × 0.34 mm:
+//!   texels 1.3× longer along the lane than across, as in the approach, since every view
+//!   stretches the footprint along it; A above is in these texels);
+//!   side floors 8192 × 65536 (0.31 × 0.34 mm; at most a corner of the frame, ≥ 1.5 m away);
+//!   the nearest visible pin and ball points are 0.82 m and 0.83 m away (0.21 mm samples):
+//!   pins 2048 × 4096 (0.19 mm around the belly; v is uniform per profile segment, the
+//!   longest 4.9 cm long, so ≤ 0.16 mm up the pin; periodic in u), ball 4096 × 2048
+//!   (0.17 mm; periodic in u); backdrop 4096 × 2048 and gutters 256 × 4096 (a constant
+//!   colour) as in the approach (the backdrop is out of the frame).
+//! - Approach (vertical fov 40°: 1.0 mrad per pixel, 0.5 mm per sample at 1 m; the nearest
+//!   visible lane point is 1.6 m away at the end of the move, 0.8 mm per sample across the
+//!   lane): lane 2048 × 32768 (0.52 mm across × 0.70 mm along, where the footprint is
+//!   stretched by the grazing view), side floors 4096 × 32768 (0.61 × 0.70 mm), ball 1024 ×
+//!   512 (0.67 mm; nearest 2.9 m, 1.5 mm per sample; periodic in u), pins 512 × 512 (0.74 mm
+//!   around; nearest 6.6 m; periodic in u), backdrop 4096 × 2048 (1.6 mm; nearest 8.6 m),
+//!   gutters 256 × 4096 (a constant colour).
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
@@ -64,7 +93,8 @@ const STRIKE_SLOW: f32 = 0.075;
 const STRIKE_PIN_SLOW: f32 = 0.5;
 /// Frame at which, in the strike shot, the ball reaches the head pin.
 const STRIKE_HIT_FRAME: f32 = 40.0;
-/// The strike shot's pin deck ends (the pit begins) 3 in behind the back row, as on a real lane.
+/// y where the strike shot's pin deck ends and the pit begins, 0.26 m behind the back row (a
+/// real deck ends 3 in behind it; the extra room keeps the fallen back pins on the deck).
 const STRIKE_DECK_END: f32 = 19.05;
 /// y of the wall behind the pit (the backdrop).
 const BACK_WALL_Y: f32 = 20.0;
@@ -296,7 +326,7 @@ impl ShotSetup {
                     lane_map: (4096, 65536),
                     side_map: (8192, 65536),
                     ball_map: (4096, 2048),
-                    pin_map: (2048, 2048),
+                    pin_map: (2048, 4096),
                     eye: Animated::from_fn(move |t: f32| {
                         Vec3::new(-0.05, 16.85, 0.70)
                             .lerp(Vec3::new(-0.05, 17.70, 0.58), t / move_t)

@@ -7,10 +7,17 @@
 //! with the teapot: `world_from_object(t) = rotate_z(0.7·t)`. The floor (group `floor`) is
 //! [`TilesStatic`] with 1-unit tiles.
 //!
-//! Shadermaps: 1024 × 1024 per patch (the largest body patch spans ≈ 2.5 units, i.e. 2.4·10⁻³
-//! per texel, against a finest 4-spp sample footprint of ≈ 3.5·10⁻³ at the teapot's distance);
-//! floor 8192 × 8192 over 16 units (2.0·10⁻³ per texel; the nearest visible floor, 7.1 units
-//! away at the bottom of the frame, has a 3.1·10⁻³ sample footprint).
+//! The camera, still, frames the teapot tightly (eye (0, −7.5, 2.8), looking at (0, 0, 1.5),
+//! vertical fov 28°): with the far floor edge low in the frame and the background above it, the
+//! teapot takes the paper's share of the shader evaluations (Table 1: teapot 68%, floor 32%;
+//! measured at 320×180, 1 spp, all 72 frames: teapot 66.9%, floor 33.1%).
+//!
+//! Shadermaps (level 0 at least as fine as the finest 4-spp sample footprint at 1280×720:
+//! 0.35 mrad per sample): 2048 × 2048 per patch (the largest body patch spans ≈ 2.5 units,
+//! i.e. 1.2·10⁻³ per texel; the nearest teapot point, the spout or handle turned towards the
+//! camera ≈ 4.5 units away, has a 1.6·10⁻³ sample footprint, the body ≥ 5.6 units away
+//! 2.0·10⁻³); floor 8192 × 8192 over 16 units (2.0·10⁻³ per texel; the nearest visible floor,
+//! 6.9 units away at the bottom of the frame, has a 2.4·10⁻³ sample footprint).
 
 use crate::animation::Animated;
 use crate::camera::{Camera, CameraPose};
@@ -69,7 +76,7 @@ pub fn scene() -> Scene {
             binding: ShaderBinding {
                 shader: china.clone(),
                 shader_from_object: Transform::IDENTITY,
-                shadermap: map(1024),
+                shadermap: map(2048),
             },
         })
         .collect();
@@ -100,11 +107,11 @@ pub fn scene() -> Scene {
     });
     let camera = Camera::new(
         CameraPose::LookAt {
-            eye: Animated::Constant(Vec3::new(0.0, -8.5, 4.4)),
-            target: Animated::Constant(Vec3::new(0.0, 0.0, 1.2)),
+            eye: Animated::Constant(Vec3::new(0.0, -7.5, 2.8)),
+            target: Animated::Constant(Vec3::new(0.0, 0.0, 1.5)),
             up: Vec3::Z,
         },
-        35.0,
+        28.0,
         1280,
         720,
     )
