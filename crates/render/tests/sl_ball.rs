@@ -1,8 +1,8 @@
-//! The bowling ball in SL: the `bowling` scene rendered with the native ball
-//! (`BowlingBallStatic` + `BowlingBallDynamic`) and with the interpreted
-//! `bowling_ball_static.sl` + `bowling_ball_dynamic.sl` (swapped in by `use_sl_shaders`) agrees in
-//! both modes, on frames where the ball is large on screen; and the interpreter's FLOP counts
-//! of the two phases, beside the paper's Table 2.
+//! The bowling ball in SL: the `bowling-approach` scene (the lane shot these frames were picked
+//! for) rendered with the native ball (`BowlingBallStatic` + `BowlingBallDynamic`) and with the
+//! interpreted `bowling_ball_static.sl` + `bowling_ball_dynamic.sl` (swapped in by
+//! `use_sl_shaders`) agrees in both modes, on frames where the ball is large on screen; and the
+//! interpreter's FLOP counts of the two phases, beside the paper's Table 2.
 //!
 //! Tolerance: both implementations call the same stdlib `turbulence`, `filteredsnoise` and
 //! spline (one implementation of every built-in), and the SL computes the native filter width
@@ -33,9 +33,9 @@ const FRAMES: [u32; 2] = [0, 3];
 /// The bowling scene with the ball swapped for the SL pair by `use_sl_shaders`, every other
 /// object native again (`sl_scenes.rs` compares the whole SL scene).
 fn sl_ball_scene() -> Scene {
-    let mut scene = scenes::bowling::scene();
+    let mut scene = scenes::bowling::approach();
     use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
-    let native = scenes::bowling::scene();
+    let native = scenes::bowling::approach();
     for (o, n) in scene.objects.iter_mut().zip(native.objects) {
         if o.name != "ball" {
             o.binding.shader = n.binding.shader;
@@ -68,7 +68,7 @@ fn white_ball_scene() -> Scene {
 }
 
 fn check_agreement(mode: Mode) {
-    let native = render(scenes::bowling::scene(), mode, &FRAMES).unwrap();
+    let native = render(scenes::bowling::approach(), mode, &FRAMES).unwrap();
     let sl = render(sl_ball_scene(), mode, &FRAMES).unwrap();
     let white = render(white_ball_scene(), mode, &FRAMES).unwrap();
     assert_agree(&native, &sl, &white, (&FRAMES, mode), "ball", 8);
@@ -86,7 +86,7 @@ fn sl_ball_matches_native_ball_in_direct_mode() {
 
 #[test]
 fn sl_parameters_of_the_native_ball_configure_the_sl_pair() {
-    let scene = scenes::bowling::scene();
+    let scene = scenes::bowling::approach();
     let ball = scene.objects.iter().find(|o| o.name == "ball").unwrap();
     let path = ShaderPath::default();
     let sp = ball.binding.shader.static_phase.sl_parameters();
@@ -170,7 +170,7 @@ fn interpreter_flop_counts_of_the_bowling_ball() {
     let noise_evals = BowlingBallStatic::default().noise_evals(&xs[0]);
 
     let dy = SlDynamicPhase::new(path.compile("bowling_ball_dynamic").unwrap(), &[]).unwrap();
-    let scene = scenes::bowling::scene();
+    let scene = scenes::bowling::approach();
     let p = Vec3::new(0.06, 0.5, 0.2);
     let mut lights = Vec::new();
     render::light::sample_lights(&scene.lights, &[p], &mut lights).unwrap();

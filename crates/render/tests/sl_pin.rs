@@ -1,7 +1,7 @@
 //! The bowling pin in SL: `bowling_pin_static.sl` (reading the label and scratch textures through
 //! `texture()`) + `plastic_dynamic.sl` against the native `BowlingPinStatic` + `PlasticDynamic`,
-//! on shadermap tiles, at scattered direct-mode points, and in renders of the `bowling` scene
-//! in both modes; the unfactored `bowling_pin.sl` against the factored pair (bit for bit).
+//! on shadermap tiles, at scattered direct-mode points, and in renders of the `bowling-approach`
+//! scene in both modes; the unfactored `bowling_pin.sl` against the factored pair (bit for bit).
 //!
 //! Tolerance: the SL pin calls `texture()` with the native footprint (the explicit-axes form,
 //! the same chain-rule derivatives in the same f32 operations), and the renderer answers it
@@ -33,7 +33,7 @@ use sl_host::{standard_lights, TextureHost};
 const FRAMES: [u32; 2] = [70, 88];
 
 fn sl_scene() -> Scene {
-    let mut scene = scenes::bowling::scene();
+    let mut scene = scenes::bowling::approach();
     let replaced = use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
     assert!(replaced >= 13, "ball, ten pins and two gutters: {replaced}");
     for o in scene.objects.iter().filter(|o| o.group == "pins") {
@@ -161,9 +161,9 @@ fn sl_pin_static_matches_native_at_direct_points() {
 }
 
 fn check_agreement(mode: Mode) {
-    let native = render(scenes::bowling::scene(), mode, &FRAMES).unwrap();
+    let native = render(scenes::bowling::approach(), mode, &FRAMES).unwrap();
     let sl = render(sl_scene(), mode, &FRAMES).unwrap();
-    let mut no_pins = scenes::bowling::scene();
+    let mut no_pins = scenes::bowling::approach();
     no_pins.objects.retain(|o| o.group != "pins");
     let without = render(no_pins, mode, &FRAMES).unwrap();
     assert_agree(&native, &sl, &without, (&FRAMES, mode), "pins", 20);
@@ -234,7 +234,7 @@ fn unfactored_bowling_pin_equals_the_factored_pair() {
     let stat = path.compile("bowling_pin_static").unwrap();
     let dynamic = path.compile("plastic_dynamic").unwrap();
     let textures = SlTextures::new(vec![render::texture::texture_dir()]);
-    let lights = standard_lights(&scenes::bowling::scene());
+    let lights = standard_lights(&scenes::bowling::approach());
     let mut host = TextureHost {
         inner: StandardHost::identity_spaces(lights),
         textures: textures.reader(),
@@ -278,7 +278,7 @@ fn interpreter_flop_counts_of_the_bowling_pin() {
 
     let path = ShaderPath::default();
     let dy = SlDynamicPhase::new(path.compile("plastic_dynamic").unwrap(), &[]).unwrap();
-    let scene = scenes::bowling::scene();
+    let scene = scenes::bowling::approach();
     let p = Vec3::new(0.0, 18.0, 0.15);
     let lights: Vec<_> = standard_lights(&scene)
         .iter()

@@ -77,7 +77,7 @@ fn check(scene: &Scene, object: &str, origin: (u32, u32)) {
 
 #[test]
 fn oakplank_static_matches_native_on_the_lane_side_floor_and_panelling() {
-    let bowling = scenes::bowling::scene();
+    let bowling = scenes::bowling::approach();
     // Mid-lane, across a groove (the lane's u runs across the 10 planks).
     check(&bowling, "lane", (1000, 16000));
     check(&bowling, "side_floor_left", (2000, 9000));
@@ -108,7 +108,7 @@ fn marble_colour_static_matches_native_on_ceiling_and_backdrop() {
         "marble_colour_static"
     );
     check(&walking, "ceiling", (16000, 2000));
-    check(&scenes::bowling::scene(), "backdrop", (2000, 1000));
+    check(&scenes::bowling::approach(), "backdrop", (2000, 1000));
 }
 
 #[test]
@@ -127,7 +127,7 @@ fn paintedplastic_static_matches_native_on_the_painting() {
 
 #[test]
 fn constant_static_matches_native_on_the_gutter() {
-    check(&scenes::bowling::scene(), "gutter_left", (100, 2000));
+    check(&scenes::bowling::approach(), "gutter_left", (100, 2000));
 }
 
 #[test]
@@ -146,7 +146,7 @@ fn checker_static_matches_native_on_both_planes_filtered_and_exact() {
 /// shader's noise evaluations there (frequency clamping decides how many warp octaves run).
 #[test]
 fn interpreter_flop_count_of_oakplank_static_on_the_lane() {
-    let scene = scenes::bowling::scene();
+    let scene = scenes::bowling::approach();
     let lane = scene.objects.iter().find(|o| o.name == "lane").unwrap();
     let native = &lane.binding.shader.static_phase;
     let sl = SlStaticPhase::new(
@@ -177,7 +177,7 @@ fn table_2_flops_are_measured_for_every_static_phase_with_a_twin() {
     // `static_phase_flops` (the compare report's G FLOPs column) finds each phase's twin by the
     // twin table, not by file name: the gutters' native `constant` has the twin
     // `constant_static.sl`, while `constant.sl` is the standard surface shader.
-    let scene = scenes::bowling::scene();
+    let scene = scenes::bowling::approach();
     let path = ShaderPath::default();
     for o in &scene.objects {
         let flops = static_phase_flops(o, &scene.texture_path, &path)
