@@ -205,10 +205,23 @@ pub fn run(a: CompareConfig) -> Result<()> {
         .build()
         .context("cannot start worker threads")?;
     let frames: Vec<u32> = (first..*end).collect();
+    // The scene's figure frames where it names them (and they are rendered), else frames
+    // spread over the animation.
     let n_ref = a.reference_frames.min(frames.len() as u32) as usize;
-    let reference_frames: Vec<u32> = (0..n_ref)
-        .map(|k| frames[k * (frames.len() - 1) / (n_ref - 1).max(1)])
+    let named: Vec<u32> = scenes::find(&scene.name)
+        .map_or(&[][..], |b| b.figure_frames)
+        .iter()
+        .copied()
+        .filter(|f| frames.contains(f))
+        .take(n_ref)
         .collect();
+    let reference_frames: Vec<u32> = if named.is_empty() {
+        (0..n_ref)
+            .map(|k| frames[k * (frames.len() - 1) / (n_ref - 1).max(1)])
+            .collect()
+    } else {
+        named
+    };
     let base = RenderSettings {
         filter: a.filter,
         shading_rate: a.shading_rate,
