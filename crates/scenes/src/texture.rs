@@ -19,6 +19,7 @@
 //! Invariants: no allocation while producing; bad sizes are typed errors, never panics.
 
 use render::image::Image;
+use render::renderer::binding::PROBE_FLOPS_PER_CHANNEL;
 use shadermap::{
     CacheConfig, ChannelLayout, Filter, Footprint, MapId, Producer, ProducerError, Pyramid,
     Sampler, ShadermapDesc, TileCache, TileGrid, Wrap,
@@ -230,6 +231,14 @@ impl ImageTexture {
         wrap: (Wrap, Wrap),
     ) -> Result<Self, TextureError> {
         Self::new(name, &render::image_io::read_png(path)?, channels, wrap)
+    }
+
+    /// FLOPs spent filtering this texture so far (its probes at the paper's 20 FLOPs per
+    /// channel).
+    pub fn filtering_flops(&self) -> f64 {
+        let stats = self.cache.stats();
+        let channels = self.cache.desc(self.map).map_or(0, |d| d.channels.len());
+        stats.total.probes as f64 * PROBE_FLOPS_PER_CHANNEL * channels as f64
     }
 
     /// A sampler of the texture's cache (one per thread or batch).

@@ -3,7 +3,9 @@
 //! phase's instance parameters and the scene's textures) over the 16×16 tile at the middle of
 //! level 0 of its shadermap — the finest texels, where frequency clamping admits the most
 //! octaves — and the interpreter's count of executed floating-point operations per evaluation
-//! ([`sl::interp::RunStats`]).
+//! ([`sl::interp::RunStats`]), plus the texture filtering the host did for it (its trilinear
+//! probes at the paper's 20 FLOPs per channel: `texture()` is the host's work, uncounted by the
+//! interpreter, and the pin's label and scratches are most of the pin's cost).
 
 use super::library::static_twin;
 use super::{ShaderPath, SlError};
@@ -24,7 +26,11 @@ pub fn static_phase_flops(
     };
     let xs = object.level0_tile(16);
     let mut out = vec![0.0f32; xs.len() * sl.channels().len()];
-    Ok(Some(sl.run(&xs, &mut out)?.flops_per_evaluation()))
+    let run = sl.run(&xs, &mut out)?;
+    let filtering = sl.textures().map_or(0.0, |t| t.filtering_flops());
+    Ok(Some(
+        run.flops_per_evaluation() + filtering / run.evaluations.max(1) as f64,
+    ))
 }
 
 /// Fill in every object's unknown [`static_flops`](render::scene::ShaderBinding::static_flops)

@@ -59,6 +59,11 @@ impl SlStaticPhase {
         })
     }
 
+    /// The textures it reads, if any.
+    pub fn textures(&self) -> Option<&SlTextures> {
+        self.textures.as_deref()
+    }
+
     /// The same phase reading `texture()` from `textures` (the scene's search path).
     pub fn with_textures(mut self, textures: Arc<SlTextures>) -> Self {
         self.textures = Some(textures);

@@ -132,6 +132,18 @@ impl SlTextures {
         self.index.lock().map_or(0, |m| m.len())
     }
 
+    /// FLOPs spent filtering textures so far: every trilinear probe at the paper's 20 FLOPs
+    /// per channel ([`PROBE_FLOPS_PER_CHANNEL`](render::renderer::binding::PROBE_FLOPS_PER_CHANNEL))
+    /// — texture filtering is the host's work, which
+    /// the interpreter does not count.
+    pub fn filtering_flops(&self) -> f64 {
+        self.slots
+            .iter()
+            .filter_map(OnceLock::get)
+            .map(ImageTexture::filtering_flops)
+            .sum()
+    }
+
     /// The file `name` resolves to on the search path.
     pub fn resolve(&self, name: &str) -> Result<PathBuf, TextureLookupError> {
         let rel = Path::new(name);
