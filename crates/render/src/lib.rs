@@ -1,10 +1,13 @@
-//! # render — the geometric half of the shadermaps renderer
+//! # render — the shadermaps engine
 //!
-//! Everything between a scene description and shaded pixels except the shading itself:
-//! animated rigid transforms, a perspective camera, parametric surfaces in their reference pose
-//! (what the shadermap static phase evaluates), a tile-parallel rasterizer that produces
-//! visibility samples with **exact** screen-space derivatives of (u, v) (DESIGN.md §4), the
-//! film, image files and image-quality metrics.
+//! The lower layer of the renderer (ARCHITECTURE.md, "The layers"): everything between a scene
+//! description and shaded pixels except any particular shader or scene, which live above it in
+//! the `scenes` crate. Animated rigid transforms, a perspective camera, parametric surfaces in
+//! their reference pose (what the shadermap static phase evaluates), a tile-parallel rasterizer
+//! that produces visibility samples with **exact** screen-space derivatives of (u, v) scaled to
+//! the pixel's footprint by the shading rate (DESIGN.md §4), the shading contract (static and
+//! dynamic phases, light shaders), the renderer in both modes with its run report, the film,
+//! image files and image-quality metrics.
 //!
 //! | module | owns |
 //! |---|---|
@@ -16,7 +19,11 @@
 //! | [`film`] | [`Film`]: sample colours → pixels with a box or Gaussian filter (deterministic gather) |
 //! | [`image`], [`image_io`] | linear [`Image`] / [`GrayImage`]; sRGB PNG and linear OpenEXR files |
 //! | [`metrics`] | PSNR, SSIM, mean absolute difference, difference images |
-//! | [`error`] | one typed error enum per concern |
+//! | [`shading`] | the contract: [`StaticPhase`](shading::StaticPhase), [`DynamicPhase`](shading::DynamicPhase), their inputs, the channel limit |
+//! | [`light`] | [`Light`](light::Light): standard lights and [`LightShader`](light::LightShader)s, sampled per batch |
+//! | [`scene`] | [`Scene`](scene::Scene), objects, shader bindings and their shadermap settings |
+//! | [`renderer`] | [`Renderer`](renderer::Renderer): both modes, per-object binding, [`RunReport`](renderer::RunReport) |
+//! | [`error`] | every typed error of the engine, one enum per concern |
 //!
 //! Driving one frame (the shading code does this; the closure given to `add_tile_with` stands in
 //! for its dynamic phase):

@@ -18,6 +18,7 @@
 //!
 //! Invariants: no allocation while producing; bad sizes are typed errors, never panics.
 
+pub use crate::error::TextureError;
 use render::image::Image;
 use render::renderer::binding::PROBE_FLOPS_PER_CHANNEL;
 use shadermap::{
@@ -30,35 +31,6 @@ use std::path::{Path, PathBuf};
 /// `examples/make_textures.rs`).
 pub fn texture_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data/textures")
-}
-
-/// What can go wrong building a texture.
-#[derive(Debug, thiserror::Error)]
-pub enum TextureError {
-    /// Width or height is not a power of two.
-    #[error("texture `{name}` is {width}×{height}; sides must be powers of two")]
-    NotPowerOfTwo {
-        /// Texture name.
-        name: String,
-        /// Image width.
-        width: u32,
-        /// Image height.
-        height: u32,
-    },
-    /// One or three channels only.
-    #[error("texture `{name}`: {channels} channels requested (1 or 3 allowed)")]
-    Channels {
-        /// Texture name.
-        name: String,
-        /// Requested channels.
-        channels: usize,
-    },
-    /// The image could not be read.
-    #[error(transparent)]
-    Image(#[from] render::error::ImageError),
-    /// The map could not be registered.
-    #[error(transparent)]
-    Shadermap(#[from] shadermap::Error),
 }
 
 /// A box-filtered image pyramid that produces tiles on demand.

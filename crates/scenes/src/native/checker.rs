@@ -1,39 +1,12 @@
-//! Test static phases with three colour channels: a constant, and a checkerboard in (u, v)
-//! box-filtered over the band-limiting width (exact for a rectangular box: the checker is the
-//! exclusive or `a + b − 2ab` of two square waves, and the box filter of a separable product is
-//! the product of the filtered factors). Their SL twins are `constant_static.sl` and
-//! `checker_static.sl` (`crates/sl/shaders`).
+//! A test static phase with three colour channels: a checkerboard in (u, v) box-filtered over
+//! the band-limiting width (exact for a rectangular box: the checker is the exclusive or
+//! `a + b − 2ab` of two square waves, and the box filter of a separable product is the product
+//! of the filtered factors). Its SL twin is `checker_static.sl` (`crates/sl/shaders`).
 
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
 use sl::interp::Value;
 use sl::stdlib::{filteredpulsetrain, mix_vec3};
-
-/// A constant colour.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ConstantStatic {
-    /// The colour.
-    pub color: Vec3,
-}
-
-impl StaticPhase for ConstantStatic {
-    fn name(&self) -> &str {
-        "constant"
-    }
-
-    fn channels(&self) -> &[&'static str] {
-        &["Cs.r", "Cs.g", "Cs.b"]
-    }
-
-    fn eval(&self, _: &StaticInputs, out: &mut [f32]) {
-        out[..3].copy_from_slice(&self.color.to_array());
-    }
-
-    /// `constantcolor` of `constant_static.sl`.
-    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
-        vec![("constantcolor", Value::Triple(self.color))]
-    }
-}
 
 /// A band-limited checkerboard of `checks_u × checks_v` squares over [0, 1]².
 #[derive(Debug, Clone, Copy, PartialEq)]

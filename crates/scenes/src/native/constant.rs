@@ -1,10 +1,39 @@
-//! RISpec `constant` as a dynamic phase: `Ci = Cs`, unlit, with `Cs` from three static channels.
-//! The filter torture test uses it so that only reconstruction shows in the image. Its SL twin
-//! is `crates/sl/shaders/constant_dynamic.sl`, which shares its colour with the standard
-//! `constant.sl` (`constant.h`); it has no parameters.
+//! RISpec `constant`, factored: [`ConstantStatic`] stores a constant colour (the bowling
+//! gutters' steel grey, tests), [`ConstantDynamic`] is `Ci = Cs`, unlit, with `Cs` from three
+//! static channels — the filter torture test uses it so that only reconstruction shows in the
+//! image. Their SL twins are `constant_static.sl` and `constant_dynamic.sl`
+//! (`crates/sl/shaders`); the latter shares its colour with the standard `constant.sl`
+//! (`constant.h`) and has no parameters.
 
 use glam::Vec3;
-use render::shading::{DynamicInputs, DynamicPhase};
+use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
+use sl::interp::Value;
+
+/// A constant colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstantStatic {
+    /// The colour.
+    pub color: Vec3,
+}
+
+impl StaticPhase for ConstantStatic {
+    fn name(&self) -> &str {
+        "constant"
+    }
+
+    fn channels(&self) -> &[&'static str] {
+        &["Cs.r", "Cs.g", "Cs.b"]
+    }
+
+    fn eval(&self, _: &StaticInputs, out: &mut [f32]) {
+        out[..3].copy_from_slice(&self.color.to_array());
+    }
+
+    /// `constantcolor` of `constant_static.sl`.
+    fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
+        vec![("constantcolor", Value::Triple(self.color))]
+    }
+}
 
 /// `constant` reading `Cs` from a shadermap.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

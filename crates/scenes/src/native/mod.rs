@@ -19,8 +19,8 @@ pub mod tiles;
 
 pub use bowling_ball::{BowlingBallDynamic, BowlingBallStatic};
 pub use bowling_pin::{BowlingPinStatic, PinTextures};
-pub use checker::{CheckerStatic, ConstantStatic};
-pub use constant::ConstantDynamic;
+pub use checker::CheckerStatic;
+pub use constant::{ConstantDynamic, ConstantStatic};
 pub use glossy::GlossyDynamic;
 pub use marble::MarbleStatic;
 pub use matte::MatteDynamic;

@@ -38,77 +38,17 @@ mod program;
 pub mod static_phase;
 pub mod texture;
 
+pub use crate::error::{SlError, TextureLookupError};
 pub use dynamic_phase::SlDynamicPhase;
 pub use flops::{count_static_flops, static_phase_flops};
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
 pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;
-pub use texture::{SlTextures, TextureLookupError};
+pub use texture::SlTextures;
 
 use render::shading::MAX_STATIC_CHANNELS;
-use sl::interp::RuntimeError;
 use sl::ir::analysis::{LayoutError, MapLayout};
 use sl::ir::Shader;
-use std::path::PathBuf;
-
-/// Why an SL shader cannot be used as a static or dynamic phase.
-#[derive(Debug, thiserror::Error)]
-pub enum SlError {
-    /// No file of that name on the search path.
-    #[error("shader `{file}` not found in the shader path ({searched})")]
-    NotFound {
-        /// File name looked for (`rings_static.sl`).
-        file: String,
-        /// The directories searched, `:`-separated.
-        searched: String,
-    },
-    /// The shader does not compile; `diagnostics` is the rendered report.
-    #[error("shader `{}` does not compile:\n{diagnostics}", path.display())]
-    Compile {
-        /// The file.
-        path: PathBuf,
-        /// `Diagnostics::render_to_string()`.
-        diagnostics: String,
-    },
-    /// The shader is of the wrong kind for the phase.
-    #[error("shader `{shader}` is not a {expected}")]
-    WrongKind {
-        /// Shader name.
-        shader: String,
-        /// What the phase needs (`shadermap_shader`, `surface shader`).
-        expected: &'static str,
-    },
-    /// The shadermap layout cannot be derived.
-    #[error("shader `{shader}`: {source}")]
-    Layout {
-        /// Shader name.
-        shader: String,
-        /// Why.
-        #[source]
-        source: LayoutError,
-    },
-    /// A phase must write (or read) exactly one shadermap.
-    #[error("shader `{shader}` uses {maps} shadermaps; a phase must use exactly one")]
-    MapCount {
-        /// Shader name.
-        shader: String,
-        /// How many it uses.
-        maps: usize,
-    },
-    /// More static floats than the renderer passes between phases.
-    #[error("shader `{shader}` stores {floats} floats; at most {max} are supported")]
-    TooManyChannels {
-        /// Shader name.
-        shader: String,
-        /// Floats per texel.
-        floats: usize,
-        /// The renderer's limit.
-        max: usize,
-    },
-    /// Bad parameter values.
-    #[error(transparent)]
-    Runtime(#[from] RuntimeError),
-}
 
 /// Where each channel of a map lives in a texel: `(channel index, float offset, width)`, and the
 /// floats per texel.

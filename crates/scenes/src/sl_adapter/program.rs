@@ -3,8 +3,8 @@
 //! error of an infallible call (which wrote zeros instead).
 
 use super::SlError;
-use sl::front::ast::ShaderKind;
 use sl::interp::{BatchInterpreter, RuntimeError, Value, DEFAULT_FUEL};
+use sl::ir::ShaderKind;
 use sl::CompiledShader;
 use std::sync::{Arc, Mutex};
 

@@ -20,11 +20,11 @@ use super::texture::{SlTextures, TextureReader};
 use super::{identity_space, ChannelOffsets, SlError, FLOAT_NAMES};
 use glam::{Mat4, Vec3};
 use render::shading::{ShadingError, StaticInputs, StaticPhase};
-use sl::front::ast::ShaderKind;
 use sl::interp::{
     HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
 };
 use sl::ir::analysis::shadermap_layout;
+use sl::ir::ShaderKind;
 use sl::CompiledShader;
 use std::sync::Arc;
 

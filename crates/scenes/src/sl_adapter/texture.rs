@@ -24,7 +24,8 @@
 //! opened (by name and wrap modes), so a tile's lookups resolve and lock once per texture and
 //! then read through the sampler's micro-cache like the native pin's.
 
-use crate::texture::{ImageTexture, TextureError};
+pub use crate::error::TextureLookupError;
+use crate::texture::ImageTexture;
 use shadermap::{Footprint, Sampler, Wrap};
 use sl::interp::{TextureLookup, TextureWrap};
 use std::collections::HashMap;
@@ -36,64 +37,6 @@ const CHANNELS: usize = 3;
 
 /// Most (file, wrap modes) textures one [`SlTextures`] loads.
 pub const MAX_TEXTURES: usize = 256;
-
-/// Why a `texture()` lookup failed.
-#[derive(Debug, thiserror::Error)]
-pub enum TextureLookupError {
-    /// The name is absolute or climbs out of the search path.
-    #[error(
-        "texture \"{name}\": absolute paths and `..` are not allowed (names resolve on the \
-         texture search path)"
-    )]
-    OutsidePath {
-        /// The name as written.
-        name: String,
-    },
-    /// No directory of the path holds the file.
-    #[error("texture \"{name}\" not found in the texture search path ({searched})")]
-    NotFound {
-        /// The name as written.
-        name: String,
-        /// The directories searched, `:`-separated (empty: no path was given).
-        searched: String,
-    },
-    /// The file exists but cannot be a texture.
-    #[error("texture \"{name}\" ({}): {source}", path.display())]
-    Load {
-        /// The name as written.
-        name: String,
-        /// The resolved file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: TextureError,
-    },
-    /// More channels than the texture has.
-    #[error("texture \"{name}\": channels {first}..{} requested, it has {CHANNELS}", first + count)]
-    Channels {
-        /// The name as written.
-        name: String,
-        /// First channel.
-        first: usize,
-        /// Channels read.
-        count: usize,
-    },
-    /// The set is full.
-    #[error("texture \"{name}\": more than {MAX_TEXTURES} textures")]
-    TooMany {
-        /// The name as written.
-        name: String,
-    },
-    /// The filter could not read the texture's tiles.
-    #[error("texture \"{name}\": {source}")]
-    Sample {
-        /// The name as written.
-        name: String,
-        /// Why.
-        #[source]
-        source: shadermap::Error,
-    },
-}
 
 /// A texture's identity: the resolved file and the wrap modes of s and t.
 type TextureKey = (PathBuf, [Wrap; 2]);
@@ -192,7 +135,10 @@ impl SlTextures {
         let slot = self
             .slots
             .get(index.len())
-            .ok_or_else(|| TextureLookupError::TooMany { name: name.into() })?;
+            .ok_or_else(|| TextureLookupError::TooMany {
+                name: name.into(),
+                max: MAX_TEXTURES,
+            })?;
         let t =
             ImageTexture::load(name, &key.0, CHANNELS, (wrap[0], wrap[1])).map_err(|source| {
                 TextureLookupError::Load {
@@ -236,6 +182,7 @@ impl TextureReader<'_> {
                 name: name.into(),
                 first,
                 count: out.len(),
+                has: CHANNELS,
             });
         }
         let wrap = lookup.wrap.map(|w| match w {

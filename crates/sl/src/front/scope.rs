@@ -11,7 +11,8 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::front::ast::{FunctionDef, ShaderKind};
+use crate::front::ast::FunctionDef;
+use crate::ir::ShaderKind;
 use crate::ir::{Global, Handle, Local};
 
 /// What a shader may do with a global.

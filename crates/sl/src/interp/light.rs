@@ -10,7 +10,7 @@
 
 use glam::Vec3;
 
-use crate::front::ast::ShaderKind;
+use crate::ir::ShaderKind;
 use crate::ir::{Block, Shader, Stmt};
 use crate::stdlib::LightSample;
 

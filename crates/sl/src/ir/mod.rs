@@ -11,6 +11,8 @@
 //! parent in the arena; every operation is applied to operand types it is defined for; stores
 //! match the local's type; uniform locals never receive varying values.
 
+mod shader_kind;
+pub use shader_kind::ShaderKind;
 pub mod analysis;
 pub mod arena;
 pub mod builtin;
@@ -23,7 +25,6 @@ use glam::{Mat4, Vec3};
 pub use arena::{Arena, Handle};
 pub use builtin::Builtin;
 
-use crate::front::ast::ShaderKind;
 use crate::source::Span;
 
 /// Value types of the IR. Arrays exist only as locals ([`Local::array`]).

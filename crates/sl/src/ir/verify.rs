@@ -28,7 +28,7 @@ use thiserror::Error;
 
 use super::builtin::SIGNATURES;
 use super::{BinaryOp, Block, Builtin, Expr, Handle, LocalOrigin, Shader, Stmt, Ty, UnaryOp};
-use crate::front::ast::ShaderKind;
+use crate::ir::ShaderKind;
 use crate::source::Span;
 
 /// One violated invariant.

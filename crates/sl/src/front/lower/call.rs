@@ -15,9 +15,9 @@ use crate::ir::{self, Builtin, Expr, Global, Handle, Local, LocalOrigin, Stmt, T
 use crate::source::Span;
 use crate::stdlib::SplineBasis;
 
-use super::super::ast::{self, Detail, ExprKind, FunctionDef, ShaderKind};
-use super::super::scope::{global_access, Access};
 use super::{base_ty, names_of, Frame, Lowerer, H};
+use crate::front::ast::{self, Detail, ExprKind, FunctionDef, ShaderKind};
+use crate::front::scope::{global_access, Access};
 
 /// Deepest chain of nested user-function calls inlined (bounds the lowering's recursion).
 pub const MAX_INLINE_DEPTH: usize = 64;

@@ -8,8 +8,8 @@
 use crate::ir::{self, Builtin, Expr, Ty};
 use crate::source::Span;
 
-use super::super::ast::{self, BaseType, ExprKind};
 use super::{base_ty, Lowerer, H};
+use crate::front::ast::{self, BaseType, ExprKind};
 
 /// The first assignment inside an expression, if any.
 fn find_assignment(e: &ast::Expr) -> Option<&ast::Expr> {

@@ -28,8 +28,8 @@ use crate::ir::builtin::TextureWrap;
 use crate::ir::{Builtin, Global, Handle, Local, LocalOrigin, Stmt, Ty};
 use crate::source::Span;
 
-use super::super::ast::{self, BinaryOp, ExprKind};
 use super::{Lowerer, H};
+use crate::front::ast::{self, BinaryOp, ExprKind};
 
 impl Lowerer<'_> {
     /// Lowers a `texture(…)` call in any of the module's forms.
