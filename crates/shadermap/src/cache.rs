@@ -19,6 +19,7 @@
 //! Samplers, the readers of this cache, are made by [`TileCache::sampler`] (in `sampler.rs`).
 
 use crate::error::Error;
+use crate::level::MapLevels;
 use crate::map::{Producer, ShadermapDesc, TileGrid};
 use crate::stats::{CacheStats, Stats};
 use crate::tile::{lane_padding, Tile};
@@ -52,6 +53,8 @@ pub struct CacheConfig {
 
 pub(crate) struct MapEntry {
     pub(crate) desc: ShadermapDesc,
+    /// Read geometry of every level, for the sampler.
+    pub(crate) levels: MapLevels,
     producer: Box<dyn Producer>,
 }
 
@@ -170,6 +173,7 @@ impl TileCache {
         let id = MapId(self.maps.len() as u32);
         self.names.insert(desc.name.clone(), id);
         self.maps.push(MapEntry {
+            levels: MapLevels::new(id.0, &desc.pyramid),
             desc,
             producer: Box::new(producer),
         });

@@ -37,6 +37,7 @@
 mod cache;
 mod error;
 pub mod filter;
+mod level;
 mod map;
 mod pyramid;
 mod sampler;

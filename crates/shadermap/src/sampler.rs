@@ -20,9 +20,11 @@
 use crate::cache::{MapId, TileCache};
 use crate::error::Error;
 use crate::filter::ewa::EwaEllipse;
-use crate::filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint};
+use crate::filter::feline::{ProbeLine, HALF_PROBES};
+use crate::filter::{EwaParams, Filter, Footprint};
+use crate::level::{LevelGeom, MapLevels, ProbeLevels, Taps};
 use crate::map::MAX_CHANNELS;
-use crate::pyramid::{Pyramid, Wrap};
+use crate::pyramid::Pyramid;
 use crate::stats::Stats;
 use crate::tile::Tile;
 use crate::tile_id::TileId;
@@ -47,6 +49,12 @@ trait Sum: Copy {
     fn add_at(&mut self, data: &[f32], at: usize, w: f32);
     /// Add the four texels of a bilinear footprint starting at `at` in `data`, weighted `w`.
     fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]);
+    /// Add, weighted `w`, the bilinear lerp at (`fx`, `fy`) of the texels at `at`, `at + ch`
+    /// (the next one across), `at + row` and `at + row + ch` of `data` (`ch` channels each):
+    /// per channel `top = a + fx·(b − a)`, `bottom = c + fx·(d − c)`,
+    /// `sum += w·(top + fy·(bottom − top))`, in that order on every implementation.
+    #[allow(clippy::too_many_arguments)]
+    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32);
     fn add_scaled(&mut self, other: &Self, scale: f32);
     fn write(&self, out: &mut [f32]);
 }
@@ -75,6 +83,13 @@ impl<const N: usize> Sum for Fixed<N> {
         let (c, d) = (&data[at[2]..at[2] + N], &data[at[3]..at[3] + N]);
         for k in 0..N {
             self.0[k] += w[0] * a[k] + w[1] * b[k] + w[2] * c[k] + w[3] * d[k];
+        }
+    }
+    #[inline(always)]
+    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+        let (r0, r1) = (&data[at..at + ch + N], &data[at + row..at + row + ch + N]);
+        for k in 0..N {
+            self.0[k] += w * bilerp(r0[k], r0[ch + k], r1[k], r1[ch + k], fx, fy);
         }
     }
     #[inline(always)]
@@ -113,8 +128,17 @@ impl Sum for Dynamic {
         }
     }
     fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
-        for (&a, &w) in at.iter().zip(&w) {
-            self.add_at(data, a, w);
+        let ch = self.channels;
+        let (a, b) = (&data[at[0]..at[0] + ch], &data[at[1]..at[1] + ch]);
+        let (c, d) = (&data[at[2]..at[2] + ch], &data[at[3]..at[3] + ch]);
+        for (k, s) in self.sum[..ch].iter_mut().enumerate() {
+            *s += w[0] * a[k] + w[1] * b[k] + w[2] * c[k] + w[3] * d[k];
+        }
+    }
+    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+        let (r0, r1) = (&data[at..at + 2 * ch], &data[at + row..at + row + 2 * ch]);
+        for (k, s) in self.sum[..ch].iter_mut().enumerate() {
+            *s += w * bilerp(r0[k], r0[ch + k], r1[k], r1[ch + k], fx, fy);
         }
     }
     fn add_scaled(&mut self, other: &Self, scale: f32) {
@@ -145,6 +169,25 @@ impl<S: Sum, const AGE: bool> Accum<S, AGE> {
         }
     }
 
+    /// An empty accumulator like this one.
+    #[inline(always)]
+    fn cleared(&self) -> Self {
+        Accum {
+            sum: self.sum.cleared(),
+            age: 0.0,
+            now: self.now,
+        }
+    }
+
+    /// Add `scale` times `other`.
+    #[inline(always)]
+    fn add_scaled(&mut self, other: &Self, scale: f32) {
+        self.sum.add_scaled(&other.sum, scale);
+        if AGE {
+            self.age += scale * other.age;
+        }
+    }
+
     /// Add one texel with weight `w` (its age separately, see [`Accum::add_age`]).
     #[inline(always)]
     fn add(&mut self, tile: &Tile, x: u32, y: u32, w: f32) {
@@ -160,129 +203,22 @@ impl<S: Sum, const AGE: bool> Accum<S, AGE> {
     }
 }
 
-/// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
+/// One texel's bilinear lerp at (`fx`, `fy`) of `a` (i, j), `b` (i+1, j), `c` (i, j+1), `d`
+/// (i+1, j+1): the scalar form of [`Sum::bilerp`].
 #[inline(always)]
-fn floor_i32(x: f32) -> i32 {
-    let i = x as i32;
-    i - ((i as f32) > x) as i32
+fn bilerp(a: f32, b: f32, c: f32, d: f32, fx: f32, fy: f32) -> f32 {
+    let top = a + fx * (b - a);
+    let bottom = c + fx * (d - c);
+    top + fy * (bottom - top)
 }
 
-/// Geometry of the map being read, copied out of the cache once per lookup.
+/// The map being read, from the cache, once per lookup.
 #[derive(Clone, Copy)]
-struct MapGeom {
+struct MapGeom<'c> {
     map: u32,
     pyr: Pyramid,
-}
-
-/// One level's geometry, computed once per lookup and shared by all its probes.
-#[derive(Clone, Copy)]
-struct LevelGeom {
-    level: u32,
-    /// Texels across and down, as floats.
-    wf: f32,
-    hf: f32,
-    /// Texels across and down, minus one (masks for periodic wrap, bounds for clamp).
-    wmax: i32,
-    hmax: i32,
-    periodic_u: bool,
-    periodic_v: bool,
-    log2_tile: u32,
-    tile_mask: u32,
-    /// `TileId::packed` of tile (0, 0) of this level; a tile's key adds `tx << 21 | ty`.
-    key_base: u64,
-}
-
-impl LevelGeom {
-    #[inline(always)]
-    fn new(g: &MapGeom, level: u32) -> Self {
-        let (w, h) = (g.pyr.width(level), g.pyr.height(level));
-        let t = g.pyr.tile_size();
-        LevelGeom {
-            level,
-            wf: w as f32,
-            hf: h as f32,
-            wmax: w as i32 - 1,
-            hmax: h as i32 - 1,
-            periodic_u: g.pyr.wrap_u == Wrap::Periodic,
-            periodic_v: g.pyr.wrap_v == Wrap::Periodic,
-            log2_tile: t.trailing_zeros(),
-            tile_mask: t - 1,
-            key_base: TileId {
-                map: g.map,
-                level,
-                tx: 0,
-                ty: 0,
-            }
-            .packed(),
-        }
-    }
-
-    #[inline(always)]
-    fn wrap(i: i32, max: i32, periodic: bool) -> u32 {
-        if periodic {
-            (i & max) as u32
-        } else {
-            i.clamp(0, max) as u32
-        }
-    }
-
-    /// The taps of a bilinear read at (u, v) with weight `w`.
-    #[inline(always)]
-    fn taps(&self, u: f32, v: f32, w: f32) -> Taps {
-        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
-        let x = (u * self.wf - 0.5).clamp(-1.0e7, 1.0e7);
-        let y = (v * self.hf - 0.5).clamp(-1.0e7, 1.0e7);
-        let (i0, j0) = (floor_i32(x), floor_i32(y));
-        let (fx, fy) = (x - i0 as f32, y - j0 as f32);
-        Taps {
-            i: (
-                Self::wrap(i0, self.wmax, self.periodic_u),
-                Self::wrap(i0 + 1, self.wmax, self.periodic_u),
-            ),
-            j: (
-                Self::wrap(j0, self.hmax, self.periodic_v),
-                Self::wrap(j0 + 1, self.hmax, self.periodic_v),
-            ),
-            w: Taps::weights(w, fx, fy),
-        }
-    }
-
-    /// The tile (tx, ty) holding all four taps, if one does (the common case).
-    #[inline(always)]
-    fn one_tile(&self, t: &Taps) -> Option<(u32, u32)> {
-        let s = self.log2_tile;
-        let (a, b) = ((t.i.0 >> s, t.j.0 >> s), (t.i.1 >> s, t.j.1 >> s));
-        (a == b).then_some(a)
-    }
-
-    /// `TileId::packed` of tile (`tx`, `ty`) of this level.
-    #[inline(always)]
-    fn key(&self, tx: u32, ty: u32) -> u64 {
-        self.key_base | ((tx as u64) << 21) | ty as u64
-    }
-
-    #[inline(always)]
-    fn tile_id(&self, g: &MapGeom, tx: u32, ty: u32) -> TileId {
-        TileId {
-            map: g.map,
-            level: self.level,
-            tx,
-            ty,
-        }
-    }
-
-    /// Offsets in `tile.data` of the four taps, all in `tile`.
-    #[inline(always)]
-    fn offsets(&self, t: &Taps, tile: &Tile) -> [usize; 4] {
-        let m = self.tile_mask;
-        let at = |x: u32, y: u32| tile.offset(x & m, y & m);
-        [
-            at(t.i.0, t.j.0),
-            at(t.i.1, t.j.0),
-            at(t.i.0, t.j.1),
-            at(t.i.1, t.j.1),
-        ]
-    }
+    channels: usize,
+    levels: &'c MapLevels,
 }
 
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slot of its
@@ -299,28 +235,6 @@ impl Hint {
     }
 }
 
-/// The four texels of a bilinear read (wrapped level indices) and their weights, in the order
-/// (i0, j0), (i1, j0), (i0, j1), (i1, j1).
-#[derive(Clone, Copy)]
-struct Taps {
-    i: (u32, u32),
-    j: (u32, u32),
-    w: [f32; 4],
-}
-
-impl Taps {
-    /// Bilinear weights, times `w`, of the four taps at fractional position (`fx`, `fy`).
-    #[inline(always)]
-    fn weights(w: f32, fx: f32, fy: f32) -> [f32; 4] {
-        [
-            w * (1.0 - fx) * (1.0 - fy),
-            w * fx * (1.0 - fy),
-            w * (1.0 - fx) * fy,
-            w * fx * fy,
-        ]
-    }
-}
-
 /// A per-thread reader of a [`TileCache`].
 pub struct Sampler<'c> {
     cache: &'c TileCache,
@@ -330,6 +244,8 @@ pub struct Sampler<'c> {
     victim: usize,
     /// Slot of the last tile read (checked first).
     last: usize,
+    /// The current lookup's distinct probe weights ([`ProbeLine`]), written in place.
+    half: [f32; HALF_PROBES],
     stats: Vec<Stats>,
     error: Option<Error>,
 }
@@ -355,6 +271,7 @@ impl<'c> Sampler<'c> {
             micro_keys: [EMPTY; MICRO_CACHE_TILES],
             victim: 0,
             last: 0,
+            half: [0.0; HALF_PROBES],
             stats: vec![Stats::default(); cache.map_count()],
             error: None,
         }
@@ -448,6 +365,8 @@ impl<'c> Sampler<'c> {
         let g = MapGeom {
             map: map.0,
             pyr: entry.desc.pyramid,
+            channels,
+            levels: &entry.levels,
         };
         let now = self.cache.frame();
         let (probes, age) = match channels {
@@ -479,10 +398,14 @@ impl<'c> Sampler<'c> {
         let mut acc = Accum::<S, AGE>::new(out.len(), now);
         let probes = match filter {
             Filter::Point => self.point(g, fp, &mut acc),
-            Filter::Trilinear if FAST => self.trilinear_fast(g, fp, &mut acc),
-            Filter::Trilinear => self.trilinear(g, fp, &mut acc),
-            Filter::Feline(p) if FAST => self.feline_fast(g, fp, p, &mut acc),
-            Filter::Feline(p) => self.feline(g, fp, p, &mut acc),
+            Filter::Trilinear => {
+                let line = ProbeLine::trilinear(&g.pyr, fp, &mut self.half);
+                self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
+            }
+            Filter::Feline(p) => {
+                let line = ProbeLine::feline(&g.pyr, fp, p, &mut self.half);
+                self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
+            }
             Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
         };
         acc.sum.write(out);
@@ -579,31 +502,63 @@ impl<'c> Sampler<'c> {
         acc: &mut Accum<S, AGE>,
     ) {
         let taps = lg.taps(u, v, w);
-        if let Some((tx, ty)) = lg.one_tile(&taps) {
-            if let Some(tile) = self.tile_keyed(lg.tile_id(g, tx, ty), lg.key(tx, ty)) {
-                acc.sum.add4(&tile.data, lg.offsets(&taps, tile), taps.w);
+        if lg.interior(&taps) {
+            let s = lg.log2_tile;
+            let (tx, ty) = (taps.i.0 >> s, taps.j.0 >> s);
+            if let Some(tile) = self.tile_keyed(lg.tile_id(tx, ty), lg.key(tx, ty)) {
+                let at = lg.offset(taps.i.0, taps.j.0, g.channels);
+                let row = lg.tile_nx as usize * g.channels;
+                acc.sum
+                    .bilerp(&tile.data, at, row, g.channels, taps.f.0, taps.f.1, w);
                 acc.add_age(tile, w);
             }
         } else {
             let mut hint = Hint::new(self.last);
-            self.bilinear_edge(g, lg, &taps, &mut hint, acc);
+            self.bilinear_general(lg, &taps, &mut hint, acc);
             self.stats[g.map as usize].micro_hits += hint.hits;
         }
     }
 
-    /// A bilinear read whose texels lie in more than one tile: one tile read per row when the
-    /// row stays in one tile.
+    /// A bilinear read that is not interior (wrapped, clamped or across tile edges): one tile
+    /// read if all four taps lie in one tile, else one per row when the row stays in one tile.
     #[inline(never)]
-    fn bilinear_edge<S: Sum, const AGE: bool>(
+    fn bilinear_general<S: Sum, const AGE: bool>(
         &mut self,
-        g: &MapGeom,
         lg: &LevelGeom,
         t: &Taps,
         hint: &mut Hint,
         acc: &mut Accum<S, AGE>,
     ) {
-        self.bilinear_row(g, lg, t.i, t.j.0, (t.w[0], t.w[1]), hint, acc);
-        self.bilinear_row(g, lg, t.i, t.j.1, (t.w[2], t.w[3]), hint, acc);
+        if let Some(xy) = lg.one_tile(t) {
+            if let Some(tile) = self.tile_hinted(lg, xy, hint) {
+                let m = lg.tile_mask;
+                let at = |x: u32, y: u32| tile.offset(x & m, y & m);
+                let offsets = [
+                    at(t.i.0, t.j.0),
+                    at(t.i.1, t.j.0),
+                    at(t.i.0, t.j.1),
+                    at(t.i.1, t.j.1),
+                ];
+                acc.sum.add4(&tile.data, offsets, t.w);
+                acc.add_age(tile, t.w.iter().sum());
+            }
+        } else {
+            self.bilinear_edge(lg, t, hint, acc);
+        }
+    }
+
+    /// A bilinear read whose texels lie in more than one tile: one tile read per row when the
+    /// row stays in one tile.
+    #[inline(always)]
+    fn bilinear_edge<S: Sum, const AGE: bool>(
+        &mut self,
+        lg: &LevelGeom,
+        t: &Taps,
+        hint: &mut Hint,
+        acc: &mut Accum<S, AGE>,
+    ) {
+        self.bilinear_row(lg, t.i, t.j.0, (t.w[0], t.w[1]), hint, acc);
+        self.bilinear_row(lg, t.i, t.j.1, (t.w[2], t.w[3]), hint, acc);
     }
 
     /// Texels (`ia`, `j`) and (`ib`, `j`) of level `lg` with weights `w`.
@@ -611,7 +566,6 @@ impl<'c> Sampler<'c> {
     #[allow(clippy::too_many_arguments)]
     fn bilinear_row<S: Sum, const AGE: bool>(
         &mut self,
-        g: &MapGeom,
         lg: &LevelGeom,
         (ia, ib): (u32, u32),
         j: u32,
@@ -622,14 +576,14 @@ impl<'c> Sampler<'c> {
         let (ta, tb, ty) = (ia >> lg.log2_tile, ib >> lg.log2_tile, j >> lg.log2_tile);
         let m = lg.tile_mask;
         if ta == tb {
-            if let Some(tile) = self.tile_hinted(g, lg, (ta, ty), hint) {
+            if let Some(tile) = self.tile_hinted(lg, (ta, ty), hint) {
                 acc.add(tile, ia & m, j & m, wa);
                 acc.add(tile, ib & m, j & m, wb);
                 acc.add_age(tile, wa + wb);
             }
         } else {
             for (i, t, w) in [(ia, ta, wa), (ib, tb, wb)] {
-                if let Some(tile) = self.tile_hinted(g, lg, (t, ty), hint) {
+                if let Some(tile) = self.tile_hinted(lg, (t, ty), hint) {
                     acc.add(tile, i & m, j & m, w);
                     acc.add_age(tile, w);
                 }
@@ -641,7 +595,6 @@ impl<'c> Sampler<'c> {
     #[inline(always)]
     fn tile_hinted(
         &mut self,
-        g: &MapGeom,
         lg: &LevelGeom,
         (tx, ty): (u32, u32),
         hint: &mut Hint,
@@ -650,43 +603,50 @@ impl<'c> Sampler<'c> {
         if self.micro_keys[hint.slot] == key {
             hint.hits += 1;
         } else {
-            hint.slot = self.slot_keyed(lg.tile_id(g, tx, ty), key)?;
+            hint.slot = self.slot_keyed(lg.tile_id(tx, ty), key)?;
         }
         self.micro[hint.slot].as_deref()
     }
 
-    /// The levels a trilinear probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or the coarsest alone)
-    /// and the weight of the finer one.
+    /// Run the probes of `line` (on the fast path if `FAST`) into `acc`; returns the probes.
+    /// Each level's reads sum into their own accumulator with the probes' unnormalized
+    /// weights; the trilinear lerp and the normalization are applied once, at the end.
     #[inline(always)]
-    fn probe_levels(g: &MapGeom, lod: f32) -> (LevelGeom, Option<LevelGeom>, f32) {
-        let coarsest = g.pyr.coarsest();
-        let lod = lod.clamp(0.0, coarsest as f32);
-        let level = floor_i32(lod) as u32;
-        if level >= coarsest {
-            return (LevelGeom::new(g, coarsest), None, 1.0);
-        }
-        let f = lod - level as f32;
-        let coarser = (f > 0.0).then(|| LevelGeom::new(g, level + 1));
-        (LevelGeom::new(g, level), coarser, 1.0 - f)
-    }
-
-    /// One trilinear probe: bilinear at the fine level with weight `w·fine`, and at the coarser
-    /// level (if any) with the rest.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn probe<S: Sum, const AGE: bool>(
+    fn probe_line<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom,
-        levels: &(LevelGeom, Option<LevelGeom>, f32),
-        (u, v): (f32, f32),
-        w: f32,
+        line: &ProbeLine,
         acc: &mut Accum<S, AGE>,
-    ) {
-        let (fine, coarser, wf) = levels;
-        self.bilinear(g, fine, (u, v), w * wf, acc);
-        if let Some(c) = coarser {
-            self.bilinear(g, c, (u, v), w * (1.0 - wf), acc);
+    ) -> u32 {
+        let levels = g.levels.probe(line.lod);
+        let (fine, coarse) = if FAST {
+            self.probes_fast(g, &levels, line, acc.cleared())
+        } else {
+            self.probes_reference(g, &levels, line, acc.cleared())
+        };
+        acc.add_scaled(&fine, levels.wf * line.inv_sum);
+        acc.add_scaled(&coarse, (1.0 - levels.wf) * line.inv_sum);
+        line.probes
+    }
+
+    /// The reference probe loop: per probe, the finer level's bilinear read, then the
+    /// coarser's; returns both levels' sums.
+    fn probes_reference<S: Sum, const AGE: bool>(
+        &mut self,
+        g: &MapGeom,
+        levels: &ProbeLevels,
+        line: &ProbeLine,
+        empty: Accum<S, AGE>,
+    ) -> (Accum<S, AGE>, Accum<S, AGE>) {
+        let (mut fine, mut coarse) = (empty, empty);
+        for k in 0..line.probes {
+            let (uv, w) = (line.position(k), line.weight(&self.half, k));
+            self.bilinear(g, levels.fine, uv, w, &mut fine);
+            if let Some(c) = levels.coarse {
+                self.bilinear(g, c, uv, w, &mut coarse);
+            }
         }
+        (fine, coarse)
     }
 
     fn point<S: Sum, const AGE: bool>(
@@ -703,44 +663,6 @@ impl<'c> Sampler<'c> {
         1
     }
 
-    fn trilinear<S: Sum, const AGE: bool>(
-        &mut self,
-        g: &MapGeom,
-        fp: &Footprint,
-        acc: &mut Accum<S, AGE>,
-    ) -> u32 {
-        let lod = Self::trilinear_lod(g, fp);
-        self.probe(g, &Self::probe_levels(g, lod), fp.finite_uv(), 1.0, acc);
-        1
-    }
-
-    /// The level of a trilinear lookup: log2 of the major radius (the coarsest level for
-    /// non-finite derivatives).
-    #[inline(always)]
-    fn trilinear_lod(g: &MapGeom, fp: &Footprint) -> f32 {
-        let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
-        crate::filter::Ellipse::from_jacobian(fp.texel_jacobian(w0, h0))
-            .map(|e| e.major.max(1.0).log2())
-            .filter(|l| l.is_finite())
-            .unwrap_or(g.pyr.coarsest() as f32)
-    }
-
-    #[inline]
-    fn feline<S: Sum, const AGE: bool>(
-        &mut self,
-        g: &MapGeom,
-        fp: &Footprint,
-        params: &FelineParams,
-        acc: &mut Accum<S, AGE>,
-    ) -> u32 {
-        let plan = FelinePlan::new(&g.pyr, fp, params);
-        let levels = Self::probe_levels(g, plan.lod);
-        for k in 0..plan.probes {
-            self.probe(g, &levels, plan.position(k), plan.weights[k as usize], acc);
-        }
-        plan.probes
-    }
-
     fn ewa<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
@@ -751,9 +673,8 @@ impl<'c> Sampler<'c> {
         let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
         let coarsest = g.pyr.coarsest();
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
-            let levels = Self::probe_levels(g, coarsest as f32);
-            self.probe(g, &levels, fp.finite_uv(), 1.0, acc);
-            return 1;
+            let line = ProbeLine::single(fp, coarsest as f32, &mut self.half);
+            return self.probe_line::<S, AGE, false>(g, &line, acc);
         };
         let l0 = ellipse.lod.floor();
         if l0 >= coarsest as f32 {
@@ -790,11 +711,7 @@ impl<'c> Sampler<'c> {
         let (u, v) = fp.finite_uv();
         let xc = (u as f64 * wlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
         let yc = (v as f64 * hlv as f64 - 0.5).clamp(-1.0e7, 1.0e7);
-        let mut level_acc = Accum::<S, AGE> {
-            sum: acc.sum.cleared(),
-            age: 0.0,
-            now: acc.now,
-        };
+        let mut level_acc = acc.cleared();
         let mut sum = 0.0f64;
         let mut texels = 0;
         for j in (yc - ey).ceil() as i32..=(yc + ey).floor() as i32 {
@@ -814,10 +731,7 @@ impl<'c> Sampler<'c> {
         }
         // The centre always lies inside its own ellipse, so sum > 0.
         let scale = (wl as f64 / sum) as f32;
-        acc.sum.add_scaled(&level_acc.sum, scale);
-        if AGE {
-            acc.age += scale * level_acc.age;
-        }
+        acc.add_scaled(&level_acc, scale);
         texels
     }
 }

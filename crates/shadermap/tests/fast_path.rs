@@ -2,10 +2,9 @@
 //! (`Sampler::lookup_reference`): same values, same data age, same counters, for random
 //! footprints, wrap modes, tile sizes and channel counts 1 to 8, across tile edges.
 //!
-//! Tolerance: for 1 to 4 channels the two paths do the same IEEE operations in the same order,
-//! so they must agree to the bit. For 5 to 8 channels the reference adds a tap's four texels in
-//! another order; they must agree within 1e-6 · max(1, |reference|) per channel (texels lie in
-//! [0, 1), FELINE's weights sum to one, so this is a few ulps of the result).
+//! Tolerance: none. For 1 to 8 channels the two paths do the same IEEE operations in the same
+//! order per channel (the same plan, the same interior/general split, the same lerps), so they
+//! must agree to the bit.
 
 use proptest::prelude::*;
 use shadermap::*;
@@ -90,15 +89,8 @@ proptest! {
             let (mut a, mut b) = ([0.0f32; 8], [0.0f32; 8]);
             let age_a = fast.lookup_with_age(map, &filter, &fp, &mut a[..channels]);
             let age_b = reference.lookup_reference(map, &filter, &fp, &mut b[..channels]);
-            if channels <= 4 {
-                prop_assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{:?} {:?}", filter, fp);
-                prop_assert_eq!(age_a.to_bits(), age_b.to_bits());
-            } else {
-                for (x, y) in a.iter().zip(&b) {
-                    prop_assert!((x - y).abs() <= 1e-6 * y.abs().max(1.0), "{a:?} vs {b:?}: {filter:?} {fp:?}");
-                }
-                prop_assert!((age_a - age_b).abs() <= 1e-6);
-            }
+            prop_assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{:?} {:?}", filter, fp);
+            prop_assert_eq!(age_a.to_bits(), age_b.to_bits());
         }
         prop_assert!(fast.take_error().is_none() && reference.take_error().is_none());
         // The same tiles asked for in the same order: the same counters.

@@ -9,10 +9,11 @@
 //! 5. level `LOD = log2(m)`; at or beyond the coarsest level, use it with `n = 1`;
 //! 6. probe `k` at `t = k − (n−1)/2` along the major axis, spacing `2(M−m)/(n−1)`, so the end
 //!    probes sit at `±(M−m)` and the spacing is one texel at `LOD`;
-//! 7. weights `exp(−α·d²)`, `d` = distance from the centre over `M`, normalized;
+//! 7. weights `exp(−α·d²)`, `d` = distance from the centre over `M`, normalized (the exp and
+//!    the log2 of step 5 are [`approx`](super::approx)'s, within 5e-7 relative and 2e-5);
 //! 8. each probe is trilinear at `LOD` (done by the sampler).
 
-use super::{Ellipse, Footprint};
+use super::{approx, Ellipse, Footprint};
 use crate::error::Error;
 use crate::pyramid::Pyramid;
 
@@ -62,6 +63,9 @@ impl FelineParams {
     }
 }
 
+/// Half of [`MAX_PROBES`]: how many distinct weights a symmetric plan has at most.
+pub(crate) const HALF_PROBES: usize = MAX_PROBES / 2;
+
 /// Where FELINE's probes go and how much each weighs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FelinePlan {
@@ -80,23 +84,102 @@ pub struct FelinePlan {
 }
 
 impl FelinePlan {
-    /// Plan the probes of one lookup.
-    #[inline]
+    /// Plan the probes of one lookup: [`ProbeLine`] with its weights normalized.
     pub fn new(pyr: &Pyramid, fp: &Footprint, params: &FelineParams) -> FelinePlan {
-        let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
-        let coarsest = pyr.coarsest() as f32;
-        let mut plan = FelinePlan {
+        let mut half = [0.0; HALF_PROBES];
+        let line = ProbeLine::feline(pyr, fp, params, &mut half);
+        let mut weights = [0.0; MAX_PROBES];
+        for (k, w) in weights[..line.probes as usize].iter_mut().enumerate() {
+            *w = line.weight(&half, k as u32) * line.inv_sum;
+        }
+        FelinePlan {
+            probes: line.probes,
+            lod: line.lod,
+            centre: line.centre,
+            step: line.step,
+            spacing: line.spacing,
+            weights,
+        }
+    }
+
+    /// (u, v) of probe `k`.
+    #[inline(always)]
+    pub fn position(&self, k: u32) -> (f32, f32) {
+        position(self.centre, self.step, self.probes, k)
+    }
+}
+
+/// (u, v) of probe `k` of `n` along `step` from `centre`.
+#[inline(always)]
+fn position(centre: (f32, f32), step: (f32, f32), n: u32, k: u32) -> (f32, f32) {
+    let t = k as f32 - 0.5 * (n - 1) as f32;
+    (centre.0 + t * step.0, centre.1 + t * step.1)
+}
+
+/// The plan the sampler executes: FELINE's (or trilinear's single) probes with *unnormalized*
+/// weights, stored once per distance from the centre (`half[j]`, the weight of the probes
+/// `j` or `j + ½` steps from the centre, `half[0] = 1`), and the factor `inv_sum` that
+/// normalizes them, applied once to the lookup's sum. Computed in place (the weights go into
+/// the caller's array and only the `⌈n/2⌉` used are written), with [`approx`](super::approx)'s
+/// `log2` and `exp2` instead of libm.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ProbeLine {
+    pub(crate) probes: u32,
+    pub(crate) lod: f32,
+    pub(crate) centre: (f32, f32),
+    pub(crate) step: (f32, f32),
+    pub(crate) spacing: f32,
+    /// 1 / (sum of the `probes` weights).
+    pub(crate) inv_sum: f32,
+}
+
+impl ProbeLine {
+    /// One probe at `lod` at the footprint's centre.
+    #[inline(always)]
+    pub(crate) fn single(fp: &Footprint, lod: f32, half: &mut [f32; HALF_PROBES]) -> ProbeLine {
+        half[0] = 1.0;
+        ProbeLine {
             probes: 1,
-            lod: coarsest,
+            lod,
             centre: fp.finite_uv(),
             step: (0.0, 0.0),
             spacing: 0.0,
-            weights: [0.0; MAX_PROBES],
+            inv_sum: 1.0,
+        }
+    }
+
+    /// A trilinear lookup: one probe at log2 of the major radius (the coarsest level for
+    /// non-finite derivatives).
+    #[inline(always)]
+    pub(crate) fn trilinear(
+        pyr: &Pyramid,
+        fp: &Footprint,
+        half: &mut [f32; HALF_PROBES],
+    ) -> ProbeLine {
+        let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
+        let coarsest = pyr.coarsest();
+        let lod = match Ellipse::from_jacobian(fp.texel_jacobian(w0, h0)) {
+            Some(e) if e.major.max(1.0) < (1u32 << coarsest) as f32 => {
+                approx::log2(e.major.max(1.0))
+            }
+            _ => coarsest as f32,
         };
-        plan.weights[0] = 1.0;
+        Self::single(fp, lod, half)
+    }
+
+    /// FELINE's probes, exactly as the module's steps.
+    #[inline(always)]
+    pub(crate) fn feline(
+        pyr: &Pyramid,
+        fp: &Footprint,
+        params: &FelineParams,
+        half: &mut [f32; HALF_PROBES],
+    ) -> ProbeLine {
+        let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
+        let coarsest = pyr.coarsest();
         // 1–2. Ellipse, or the coarsest level for non-finite derivatives.
         let Some(e) = Ellipse::from_jacobian(fp.texel_jacobian(w0, h0)) else {
-            return plan;
+            return Self::single(fp, coarsest as f32, half);
         };
         // 3. Clamp.
         let mut m = e.minor.max(1.0);
@@ -107,54 +190,64 @@ impl FelinePlan {
         if n < f {
             m = 2.0 * major / (n + 1.0);
         }
-        // 5. Level.
-        let lod = m.log2();
-        if lod.is_nan() || lod >= coarsest {
-            return plan;
+        // 5. Level: log2(m) < coarsest exactly when m < 2^coarsest.
+        if m.is_nan() || m >= (1u32 << coarsest) as f32 {
+            return Self::single(fp, coarsest as f32, half);
         }
-        plan.lod = lod;
+        let lod = approx::log2(m);
         let n = n as u32;
-        plan.probes = n;
         if n == 1 {
-            return plan;
+            return Self::single(fp, lod, half);
         }
         // 6. Positions along the major axis.
         let spacing = 2.0 * (major - m) / (n - 1) as f32;
-        plan.spacing = spacing;
-        plan.step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
-        // 7. Gaussian weights on distance over M: w(t) = q^(t²) with q = exp(−α·(spacing/M)²),
-        // by the recurrence w(t+1) = w(t)·r(t), r(t+1) = r(t)·q², so three exps serve n probes.
-        // The recurrence runs over the first half only and the second half mirrors it, so the
-        // weights are exactly symmetric (the recurrence's rounding grows along the run).
+        let step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
+        // 7. Gaussian weights on distance over M, relative to the central probe(s): probe
+        // `j` (odd n) or `j + ½` (even n) steps out weighs q^(j²) or q^(j² + j), with
+        // q = exp(−α·(spacing/M)²), by the recurrence w(j+1) = w(j)·r(j), r(j+1) = r(j)·q²
+        // (r(0) = q for odd n, q² for even). Every factor is at most 1, so nothing overflows,
+        // the largest weight is 1 and the sum is at least 1.
         let c = spacing / major;
-        let half = 0.5 * (n - 1) as f32;
-        let (t0, q2) = (-half, (-2.0 * params.alpha * c * c).exp());
-        let mut w = (-params.alpha * (t0 * c) * (t0 * c)).exp();
-        let mut r = (-params.alpha * c * c * (2.0 * t0 + 1.0)).exp();
-        let weights = &mut plan.weights[..n as usize];
-        let first = weights.len().div_ceil(2);
-        for weight in &mut weights[..first] {
-            *weight = w;
+        let q = approx::exp2(-params.alpha * std::f32::consts::LOG2_E * c * c);
+        let q2 = q * q;
+        let distinct = n.div_ceil(2) as usize;
+        let (mut w, mut r) = (1.0f32, if n % 2 == 1 { q } else { q2 });
+        let mut sum = 0.0f32;
+        for h in &mut half[..distinct.min(HALF_PROBES)] {
+            *h = w;
+            sum += w;
             w *= r;
             r *= q2;
         }
-        let len = weights.len();
-        for k in first..len {
-            weights[k] = weights[len - 1 - k];
+        // Every distinct weight stands for two probes except the centre of an odd run.
+        let sum = 2.0 * sum - if n % 2 == 1 { 1.0 } else { 0.0 };
+        ProbeLine {
+            probes: n,
+            lod,
+            centre: fp.finite_uv(),
+            step,
+            spacing,
+            inv_sum: 1.0 / sum,
         }
-        let inv = 1.0 / weights.iter().sum::<f32>();
-        weights.iter_mut().for_each(|w| *w *= inv);
-        plan
+    }
+
+    /// Index in `half` of probe `k`'s weight: its distance from the centre in steps, rounded
+    /// down.
+    #[inline(always)]
+    pub(crate) fn weight_index(&self, k: u32) -> usize {
+        ((2 * k as i32 - (self.probes as i32 - 1)).unsigned_abs() >> 1) as usize & (HALF_PROBES - 1)
+    }
+
+    /// Unnormalized weight of probe `k`.
+    #[inline(always)]
+    pub(crate) fn weight(&self, half: &[f32; HALF_PROBES], k: u32) -> f32 {
+        half[self.weight_index(k)]
     }
 
     /// (u, v) of probe `k`.
     #[inline(always)]
-    pub fn position(&self, k: u32) -> (f32, f32) {
-        let t = k as f32 - 0.5 * (self.probes - 1) as f32;
-        (
-            self.centre.0 + t * self.step.0,
-            self.centre.1 + t * self.step.1,
-        )
+    pub(crate) fn position(&self, k: u32) -> (f32, f32) {
+        position(self.centre, self.step, self.probes, k)
     }
 }
 
@@ -214,8 +307,10 @@ mod tests {
             let f = 2.0 * e.major.max(m) / m - 1.0;
             let n = plan.probes as f32;
             let expect = if n < f { texel } else { texel * (f - 1.0) / (n - 1.0) };
+            // The level comes from the approximate log2 (within 2e-5), so `texel` is within
+            // 1.4e-5 relative of 2^log2(m).
             prop_assert!((plan.spacing - expect).abs() < 1e-3 * texel, "{} vs {}", plan.spacing, expect);
-            prop_assert!(plan.spacing <= texel * (1.0 + 1e-5) && plan.spacing >= 0.5 * texel);
+            prop_assert!(plan.spacing <= texel * (1.0 + 3e-5) && plan.spacing >= 0.5 * texel);
         }
     }
 
@@ -240,7 +335,7 @@ mod tests {
         // Clamped to 4 probes: the minor axis grows to 2M/5 = 6.4 texels.
         let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(4, 2.0).unwrap());
         assert_eq!(plan.probes, 4);
-        assert!((plan.lod - 6.4f32.log2()).abs() < 1e-5);
+        assert!((plan.lod - 6.4f32.log2()).abs() < 2e-5);
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! map returns the constant for any footprint, and any input (zero, parallel, huge or NaN
 //! derivatives) reads finite positions.
 
+mod approx;
 pub mod ellipse;
 pub mod ewa;
 pub mod feline;

@@ -1,0 +1,293 @@
+//! Per-level read geometry of a registered map, computed once at registration (DESIGN.md §5
+//! step 8): what a bilinear read of one level needs (sizes, wrap, tile shift and key), and the
+//! pairs of adjacent levels a trilinear probe reads, as 4-wide vectors.
+//!
+//! A bilinear read is *interior* when its 2×2 texels are (i, j), (i+1, j), (i, j+1),
+//! (i+1, j+1) of one tile after wrapping: no wrap or clamp touches them and no tile edge splits
+//! them. Interior reads (nearly all) take one tile, one row stride and a lerp; the others take
+//! the four wrapped taps one by one.
+
+use crate::pyramid::{Pyramid, Wrap};
+use crate::tile_id::TileId;
+use wide::{f32x4, i32x4, CmpEq, CmpGt};
+
+/// One level's geometry.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LevelGeom {
+    pub(crate) map: u32,
+    pub(crate) level: u32,
+    /// Texels across and down, as floats.
+    pub(crate) wf: f32,
+    pub(crate) hf: f32,
+    /// Texels across and down, minus one (masks for periodic wrap, bounds for clamp).
+    pub(crate) wmax: i32,
+    pub(crate) hmax: i32,
+    pub(crate) periodic_u: bool,
+    pub(crate) periodic_v: bool,
+    pub(crate) log2_tile: u32,
+    pub(crate) tile_mask: u32,
+    /// Texels in one row of a tile of this level.
+    pub(crate) tile_nx: u32,
+    /// `TileId::packed` of tile (0, 0) of this level; a tile's key adds `tx << 21 | ty`.
+    key_base: u64,
+}
+
+/// The four texels of a bilinear read (wrapped level indices) and their weights, in the order
+/// (i0, j0), (i1, j0), (i0, j1), (i1, j1), and the fractional position (fx, fy).
+#[derive(Clone, Copy)]
+pub(crate) struct Taps {
+    pub(crate) i: (u32, u32),
+    pub(crate) j: (u32, u32),
+    pub(crate) w: [f32; 4],
+    pub(crate) f: (f32, f32),
+}
+
+impl Taps {
+    /// Bilinear weights, times `w`, of the four taps at fractional position (`fx`, `fy`).
+    #[inline(always)]
+    pub(crate) fn new(i: (u32, u32), j: (u32, u32), w: f32, (fx, fy): (f32, f32)) -> Self {
+        Taps {
+            i,
+            j,
+            w: [
+                w * (1.0 - fx) * (1.0 - fy),
+                w * fx * (1.0 - fy),
+                w * (1.0 - fx) * fy,
+                w * fx * fy,
+            ],
+            f: (fx, fy),
+        }
+    }
+}
+
+/// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
+#[inline(always)]
+pub(crate) fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    i - ((i as f32) > x) as i32
+}
+
+impl LevelGeom {
+    fn new(map: u32, pyr: &Pyramid, level: u32) -> Self {
+        let (w, h) = (pyr.width(level), pyr.height(level));
+        let t = pyr.tile_size();
+        LevelGeom {
+            map,
+            level,
+            wf: w as f32,
+            hf: h as f32,
+            wmax: w as i32 - 1,
+            hmax: h as i32 - 1,
+            periodic_u: pyr.wrap_u == Wrap::Periodic,
+            periodic_v: pyr.wrap_v == Wrap::Periodic,
+            log2_tile: t.trailing_zeros(),
+            tile_mask: t - 1,
+            tile_nx: pyr.tile_extent(level).0,
+            key_base: TileId {
+                map,
+                level,
+                tx: 0,
+                ty: 0,
+            }
+            .packed(),
+        }
+    }
+
+    #[inline(always)]
+    fn wrap(i: i32, max: i32, periodic: bool) -> u32 {
+        if periodic {
+            (i & max) as u32
+        } else {
+            i.clamp(0, max) as u32
+        }
+    }
+
+    /// The taps of a bilinear read at (u, v) with weight `w`.
+    #[inline(always)]
+    pub(crate) fn taps(&self, u: f32, v: f32, w: f32) -> Taps {
+        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
+        let x = (u * self.wf - 0.5).clamp(-1.0e7, 1.0e7);
+        let y = (v * self.hf - 0.5).clamp(-1.0e7, 1.0e7);
+        let (i0, j0) = (floor_i32(x), floor_i32(y));
+        let f = (x - i0 as f32, y - j0 as f32);
+        let (wu, wv) = (self.periodic_u, self.periodic_v);
+        Taps::new(
+            (
+                Self::wrap(i0, self.wmax, wu),
+                Self::wrap(i0 + 1, self.wmax, wu),
+            ),
+            (
+                Self::wrap(j0, self.hmax, wv),
+                Self::wrap(j0 + 1, self.hmax, wv),
+            ),
+            w,
+            f,
+        )
+    }
+
+    /// The tile (tx, ty) holding all four taps, if one does.
+    #[inline(always)]
+    pub(crate) fn one_tile(&self, t: &Taps) -> Option<(u32, u32)> {
+        let s = self.log2_tile;
+        let (a, b) = ((t.i.0 >> s, t.j.0 >> s), (t.i.1 >> s, t.j.1 >> s));
+        (a == b).then_some(a)
+    }
+
+    /// Whether the read is interior (see the module note).
+    #[inline(always)]
+    pub(crate) fn interior(&self, t: &Taps) -> bool {
+        t.i.1 == t.i.0.wrapping_add(1)
+            && t.j.1 == t.j.0.wrapping_add(1)
+            && self.one_tile(t).is_some()
+    }
+
+    /// `TileId::packed` of tile (`tx`, `ty`) of this level.
+    #[inline(always)]
+    pub(crate) fn key(&self, tx: u32, ty: u32) -> u64 {
+        self.key_base | ((tx as u64) << 21) | ty as u64
+    }
+
+    #[inline(always)]
+    pub(crate) fn tile_id(&self, tx: u32, ty: u32) -> TileId {
+        TileId {
+            map: self.map,
+            level: self.level,
+            tx,
+            ty,
+        }
+    }
+
+    /// Offset in a tile's data of wrapped level texel (`i`, `j`) of that tile.
+    #[inline(always)]
+    pub(crate) fn offset(&self, i: u32, j: u32, channels: usize) -> usize {
+        let m = self.tile_mask;
+        ((j & m) as usize * self.tile_nx as usize + (i & m) as usize) * channels
+    }
+}
+
+/// The two levels of a trilinear probe as one vector of lanes (x, y) of the finer level, then
+/// (x, y) of the coarser, so one pass of vector instructions does [`LevelGeom::taps`] and
+/// [`LevelGeom::interior`] of both.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LevelPair {
+    /// Texels across and down.
+    scale: f32x4,
+    /// Texels across and down, minus one.
+    max: i32x4,
+    /// All ones in the lanes whose axis wraps periodically.
+    periodic: i32x4,
+    log2_tile: i32,
+}
+
+/// Both levels' bilinear reads of one probe.
+pub(crate) struct PairTaps {
+    /// Fractional positions (fx, fy) of the finer level, then of the coarser.
+    pub(crate) frac: [f32; 4],
+    /// Wrapped (i0, j0) of the finer level, then of the coarser.
+    pub(crate) first: [u32; 4],
+    /// Wrapped (i1, j1), in the same lanes.
+    pub(crate) second: [u32; 4],
+    /// Bit 0: the finer read is interior; bit 1: the coarser read is.
+    pub(crate) interior: u32,
+}
+
+impl LevelPair {
+    fn new(fine: &LevelGeom, coarse: &LevelGeom) -> Self {
+        let mask = |p: bool| if p { -1 } else { 0 };
+        LevelPair {
+            scale: f32x4::from([fine.wf, fine.hf, coarse.wf, coarse.hf]),
+            max: i32x4::from([fine.wmax, fine.hmax, coarse.wmax, coarse.hmax]),
+            periodic: i32x4::from([
+                mask(fine.periodic_u),
+                mask(fine.periodic_v),
+                mask(coarse.periodic_u),
+                mask(coarse.periodic_v),
+            ]),
+            log2_tile: fine.log2_tile as i32,
+        }
+    }
+
+    /// Both levels' reads at (u, v): the same operations as [`LevelGeom::taps`] and
+    /// [`LevelGeom::interior`], four lanes at a time.
+    #[inline(always)]
+    pub(crate) fn taps(&self, u: f32, v: f32) -> PairTaps {
+        // Continuous texel coordinates, clamped where i32 arithmetic is exact (the positions
+        // the filters plan are never NaN, so max/min clamp exactly as f32::clamp).
+        let x = (f32x4::from([u, v, u, v]) * self.scale - f32x4::splat(0.5))
+            .fast_max(f32x4::splat(-1.0e7))
+            .fast_min(f32x4::splat(1.0e7));
+        // floor: truncate, then step down where truncation rounded up (negative x).
+        let t = x.fast_trunc_int().round_float();
+        let floor = t - (t.cmp_gt(x) & f32x4::ONE);
+        let i0 = floor.fast_trunc_int();
+        let wrap = |i: i32x4| {
+            let clamped = i.max(i32x4::ZERO).min(self.max);
+            self.periodic.blend(i & self.max, clamped)
+        };
+        let (a, b) = (wrap(i0), wrap(i0 + i32x4::ONE));
+        let inside = b.cmp_eq(a + i32x4::ONE) & (a >> self.log2_tile).cmp_eq(b >> self.log2_tile);
+        let m = inside.move_mask() as u32;
+        PairTaps {
+            frac: (x - floor).to_array(),
+            first: a.to_array().map(|i| i as u32),
+            second: b.to_array().map(|i| i as u32),
+            interior: (m & 0b11 == 0b11) as u32 | ((m & 0b1100 == 0b1100) as u32) << 1,
+        }
+    }
+}
+
+/// The read geometry of every level of one map.
+pub(crate) struct MapLevels {
+    levels: Box<[LevelGeom]>,
+    /// `pairs[l]`: levels `l` and `l + 1` (the coarsest level with itself).
+    pairs: Box<[LevelPair]>,
+}
+
+/// The levels a trilinear probe reads, and the finer one's weight.
+#[derive(Clone, Copy)]
+pub(crate) struct ProbeLevels<'a> {
+    pub(crate) fine: &'a LevelGeom,
+    /// The next coarser level, if its weight is not zero.
+    pub(crate) coarse: Option<&'a LevelGeom>,
+    pub(crate) pair: &'a LevelPair,
+    /// Weight of the finer level.
+    pub(crate) wf: f32,
+}
+
+impl MapLevels {
+    pub(crate) fn new(map: u32, pyr: &Pyramid) -> Self {
+        let levels: Box<[LevelGeom]> = (0..pyr.levels())
+            .map(|l| LevelGeom::new(map, pyr, l))
+            .collect();
+        let last = levels.len() - 1;
+        let pairs = (0..levels.len())
+            .map(|l| LevelPair::new(&levels[l], &levels[(l + 1).min(last)]))
+            .collect();
+        MapLevels { levels, pairs }
+    }
+
+    /// The levels a trilinear probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or the coarsest alone).
+    #[inline(always)]
+    pub(crate) fn probe(&self, lod: f32) -> ProbeLevels<'_> {
+        let last = self.levels.len() - 1;
+        let lod = lod.clamp(0.0, last as f32);
+        let level = (floor_i32(lod) as usize).min(last);
+        let f = lod - level as f32;
+        let fine = &self.levels[level];
+        let pair = &self.pairs[level];
+        if level == last {
+            return ProbeLevels {
+                fine,
+                coarse: None,
+                pair,
+                wf: 1.0,
+            };
+        }
+        ProbeLevels {
+            fine,
+            coarse: (f > 0.0).then(|| &self.levels[level + 1]),
+            pair,
+            wf: 1.0 - f,
+        }
+    }
+}
