@@ -160,8 +160,16 @@ impl LevelGeom {
     /// Offset in a tile's data of wrapped level texel (`i`, `j`) of that tile.
     #[inline(always)]
     pub(crate) fn offset(&self, i: u32, j: u32, channels: usize) -> usize {
+        // In u32 (a tile holds at most 64² texels of 64 channels), so that offset sums provably
+        // do not overflow and their bounds checks fold.
         let m = self.tile_mask;
-        ((j & m) as usize * self.tile_nx as usize + (i & m) as usize) * channels
+        (((j & m) * self.tile_nx + (i & m)) * channels as u32) as usize
+    }
+
+    /// Distance in a tile's data from a texel to the one below it.
+    #[inline(always)]
+    pub(crate) fn row(&self, channels: usize) -> usize {
+        (self.tile_nx * channels as u32) as usize
     }
 }
 
@@ -174,41 +182,50 @@ pub(crate) struct LevelPair {
     scale: f32x4,
     /// Texels across and down, minus one.
     max: i32x4,
-    /// All ones in the lanes whose axis wraps periodically.
-    periodic: i32x4,
-    log2_tile: i32,
+    /// Per lane, the index (in its tile) of a tile's last texel: `min(T, W_L) − 1`.
+    last: i32x4,
+    /// Per lane, `!max` on a clamped axis, 0 on a periodic one.
+    outside: i32x4,
 }
 
-/// Both levels' bilinear reads of one probe.
+/// Both levels' bilinear reads of one probe, as far as an interior read needs them.
 pub(crate) struct PairTaps {
     /// Fractional positions (fx, fy) of the finer level, then of the coarser.
     pub(crate) frac: [f32; 4],
-    /// Wrapped (i0, j0) of the finer level, then of the coarser.
+    /// (i0, j0) wrapped as if periodic, in the same lanes: the read's first texel when the
+    /// read is interior.
     pub(crate) first: [u32; 4],
-    /// Wrapped (i1, j1), in the same lanes.
-    pub(crate) second: [u32; 4],
     /// Bit 0: the finer read is interior; bit 1: the coarser read is.
     pub(crate) interior: u32,
 }
 
 impl LevelPair {
     fn new(fine: &LevelGeom, coarse: &LevelGeom) -> Self {
-        let mask = |p: bool| if p { -1 } else { 0 };
+        let lanes = |f: fn(&LevelGeom) -> (i32, i32)| {
+            let (a, b) = (f(fine), f(coarse));
+            i32x4::from([a.0, a.1, b.0, b.1])
+        };
         LevelPair {
             scale: f32x4::from([fine.wf, fine.hf, coarse.wf, coarse.hf]),
-            max: i32x4::from([fine.wmax, fine.hmax, coarse.wmax, coarse.hmax]),
-            periodic: i32x4::from([
-                mask(fine.periodic_u),
-                mask(fine.periodic_v),
-                mask(coarse.periodic_u),
-                mask(coarse.periodic_v),
-            ]),
-            log2_tile: fine.log2_tile as i32,
+            max: lanes(|l| (l.wmax, l.hmax)),
+            // The last texel of a tile, or of the level if it is smaller than a tile.
+            last: lanes(|l| {
+                let t = l.tile_mask as i32;
+                (t.min(l.wmax), t.min(l.hmax))
+            }),
+            // Bits that put a clamped axis's index outside the level.
+            outside: lanes(|l| {
+                let out = |max: i32, periodic: bool| if periodic { 0 } else { !max };
+                (out(l.wmax, l.periodic_u), out(l.hmax, l.periodic_v))
+            }),
         }
     }
 
-    /// Both levels' reads at (u, v): the same operations as [`LevelGeom::taps`] and
-    /// [`LevelGeom::interior`], four lanes at a time.
+    /// Both levels' reads at (u, v): the same positions as [`LevelGeom::taps`] and the same
+    /// verdict as [`LevelGeom::interior`], four lanes at a time. A read is interior exactly
+    /// when, per axis, a clamped index lies in the level (`i0 & outside == 0`) and the
+    /// periodically wrapped `a = i0 & max` is not the last texel of its tile or level (so the
+    /// next texel is `a + 1`, in the same tile).
     #[inline(always)]
     pub(crate) fn taps(&self, u: f32, v: f32) -> PairTaps {
         // Continuous texel coordinates, clamped where i32 arithmetic is exact (the positions
@@ -220,17 +237,13 @@ impl LevelPair {
         let t = x.fast_trunc_int().round_float();
         let floor = t - (t.cmp_gt(x) & f32x4::ONE);
         let i0 = floor.fast_trunc_int();
-        let wrap = |i: i32x4| {
-            let clamped = i.max(i32x4::ZERO).min(self.max);
-            self.periodic.blend(i & self.max, clamped)
-        };
-        let (a, b) = (wrap(i0), wrap(i0 + i32x4::ONE));
-        let inside = b.cmp_eq(a + i32x4::ONE) & (a >> self.log2_tile).cmp_eq(b >> self.log2_tile);
-        let m = inside.move_mask() as u32;
+        let a = i0 & self.max;
+        let edge = (a & self.last).cmp_eq(self.last);
+        let inside = (i0 & self.outside).cmp_eq(i32x4::ZERO);
+        let m = (inside & !edge).move_mask() as u32;
         PairTaps {
             frac: (x - floor).to_array(),
             first: a.to_array().map(|i| i as u32),
-            second: b.to_array().map(|i| i as u32),
             interior: (m & 0b11 == 0b11) as u32 | ((m & 0b1100 == 0b1100) as u32) << 1,
         }
     }

@@ -600,6 +600,8 @@ impl<'c> Sampler<'c> {
         hint: &mut Hint,
     ) -> Option<&Tile> {
         let key = lg.key(tx, ty);
+        // The mask keeps the index provably in bounds (slots are always below the size).
+        hint.slot &= MICRO_CACHE_TILES - 1;
         if self.micro_keys[hint.slot] == key {
             hint.hits += 1;
         } else {

@@ -104,16 +104,17 @@ impl Sampler<'_> {
             let w = line.weight(&self.half, k);
             let taps = levels.pair.taps(u, v);
             let [hf, hc] = &mut hints;
-            fine = self.read_fast(g, levels.fine, &taps, 0, w, hf, fine);
+            fine = self.read_fast(g, levels.fine, (u, v), &taps, 0, w, hf, fine);
             if let Some(c) = levels.coarse {
-                coarse = self.read_fast(g, c, &taps, 1, w, hc, coarse);
+                coarse = self.read_fast(g, c, (u, v), &taps, 1, w, hc, coarse);
             }
         }
         self.stats[g.map as usize].micro_hits += hints[0].hits + hints[1].hits;
         (fine, coarse)
     }
 
-    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of one probe's `taps` with weight `w`,
+    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of the probe at (`u`, `v`) with `taps`
+    /// and weight `w` (a read that is not interior redoes the reference's scalar taps),
     /// trying the level's `hint`ed micro-cache slot first. Takes and returns the sum by value,
     /// so that it stays in registers.
     #[inline(always)]
@@ -122,28 +123,24 @@ impl Sampler<'_> {
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
+        (u, v): (f32, f32),
         taps: &PairTaps,
         l: usize,
         w: f32,
         hint: &mut Hint,
         mut acc: Accum<S, AGE>,
     ) -> Accum<S, AGE> {
-        let (i, j) = (taps.first[2 * l], taps.first[2 * l + 1]);
-        let (fx, fy) = (taps.frac[2 * l], taps.frac[2 * l + 1]);
         if taps.interior >> l & 1 == 0 {
-            let t = Taps::new(
-                (i, taps.second[2 * l]),
-                (j, taps.second[2 * l + 1]),
-                w,
-                (fx, fy),
-            );
+            let t = lg.taps(u, v, w);
             return self.general_by_value(lg, &t, hint, acc);
         }
+        let (i, j) = (taps.first[2 * l], taps.first[2 * l + 1]);
+        let (fx, fy) = (taps.frac[2 * l], taps.frac[2 * l + 1]);
         let s = lg.log2_tile;
         if let Some(tile) = self.tile_hinted(lg, (i >> s, j >> s), hint) {
-            let (ch, row) = (g.channels, lg.tile_nx as usize * g.channels);
+            let ch = g.channels;
             acc.sum
-                .bilerp(&tile.data, lg.offset(i, j, ch), row, ch, fx, fy, w);
+                .bilerp(&tile.data, lg.offset(i, j, ch), lg.row(ch), ch, fx, fy, w);
             acc.add_age(tile, w);
         }
         acc
