@@ -208,6 +208,7 @@ impl TileCache {
     }
 
     /// The current frame.
+    #[inline]
     pub fn frame(&self) -> u32 {
         self.frame.load(Ordering::Relaxed)
     }

@@ -62,7 +62,7 @@ impl Taps {
 
 /// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
 #[inline(always)]
-pub(crate) fn floor_i32(x: f32) -> i32 {
+fn floor_i32(x: f32) -> i32 {
     let i = x as i32;
     i - ((i as f32) > x) as i32
 }
@@ -283,24 +283,23 @@ impl MapLevels {
     #[inline(always)]
     pub(crate) fn probe(&self, lod: f32) -> ProbeLevels<'_> {
         let last = self.levels.len() - 1;
-        let lod = lod.clamp(0.0, last as f32);
-        let level = (floor_i32(lod) as usize).min(last);
-        let f = lod - level as f32;
-        let fine = &self.levels[level];
-        let pair = &self.pairs[level];
-        if level == last {
-            return ProbeLevels {
+        // lod ≥ 0 from the plans; the max also maps NaN to 0. Below 2^20, so exact in u32.
+        let level = (lod.max(0.0) as u32 as usize).min(last);
+        let f = lod.max(0.0) - level as f32;
+        let (fine, pair) = (&self.levels[level], &self.pairs[level]);
+        match self.levels.get(level + 1) {
+            Some(coarse) if f > 0.0 => ProbeLevels {
+                fine,
+                coarse: Some(coarse),
+                pair,
+                wf: 1.0 - f,
+            },
+            _ => ProbeLevels {
                 fine,
                 coarse: None,
                 pair,
                 wf: 1.0,
-            };
-        }
-        ProbeLevels {
-            fine,
-            coarse: (f > 0.0).then(|| &self.levels[level + 1]),
-            pair,
-            wf: 1.0 - f,
+            },
         }
     }
 }

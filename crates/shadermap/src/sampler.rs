@@ -221,17 +221,23 @@ struct MapGeom<'c> {
     levels: &'c MapLevels,
 }
 
-/// Where a run of reads of one level expects its next tile in the micro-cache (the slot of its
-/// last tile), and how many reads found it there (added to `micro_hits` at the end of the run).
+/// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
+/// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
+/// found it there (added to `micro_hits` at the end of the run).
 struct Hint {
     slot: usize,
+    other: usize,
     hits: u64,
 }
 
 impl Hint {
     #[inline(always)]
     fn new(slot: usize) -> Self {
-        Hint { slot, hits: 0 }
+        Hint {
+            slot,
+            other: slot,
+            hits: 0,
+        }
     }
 }
 
@@ -600,11 +606,16 @@ impl<'c> Sampler<'c> {
         hint: &mut Hint,
     ) -> Option<&Tile> {
         let key = lg.key(tx, ty);
-        // The mask keeps the index provably in bounds (slots are always below the size).
+        // The masks keep the indices provably in bounds (slots are always below the size).
         hint.slot &= MICRO_CACHE_TILES - 1;
+        hint.other &= MICRO_CACHE_TILES - 1;
         if self.micro_keys[hint.slot] == key {
             hint.hits += 1;
+        } else if self.micro_keys[hint.other] == key {
+            hint.hits += 1;
+            std::mem::swap(&mut hint.slot, &mut hint.other);
         } else {
+            hint.other = hint.slot;
             hint.slot = self.slot_keyed(lg.tile_id(tx, ty), key)?;
         }
         self.micro[hint.slot].as_deref()

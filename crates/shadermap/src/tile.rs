@@ -52,7 +52,9 @@ impl Tile {
     /// Where texel (`x`, `y`)'s channels start in the data.
     #[inline(always)]
     pub(crate) fn offset(&self, x: u32, y: u32) -> usize {
-        (y as usize * self.nx as usize + x as usize) * self.channels
+        // In u32 (a tile holds at most 64² texels of 64 channels), so that offset sums provably
+        // do not overflow and their bounds checks fold.
+        ((y * self.nx + x) * self.channels as u32) as usize
     }
 
     /// Mark the tile recently used (clock second chance).

@@ -186,7 +186,11 @@ impl ProbeLine {
         let major = e.major.max(m);
         // 4. Probe count, lengthening the minor axis when clamped.
         let f = 2.0 * major / m - 1.0;
-        let n = f.round().clamp(1.0, params.max_probes as f32);
+        // round(min(f, max)) without a libm call: f ≥ 1 (M ≥ m) and at most 64 after the min,
+        // where f + 0.5 truncates exactly to round-half-up (the only rounding of the sum is
+        // across a power of two, which it cannot carry past an integer). NaN (infinite M)
+        // takes max_probes, and step 5 sends it to the coarsest level.
+        let n = (((f.min(params.max_probes as f32)) + 0.5) as u32).max(1) as f32;
         if n < f {
             m = 2.0 * major / (n + 1.0);
         }
