@@ -102,12 +102,27 @@ impl LevelGeom {
         }
     }
 
-    /// The taps of a bilinear read at (u, v) with weight `w`.
+    /// Where a run of `n` probes from `centre` by `step` (in uv) starts in this level's
+    /// continuous texel coordinates, and the step between probes: `x0 = (u·W − 0.5) + t0·dx`,
+    /// `dx = step·W`, `t0 = −(n−1)/2` (probe `k` is then at `x0 + dx + … + dx`, summed in order).
     #[inline(always)]
-    pub(crate) fn taps(&self, u: f32, v: f32, w: f32) -> Taps {
-        // Continuous texel coordinates, kept in a range where i32 arithmetic is exact.
-        let x = (u * self.wf - 0.5).clamp(-1.0e7, 1.0e7);
-        let y = (v * self.hf - 0.5).clamp(-1.0e7, 1.0e7);
+    pub(crate) fn start(&self, centre: (f32, f32), step: (f32, f32), n: u32) -> [f32; 4] {
+        let t0 = -0.5 * (n - 1) as f32;
+        let (dx, dy) = (step.0 * self.wf, step.1 * self.hf);
+        [
+            (centre.0 * self.wf - 0.5) + t0 * dx,
+            (centre.1 * self.hf - 0.5) + t0 * dy,
+            dx,
+            dy,
+        ]
+    }
+
+    /// The taps of a bilinear read at continuous texel coordinates (x, y) with weight `w`.
+    #[inline(always)]
+    pub(crate) fn taps(&self, x: f32, y: f32, w: f32) -> Taps {
+        // Kept in a range where i32 arithmetic is exact.
+        let x = x.clamp(-1.0e7, 1.0e7);
+        let y = y.clamp(-1.0e7, 1.0e7);
         let (i0, j0) = (floor_i32(x), floor_i32(y));
         let f = (x - i0 as f32, y - j0 as f32);
         let (wu, wv) = (self.periodic_u, self.periodic_v);
@@ -221,16 +236,26 @@ impl LevelPair {
         }
     }
 
-    /// Both levels' reads at (u, v): the same positions as [`LevelGeom::taps`] and the same
-    /// verdict as [`LevelGeom::interior`], four lanes at a time. A read is interior exactly
-    /// when, per axis, a clamped index lies in the level (`i0 & outside == 0`) and the
-    /// periodically wrapped `a = i0 & max` is not the last texel of its tile or level (so the
-    /// next texel is `a + 1`, in the same tile).
+    /// [`LevelGeom::start`] of both levels, lane by lane: (x0, y0) of the finer level, then of
+    /// the coarser, and the same lanes of the step.
     #[inline(always)]
-    pub(crate) fn taps(&self, u: f32, v: f32) -> PairTaps {
-        // Continuous texel coordinates, clamped where i32 arithmetic is exact (the positions
-        // the filters plan are never NaN, so max/min clamp exactly as f32::clamp).
-        let x = (f32x4::from([u, v, u, v]) * self.scale - f32x4::splat(0.5))
+    pub(crate) fn start(&self, centre: (f32, f32), step: (f32, f32), n: u32) -> (f32x4, f32x4) {
+        let t0 = f32x4::splat(-0.5 * (n - 1) as f32);
+        let d = f32x4::from([step.0, step.1, step.0, step.1]) * self.scale;
+        let c = f32x4::from([centre.0, centre.1, centre.0, centre.1]) * self.scale;
+        ((c - f32x4::splat(0.5)) + t0 * d, d)
+    }
+
+    /// Both levels' reads at continuous texel coordinates `x` (lanes as [`LevelPair::start`]):
+    /// the same taps as [`LevelGeom::taps`] and the same verdict as [`LevelGeom::interior`],
+    /// four lanes at a time. A read is interior exactly when, per axis, a clamped index lies
+    /// in the level (`i0 & outside == 0`) and the periodically wrapped `a = i0 & max` is not
+    /// the last texel of its tile or level (so the next texel is `a + 1`, in the same tile).
+    #[inline(always)]
+    pub(crate) fn taps(&self, x: f32x4) -> PairTaps {
+        // Clamped where i32 arithmetic is exact (the positions the filters plan are never
+        // NaN, so max/min clamp exactly as f32::clamp).
+        let x = x
             .fast_max(f32x4::splat(-1.0e7))
             .fast_min(f32x4::splat(1.0e7));
         // floor: truncate, then step down where truncation rounded up (negative x).

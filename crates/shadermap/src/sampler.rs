@@ -497,17 +497,18 @@ impl<'c> Sampler<'c> {
         }
     }
 
-    /// Bilinear read of level `lg` at (u, v) with weight `w`, across tile edges.
+    /// Bilinear read of level `lg` at continuous texel coordinates (x, y) with weight `w`,
+    /// across tile edges.
     #[inline(always)]
     fn bilinear<S: Sum, const AGE: bool>(
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
-        (u, v): (f32, f32),
+        (x, y): (f32, f32),
         w: f32,
         acc: &mut Accum<S, AGE>,
     ) {
-        let taps = lg.taps(u, v, w);
+        let taps = lg.taps(x, y, w);
         if lg.interior(&taps) {
             let s = lg.log2_tile;
             let (tx, ty) = (taps.i.0 >> s, taps.j.0 >> s);
@@ -652,11 +653,17 @@ impl<'c> Sampler<'c> {
         empty: Accum<S, AGE>,
     ) -> (Accum<S, AGE>, Accum<S, AGE>) {
         let (mut fine, mut coarse) = (empty, empty);
-        for k in 0..line.probes {
-            let (uv, w) = (line.position(k), line.weight(&self.half, k));
-            self.bilinear(g, levels.fine, uv, w, &mut fine);
+        let (n, coarse_level) = (line.probes, levels.coarse.unwrap_or(levels.fine));
+        let [mut xf, mut yf, dxf, dyf] = levels.fine.start(line.centre, line.step, n);
+        let [mut xc, mut yc, dxc, dyc] = coarse_level.start(line.centre, line.step, n);
+        for k in 0..n {
+            if k > 0 {
+                (xf, yf, xc, yc) = (xf + dxf, yf + dyf, xc + dxc, yc + dyc);
+            }
+            let w = line.weight(&self.half, k);
+            self.bilinear(g, levels.fine, (xf, yf), w, &mut fine);
             if let Some(c) = levels.coarse {
-                self.bilinear(g, c, uv, w, &mut coarse);
+                self.bilinear(g, c, (xc, yc), w, &mut coarse);
             }
         }
         (fine, coarse)

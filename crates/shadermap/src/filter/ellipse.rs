@@ -21,7 +21,30 @@ pub struct Ellipse {
 impl Ellipse {
     /// The ellipse of the texel Jacobian `(ux, vx, uy, vy)`; `None` if any entry is not finite.
     #[inline]
-    pub fn from_jacobian([ux, vx, uy, vy]: [f32; 4]) -> Option<Ellipse> {
+    pub fn from_jacobian(j: [f32; 4]) -> Option<Ellipse> {
+        let axes = Axes::from_jacobian(j)?;
+        Some(Ellipse {
+            major: axes.major,
+            minor: axes.minor,
+            dir: axes.dir(),
+        })
+    }
+}
+
+/// [`Ellipse`] with the major direction left unnormalized, so that callers that need only the
+/// radii (one probe) skip its square root and divisions.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axes {
+    pub(crate) major: f32,
+    pub(crate) minor: f32,
+    /// Eigenvector of `J·Jᵀ` for `λmax`, any length (0 when the ellipse is a point).
+    axis: [f64; 2],
+}
+
+impl Axes {
+    /// As [`Ellipse::from_jacobian`].
+    #[inline(always)]
+    pub(crate) fn from_jacobian([ux, vx, uy, vy]: [f32; 4]) -> Option<Axes> {
         if !(ux.is_finite() && vx.is_finite() && uy.is_finite() && vy.is_finite()) {
             return None;
         }
@@ -40,22 +63,28 @@ impl Ellipse {
             0.0
         };
         // Eigenvector for λmax; pick the better-conditioned of the two equivalent forms.
-        let (ex, ey) = if a >= c {
-            (lambda - c, b)
+        let axis = if a >= c {
+            [lambda - c, b]
         } else {
-            (b, lambda - a)
+            [b, lambda - a]
         };
+        Some(Axes {
+            major: major as f32,
+            minor: (minor as f32).min(major as f32),
+            axis,
+        })
+    }
+
+    /// Unit vector along the major axis, in level-0 texel space ((1, 0) for a point).
+    #[inline(always)]
+    pub(crate) fn dir(&self) -> [f32; 2] {
+        let [ex, ey] = self.axis;
         let len = (ex * ex + ey * ey).sqrt();
-        let dir = if len > 0.0 {
+        if len > 0.0 {
             [(ex / len) as f32, (ey / len) as f32]
         } else {
             [1.0, 0.0]
-        };
-        Some(Ellipse {
-            major: major as f32,
-            minor: (minor as f32).min(major as f32),
-            dir,
-        })
+        }
     }
 }
 

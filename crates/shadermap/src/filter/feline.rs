@@ -2,7 +2,7 @@
 //!
 //! Steps, in level-0 texels:
 //! 1. non-finite derivatives → one trilinear probe at the coarsest level;
-//! 2. the footprint ellipse ([`Ellipse`]): major radius `M`, minor `m`, major direction;
+//! 2. the footprint ellipse ([`Ellipse`](super::Ellipse)): major radius `M`, minor `m`, major direction;
 //! 3. clamp `m = max(m, 1)`, `M = max(M, m)`;
 //! 4. probes `f = 2M/m − 1`, `n = clamp(round(f), 1, max_probes)`; if `n < f`, lengthen the
 //!    minor axis `m = 2M/(n+1)` (trading aliasing for blur);
@@ -10,10 +10,12 @@
 //! 6. probe `k` at `t = k − (n−1)/2` along the major axis, spacing `2(M−m)/(n−1)`, so the end
 //!    probes sit at `±(M−m)` and the spacing is one texel at `LOD`;
 //! 7. weights `exp(−α·d²)`, `d` = distance from the centre over `M`, normalized (the exp and
-//!    the log2 of step 5 are [`approx`](super::approx)'s, within 5e-7 relative and 2e-5);
+//!    the log2 of step 5 are the crate's polynomial approximations, within 5e-7 relative and
+//!    2e-5 absolute);
 //! 8. each probe is trilinear at `LOD` (done by the sampler).
 
-use super::{approx, Ellipse, Footprint};
+use super::ellipse::Axes;
+use super::{approx, Footprint};
 use crate::error::Error;
 use crate::pyramid::Pyramid;
 
@@ -84,7 +86,7 @@ pub struct FelinePlan {
 }
 
 impl FelinePlan {
-    /// Plan the probes of one lookup: [`ProbeLine`] with its weights normalized.
+    /// Plan the probes of one lookup: the sampler's plan with its weights normalized.
     pub fn new(pyr: &Pyramid, fp: &Footprint, params: &FelineParams) -> FelinePlan {
         let mut half = [0.0; HALF_PROBES];
         let line = ProbeLine::feline(pyr, fp, params, &mut half);
@@ -158,7 +160,7 @@ impl ProbeLine {
     ) -> ProbeLine {
         let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
         let coarsest = pyr.coarsest();
-        let lod = match Ellipse::from_jacobian(fp.texel_jacobian(w0, h0)) {
+        let lod = match Axes::from_jacobian(fp.texel_jacobian(w0, h0)) {
             Some(e) if e.major.max(1.0) < (1u32 << coarsest) as f32 => {
                 approx::log2(e.major.max(1.0))
             }
@@ -178,7 +180,7 @@ impl ProbeLine {
         let (w0, h0) = (pyr.width0() as f32, pyr.height0() as f32);
         let coarsest = pyr.coarsest();
         // 1–2. Ellipse, or the coarsest level for non-finite derivatives.
-        let Some(e) = Ellipse::from_jacobian(fp.texel_jacobian(w0, h0)) else {
+        let Some(e) = Axes::from_jacobian(fp.texel_jacobian(w0, h0)) else {
             return Self::single(fp, coarsest as f32, half);
         };
         // 3. Clamp.
@@ -205,7 +207,8 @@ impl ProbeLine {
         }
         // 6. Positions along the major axis.
         let spacing = 2.0 * (major - m) / (n - 1) as f32;
-        let step = (spacing * e.dir[0] / w0, spacing * e.dir[1] / h0);
+        let dir = e.dir();
+        let step = (spacing * dir[0] / w0, spacing * dir[1] / h0);
         // 7. Gaussian weights on distance over M, relative to the central probe(s): probe
         // `j` (odd n) or `j + ½` (even n) steps out weighs q^(j²) or q^(j² + j), with
         // q = exp(−α·(spacing/M)²), by the recurrence w(j+1) = w(j)·r(j), r(j+1) = r(j)·q²
@@ -247,17 +250,12 @@ impl ProbeLine {
     pub(crate) fn weight(&self, half: &[f32; HALF_PROBES], k: u32) -> f32 {
         half[self.weight_index(k)]
     }
-
-    /// (u, v) of probe `k`.
-    #[inline(always)]
-    pub(crate) fn position(&self, k: u32) -> (f32, f32) {
-        position(self.centre, self.step, self.probes, k)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::filter::Ellipse;
     use crate::pyramid::Wrap;
     use proptest::prelude::*;
 

@@ -99,22 +99,26 @@ impl Sampler<'_> {
     ) -> (Accum<S, AGE>, Accum<S, AGE>) {
         let (mut fine, mut coarse) = (empty, empty);
         let mut hints = [Hint::new(self.last), Hint::new(self.last)];
+        let (mut x, dx) = levels.pair.start(line.centre, line.step, line.probes);
         for k in 0..line.probes {
-            let (u, v) = line.position(k);
+            if k > 0 {
+                x += dx;
+            }
             let w = line.weight(&self.half, k);
-            let taps = levels.pair.taps(u, v);
+            let taps = levels.pair.taps(x);
             let [hf, hc] = &mut hints;
-            fine = self.read_fast(g, levels.fine, (u, v), &taps, 0, w, hf, fine);
+            fine = self.read_fast(g, levels.fine, x, &taps, 0, w, hf, fine);
             if let Some(c) = levels.coarse {
-                coarse = self.read_fast(g, c, (u, v), &taps, 1, w, hc, coarse);
+                coarse = self.read_fast(g, c, x, &taps, 1, w, hc, coarse);
             }
         }
         self.stats[g.map as usize].micro_hits += hints[0].hits + hints[1].hits;
         (fine, coarse)
     }
 
-    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of the probe at (`u`, `v`) with `taps`
-    /// and weight `w` (a read that is not interior redoes the reference's scalar taps),
+    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of the probe at texel coordinates `x`
+    /// (lanes as [`crate::level::LevelPair::start`]) with `taps` and weight `w` (a read that
+    /// is not interior redoes the reference's scalar taps),
     /// trying the level's `hint`ed micro-cache slot first. Takes and returns the sum by value,
     /// so that it stays in registers.
     #[inline(always)]
@@ -123,7 +127,7 @@ impl Sampler<'_> {
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
-        (u, v): (f32, f32),
+        x: f32x4,
         taps: &PairTaps,
         l: usize,
         w: f32,
@@ -131,7 +135,8 @@ impl Sampler<'_> {
         mut acc: Accum<S, AGE>,
     ) -> Accum<S, AGE> {
         if taps.interior >> l & 1 == 0 {
-            let t = lg.taps(u, v, w);
+            let x = x.to_array();
+            let t = lg.taps(x[2 * l], x[2 * l + 1], w);
             return self.general_by_value(lg, &t, hint, acc);
         }
         let (i, j) = (taps.first[2 * l], taps.first[2 * l + 1]);
