@@ -528,7 +528,7 @@ impl<'c> Sampler<'c> {
 
     /// A bilinear read that is not interior (wrapped, clamped or across tile edges): one tile
     /// read if all four taps lie in one tile, else one per row when the row stays in one tile.
-    #[inline(never)]
+    #[inline(always)]
     fn bilinear_general<S: Sum, const AGE: bool>(
         &mut self,
         lg: &LevelGeom,

@@ -341,6 +341,19 @@ mod tests {
     }
 
     #[test]
+    fn steep_falloff_keeps_weights_finite() {
+        // Weights are built outward from the centre with factors ≤ 1: a huge α underflows the
+        // outer weights to 0 instead of overflowing the ratios.
+        let fp = Footprint::new(0.5, 0.5, 16.0 / 1024.0, 0.0, 0.0, 2.0 / 512.0);
+        for (n, alpha) in [(15, 1e6), (16, 1e30), (64, f32::MAX)] {
+            let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(n, alpha).unwrap());
+            let w = &plan.weights[..plan.probes as usize];
+            assert!(w.iter().all(|w| w.is_finite() && *w >= 0.0), "{w:?}");
+            assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6, "{w:?}");
+        }
+    }
+
+    #[test]
     fn degenerate_derivatives_plan_finite_probes() {
         let p = pyr();
         for d in [
