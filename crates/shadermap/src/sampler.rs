@@ -252,6 +252,9 @@ pub struct Sampler<'c> {
     last: usize,
     /// The current lookup's distinct probe weights ([`ProbeLine`]), written in place.
     half: [f32; HALF_PROBES],
+    /// Slot of the fast path's last read of a coarser level: where the next lookup's coarser
+    /// reads look first (checked by key, like every hint).
+    coarse_slot: usize,
     stats: Vec<Stats>,
     error: Option<Error>,
 }
@@ -278,6 +281,7 @@ impl<'c> Sampler<'c> {
             victim: 0,
             last: 0,
             half: [0.0; HALF_PROBES],
+            coarse_slot: 0,
             stats: vec![Stats::default(); cache.map_count()],
             error: None,
         }

@@ -98,7 +98,16 @@ impl Sampler<'_> {
         empty: Accum<S, AGE>,
     ) -> (Accum<S, AGE>, Accum<S, AGE>) {
         let (mut fine, mut coarse) = (empty, empty);
-        let mut hints = [Hint::new(self.last), Hint::new(self.last)];
+        // The finer level starts at the last tile read, the coarser at the slot the coarser
+        // level of the previous lookup ended on (neighbouring lookups share levels and tiles).
+        let mut hints = [
+            Hint::new(self.last),
+            Hint {
+                slot: self.coarse_slot,
+                other: self.last,
+                hits: 0,
+            },
+        ];
         let (mut x, dx) = levels.pair.start(line.centre, line.step, line.probes);
         for k in 0..line.probes {
             if k > 0 {
@@ -113,6 +122,7 @@ impl Sampler<'_> {
             }
         }
         self.stats[g.map as usize].micro_hits += hints[0].hits + hints[1].hits;
+        self.coarse_slot = hints[1].slot;
         (fine, coarse)
     }
 
