@@ -13,9 +13,9 @@ use crate::ir::{BinaryOp, Block, Const, Expr, Global, Handle, LocalOrigin, Stmt,
 use crate::source::Span;
 use crate::stdlib::LightSample;
 
-use super::batch::{binary_flops, in_cone, resolve_overrides};
 use super::builtins::{eval_fresnel, eval_lane, Arg, LaneCtx, Out};
 use super::host::ShadingHost;
+use super::semantics::{binary_flops, in_cone, resolve_overrides};
 use super::{array_element, RunStats, RuntimeError, ShadingBatch, Value, DEFAULT_FUEL};
 
 /// Scalar interpreter (test oracle).
