@@ -159,7 +159,7 @@ impl LevelGeom {
     /// `TileId::packed` of tile (`tx`, `ty`) of this level.
     #[inline(always)]
     pub(crate) fn key(&self, tx: u32, ty: u32) -> u64 {
-        self.key_base | ((tx as u64) << 21) | ty as u64
+        TileId::packed_in(self.key_base, tx, ty)
     }
 
     #[inline(always)]

@@ -30,10 +30,19 @@ impl TileId {
     /// valid id (levels ≤ 20, at most 2^20 / 8 tiles a side, fewer than [`MAX_MAPS`] maps).
     #[inline(always)]
     pub fn packed(&self) -> u64 {
-        ((self.map as u64) << 47)
-            | ((self.level as u64 & 31) << 42)
-            | ((self.tx as u64 & 0x1F_FFFF) << 21)
-            | (self.ty as u64 & 0x1F_FFFF)
+        Self::packed_in(
+            ((self.map as u64) << 47) | ((self.level as u64 & 31) << 42),
+            self.tx,
+            self.ty,
+        )
+    }
+
+    /// The packed id of tile (`tx`, `ty`) whose map and level are packed in `base` (the packed
+    /// id of tile (0, 0) of that map and level): how a sampler keys its micro-cache without
+    /// building a `TileId`.
+    #[inline(always)]
+    pub fn packed_in(base: u64, tx: u32, ty: u32) -> u64 {
+        base | ((tx as u64 & 0x1F_FFFF) << 21) | (ty as u64 & 0x1F_FFFF)
     }
 }
 
