@@ -166,7 +166,7 @@ pub struct RenderArgs {
     pub filter: FilterArg,
     /// Most FELINE probes per lookup (1 to 64); fewer probes blur along the minor axis at
     /// grazing angles but select coarser levels (fewer static evaluations).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = FelineParams::default().max_probes())]
     pub max_probes: u32,
     /// Output directory (default: out/SCENE).
     #[arg(long)]
@@ -387,7 +387,7 @@ pub struct CompareArgs {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Most FELINE probes per lookup (1 to 64).
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = FelineParams::default().max_probes())]
     pub max_probes: u32,
     /// Skip the tile-size, complexity and baking studies.
     #[arg(long)]

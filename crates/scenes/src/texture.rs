@@ -205,8 +205,8 @@ impl ImageTexture {
         Self::new(name, &render::image_io::read_png(path)?, channels, wrap)
     }
 
-    /// FLOPs spent filtering this texture so far (its probes at the paper's 20 FLOPs per
-    /// channel).
+    /// FLOPs spent filtering this texture so far (its probes at their FLOP-equivalent cost per
+    /// channel, the auto binding's unit).
     pub fn filtering_flops(&self) -> f64 {
         let stats = self.cache.stats();
         let channels = self.cache.desc(self.map).map_or(0, |d| d.channels.len());

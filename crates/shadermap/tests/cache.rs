@@ -152,9 +152,11 @@ fn budget_is_respected_within_one_tile() {
     let budget = 10 * tile_bytes;
     let (cache, map) = waves_cache(&waves, RES, 16, Some(budget));
     let mut s = cache.sampler();
+    // Up to 16 probes, so the long footprints read enough fine tiles to overflow the budget.
+    let filter = Filter::Feline(FelineParams::new(16, 2.0).unwrap());
     for fp in footprints() {
         let mut v = [0.0f32];
-        s.lookup(map, &Filter::default(), &fp, &mut v);
+        s.lookup(map, &filter, &fp, &mut v);
         assert!(cache.current_bytes() <= budget + tile_bytes);
     }
     drop(s);

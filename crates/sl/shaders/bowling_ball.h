@@ -1,7 +1,7 @@
 /* bowling_ball.h: the bowling ball's computation (paper section 4 "Bowling"), shared by the
  * factored phases bowling_ball_static.sl / bowling_ball_dynamic.sl and the unfactored
  * bowling_ball.sl; the SL twin of the native `BowlingBallStatic` / `BowlingBallDynamic`
- * (crates/render/src/shading/native/bowling_ball.rs), the same f32 operations in the same order.
+ * (crates/scenes/src/native/bowling_ball.rs), the same f32 operations in the same order.
  *
  * bowling_ball_index: the colour-spline index from shader-space PP and its derivatives,
  *     index = clamp(0.5 + gain*(turbulence(freq*P, freq*fw, octaves, 2, .5) - .35) + swirl, 0, 1)

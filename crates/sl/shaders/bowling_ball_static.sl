@@ -1,5 +1,5 @@
 /* bowling_ball_static: the static phase of the bowling ball (paper section 4 "Bowling"), the SL
- * twin of the native `BowlingBallStatic` (crates/render/src/shading/native/bowling_ball.rs);
+ * twin of the native `BowlingBallStatic` (crates/scenes/src/native/bowling_ball.rs);
  * the index is bowling_ball_index of bowling_ball.h, on the reference-pose shader-space P.
  * Channel layout: channel 0, the colour-spline index (one float). */
 #include "bowling_ball.h"

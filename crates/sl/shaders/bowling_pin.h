@@ -1,6 +1,6 @@
 /* bowling_pin.h: the bowling pin's surface colour (paper section 4 "Bowling"), shared by the
  * static phase bowling_pin_static.sl and the unfactored bowling_pin.sl. The SL twin of
- * `BowlingPinStatic` (crates/render/src/shading/native/bowling_pin.rs) with the same f32
+ * `BowlingPinStatic` (crates/scenes/src/native/bowling_pin.rs) with the same f32
  * operations in the same order:
  * - regions by the height fraction h = PP.z/height, edges box-filtered with
  *   filterstep(edge, h, fh), fh = sqrt(|dPPdu*du ^ dPPdv*dv|)/height: body, crown (h > .88),

@@ -1,5 +1,5 @@
 /* bowling_pin_static: the static phase of the bowling pin (paper section 4 "Bowling"), the SL
- * twin of the native `BowlingPinStatic` (crates/render/src/shading/native/bowling_pin.rs);
+ * twin of the native `BowlingPinStatic` (crates/scenes/src/native/bowling_pin.rs);
  * the colour is computed by bowling_pin.h (regions, label and scratch textures). The dynamic
  * phase is plastic_dynamic.sl.
  * Channel layout: channel 0, the colour Cs (three floats Cs.r, Cs.g, Cs.b).

@@ -1,6 +1,6 @@
 /* checker_static: a checkerboard of checks_u x checks_v squares over (u, v) in [0, 1]^2 (the
  * filter torture test), the SL twin of the native `CheckerStatic`
- * (crates/render/src/shading/native/checker.rs, whose module doc derives the filter): with
+ * (crates/scenes/src/native/checker.rs, whose module doc derives the filter): with
  * filtered != 0 the box filter over (du, dv) of the exclusive or fa + fb - 2*fa*fb of two square
  * waves of period two squares (filteredpulsetrain), else the exact pattern (the ground truth);
  * the native built-ins in the native operation order, so the twin is bit-identical.

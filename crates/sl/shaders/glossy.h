@@ -1,5 +1,5 @@
 /* glossy.h: the lighting of glossy, the SL twin of the native `GlossyDynamic`
- * (crates/render/src/shading/native/glossy.rs): RISpec plastic whose specular strength is
+ * (crates/scenes/src/native/glossy.rs): RISpec plastic whose specular strength is
  * weighted by a static channel,
  *     Ci = base*(Ka*ambient() + Kd*diffuse(Nf)) + spec*Ks*specularcolor*specular(Nf, V, roughness)
  * with Nf = faceforward(normalize(N), I) and V = -normalize(I), in the native operation order.

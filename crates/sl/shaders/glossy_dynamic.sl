@@ -1,6 +1,6 @@
 /* glossy_dynamic: the dynamic phase shared by the varnished wood (oakplank_static.sl), the
  * glazed tiles (tiles_static.sl) and the polished stone (marble_static.sl), the SL twin of the
- * native `GlossyDynamic` (crates/render/src/shading/native/glossy.rs). Channel layout read:
+ * native `GlossyDynamic` (crates/scenes/src/native/glossy.rs). Channel layout read:
  * 0-2 Cs (the surface colour), 3 spec (the specular weight). The lighting is glossy.h's. */
 #include "glossy.h"
 

@@ -1,5 +1,5 @@
 /* marble.h: the static computation of marble (veined stone, plaster, china), the SL twin of the
- * native `MarbleStatic` (crates/render/src/shading/native/marble.rs, whose module doc derives
+ * native `MarbleStatic` (crates/scenes/src/native/marble.rs, whose module doc derives
  * it): the vein index index = clamp(1/2 - 1/2*cos(2*PI*x)*sincbox(wx), 0, 1) of the
  * turbulence-bent vein phase x, through a Catmull-Rom colour spline. Shared by marble_static.sl,
  * marble_colour_static.sl and the unfactored marble.sl; the native operation order, so the

@@ -1,6 +1,6 @@
 /* marble_colour_static: the static phase of marble without a polish (the hallway's plaster
  * ceiling, the bowling backdrop), the SL twin of the native `MarbleStatic` with `polish: None`
- * (crates/render/src/shading/native/marble.rs). Channel layout: 0-2 Cs (the stone colour from
+ * (crates/scenes/src/native/marble.rs). Channel layout: 0-2 Cs (the stone colour from
  * the vein spline) only; the dynamic phase is matte_dynamic.sl. The computation is marble.h's,
  * shared with marble_static.sl and marble.sl. */
 #include "marble.h"

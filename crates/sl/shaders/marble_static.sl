@@ -1,6 +1,6 @@
 /* marble_static: the static phase of marble (the hallway's marble walls and plaster ceiling,
  * the bowling backdrop, the teapot's china), the SL twin of the native `MarbleStatic`
- * (crates/render/src/shading/native/marble.rs). Channel layout: 0-2 Cs (the stone colour from
+ * (crates/scenes/src/native/marble.rs). Channel layout: 0-2 Cs (the stone colour from
  * the vein spline), 3 spec (polish, uniform); the dynamic phase is glossy_dynamic.sl. The
  * computation is marble.h's, shared with the unfactored marble.sl. */
 #include "marble.h"

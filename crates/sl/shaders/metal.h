@@ -1,7 +1,7 @@
 /* metal.h: the illumination of RISpec 3.2's standard surface shader `metal`, shared by metal.sl
  * (the standard shader, surface colour Os*Cs) and metal_dynamic.sl (its dynamic phase, surface
  * colour from a shadermap), in the operation order of the native `MetalDynamic`
- * (crates/render/src/shading/native/metal.rs):
+ * (crates/scenes/src/native/metal.rs):
  *     base*(Ka*ambient() + Ks*specular(Nf, V, roughness))
  * with Nf = faceforward(normalize(N), I) and V = -normalize(I): no diffuse term, and the
  * highlight tinted by the surface colour. */

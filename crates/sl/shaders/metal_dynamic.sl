@@ -1,5 +1,5 @@
 /* metal_dynamic: RISpec 3.2's standard `metal` as a dynamic phase (the bowling gutters), the SL
- * twin of the native `MetalDynamic` (crates/render/src/shading/native/metal.rs): the surface
+ * twin of the native `MetalDynamic` (crates/scenes/src/native/metal.rs): the surface
  * colour Cs is read from the shadermap instead of the Cs attribute, opacity is 1, and the
  * illumination is the standard shader's own (metal.h).
  * Channel layout read: channel 0, the colour Cs (three floats). */

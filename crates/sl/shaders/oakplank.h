@@ -1,5 +1,5 @@
 /* oakplank.h: the static computation of oakplank, the SL twin of the native `OakplankStatic`
- * (crates/render/src/shading/native/oakplank.rs, whose module doc derives every step), shared
+ * (crates/scenes/src/native/oakplank.rs, whose module doc derives every step), shared
  * by the factored static phase (oakplank_static.sl) and the unfactored original (oakplank.sl).
  *
  * oakplank_wood(PP, fw, ...) takes the shader-space position PP and its filter width fw and

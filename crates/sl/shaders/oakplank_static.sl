@@ -1,6 +1,6 @@
 /* oakplank_static: the static phase of oakplank (the varnished plank floor of the Bowling scene,
  * the hallway's wall panelling), the SL twin of the native `OakplankStatic`
- * (crates/render/src/shading/native/oakplank.rs). Channel layout: 0-2 Cs (the wood colour,
+ * (crates/scenes/src/native/oakplank.rs). Channel layout: 0-2 Cs (the wood colour,
  * grooves included), 3 spec (the specular weight, 0 in the grooves); the dynamic phase is
  * glossy_dynamic.sl. The computation is oakplank.h's, shared with the unfactored oakplank.sl. */
 #include "oakplank.h"

@@ -1,7 +1,7 @@
 /* paintedplastic.h: the surface colour of RISpec 3.2's standard surface shader
  * `paintedplastic`, shared by paintedplastic.sl (the standard shader) and
  * paintedplastic_static.sl (its static phase, the SL twin of the native `PaintedStatic`,
- * crates/render/src/shading/native/painted.rs), in the native's operation order:
+ * crates/scenes/src/native/painted.rs), in the native's operation order:
  *     base * texture(texturename) at (ss, tt), or base alone when texturename is "",
  * read with texture()'s explicit-footprint form, the region's axes (ds_u, dt_u) and
  * (ds_v, dt_v) the change of (ss, tt) over one du and one dv step. */

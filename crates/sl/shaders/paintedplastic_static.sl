@@ -1,6 +1,6 @@
 /* paintedplastic_static: the static phase of RISpec 3.2's standard `paintedplastic` (the
  * hallway's painting), the SL twin of the native `PaintedStatic`
- * (crates/render/src/shading/native/painted.rs): the surface colour basecolor (Cs) times the
+ * (crates/scenes/src/native/painted.rs): the surface colour basecolor (Cs) times the
  * texture at (s, t) = (u, v), computed by paintedplastic.h, shared with the standard
  * paintedplastic.sl. The texel's footprint is its (du, dv) box, given explicitly (the
  * native's, which also holds in direct mode where a batch is no grid). The dynamic phase is

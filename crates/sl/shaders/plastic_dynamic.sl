@@ -1,5 +1,5 @@
 /* plastic_dynamic: RISpec 3.2's standard `plastic` as a dynamic phase, the SL twin of the native
- * `PlasticDynamic` (crates/render/src/shading/native/plastic.rs): the surface colour Cs is read
+ * `PlasticDynamic` (crates/scenes/src/native/plastic.rs): the surface colour Cs is read
  * from the shadermap instead of the Cs attribute, opacity is 1, and the illumination is the
  * standard shader's own (plastic.h).
  * Channel layout read: channel 0, the colour Cs (three floats). */

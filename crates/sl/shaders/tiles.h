@@ -1,5 +1,5 @@
 /* tiles.h: the static computation of tiles, the SL twin of the native `TilesStatic`
- * (crates/render/src/shading/native/tiles.rs, whose module doc derives it): glazed square tiles
+ * (crates/scenes/src/native/tiles.rs, whose module doc derives it): glazed square tiles
  * of side S with box-filtered grout, two alternating colours faded to their mean at coarse
  * levels, per-tile lightness and a frequency-clamped fBm mottle. Shared by tiles_static.sl and
  * the unfactored tiles.sl. tiles_glaze(PP, fw, ...) returns the colour and the specular weight

@@ -1,5 +1,5 @@
 /* tiles_static: the static phase of the glazed tiles (the hallway floor, the teapot's floor),
- * the SL twin of the native `TilesStatic` (crates/render/src/shading/native/tiles.rs). Channel
+ * the SL twin of the native `TilesStatic` (crates/scenes/src/native/tiles.rs). Channel
  * layout: 0-2 Cs (the tile or grout colour), 3 spec (the glaze's specular weight, 0 in the
  * grout); the dynamic phase is glossy_dynamic.sl. The computation is tiles.h's, shared with the
  * unfactored tiles.sl. */

@@ -3,7 +3,8 @@
 //! `Binding::Auto` weighs the paper's shadermap cost per shader evaluation,
 //! C = R·A + (G + O)/U (§4.1, Table 3), against the unfactored static cost G + O, in FLOPs:
 //! G is the static phase's counted FLOPs per evaluation ([`ShaderBinding::static_flops`]),
-//! R the paper's ≈ 20 FLOPs per probe and channel, A the object's mean probes per lookup in the
+//! R a probe's cost per channel in FLOP-equivalents ([`PROBE_FLOPS_PER_CHANNEL`]: the paper
+//! estimates 20, we measured 30), A the object's mean probes per lookup in the
 //! last frame read from its shadermap. O, the surface evaluation, is paid by both sides in this
 //! renderer (direct mode shades the exact surface too). The rule is the one that holds over a
 //! whole animation, where the reuse U is large: **shade directly when R·A ≥ G** — reconstruction
@@ -22,9 +23,14 @@
 use super::{Mode, ObjectCounts};
 use crate::scene::Binding;
 
-/// The paper's cost of one trilinear probe, per channel (§4.1: "≈ 20 FLOPS, per shadermap
-/// channel").
-pub const PROBE_FLOPS_PER_CHANNEL: f64 = 20.0;
+/// The cost of one trilinear probe per channel, in FLOP-equivalents of the static phases'
+/// counted FLOPs. The paper estimates ≈ 20 FLOPs (§4.1); ours is measured: Table 2's R (ns per
+/// probe and channel) over the ns per counted FLOP of the same group's static phase gives
+/// 25–31 on the hallway's four surfaces and 27–33 on the teapot and its floor (`compare walking`,
+/// `compare spinning` at their default sizes; MEASUREMENTS.md). A constant, so decisions stay
+/// exact; with the paper's 20 the hallway's tiled floor and plaster ceiling were kept in their
+/// shadermaps although reading them cost 1.5× their direct static phase.
+pub const PROBE_FLOPS_PER_CHANNEL: f64 = 30.0;
 
 /// How an object's static phase reaches its dynamic phase, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,12 +98,16 @@ mod tests {
 
     #[test]
     fn cheap_static_phases_are_shaded_directly_and_expensive_ones_keep_their_shadermap() {
-        // A constant (G ≈ 1 FLOP) never pays for 3 channels × 20 FLOPs × A.
+        // A constant (G ≈ 1 FLOP) never pays for 3 channels × 30 FLOPs × A.
         assert!(BindingDecision::revise(Some(1.0), 3, &frame(1000, 10, 2)).direct);
         // The floor's oakplank (~1700 FLOPs) pays, whatever one frame's reuse.
         assert!(!BindingDecision::revise(Some(1700.0), 4, &frame(1000, 1000, 5)).direct);
         // The paper's pin (~200 FLOPs, 3 channels) does not at A = 5.
         assert!(BindingDecision::revise(Some(195.0), 3, &frame(1000, 10, 5)).direct);
+        // The boundary is R·A = G exactly.
+        let g = PROBE_FLOPS_PER_CHANNEL * 4.0 * 2.0;
+        assert!(BindingDecision::revise(Some(g), 4, &frame(1000, 10, 2)).direct);
+        assert!(!BindingDecision::revise(Some(g + 1.0), 4, &frame(1000, 10, 2)).direct);
         // Unknown cost: stays.
         assert!(!BindingDecision::revise(None, 4, &frame(1000, 1000, 5)).direct);
     }

@@ -4,7 +4,7 @@
 //! level 0 of its shadermap — the finest texels, where frequency clamping admits the most
 //! octaves — and the interpreter's count of executed floating-point operations per evaluation
 //! ([`sl::interp::RunStats`]), plus the texture filtering the host did for it (its trilinear
-//! probes at the paper's 20 FLOPs per channel: `texture()` is the host's work, uncounted by the
+//! probes at their FLOP-equivalent cost per channel, as the auto binding weighs them: `texture()` is the host's work, uncounted by the
 //! interpreter, and the pin's label and scratches are most of the pin's cost).
 
 use super::library::static_twin;

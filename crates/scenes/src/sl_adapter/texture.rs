@@ -75,7 +75,7 @@ impl SlTextures {
         self.index.lock().map_or(0, |m| m.len())
     }
 
-    /// FLOPs spent filtering textures so far: every trilinear probe at the paper's 20 FLOPs
+    /// FLOPs spent filtering textures so far: every trilinear probe at its FLOP-equivalent cost
     /// per channel ([`PROBE_FLOPS_PER_CHANNEL`](render::renderer::binding::PROBE_FLOPS_PER_CHANNEL))
     /// — texture filtering is the host's work, which
     /// the interpreter does not count.

@@ -30,10 +30,12 @@ pub struct FelineParams {
 }
 
 impl Default for FelineParams {
-    /// 16 probes at most, Gaussian falloff α = 2.
+    /// 8 probes at most (the knee of the probe-budget study: on the paper's Bowling shot 8
+    /// probes are 0.04 dB below 16, 4 probes 0.35 dB; see the renderer's ARCHITECTURE.md),
+    /// Gaussian falloff α = 2.
     fn default() -> Self {
         FelineParams {
-            max_probes: 16,
+            max_probes: 8,
             alpha: 2.0,
         }
     }
@@ -328,7 +330,7 @@ mod tests {
     fn anisotropy_sets_probe_count() {
         // M = 16, m = 2 level-0 texels: f = 15 probes, LOD 1.
         let fp = Footprint::new(0.5, 0.5, 16.0 / 1024.0, 0.0, 0.0, 2.0 / 512.0);
-        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::default());
+        let plan = FelinePlan::new(&pyr(), &fp, &FelineParams::new(16, 2.0).unwrap());
         assert_eq!(plan.probes, 15);
         assert!((plan.lod - 1.0).abs() < 1e-6);
         assert!((plan.spacing - 2.0).abs() < 1e-5);
