@@ -1,7 +1,7 @@
 //! Image files: 8-bit sRGB PNG (write, read) and linear f32 OpenEXR (write, read).
 //!
 //! Owns [`write_png`], [`write_png_gray`], [`write_apng`], [`read_png`], [`write_exr`],
-//! [`read_exr`].
+//! [`read_exr`], and [`write_atomic`], through which every file is written.
 //!
 //! Conventions: [`Image`] values are linear. PNG output applies the exact sRGB transfer function
 //! ([`srgb_encode`]) after clamping to [0, 1], rounds to 8 bits and tags the file sRGB. PNG input
@@ -11,9 +11,14 @@
 //! OpenEXR files hold linear f32 R, G, B.
 //!
 //! Every failure is a typed [`ImageError`] naming the path (unwritable directory, bad file...).
+//!
+//! Files are written to a temporary name in the target's directory and renamed over it when
+//! complete ([`write_atomic`]): a failed or interrupted write leaves no partial file under the
+//! final name. OpenEXR files are encoded on one thread, blocks in increasing line order, so
+//! their bytes are a function of the pixels alone (not of the run or the thread count).
 
 use std::fs::File;
-use std::io::{BufReader, BufWriter};
+use std::io::{BufReader, BufWriter, Write};
 use std::path::Path;
 
 use glam::Vec3;
@@ -26,6 +31,40 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ImageError + '_ {
         path: path.to_path_buf(),
         source,
     }
+}
+
+/// Write a file through `fill`: to a temporary name in `path`'s directory, then renamed to
+/// `path` once `fill` and the flush succeeded. On failure the temporary is removed and `path`
+/// is untouched. Errors name `path`.
+pub fn write_atomic(
+    path: impl AsRef<Path>,
+    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<(), ImageError> {
+    write_atomic_with(path.as_ref(), |w| fill(w).map_err(io_err(path.as_ref())))
+}
+
+/// [`write_atomic`] for writers with their own error type (the encoders').
+fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> Result<(), ImageError>,
+) -> Result<(), ImageError> {
+    let name = path.file_name().ok_or_else(|| ImageError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+    })?;
+    let mut temp_name = std::ffi::OsString::from(".");
+    temp_name.push(name);
+    temp_name.push(format!(".tmp{}", std::process::id()));
+    let temp = path.with_file_name(temp_name);
+    let mut w = BufWriter::new(File::create(&temp).map_err(io_err(path))?);
+    let written = fill(&mut w)
+        .and_then(|()| w.flush().map_err(io_err(path)))
+        .and_then(|()| std::fs::rename(&temp, path).map_err(io_err(path)));
+    if written.is_err() {
+        drop(w);
+        let _ = std::fs::remove_file(&temp);
+    }
+    written
 }
 
 fn encode_err(path: &Path) -> impl Fn(png::EncodingError) -> ImageError + '_ {
@@ -53,17 +92,18 @@ fn write_png_bytes(
     data: &[u8],
     srgb: bool,
 ) -> Result<(), ImageError> {
-    let file = File::create(path).map_err(io_err(path))?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
-    encoder.set_color(color);
-    encoder.set_depth(png::BitDepth::Eight);
-    if srgb {
-        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    }
-    let enc_err = encode_err(path);
-    let mut writer = encoder.write_header().map_err(&enc_err)?;
-    writer.write_image_data(data).map_err(&enc_err)?;
-    writer.finish().map_err(&enc_err)
+    write_atomic_with(path, |file| {
+        let mut encoder = png::Encoder::new(file, width, height);
+        encoder.set_color(color);
+        encoder.set_depth(png::BitDepth::Eight);
+        if srgb {
+            encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        }
+        let enc_err = encode_err(path);
+        let mut writer = encoder.write_header().map_err(&enc_err)?;
+        writer.write_image_data(data).map_err(&enc_err)?;
+        writer.finish().map_err(&enc_err)
+    })
 }
 
 /// Writes a linear RGB image as an 8-bit sRGB PNG.
@@ -185,11 +225,19 @@ fn exr_err(path: &Path, e: exr::error::Error) -> ImageError {
 pub fn write_exr(path: impl AsRef<Path>, image: &Image) -> Result<(), ImageError> {
     let path = path.as_ref();
     let w = image.width() as usize;
-    exr::prelude::write_rgb_file(path, w, image.height() as usize, |x, y| {
+    use exr::prelude::{Image as ExrImage, SpecificChannels, Vec2, WritableImage};
+    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
         let c = image.pixels()[y * w + x];
         (c.x, c.y, c.z)
+    });
+    let exr = ExrImage::from_channels((w, image.height() as usize), channels);
+    // One thread: blocks in increasing line order, so the bytes depend on the pixels only.
+    write_atomic_with(path, |file| {
+        exr.write()
+            .non_parallel()
+            .to_buffered(file)
+            .map_err(|e| exr_err(path, e))
     })
-    .map_err(|e| exr_err(path, e))
 }
 
 /// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha dropped).
@@ -218,17 +266,6 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
         });
     };
     let (w, h) = (first.width(), first.height());
-    let enc_err = encode_err(path);
-    let file = File::create(path).map_err(io_err(path))?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    encoder
-        .set_animated(frames.len() as u32, 0)
-        .map_err(&enc_err)?;
-    encoder.set_frame_delay(1, fps.max(1)).map_err(&enc_err)?;
-    let mut writer = encoder.write_header().map_err(&enc_err)?;
     for f in frames {
         if (f.width(), f.height()) != (w, h) {
             return Err(ImageError::PngEncode {
@@ -236,14 +273,28 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
                 message: "animation frames differ in size".into(),
             });
         }
-        let data: Vec<u8> = f
-            .pixels()
-            .iter()
-            .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
-            .collect();
-        writer.write_image_data(&data).map_err(&enc_err)?;
     }
-    writer.finish().map_err(&enc_err)
+    let enc_err = encode_err(path);
+    write_atomic_with(path, |file| {
+        let mut encoder = png::Encoder::new(file, w, h);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        encoder
+            .set_animated(frames.len() as u32, 0)
+            .map_err(&enc_err)?;
+        encoder.set_frame_delay(1, fps.max(1)).map_err(&enc_err)?;
+        let mut writer = encoder.write_header().map_err(&enc_err)?;
+        for f in frames {
+            let data: Vec<u8> = f
+                .pixels()
+                .iter()
+                .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
+                .collect();
+            writer.write_image_data(&data).map_err(&enc_err)?;
+        }
+        writer.finish().map_err(&enc_err)
+    })
 }
 
 #[cfg(test)]
@@ -331,6 +382,70 @@ mod tests {
         write_exr(&path, &img).unwrap();
         let back = read_exr(&path).unwrap();
         assert_eq!(back, img);
+    }
+
+    /// A noisy image of many EXR blocks, so a parallel writer could reorder them.
+    fn noisy(width: u32, height: u32) -> Image {
+        let mut img = Image::filled(width, height, Vec3::ZERO);
+        let mut h = 0x9e37_79b9u32;
+        for y in 0..height {
+            for x in 0..width {
+                h = h.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                img.set(
+                    x,
+                    y,
+                    Vec3::new(h as f32 / u32::MAX as f32, x as f32, y as f32),
+                );
+            }
+        }
+        img
+    }
+
+    #[test]
+    fn exr_bytes_do_not_depend_on_runs_or_threads() {
+        let img = noisy(96, 256);
+        let bytes: Vec<Vec<u8>> = [1, 2, 4, 8, 1, 8]
+            .into_iter()
+            .enumerate()
+            .map(|(k, threads)| {
+                let path = temp(&format!("repro_{k}.exr"));
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                pool.install(|| write_exr(&path, &img)).unwrap();
+                std::fs::read(&path).unwrap()
+            })
+            .collect();
+        for b in &bytes[1..] {
+            assert!(b == &bytes[0], "EXR bytes differ between runs");
+        }
+        assert_eq!(read_exr(temp("repro_0.exr")).unwrap(), img);
+    }
+
+    #[test]
+    fn a_failed_write_leaves_neither_the_file_nor_a_temporary() {
+        let dir = temp("atomic");
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("out.png");
+        let failed = write_atomic(&path, |w| {
+            w.write_all(b"half a file")?;
+            Err(std::io::Error::other("disk full"))
+        });
+        assert!(matches!(failed, Err(ImageError::Io { .. })), "{failed:?}");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "nothing left");
+        // An old file survives a failed rewrite untouched.
+        write_png(&path, &gradient()).unwrap();
+        let before = std::fs::read(&path).unwrap();
+        let failed = write_atomic(&path, |_| Err(std::io::Error::other("disk full")));
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read(&path).unwrap(), before);
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        // A directory in the way is an error naming the path, not a panic.
+        assert!(matches!(
+            write_png(&dir, &gradient()),
+            Err(ImageError::Io { .. })
+        ));
     }
 
     #[test]
