@@ -53,19 +53,19 @@ pub fn run(a: FiltertestArgs) -> Result<()> {
     writable_dir(&a.out)?;
     let truth = a.render(false, Mode::Direct, 64, FilterArg::Point)?;
     image_io::write_png(a.out.join("truth.png"), &truth)?;
-    println!(
-        "filter test {0}x{0}, 1 spp, against a 64-spp point-sampled ground truth",
+    crate::out!(
+        "filter test {0}x{0}, 1 spp, against a 64-spp point-sampled ground truth\n",
         a.size
-    );
-    println!("{:<22} {:>10} {:>8}", "filter", "PSNR dB", "SSIM");
+    )?;
+    crate::out!("{:<22} {:>10} {:>8}\n", "filter", "PSNR dB", "SSIM")?;
     let report = |name: &str, img: &Image| -> Result<()> {
         image_io::write_png(a.out.join(format!("{name}.png")), img)?;
-        println!(
-            "{:<22} {:>10.2} {:>8.4}",
+        crate::out!(
+            "{:<22} {:>10.2} {:>8.4}\n",
             name,
             psnr(img, &truth, Space::Srgb)?,
             ssim(img, &truth)?
-        );
+        )?;
         Ok(())
     };
     for f in [
@@ -81,6 +81,6 @@ pub fn run(a: FiltertestArgs) -> Result<()> {
     report("direct-boxfiltered", &direct)?;
     let aliased = a.render(false, Mode::Direct, 1, FilterArg::Point)?;
     report("direct-unfiltered", &aliased)?;
-    println!("images in {}", a.out.display());
+    crate::out!("images in {}\n", a.out.display())?;
     Ok(())
 }

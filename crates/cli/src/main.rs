@@ -2,6 +2,8 @@
 //!
 //! The binary turns raw flags into a validated [`config`] before any work, runs the command, and
 //! reports any error as one line on stderr with exit code 2 (never a panic or a backtrace).
+//! Standard output is written through [`out!`] ([`stdout`]): a closed pipe ends quietly with
+//! status 0.
 
 mod compare;
 mod config;
@@ -10,6 +12,7 @@ mod paper;
 mod render_cmd;
 mod report;
 mod sl_cmd;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -47,12 +50,9 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Scenes => {
-            for s in scenes::builtin::SCENES {
-                println!("{:10} {}", s.name, s.description);
-            }
-            Ok(())
-        }
+        Command::Scenes => scenes::builtin::SCENES.iter().try_for_each(|s| {
+            out!("{:10} {}\n", s.name, s.description).map_err(anyhow::Error::from)
+        }),
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
         Command::Compare(args) => config::CompareConfig::from_args(args).and_then(compare::run),
         Command::Filtertest(args) => filtertest::run(args),
@@ -60,6 +60,14 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away: nothing more to say (as ripgrep does).
+        Err(e)
+            if e.chain()
+                .filter_map(|c| c.downcast_ref::<stdout::StdoutError>())
+                .any(stdout::StdoutError::is_broken_pipe) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("shadermaps: error: {e:#}");
             ExitCode::from(2)

@@ -42,17 +42,17 @@ pub fn run(cfg: RenderConfig) -> Result<()> {
     let path = cfg.out.join("stats.json");
     std::fs::write(&path, serde_json::to_string_pretty(&stats)? + "\n")
         .with_context(|| format!("cannot write `{}`", path.display()))?;
-    print!("{}", stats.table1());
+    crate::out!("{}", stats.table1())?;
     if cfg.settings.mode == render::renderer::Mode::Shadermap {
-        print!("{}", renderer.cache().stats());
+        crate::out!("{}", renderer.cache().stats())?;
     }
-    println!(
-        "wall {:.2} s ({:.3} s/frame), shading {:.2} s, raster {:.2} s; wrote {}",
+    crate::out!(
+        "wall {:.2} s ({:.3} s/frame), shading {:.2} s, raster {:.2} s; wrote {}\n",
         stats.wall_s,
         stats.wall_s / stats.frames.max(1) as f64,
         stats.shading_s,
         stats.timing.raster_s,
         cfg.out.display()
-    );
+    )?;
     Ok(())
 }

@@ -47,13 +47,13 @@ pub fn run(args: SlArgs) -> Result<()> {
     match args.command {
         SlCommand::Check { files, include } => check(&files, &include_dirs(include)),
         SlCommand::Builtins => {
-            print!("{}", sl::ir::reference::builtin_reference());
+            crate::out!("{}", sl::ir::reference::builtin_reference())?;
             Ok(())
         }
         SlCommand::Ir { file, include } => {
             match sl::compile(sl::Input::Path(&file), &include_dirs(include)) {
                 Ok(shader) => {
-                    print!("{}", shader.ir_text());
+                    crate::out!("{}", shader.ir_text())?;
                     Ok(())
                 }
                 Err(d) => {
@@ -72,7 +72,7 @@ fn check(files: &[PathBuf], include: &[PathBuf]) -> Result<()> {
         match sl::compile(sl::Input::Path(f), include) {
             Ok(shader) => {
                 eprint!("{}", shader.warnings.render_to_string());
-                println!("{}: ok", f.display());
+                crate::out!("{}: ok\n", f.display())?;
             }
             Err(d) => {
                 eprint!("{}", d.render_to_string());

@@ -219,3 +219,37 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
         "exclude",
     );
 }
+
+/// Run `shadermaps ARGS` with its standard output a pipe whose reader has gone, and return the
+/// exit status it reported and its standard error.
+fn into_closed_pipe(args: &str) -> String {
+    let bin = env!("CARGO_BIN_EXE_shadermaps");
+    // `true` exits at once; the binary starts writing 0.3 s later, to a pipe without a reader.
+    let script = format!("{{ sleep 0.3; '{bin}' {args}; echo \"rc=$?\" >&2; }} | true");
+    let o = Command::new("sh").arg("-c").arg(script).output().unwrap();
+    stderr(&o)
+}
+
+#[test]
+fn a_closed_pipe_on_stdout_ends_quietly_with_status_0() {
+    assert_eq!(into_closed_pipe("scenes"), "rc=0\n");
+    let shader = format!("{}/../sl/shaders/plastic.sl", env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(into_closed_pipe(&format!("sl ir '{shader}'")), "rc=0\n");
+    assert_eq!(into_closed_pipe("sl builtins"), "rc=0\n");
+}
+
+#[test]
+fn a_full_stdout_is_one_line_and_exit_code_2() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .arg("scenes")
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("standard output"), "{err}");
+}

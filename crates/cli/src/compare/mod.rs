@@ -381,8 +381,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
     .context("cannot write summary.json")?;
     std::fs::write(out.join("report.html"), html::report(&cmp))
         .context("cannot write report.html")?;
-    println!("{}", html::text_summary(&cmp));
-    println!("report: {}", out.join("report.html").display());
+    crate::out!("{}\n", html::text_summary(&cmp))?;
+    crate::out!("report: {}\n", out.join("report.html").display())?;
     Ok(())
 }
 
