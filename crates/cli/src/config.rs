@@ -77,8 +77,22 @@ pub enum ShadersArg {
 impl ShadersArg {
     /// Put these shaders in `scene`: for `Sl`, every SL twin found on `shader_path` (searched
     /// before `SHADERMAPS_SHADER_PATH` and the standard shaders), with a note on stderr when the
-    /// scene has none.
+    /// scene has none. Every `--shader-path` must be a directory, and is refused with
+    /// `Native` (it would be ignored).
     pub fn apply(self, scene: &mut Scene, shader_path: &[PathBuf]) -> Result<()> {
+        if let (ShadersArg::Native, Some(dir)) = (self, shader_path.first()) {
+            bail!(
+                "--shader-path `{}` needs --shaders sl (native shaders read no SL files)",
+                dir.display()
+            );
+        }
+        for dir in shader_path {
+            match std::fs::metadata(dir) {
+                Ok(m) if m.is_dir() => {}
+                Ok(_) => bail!("bad --shader-path `{}`: not a directory", dir.display()),
+                Err(e) => bail!("bad --shader-path `{}`: {e}", dir.display()),
+            }
+        }
         if self == ShadersArg::Sl {
             let mut path = ShaderPath::default();
             path.dirs.splice(0..0, shader_path.iter().cloned());
@@ -281,6 +295,38 @@ fn thread_count(threads: Option<usize>) -> Result<usize> {
     })
 }
 
+/// `--cache-mb`: a positive number of MiB holding at least one tile of the scene's largest per
+/// worker thread (each thread keeps the tiles it is reading resident), or unlimited.
+fn cache_budget(
+    mb: Option<f64>,
+    scene: &Scene,
+    tile_size: Option<u32>,
+    threads: usize,
+) -> Result<Option<usize>> {
+    let Some(mb) = mb else { return Ok(None) };
+    if !(mb.is_finite() && mb > 0.0) {
+        bail!("bad --cache-mb {mb}: must be a positive number of MiB");
+    }
+    let largest_tile = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let side = tile_size.unwrap_or(o.binding.shadermap.tile_size) as usize;
+            side * side * o.binding.shader.static_phase.channels().len() * 4
+        })
+        .max()
+        .unwrap_or(0);
+    let least = largest_tile * threads;
+    let bytes = mb * 1024.0 * 1024.0;
+    if bytes < least as f64 {
+        bail!(
+            "bad --cache-mb {mb}: below one tile per thread ({least} bytes = {threads} threads × \
+             {largest_tile} bytes, the scene's largest tile)"
+        );
+    }
+    Ok(Some(bytes as usize))
+}
+
 /// Look up a built-in scene, listing the known ones when it is unknown.
 pub fn builtin_scene(name: &str) -> Result<Scene> {
     match scenes::find(name) {
@@ -312,12 +358,8 @@ impl RenderConfig {
                 bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
             }
         }
-        let cache_budget_bytes = match a.cache_mb {
-            None => None,
-            Some(mb) if mb.is_finite() && mb > 0.0 => Some((mb * 1024.0 * 1024.0) as usize),
-            Some(mb) => bail!("bad --cache-mb {mb}: must be a positive number of MiB"),
-        };
         let threads = thread_count(a.threads)?;
+        let cache_budget_bytes = cache_budget(a.cache_mb, &scene, a.tile_size, threads)?;
         let out = a
             .out
             .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));

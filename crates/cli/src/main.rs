@@ -42,11 +42,15 @@ enum Command {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
+        // Usage errors are one line and exit 2 like every other error.
+        Err(e) if e.use_stderr() => {
+            eprintln!("shadermaps: error: {}", usage_line(&e.render().to_string()));
+            return ExitCode::from(2);
+        }
+        // Help and version are successes.
         Err(e) => {
-            // Help and version are successes; usage errors exit 2 like every other error.
-            let code = if e.use_stderr() { 2 } else { 0 };
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
         }
     };
     let result = match cli.command {
@@ -69,8 +73,76 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("shadermaps: error: {e:#}");
+            eprintln!("shadermaps: error: {}", one_line(&e));
             ExitCode::from(2)
         }
+    }
+}
+
+/// A clap usage error (several lines: message, values, tip, usage) as one line: the lines
+/// before the usage, joined, then a pointer to `--help`.
+fn usage_line(rendered: &str) -> String {
+    let text: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let text = text.join(" ");
+    format!(
+        "{} (see --help)",
+        text.strip_prefix("error: ").unwrap_or(&text)
+    )
+}
+
+/// An error and its causes as one line, `a: b: c`, leaving out a cause whose text the message
+/// before it already contains (errors that print their source, e.g. `cannot access X: {source}`).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    let mut previous = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !previous.contains(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+        previous = text;
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cause_already_in_its_message_is_not_repeated() {
+        let io = || std::io::Error::other("Is a directory (os error 21)");
+        let wrapped = render::error::ImageError::Io {
+            path: "out/x.png".into(),
+            source: io(),
+        };
+        let e = anyhow::Error::new(wrapped).context("frame 3");
+        assert_eq!(
+            one_line(&e),
+            "frame 3: cannot access out/x.png: Is a directory (os error 21)"
+        );
+        // A cause not in the message is kept.
+        let e = anyhow::Error::new(io()).context("cannot write `stats.json`");
+        assert_eq!(
+            one_line(&e),
+            "cannot write `stats.json`: Is a directory (os error 21)"
+        );
+    }
+
+    #[test]
+    fn a_usage_error_is_one_line() {
+        let rendered = "error: invalid value 'fast' for '--mode <MODE>'\n  [possible values: shadermap, direct]\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            usage_line(rendered),
+            "invalid value 'fast' for '--mode <MODE>' [possible values: shadermap, direct] (see --help)"
+        );
     }
 }

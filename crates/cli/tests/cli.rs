@@ -99,6 +99,7 @@ fn fails_cleanly(args: &[&str], needle: &str) {
         !err.contains("panicked") && !err.contains("backtrace"),
         "{err}"
     );
+    assert_eq!(err.lines().count(), 1, "{args:?}: not one line: `{err}`");
 }
 
 #[test]
@@ -143,6 +144,43 @@ fn bad_input_is_one_line_and_exit_code_2() {
         "output directory",
     );
     fails_cleanly(&["frobnicate"], "frobnicate");
+    fails_cleanly(&["render", "rings", "--spp"], "--help");
+    fails_cleanly(&["render"], "--help");
+    fails_cleanly(&["render", "rings", "--nosuch", "--out", d], "--nosuch");
+    // A budget below one tile per worker thread cannot hold the tiles being read.
+    fails_cleanly(
+        &["render", "rings", "--cache-mb", "1e-30", "--out", d],
+        "one tile per thread",
+    );
+    fails_cleanly(
+        &[
+            "render",
+            "rings",
+            "--cache-mb",
+            "0.01",
+            "--threads",
+            "4",
+            "--out",
+            d,
+        ],
+        "one tile per thread",
+    );
+    // --shader-path must be a directory, and only with --shaders sl.
+    let missing = dir.join("no-such-dir");
+    let m = missing.to_str().unwrap();
+    let f = file.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--shaders", "sl", "--shader-path", m], "No such file"),
+        (
+            vec!["--shaders", "sl", "--shader-path", f],
+            "not a directory",
+        ),
+        (vec!["--shader-path", d], "--shaders sl"),
+    ] {
+        let mut all = vec!["render", "rings", "--out", d];
+        all.extend(args);
+        fails_cleanly(&all, needle);
+    }
     assert!(!Path::new(d).join("frame_0000.png").exists());
     let _ = std::fs::remove_dir_all(dir);
 }

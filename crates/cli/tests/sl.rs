@@ -103,10 +103,10 @@ fn render_with_sl_shaders() {
         "--spp",
         "1",
     ]);
-    assert!(
-        bad.status.success(),
-        "a missing extra directory falls back to the standard shaders"
-    );
+    let (_, err) = text(&bad);
+    assert_eq!(bad.status.code(), Some(2), "a missing --shader-path is an error");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--shader-path `/nonexistent`"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
