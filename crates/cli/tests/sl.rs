@@ -104,7 +104,11 @@ fn render_with_sl_shaders() {
         "1",
     ]);
     let (_, err) = text(&bad);
-    assert_eq!(bad.status.code(), Some(2), "a missing --shader-path is an error");
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "a missing --shader-path is an error"
+    );
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("--shader-path `/nonexistent`"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
