@@ -165,6 +165,20 @@ fn bad_input_is_one_line_and_exit_code_2() {
         ],
         "one tile per thread",
     );
+    // A frame too big for memory is refused before anything is allocated.
+    fails_cleanly(
+        &[
+            "render",
+            "rings",
+            "--size",
+            "16384x16384",
+            "--spp",
+            "64",
+            "--out",
+            d,
+        ],
+        "GiB",
+    );
     // --shader-path must be a directory, and only with --shaders sl.
     let missing = dir.join("no-such-dir");
     let m = missing.to_str().unwrap();

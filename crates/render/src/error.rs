@@ -220,6 +220,25 @@ pub enum RenderError {
     /// An SL light shader failed at run time.
     #[error(transparent)]
     Light(#[from] LightError),
+    /// A frame would need more memory than [`MAX_FRAME_BYTES`](crate::renderer::MAX_FRAME_BYTES)
+    /// (estimated before anything is allocated).
+    #[error(
+        "a {width}x{height} frame at {spp} spp needs about {:.1} GiB of memory, over the limit of {:.0} GiB",
+        *needed as f64 / (1u64 << 30) as f64,
+        *limit as f64 / (1u64 << 30) as f64
+    )]
+    FrameTooBig {
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Samples per pixel.
+        spp: u32,
+        /// Estimated peak bytes.
+        needed: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A frame outside the animation.
     #[error("frame {frame} is outside the animation (frames 0..{frames})")]
     BadFrame {

@@ -24,6 +24,11 @@ use crate::error::FilmError;
 use crate::image::Image;
 use crate::raster::{sample_position, stratum_count, TileSamples, VisSample};
 
+/// Pixel columns (and rows) a sample of a Gaussian of `radius` reaches: 2·reach + 1.
+fn gaussian_taps(radius: f32) -> usize {
+    2 * (radius - 0.5).ceil().max(0.0) as usize + 1
+}
+
 /// The pixel reconstruction filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PixelFilter {
@@ -60,18 +65,13 @@ pub struct Film {
 }
 
 impl Film {
-    /// A film of `width × height` pixels with `spp` samples each (a perfect square, 1..=256).
-    pub fn new(
-        width: u32,
-        height: u32,
-        spp: u32,
-        filter: PixelFilter,
-        background: Vec3,
-    ) -> Result<Self, FilmError> {
+    /// Check a film's settings without allocating it: size at least 1×1, `spp` a perfect square
+    /// in 1..=256, a Gaussian's radius in (0, 8] and σ positive.
+    pub fn check(width: u32, height: u32, spp: u32, filter: PixelFilter) -> Result<(), FilmError> {
         if width == 0 || height == 0 {
             return Err(FilmError::EmptyImage { width, height });
         }
-        let strata = stratum_count(spp).ok_or(FilmError::BadSpp(spp))?;
+        stratum_count(spp).ok_or(FilmError::BadSpp(spp))?;
         if let PixelFilter::Gaussian { radius, sigma } = filter {
             if !(radius.is_finite() && radius > 0.0 && radius <= 8.0) {
                 return Err(FilmError::BadFilterRadius(radius));
@@ -80,6 +80,31 @@ impl Film {
                 return Err(FilmError::BadFilterRadius(sigma));
             }
         }
+        Ok(())
+    }
+
+    /// Bytes a film of these settings holds at its peak (while [`resolve`](Self::resolve)
+    /// runs): per sample slot its position, colour and filter weights, per pixel the image.
+    pub fn peak_bytes(width: u32, height: u32, spp: u32, filter: PixelFilter) -> u64 {
+        let pixels = width as u64 * height as u64;
+        let weights = match filter {
+            PixelFilter::Box => 0,
+            PixelFilter::Gaussian { radius, .. } => 2 * gaussian_taps(radius) as u64 * 4,
+        };
+        let slot = (std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec3>()) as u64 + weights;
+        pixels * (spp as u64 * slot + std::mem::size_of::<Vec3>() as u64)
+    }
+
+    /// A film of `width × height` pixels with `spp` samples each (see [`check`](Self::check)).
+    pub fn new(
+        width: u32,
+        height: u32,
+        spp: u32,
+        filter: PixelFilter,
+        background: Vec3,
+    ) -> Result<Self, FilmError> {
+        Self::check(width, height, spp, filter)?;
+        let strata = stratum_count(spp).ok_or(FilmError::BadSpp(spp))?;
         let background = if background.is_finite() {
             background
         } else {
@@ -220,8 +245,8 @@ impl Film {
                     let f = x - i as f32;
                     table[i] + (table[i + 1] - table[i]) * f
                 };
-                let reach = (radius - 0.5).ceil().max(0.0) as usize;
-                let taps = 2 * reach + 1;
+                let taps = gaussian_taps(radius);
+                let reach = taps / 2;
                 let mut weights = vec![0.0f32; self.positions.len() * 2 * taps];
                 weights
                     .par_chunks_mut(2 * taps)

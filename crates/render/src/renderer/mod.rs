@@ -60,6 +60,24 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// The most memory one frame may need, by [`frame_bytes`]' estimate: 16 GiB (a fixed,
+/// documented cap rather than the machine's memory, so a render is accepted or refused the same
+/// everywhere).
+pub const MAX_FRAME_BYTES: u64 = 16 << 30;
+
+/// The bytes a frame of `settings` needs at its peak, estimated before allocating: the film's
+/// ([`Film::peak_bytes`]), per sample slot a shaded sample and a data age on their way to the
+/// film, per pixel the age sums, counts and mean.
+pub fn frame_bytes(settings: &RenderSettings) -> u64 {
+    let s = settings;
+    let pixels = s.width as u64 * s.height as u64;
+    let per_slot =
+        (std::mem::size_of::<passes::ShadedSample>() + std::mem::size_of::<(u32, f32)>()) as u64;
+    Film::peak_bytes(s.width, s.height, s.spp, s.pixel_filter)
+        + pixels * s.spp as u64 * per_slot
+        + pixels * 12
+}
+
 /// One rendered frame.
 #[derive(Debug, Clone)]
 pub struct FrameOutput {
@@ -98,14 +116,24 @@ impl Renderer {
     /// Prepare a scene: tessellate, register one shadermap per object, validate settings.
     pub fn new(scene: Scene, settings: RenderSettings) -> Result<Self, RenderError> {
         let camera = scene.camera.resized(settings.width, settings.height)?;
-        // Validate spp and pixel filter up front.
-        Film::new(
+        // Validate spp and pixel filter up front, and refuse a frame too big for memory before
+        // allocating any of it.
+        Film::check(
             settings.width,
             settings.height,
             settings.spp,
             settings.pixel_filter,
-            scene.background,
         )?;
+        let needed = frame_bytes(&settings);
+        if needed > MAX_FRAME_BYTES {
+            return Err(RenderError::FrameTooBig {
+                width: settings.width,
+                height: settings.height,
+                spp: settings.spp,
+                needed,
+                limit: MAX_FRAME_BYTES,
+            });
+        }
         let mut cache = TileCache::new(CacheConfig {
             budget_bytes: settings.cache_budget_bytes,
         });
