@@ -256,3 +256,59 @@ fn builtins_lists_every_overload_with_its_cost() {
         .any(|l| l.starts_with("shadermap_store(string, float, float)")));
     assert!(out.lines().any(|l| l.starts_with("spline(")));
 }
+
+#[test]
+fn a_runaway_static_phase_fails_a_shadermap_render_soon_with_one_line() {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-runaway", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("shaders")).unwrap();
+    // Found before the standard `rings_static.sl`: same layout, never ends.
+    std::fs::write(
+        dir.join("shaders/rings_static.sl"),
+        "shadermap_shader rings_static(string shadermap_name;
+            color lightwood = 0, darkwood = 0;) {
+            float x = 0;
+            while (1) { x += 1; }
+            shadermap_store(shadermap_name, 0, x);
+            shadermap_store(shadermap_name, 1, color(x));
+        }",
+    )
+    .unwrap();
+    let shaders = dir.join("shaders");
+    let out = dir.join("out");
+    for mode in ["shadermap", "direct"] {
+        let start = std::time::Instant::now();
+        let o = shadermaps(&[
+            "render",
+            "rings",
+            "--shaders",
+            "sl",
+            "--shader-path",
+            shaders.to_str().unwrap(),
+            "--mode",
+            mode,
+            "--binding",
+            "shadermap",
+            "--frames",
+            "0..2",
+            "--size",
+            "32x18",
+            "--spp",
+            "1",
+            "--threads",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{mode}: {err}");
+        assert_eq!(err.lines().count(), 1, "{mode}: {err}");
+        assert!(err.contains("out of fuel"), "{mode}: {err}");
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(20),
+            "{mode}: took {:?}",
+            start.elapsed()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,6 +9,7 @@ use render::renderer::{Mode, RenderError, RenderSettings, Renderer};
 use render::scene::Scene;
 use render::shading::{FactoredShader, StaticInputs, StaticPhase};
 use scenes::sl_adapter::{use_sl_shaders, ShaderPath, SlDynamicPhase, SlStaticPhase};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 fn settings(mode: Mode) -> RenderSettings {
@@ -121,6 +122,85 @@ fn runaway_static_phase_fails_the_render_with_a_typed_error() {
         }
         other => panic!("expected a shading error, got {:?}", other.map(|_| ())),
     }
+}
+
+/// A static phase that counts its batches (each a tile in shadermap mode) and delegates.
+struct Counting {
+    inner: SlStaticPhase,
+    batches: AtomicU64,
+}
+
+impl StaticPhase for Counting {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn channels(&self) -> &[&'static str] {
+        self.inner.channels()
+    }
+    fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
+        self.inner.eval(x, out)
+    }
+    fn try_eval_batch(
+        &self,
+        xs: &[StaticInputs],
+        out: &mut [f32],
+    ) -> Result<(), render::shading::ShadingError> {
+        self.batches.fetch_add(1, Ordering::Relaxed);
+        self.inner.try_eval_batch(xs, out)
+    }
+}
+
+#[test]
+fn runaway_static_phase_in_shadermap_mode_fails_each_tile_once_and_stops_soon() {
+    const THREADS: usize = 2;
+    let counting = Arc::new(Counting {
+        inner: runaway_static(),
+        batches: AtomicU64::new(0),
+    });
+    let mut scene = runaway_scene();
+    for o in &mut scene.objects {
+        o.binding.shader.static_phase = counting.clone();
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(THREADS)
+        .build()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let mut r = Renderer::new(scene, settings(Mode::Shadermap)).unwrap();
+    let calls = || counting.batches.load(Ordering::Relaxed);
+    let mut before = 0;
+    for (k, frame) in [0, 0, 1, 2].into_iter().enumerate() {
+        match pool.install(|| r.render_frame(frame)) {
+            Err(RenderError::Shadermap(shadermap::Error::ProducerFailed { message, .. })) => {
+                assert!(message.contains("out of fuel"), "{message}");
+            }
+            other => panic!(
+                "frame {frame}: expected a failed tile, got {:?}",
+                other.map(|_| ())
+            ),
+        }
+        // Each worker stops its screen tile at its first failed lookup, later screen tiles are
+        // skipped, and one lookup reads at most 8 tiles (two levels × a 2×2 tile corner).
+        let new = calls() - before;
+        assert!(
+            new <= 8 * THREADS as u64,
+            "frame {frame}: {new} producer calls"
+        );
+        if k == 1 {
+            assert_eq!(
+                new, 0,
+                "frame 0 again: a failed tile fails once, without its producer"
+            );
+        }
+        before = calls();
+    }
+    assert!(calls() >= 1);
+    assert_eq!(r.cache().stats().total.producer_failures, calls());
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(20),
+        "four frames took {:?}",
+        start.elapsed()
+    );
 }
 
 #[test]
