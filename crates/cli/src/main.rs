@@ -74,7 +74,9 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("shadermaps: error: {}", one_line(&e));
-            ExitCode::from(2)
+            // Interrupted (Ctrl-C): the shell's 128 + SIGINT.
+            let interrupted = e.downcast_ref::<render_cmd::Interrupted>().is_some();
+            ExitCode::from(if interrupted { 130 } else { 2 })
         }
     }
 }

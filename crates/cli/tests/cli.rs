@@ -305,3 +305,61 @@ fn a_full_stdout_is_one_line_and_exit_code_2() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("standard output"), "{err}");
 }
+
+#[test]
+fn ctrl_c_keeps_the_frames_done_writes_their_stats_and_exits_130() {
+    let dir = scratch("interrupt");
+    let d = dir.to_str().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args([
+            "render",
+            "rings",
+            "--size",
+            "160x90",
+            "--spp",
+            "16",
+            "--threads",
+            "1",
+            "--out",
+            d,
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let first = dir.join("frame_0000.png");
+    let start = std::time::Instant::now();
+    while !first.exists() && start.elapsed() < std::time::Duration::from_secs(60) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("interrupted after"), "{err}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    let done = stats["frames"].as_u64().unwrap();
+    assert!((1..48).contains(&done), "{done} frames");
+    for k in 0..48 {
+        let frame = dir.join(format!("frame_{k:04}.png"));
+        assert_eq!(frame.exists(), k < done, "frame {k} of {done}");
+    }
+    let temporaries = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains(".tmp")
+        })
+        .count();
+    assert_eq!(temporaries, 0);
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -18,6 +18,7 @@ use render::renderer::{Mode, RenderSettings, Renderer, RunReport};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
+use std::io::Write;
 
 /// One run of the animation.
 pub struct Run {
@@ -374,13 +375,10 @@ pub fn run(a: CompareConfig) -> Result<()> {
         preview: "preview.png".into(),
     };
     let summary = html::summary_json(&cmp);
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)? + "\n",
-    )
-    .context("cannot write summary.json")?;
-    std::fs::write(out.join("report.html"), html::report(&cmp))
-        .context("cannot write report.html")?;
+    let json = serde_json::to_string_pretty(&summary)? + "\n";
+    image_io::write_atomic(out.join("summary.json"), |w| w.write_all(json.as_bytes()))?;
+    let report = html::report(&cmp);
+    image_io::write_atomic(out.join("report.html"), |w| w.write_all(report.as_bytes()))?;
     crate::out!("{}\n", html::text_summary(&cmp))?;
     crate::out!("report: {}\n", out.join("report.html").display())?;
     Ok(())
