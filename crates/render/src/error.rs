@@ -205,6 +205,23 @@ pub enum RenderError {
         /// Channels read.
         read: usize,
     },
+    /// The phases agree on the float count but not on a channel's width or position (a colour
+    /// read as a float, channels in another order).
+    #[error("object `{object}`: static phase `{static_phase}` writes channel {channel} as {written} but dynamic phase `{dynamic_phase}` reads it as {read}")]
+    ChannelLayoutMismatch {
+        /// Object name.
+        object: String,
+        /// Static phase name.
+        static_phase: String,
+        /// Dynamic phase name.
+        dynamic_phase: String,
+        /// The first channel (position in the layout) that differs.
+        channel: usize,
+        /// What the static phase writes there.
+        written: String,
+        /// What the dynamic phase reads there.
+        read: String,
+    },
     /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
     /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
     #[error("object `{object}`: shader `{shader}` failed: {source}")]

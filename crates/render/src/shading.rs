@@ -148,6 +148,14 @@ pub trait DynamicPhase: Send + Sync {
     /// How many static channels it reads.
     fn static_channels(&self) -> usize;
 
+    /// The names of the static floats it reads, in order, named as static phases name what
+    /// they write ([`StaticPhase::channels`]: `Cs.r`, `Cs.g`, `Cs.b`, `spec`), so the renderer
+    /// checks each channel's width and position ([`channel_groups`]) when it is built; `None`
+    /// (the default) when unknown, and only the count is checked.
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        None
+    }
+
     /// The colour `Ci` at one sample, given the static phase's channels there.
     fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3;
 
@@ -182,6 +190,37 @@ pub trait DynamicPhase: Send + Sync {
     }
 }
 
+/// A layout's channels from its float names: `(channel name, width in floats)`, consecutive
+/// names `X.c` sharing their `X` forming one channel (`Cs.r, Cs.g, Cs.b, spec` → `Cs` of 3,
+/// `spec` of 1).
+pub fn channel_groups<'a>(names: &[&'a str]) -> Vec<(&'a str, usize)> {
+    let mut groups: Vec<(&str, usize)> = Vec::new();
+    for name in names {
+        match (name.split_once('.'), groups.last_mut()) {
+            (Some((base, _)), Some((last, width))) if *last == base && *width > 0 => *width += 1,
+            (Some((base, _)), _) => groups.push((base, 1)),
+            (None, _) => groups.push((name, 0)),
+        }
+    }
+    // A name without a component is one float (0 marked it as not extensible).
+    groups.iter_mut().for_each(|(_, w)| *w = (*w).max(1));
+    groups
+}
+
+/// The first channel at which a written and a read layout differ in width:
+/// `(channel index, written as, read as)`, each described as `` `name` (n floats) ``.
+pub fn first_layout_difference(written: &[&str], read: &[&str]) -> Option<(usize, String, String)> {
+    let (w, r) = (channel_groups(written), channel_groups(read));
+    let describe = |g: Option<&(&str, usize)>| match g {
+        Some((name, 1)) => format!("`{name}` (1 float)"),
+        Some((name, n)) => format!("`{name}` ({n} floats)"),
+        None => "nothing".to_owned(),
+    };
+    (0..w.len().max(r.len()))
+        .find(|&k| w.get(k).map(|g| g.1) != r.get(k).map(|g| g.1))
+        .map(|k| (k, describe(w.get(k)), describe(r.get(k))))
+}
+
 /// A factored shader: static and dynamic phases, with matching channel layouts.
 #[derive(Clone)]
 pub struct FactoredShader {
@@ -199,5 +238,31 @@ impl std::fmt::Debug for FactoredShader {
             self.static_phase.name(),
             self.dynamic_phase.name()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn channels_group_by_name_and_layouts_differ_by_width_and_position() {
+        assert_eq!(
+            channel_groups(&["Cs.r", "Cs.g", "Cs.b", "spec"]),
+            [("Cs", 3), ("spec", 1)]
+        );
+        assert_eq!(
+            channel_groups(&["dist", "c1.0", "c1.1", "c1.2", "a", "b"]),
+            [("dist", 1), ("c1", 3), ("a", 1), ("b", 1)]
+        );
+        let rings = ["dist", "Ci.r", "Ci.g", "Ci.b"];
+        assert_eq!(
+            first_layout_difference(&rings, &["c0", "c1.0", "c1.1", "c1.2"]),
+            None
+        );
+        assert_eq!(
+            first_layout_difference(&rings, &["Cs.r", "Cs.g", "Cs.b", "spec"]),
+            Some((0, "`dist` (1 float)".into(), "`Cs` (3 floats)".into()))
+        );
     }
 }

@@ -45,7 +45,7 @@ fn sl_ball_scene() -> Scene {
     assert_eq!(shader.static_phase.name(), "bowling_ball_static");
     assert_eq!(shader.dynamic_phase.name(), "bowling_ball_dynamic");
     // The native phases expose one channel named `index`; the SL adapter's are `f0`, ….
-    assert_eq!(shader.static_phase.channels(), ["f0"]);
+    assert_eq!(shader.static_phase.channels(), ["c0"]);
     assert_eq!(shader.dynamic_phase.static_channels(), 1);
     scene
 }

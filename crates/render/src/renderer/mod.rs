@@ -49,7 +49,7 @@ use crate::film::Film;
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject};
 use crate::scene::{Binding, Scene};
-use crate::shading::MAX_STATIC_CHANNELS;
+use crate::shading::{first_layout_difference, MAX_STATIC_CHANNELS};
 use crate::surface::TriMesh;
 use crate::transform::Transform;
 use passes::{ObjectTileTally, ShadeFrame, TileShading, TileWork};
@@ -152,6 +152,19 @@ impl Renderer {
                     dynamic_phase: dy.name().into(),
                     written,
                     read: dy.static_channels(),
+                });
+            }
+            let layout = dy
+                .expected_channels()
+                .and_then(|read| first_layout_difference(st.channels(), read));
+            if let Some((channel, written, read)) = layout {
+                return Err(RenderError::ChannelLayoutMismatch {
+                    object: o.name.clone(),
+                    static_phase: st.name().into(),
+                    dynamic_phase: dy.name().into(),
+                    channel,
+                    written,
+                    read,
                 });
             }
             let sm = o.binding.shadermap;

@@ -152,6 +152,10 @@ impl DynamicPhase for BowlingBallDynamic {
         1
     }
 
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        Some(&["index"])
+    }
+
     #[inline]
     fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
         let index = s.first().copied().unwrap_or(0.0);

@@ -19,6 +19,10 @@ impl DynamicPhase for ConstantDynamic {
         3
     }
 
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        Some(super::CS)
+    }
+
     fn shade(&self, _: &DynamicInputs, s: &[f32]) -> Vec3 {
         Vec3::new(s[0], s[1], s[2])
     }

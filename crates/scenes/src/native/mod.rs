@@ -30,3 +30,10 @@ pub use painted::{NamedTexture, PaintedStatic};
 pub use plastic::PlasticDynamic;
 pub use rings::{RingsDynamic, RingsStatic};
 pub use tiles::TilesStatic;
+
+/// The channels of a static phase storing a colour `Cs` (what the standard surfaces read).
+pub const CS: &[&str] = &["Cs.r", "Cs.g", "Cs.b"];
+
+/// The channels of a static phase storing a colour `Cs` and a specular weight `spec` (what
+/// `glossy` reads).
+pub const CS_SPEC: &[&str] = &["Cs.r", "Cs.g", "Cs.b", "spec"];

@@ -45,6 +45,10 @@ impl DynamicPhase for PlasticDynamic {
         3
     }
 
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        Some(super::CS)
+    }
+
     #[inline]
     fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
         let cs = Vec3::new(s[0], s[1], s[2]);

@@ -27,13 +27,16 @@ impl Default for RingsStatic {
     }
 }
 
+/// What the rings' static phase stores and its dynamic phase reads: `dist`, then the colour `Ci`.
+pub const RINGS_CHANNELS: &[&str] = &["dist", "Ci.r", "Ci.g", "Ci.b"];
+
 impl StaticPhase for RingsStatic {
     fn name(&self) -> &str {
         "rings_static"
     }
 
     fn channels(&self) -> &[&'static str] {
-        &["dist", "Ci.r", "Ci.g", "Ci.b"]
+        RINGS_CHANNELS
     }
 
     #[inline]
@@ -84,6 +87,10 @@ impl DynamicPhase for RingsDynamic {
 
     fn static_channels(&self) -> usize {
         4
+    }
+
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        Some(RINGS_CHANNELS)
     }
 
     #[inline]

@@ -122,6 +122,11 @@ impl DynamicPhase for SlDynamicPhase {
         self.offsets.floats()
     }
 
+    /// From its `shadermap()` reads, named as SL static phases name what they store.
+    fn expected_channels(&self) -> Option<&[&'static str]> {
+        Some(self.offsets.names())
+    }
+
     fn shade(&self, x: &DynamicInputs, statics: &[f32]) -> Vec3 {
         match self.run(x, statics) {
             Ok((c, _)) => c,

@@ -50,6 +50,7 @@ use sl::interp::RuntimeError;
 use sl::ir::analysis::{LayoutError, MapLayout};
 use sl::ir::Shader;
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 /// Why an SL shader cannot be used as a static or dynamic phase.
 #[derive(Debug, thiserror::Error)]
@@ -116,6 +117,8 @@ pub enum SlError {
 pub(crate) struct ChannelOffsets {
     slots: Vec<(u32, usize, usize)>,
     floats: usize,
+    /// Each float's name ([`channel_name`]).
+    names: Vec<&'static str>,
 }
 
 /// The channel layout a phase of some kind uses (stores or lookups).
@@ -149,7 +152,23 @@ impl ChannelOffsets {
                 max: MAX_STATIC_CHANNELS,
             });
         }
-        Ok(ChannelOffsets { slots, floats })
+        let names = slots
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &(_, _, width))| {
+                (0..width).map(move |j| channel_name(k, (width > 1).then_some(j)))
+            })
+            .collect();
+        Ok(ChannelOffsets {
+            slots,
+            floats,
+            names,
+        })
+    }
+
+    /// Each float's name, in order (`c0`, `c1.0`, `c1.1`, `c1.2`, …).
+    pub(crate) fn names(&self) -> &[&'static str] {
+        &self.names
     }
 
     /// Floats per texel.
@@ -166,12 +185,24 @@ impl ChannelOffsets {
     }
 }
 
-/// Names of the static floats handed to the renderer (`f0`, `f1`, …: the SL layout has channel
-/// indices and types, not names).
-pub(crate) const FLOAT_NAMES: [&str; MAX_STATIC_CHANNELS] = [
-    "f0", "f1", "f2", "f3", "f4", "f5", "f6", "f7", "f8", "f9", "f10", "f11", "f12", "f13", "f14",
-    "f15",
-];
+/// The name of float `component` (`None`: a one-float channel) of the channel at position `k`
+/// of an SL layout: `c{k}`, or `c{k}.{component}` for a triple's floats. The SL layout has
+/// channel indices and types, not names; these names tell the renderer each channel's width and
+/// position (`render::shading::channel_groups`), so static and dynamic phases, SL or native,
+/// are checked channel by channel. Made once, for k and component below
+/// [`MAX_STATIC_CHANNELS`].
+fn channel_name(k: usize, component: Option<usize>) -> &'static str {
+    const M: usize = MAX_STATIC_CHANNELS;
+    static NAMES: OnceLock<Vec<String>> = OnceLock::new();
+    let names = NAMES.get_or_init(|| {
+        (0..M)
+            .flat_map(|k| {
+                std::iter::once(format!("c{k}")).chain((0..M).map(move |j| format!("c{k}.{j}")))
+            })
+            .collect()
+    });
+    &names[k * (M + 1) + component.map_or(0, |j| j + 1)]
+}
 
 /// A phase's inputs live in one space (`native`), which is also "current": the transform between
 /// the two is the identity, and any other space is a runtime error naming it.

@@ -17,7 +17,7 @@
 
 use super::program::SlProgram;
 use super::texture::{SlTextures, TextureReader};
-use super::{identity_space, ChannelOffsets, SlError, FLOAT_NAMES};
+use super::{identity_space, ChannelOffsets, SlError};
 use glam::{Mat4, Vec3};
 use render::shading::{ShadingError, StaticInputs, StaticPhase};
 use sl::front::ast::ShaderKind;
@@ -102,7 +102,7 @@ impl StaticPhase for SlStaticPhase {
     }
 
     fn channels(&self) -> &[&'static str] {
-        &FLOAT_NAMES[..self.offsets.floats()]
+        self.offsets.names()
     }
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
