@@ -1,7 +1,7 @@
 //! Typed errors of the `render` crate, one enum per concern.
 //!
 //! Owns: [`AnimationError`], [`CameraError`], [`SurfaceError`], [`RasterError`], [`FilmError`],
-//! [`ImageError`], [`MetricsError`], [`LightError`] and the renderer's [`RenderError`] (which wraps the others a
+//! [`ImageError`], [`MetricsError`], [`LightError`], [`LayoutMismatch`] and the renderer's [`RenderError`] (which wraps the others a
 //! render can meet, the shadermap library's errors and shader and light failures).
 //!
 //! Invariant: every fallible constructor or I/O function of this crate returns one of these; hot
@@ -207,21 +207,8 @@ pub enum RenderError {
     },
     /// The phases agree on the float count but not on a channel's width or position (a colour
     /// read as a float, channels in another order).
-    #[error("object `{object}`: static phase `{static_phase}` writes channel {channel} as {written} but dynamic phase `{dynamic_phase}` reads it as {read}")]
-    ChannelLayoutMismatch {
-        /// Object name.
-        object: String,
-        /// Static phase name.
-        static_phase: String,
-        /// Dynamic phase name.
-        dynamic_phase: String,
-        /// The first channel (position in the layout) that differs.
-        channel: usize,
-        /// What the static phase writes there.
-        written: String,
-        /// What the dynamic phase reads there.
-        read: String,
-    },
+    #[error(transparent)]
+    ChannelLayoutMismatch(Box<LayoutMismatch>),
     /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
     /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
     #[error("object `{object}`: shader `{shader}` failed: {source}")]
@@ -264,6 +251,25 @@ pub enum RenderError {
         /// Frames in the scene.
         frames: u32,
     },
+}
+
+/// Where an object's static and dynamic phases disagree on a channel
+/// ([`RenderError::ChannelLayoutMismatch`]).
+#[derive(Debug, thiserror::Error)]
+#[error("object `{object}`: static phase `{static_phase}` writes channel {channel} as {written} but dynamic phase `{dynamic_phase}` reads it as {read}")]
+pub struct LayoutMismatch {
+    /// Object name.
+    pub object: String,
+    /// Static phase name.
+    pub static_phase: String,
+    /// Dynamic phase name.
+    pub dynamic_phase: String,
+    /// The first channel (position in the layout) that differs.
+    pub channel: usize,
+    /// What the static phase writes there.
+    pub written: String,
+    /// What the dynamic phase reads there.
+    pub read: String,
 }
 
 /// A light shader that failed at run time (e.g. an SL light out of fuel).

@@ -45,7 +45,7 @@ fn build(
 
 fn assert_layout_error(result: Result<Renderer, RenderError>, st: &str, dy: &str) {
     match result {
-        Err(e @ RenderError::ChannelLayoutMismatch { .. }) => {
+        Err(e @ RenderError::ChannelLayoutMismatch(_)) => {
             let text = e.to_string();
             for needle in [st, dy, "channel 0"] {
                 assert!(text.contains(needle), "`{text}` lacks `{needle}`");

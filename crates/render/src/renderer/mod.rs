@@ -158,14 +158,16 @@ impl Renderer {
                 .expected_channels()
                 .and_then(|read| first_layout_difference(st.channels(), read));
             if let Some((channel, written, read)) = layout {
-                return Err(RenderError::ChannelLayoutMismatch {
-                    object: o.name.clone(),
-                    static_phase: st.name().into(),
-                    dynamic_phase: dy.name().into(),
-                    channel,
-                    written,
-                    read,
-                });
+                return Err(RenderError::ChannelLayoutMismatch(Box::new(
+                    crate::error::LayoutMismatch {
+                        object: o.name.clone(),
+                        static_phase: st.name().into(),
+                        dynamic_phase: dy.name().into(),
+                        channel,
+                        written,
+                        read,
+                    },
+                )));
             }
             let sm = o.binding.shadermap;
             let tile = settings.tile_size.unwrap_or(sm.tile_size);
