@@ -25,6 +25,10 @@ pub struct ObjectRow {
     pub binding: String,
     /// Share of the run's shader evaluations.
     pub share: f64,
+    /// Static-phase evaluations with a non-finite channel.
+    pub static_nonfinite: u64,
+    /// Dynamic-phase evaluations with a non-finite colour.
+    pub dynamic_nonfinite: u64,
     /// The paper's object this row belongs to (Table 1), where it lists one.
     pub paper_object: Option<&'static str>,
     /// The paper's share of its animation's shader evaluations for that object.
@@ -56,6 +60,8 @@ impl ObjectRow {
             ratio: c.ratio(),
             tiles_produced: c.tiles_produced,
             mean_probes: c.mean_probes(),
+            static_nonfinite: c.static_nonfinite,
+            dynamic_nonfinite: c.dynamic_nonfinite,
         }
     }
 }
@@ -127,6 +133,19 @@ pub struct Stats {
     pub paper_mean_probes: Option<f64>,
     /// Cache figures.
     pub cache: CacheJson,
+    /// Shaders with non-finite results (division by zero, `sqrt(-1)`); empty when clean.
+    pub nonfinite: Vec<NonfiniteJson>,
+}
+
+/// One shader's non-finite results.
+#[derive(Debug, Serialize)]
+pub struct NonfiniteJson {
+    /// Phase name.
+    pub shader: String,
+    /// `static` or `dynamic`.
+    pub phase: &'static str,
+    /// Evaluations with a non-finite result.
+    pub results: u64,
 }
 
 impl Stats {
@@ -185,6 +204,15 @@ impl Stats {
                 reproductions: cache.reproductions,
                 micro_hit_rate: cache.micro_hit_rate,
             },
+            nonfinite: report
+                .nonfinite()
+                .into_iter()
+                .map(|n| NonfiniteJson {
+                    shader: n.shader,
+                    phase: n.phase,
+                    results: n.results,
+                })
+                .collect(),
         }
     }
 

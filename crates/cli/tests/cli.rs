@@ -55,6 +55,8 @@ fn a_tiny_render_writes_frames_ages_and_stats() {
     assert_eq!(stats["frames"], 2);
     assert_eq!(stats["width"], 48);
     assert_eq!(stats["mode"], "shadermap");
+    assert_eq!(stats["nonfinite"], serde_json::json!([]), "a clean run");
+    assert_eq!(stats["totals"]["dynamic_nonfinite"], 0);
     let objects = stats["objects"].as_array().unwrap();
     assert_eq!(objects.len(), 3);
     for o in objects {

@@ -190,6 +190,15 @@ pub trait DynamicPhase: Send + Sync {
     }
 }
 
+/// How many of the rows of `width` floats in `values` hold a non-finite value (a shader's
+/// results with a division by zero or `sqrt(-1)`): counted once per batch, after the shader.
+pub fn nonfinite_rows(values: &[f32], width: usize) -> u64 {
+    values
+        .chunks_exact(width.max(1))
+        .filter(|row| row.iter().any(|v| !v.is_finite()))
+        .count() as u64
+}
+
 /// A layout's channels from its float names: `(channel name, width in floats)`, consecutive
 /// names `X.c` sharing their `X` forming one channel (`Cs.r, Cs.g, Cs.b, spec` → `Cs` of 3,
 /// `spec` of 1).

@@ -87,6 +87,7 @@ mod tests {
             tiles_produced: 1,
             lookups: dynamic_evals,
             probes: dynamic_evals * probes_per_lookup,
+            ..ObjectCounts::default()
         }
     }
 

@@ -39,8 +39,8 @@ pub mod settings;
 pub use crate::error::RenderError;
 pub use binding::BindingDecision;
 pub use report::{
-    CacheSummary, Costs, GroupReport, ObjectCounts, ObjectReport, PhaseSeconds, RunReport, Tally,
-    Timing,
+    CacheSummary, Costs, GroupReport, NonfiniteResults, ObjectCounts, ObjectReport, PhaseSeconds,
+    RunReport, Tally, Timing,
 };
 pub use settings::{Mode, RenderSettings, SCREEN_TILE};
 
@@ -327,6 +327,8 @@ impl Renderer {
             tiles_produced: m.tiles(),
             lookups: m.lookups,
             probes: m.probes,
+            static_nonfinite: self.clocks[k].nonfinite() + t.static_nonfinite,
+            dynamic_nonfinite: t.dynamic_nonfinite,
         }
     }
 
@@ -347,6 +349,8 @@ impl Renderer {
                 tiles_produced: now.tiles_produced - before.tiles_produced,
                 lookups: now.lookups - before.lookups,
                 probes: now.probes - before.probes,
+                static_nonfinite: now.static_nonfinite - before.static_nonfinite,
+                dynamic_nonfinite: now.dynamic_nonfinite - before.dynamic_nonfinite,
             };
             if frame.lookups == 0 {
                 continue;

@@ -6,7 +6,8 @@
 //! Both passes call shaders once per run of consecutive samples on one object
 //! ([`object_runs`]): a shader with per-batch setup (an interpreter run, a texture sampler) pays
 //! it once per run, and each run is timed once for the per-object report. Pass 2 samples every
-//! light over the run into one flat buffer first.
+//! light over the run into one flat buffer first. Each batch's results are scanned once for
+//! non-finite values (counted per object, never per sample inside a shader call).
 
 use super::Renderer;
 use crate::camera::CameraFrame;
@@ -14,7 +15,7 @@ use crate::error::RenderError;
 use crate::light::sample_lights;
 use crate::raster::{FrameRaster, SurfaceHit, TileSamples};
 use crate::scene::Object;
-use crate::shading::{DynamicInputs, StaticInputs, MAX_STATIC_CHANNELS};
+use crate::shading::{nonfinite_rows, DynamicInputs, StaticInputs, MAX_STATIC_CHANNELS};
 use glam::{Vec2, Vec3};
 use shadermap::{Footprint, MapId, Sampler};
 use sl::stdlib::LightSample;
@@ -64,6 +65,10 @@ pub(super) struct ObjectTileTally {
     pub static_ns: u64,
     pub lookup_ns: u64,
     pub dynamic_ns: u64,
+    /// Static-phase evaluations at samples with a non-finite channel.
+    pub static_nonfinite: u64,
+    /// Dynamic-phase evaluations with a non-finite colour.
+    pub dynamic_nonfinite: u64,
 }
 
 impl ObjectTileTally {
@@ -74,6 +79,8 @@ impl ObjectTileTally {
         self.static_ns += o.static_ns;
         self.lookup_ns += o.lookup_ns;
         self.dynamic_ns += o.dynamic_ns;
+        self.static_nonfinite += o.static_nonfinite;
+        self.dynamic_nonfinite += o.dynamic_nonfinite;
     }
 }
 
@@ -231,6 +238,7 @@ impl ShadeFrame<'_> {
             work.statics[k * MAX_STATIC_CHANNELS..][..n].copy_from_slice(values);
         }
         let tally = &mut out.per_object[o];
+        tally.static_nonfinite += nonfinite_rows(&work.batch_out, n);
         tally.direct_static_evals += evals;
         tally.static_ns += start.elapsed().as_nanos() as u64;
         Ok(())
@@ -286,6 +294,7 @@ impl ShadeFrame<'_> {
                 });
             }
             let tally = &mut out.per_object[o];
+            tally.dynamic_nonfinite += work.colors.iter().filter(|c| !c.is_finite()).count() as u64;
             tally.dynamic_evals += hits.len() as u64;
             tally.dynamic_ns += start.elapsed().as_nanos() as u64;
         }

@@ -1,7 +1,8 @@
 //! The tile producer: one object's static phase over a shadermap tile's texel grid, timed as the
-//! paper's Table 2 splits it (surface evaluation = factoring overhead O, the phase itself = G).
+//! paper's Table 2 splits it (surface evaluation = factoring overhead O, the phase itself = G),
+//! and the texels whose channels came out non-finite counted.
 
-use crate::shading::{StaticInputs, StaticPhase};
+use crate::shading::{nonfinite_rows, StaticInputs, StaticPhase};
 use crate::surface::Surface;
 use crate::transform::Transform;
 use shadermap::{Producer, ProducerError, TileGrid};
@@ -16,6 +17,8 @@ pub(super) struct ProducerClock {
     overhead_ns: AtomicU64,
     /// Running the static phase (G).
     static_ns: AtomicU64,
+    /// Texels whose static channels came out non-finite.
+    nonfinite: AtomicU64,
 }
 
 impl ProducerClock {
@@ -25,6 +28,11 @@ impl ProducerClock {
             self.static_ns.load(Ordering::Relaxed) as f64 * 1e-9,
             self.overhead_ns.load(Ordering::Relaxed) as f64 * 1e-9,
         )
+    }
+
+    /// Texels produced with a non-finite channel so far.
+    pub(super) fn nonfinite(&self) -> u64 {
+        self.nonfinite.load(Ordering::Relaxed)
     }
 }
 
@@ -53,6 +61,10 @@ impl Producer for StaticProducer {
         let t1 = Instant::now();
         let result = self.phase.try_eval_batch(&xs, out);
         let t2 = Instant::now();
+        if result.is_ok() {
+            let bad = nonfinite_rows(out, self.phase.channels().len());
+            self.clock.nonfinite.fetch_add(bad, Ordering::Relaxed);
+        }
         let ns = |d: Duration| d.as_nanos() as u64;
         self.clock
             .overhead_ns

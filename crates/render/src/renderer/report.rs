@@ -22,6 +22,10 @@ pub struct ObjectCounts {
     pub lookups: u64,
     /// Trilinear probes over all lookups (mean anisotropy A = probes / lookups).
     pub probes: u64,
+    /// Static-phase evaluations (texels or samples) with a non-finite channel.
+    pub static_nonfinite: u64,
+    /// Dynamic-phase evaluations with a non-finite colour (the film shows them black).
+    pub dynamic_nonfinite: u64,
 }
 
 impl ObjectCounts {
@@ -42,6 +46,8 @@ impl ObjectCounts {
         self.tiles_produced += o.tiles_produced;
         self.lookups += o.lookups;
         self.probes += o.probes;
+        self.static_nonfinite += o.static_nonfinite;
+        self.dynamic_nonfinite += o.dynamic_nonfinite;
     }
 }
 
@@ -237,7 +243,47 @@ pub struct RunReport {
     pub cache: CacheSummary,
 }
 
+/// Non-finite results of one shader (phase) over every object it shades.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NonfiniteResults {
+    /// The phase's name.
+    pub shader: String,
+    /// `static` or `dynamic`.
+    pub phase: &'static str,
+    /// Evaluations with a non-finite result.
+    pub results: u64,
+}
+
 impl RunReport {
+    /// Every shader with non-finite results (a division by zero, `sqrt(-1)`), in
+    /// first-appearance order, static phase before dynamic phase per object; none when clean.
+    pub fn nonfinite(&self) -> Vec<NonfiniteResults> {
+        let mut out: Vec<NonfiniteResults> = Vec::new();
+        for o in &self.objects {
+            let c = &o.tally.counts;
+            for (shader, phase, results) in [
+                (&o.static_phase, "static", c.static_nonfinite),
+                (&o.dynamic_phase, "dynamic", c.dynamic_nonfinite),
+            ] {
+                if results == 0 {
+                    continue;
+                }
+                match out
+                    .iter_mut()
+                    .find(|n| &n.shader == shader && n.phase == phase)
+                {
+                    Some(n) => n.results += results,
+                    None => out.push(NonfiniteResults {
+                        shader: shader.clone(),
+                        phase,
+                        results,
+                    }),
+                }
+            }
+        }
+        out
+    }
+
     /// Groups `objects` by report group, in first-appearance order.
     pub(super) fn group(objects: &[ObjectReport]) -> Vec<GroupReport> {
         let mut groups: Vec<GroupReport> = Vec::new();
