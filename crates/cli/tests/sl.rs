@@ -161,42 +161,46 @@ fn shader_path_directories_come_before_the_standard_shaders() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `shadermaps render rings` (16x9, 1 spp) in `mode` with `source` as the `rings_static.sl`
+/// found first on the shader path, and `extra` flags: the exit code and stderr.
+fn rings_with_static(tag: &str, source: &str, mode: &str, extra: &[&str]) -> (Option<i32>, String) {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("rings_static.sl"), source).unwrap();
+    let out = dir.join("out");
+    let mut args = vec![
+        "render",
+        "rings",
+        "--shaders",
+        "sl",
+        "--shader-path",
+        dir.to_str().unwrap(),
+        "--mode",
+        mode,
+        "--size",
+        "16x9",
+        "--spp",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let o = shadermaps(&args);
+    let _ = std::fs::remove_dir_all(&dir);
+    (o.status.code(), text(&o).1)
+}
+
 #[test]
 fn an_array_index_outside_the_array_fails_the_render_naming_shader_and_line() {
-    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-slindex", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(
-        dir.join("rings_static.sl"),
-        "shadermap_shader rings_static(string shadermap_name; color lightwood = 0, darkwood = 0;) {\n\
+    let source = "shadermap_shader rings_static(string shadermap_name; color lightwood = 0, darkwood = 0;) {\n\
          \x20   float a[2] = {0, 1};\n\
          \x20   float k = u * 8;\n\
          \x20   shadermap_store(shadermap_name, 0, a[k]);\n\
          \x20   shadermap_store(shadermap_name, 1, color(0));\n\
-         }\n",
-    )
-    .unwrap();
+         }\n";
     for mode in ["shadermap", "direct"] {
-        let o = shadermaps(&[
-            "render",
-            "rings",
-            "--shaders",
-            "sl",
-            "--shader-path",
-            dir.to_str().unwrap(),
-            "--mode",
-            mode,
-            "--frames",
-            "0",
-            "--size",
-            "16x9",
-            "--spp",
-            "1",
-            "--out",
-            dir.join("out").to_str().unwrap(),
-        ]);
-        let (_, err) = text(&o);
-        assert_eq!(o.status.code(), Some(2), "{mode}: {err}");
+        let (code, err) = rings_with_static("slindex", source, mode, &["--frames", "0"]);
+        assert_eq!(code, Some(2), "{mode}: {err}");
         assert!(
             err.contains("rings_static")
                 && err.contains("rings_static.sl:4:")
@@ -205,7 +209,6 @@ fn an_array_index_outside_the_array_fails_the_render_naming_shader_and_line() {
         );
         assert_eq!(err.trim_end().lines().count(), 1, "{mode}: one line: {err}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -259,49 +262,26 @@ fn builtins_lists_every_overload_with_its_cost() {
 
 #[test]
 fn a_runaway_static_phase_fails_a_shadermap_render_soon_with_one_line() {
-    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-runaway", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("shaders")).unwrap();
-    // Found before the standard `rings_static.sl`: same layout, never ends.
-    std::fs::write(
-        dir.join("shaders/rings_static.sl"),
-        "shadermap_shader rings_static(string shadermap_name;
+    // Same layout as the standard `rings_static.sl`, never ends.
+    let source = "shadermap_shader rings_static(string shadermap_name;
             color lightwood = 0, darkwood = 0;) {
             float x = 0;
             while (1) { x += 1; }
             shadermap_store(shadermap_name, 0, x);
             shadermap_store(shadermap_name, 1, color(x));
-        }",
-    )
-    .unwrap();
-    let shaders = dir.join("shaders");
-    let out = dir.join("out");
+        }";
+    let extra = [
+        "--binding",
+        "shadermap",
+        "--frames",
+        "0..2",
+        "--threads",
+        "2",
+    ];
     for mode in ["shadermap", "direct"] {
         let start = std::time::Instant::now();
-        let o = shadermaps(&[
-            "render",
-            "rings",
-            "--shaders",
-            "sl",
-            "--shader-path",
-            shaders.to_str().unwrap(),
-            "--mode",
-            mode,
-            "--binding",
-            "shadermap",
-            "--frames",
-            "0..2",
-            "--size",
-            "32x18",
-            "--spp",
-            "1",
-            "--threads",
-            "2",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        let (_, err) = text(&o);
-        assert_eq!(o.status.code(), Some(2), "{mode}: {err}");
+        let (code, err) = rings_with_static("runaway", source, mode, &extra);
+        assert_eq!(code, Some(2), "{mode}: {err}");
         assert_eq!(err.lines().count(), 1, "{mode}: {err}");
         assert!(err.contains("out of fuel"), "{mode}: {err}");
         assert!(
@@ -310,5 +290,4 @@ fn a_runaway_static_phase_fails_a_shadermap_render_soon_with_one_line() {
             start.elapsed()
         );
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
