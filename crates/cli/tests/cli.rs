@@ -55,6 +55,8 @@ fn a_tiny_render_writes_frames_ages_and_stats() {
     assert_eq!(stats["frames"], 2);
     assert_eq!(stats["width"], 48);
     assert_eq!(stats["mode"], "shadermap");
+    assert_eq!(stats["nonfinite"], serde_json::json!([]), "a clean run");
+    assert_eq!(stats["totals"]["dynamic_nonfinite"], 0);
     let objects = stats["objects"].as_array().unwrap();
     assert_eq!(objects.len(), 3);
     for o in objects {
@@ -99,6 +101,7 @@ fn fails_cleanly(args: &[&str], needle: &str) {
         !err.contains("panicked") && !err.contains("backtrace"),
         "{err}"
     );
+    assert_eq!(err.lines().count(), 1, "{args:?}: not one line: `{err}`");
 }
 
 #[test]
@@ -143,6 +146,57 @@ fn bad_input_is_one_line_and_exit_code_2() {
         "output directory",
     );
     fails_cleanly(&["frobnicate"], "frobnicate");
+    fails_cleanly(&["render", "rings", "--spp"], "--help");
+    fails_cleanly(&["render"], "--help");
+    fails_cleanly(&["render", "rings", "--nosuch", "--out", d], "--nosuch");
+    // A budget below one tile per worker thread cannot hold the tiles being read.
+    fails_cleanly(
+        &["render", "rings", "--cache-mb", "1e-30", "--out", d],
+        "one tile per thread",
+    );
+    fails_cleanly(
+        &[
+            "render",
+            "rings",
+            "--cache-mb",
+            "0.01",
+            "--threads",
+            "4",
+            "--out",
+            d,
+        ],
+        "one tile per thread",
+    );
+    // A frame too big for memory is refused before anything is allocated.
+    fails_cleanly(
+        &[
+            "render",
+            "rings",
+            "--size",
+            "16384x16384",
+            "--spp",
+            "64",
+            "--out",
+            d,
+        ],
+        "GiB",
+    );
+    // --shader-path must be a directory, and only with --shaders sl.
+    let missing = dir.join("no-such-dir");
+    let m = missing.to_str().unwrap();
+    let f = file.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--shaders", "sl", "--shader-path", m], "No such file"),
+        (
+            vec!["--shaders", "sl", "--shader-path", f],
+            "not a directory",
+        ),
+        (vec!["--shader-path", d], "--shaders sl"),
+    ] {
+        let mut all = vec!["render", "rings", "--out", d];
+        all.extend(args);
+        fails_cleanly(&all, needle);
+    }
     assert!(!Path::new(d).join("frame_0000.png").exists());
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -218,4 +272,96 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
         &["compare", "rings", "--size", "32x18", "--full"],
         "exclude",
     );
+}
+
+/// Run `shadermaps ARGS` with its standard output a pipe whose reader has gone, and return the
+/// exit status it reported and its standard error.
+fn into_closed_pipe(args: &str) -> String {
+    let bin = env!("CARGO_BIN_EXE_shadermaps");
+    // `true` exits at once; the binary starts writing 0.3 s later, to a pipe without a reader.
+    let script = format!("{{ sleep 0.3; '{bin}' {args}; echo \"rc=$?\" >&2; }} | true");
+    let o = Command::new("sh").arg("-c").arg(script).output().unwrap();
+    stderr(&o)
+}
+
+#[test]
+fn a_closed_pipe_on_stdout_ends_quietly_with_status_0() {
+    assert_eq!(into_closed_pipe("scenes"), "rc=0\n");
+    let shader = format!("{}/../sl/shaders/plastic.sl", env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(into_closed_pipe(&format!("sl ir '{shader}'")), "rc=0\n");
+    assert_eq!(into_closed_pipe("sl builtins"), "rc=0\n");
+}
+
+#[test]
+fn a_full_stdout_is_one_line_and_exit_code_2() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .arg("scenes")
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("standard output"), "{err}");
+}
+
+#[test]
+fn ctrl_c_keeps_the_frames_done_writes_their_stats_and_exits_130() {
+    let dir = scratch("interrupt");
+    let d = dir.to_str().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_shadermaps"))
+        .args([
+            "render",
+            "rings",
+            "--size",
+            "160x90",
+            "--spp",
+            "16",
+            "--threads",
+            "1",
+            "--out",
+            d,
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let first = dir.join("frame_0000.png");
+    let start = std::time::Instant::now();
+    while !first.exists() && start.elapsed() < std::time::Duration::from_secs(60) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("interrupted after"), "{err}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap()).unwrap();
+    let done = stats["frames"].as_u64().unwrap();
+    assert!((1..48).contains(&done), "{done} frames");
+    for k in 0..48 {
+        let frame = dir.join(format!("frame_{k:04}.png"));
+        assert_eq!(frame.exists(), k < done, "frame {k} of {done}");
+    }
+    let temporaries = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains(".tmp")
+        })
+        .count();
+    assert_eq!(temporaries, 0);
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -1,7 +1,7 @@
 //! Typed errors of the `render` crate, one enum per concern.
 //!
 //! Owns: [`AnimationError`], [`CameraError`], [`SurfaceError`], [`RasterError`], [`FilmError`],
-//! [`ImageError`], [`MetricsError`], [`LightError`] and the renderer's [`RenderError`] (which wraps the others a
+//! [`ImageError`], [`MetricsError`], [`LightError`], [`LayoutMismatch`] and the renderer's [`RenderError`] (which wraps the others a
 //! render can meet, the shadermap library's errors and shader and light failures).
 //!
 //! Invariant: every fallible constructor or I/O function of this crate returns one of these; hot
@@ -205,6 +205,10 @@ pub enum RenderError {
         /// Channels read.
         read: usize,
     },
+    /// The phases agree on the float count but not on a channel's width or position (a colour
+    /// read as a float, channels in another order).
+    #[error(transparent)]
+    ChannelLayoutMismatch(Box<LayoutMismatch>),
     /// A shader failed at run time at a sample (direct-mode static phase or dynamic phase); a
     /// failing static phase in shadermap mode fails its tile and surfaces as `Shadermap`.
     #[error("object `{object}`: shader `{shader}` failed: {source}")]
@@ -220,6 +224,25 @@ pub enum RenderError {
     /// An SL light shader failed at run time.
     #[error(transparent)]
     Light(#[from] LightError),
+    /// A frame would need more memory than [`MAX_FRAME_BYTES`](crate::renderer::MAX_FRAME_BYTES)
+    /// (estimated before anything is allocated).
+    #[error(
+        "a {width}x{height} frame at {spp} spp needs about {:.1} GiB of memory, over the limit of {:.0} GiB",
+        *needed as f64 / (1u64 << 30) as f64,
+        *limit as f64 / (1u64 << 30) as f64
+    )]
+    FrameTooBig {
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Samples per pixel.
+        spp: u32,
+        /// Estimated peak bytes.
+        needed: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A frame outside the animation.
     #[error("frame {frame} is outside the animation (frames 0..{frames})")]
     BadFrame {
@@ -228,6 +251,25 @@ pub enum RenderError {
         /// Frames in the scene.
         frames: u32,
     },
+}
+
+/// Where an object's static and dynamic phases disagree on a channel
+/// ([`RenderError::ChannelLayoutMismatch`]).
+#[derive(Debug, thiserror::Error)]
+#[error("object `{object}`: static phase `{static_phase}` writes channel {channel} as {written} but dynamic phase `{dynamic_phase}` reads it as {read}")]
+pub struct LayoutMismatch {
+    /// Object name.
+    pub object: String,
+    /// Static phase name.
+    pub static_phase: String,
+    /// Dynamic phase name.
+    pub dynamic_phase: String,
+    /// The first channel (position in the layout) that differs.
+    pub channel: usize,
+    /// What the static phase writes there.
+    pub written: String,
+    /// What the dynamic phase reads there.
+    pub read: String,
 }
 
 /// A light shader that failed at run time (e.g. an SL light out of fuel).

@@ -39,8 +39,8 @@ pub mod settings;
 pub use crate::error::RenderError;
 pub use binding::BindingDecision;
 pub use report::{
-    CacheSummary, Costs, GroupReport, ObjectCounts, ObjectReport, PhaseSeconds, RunReport, Tally,
-    Timing,
+    CacheSummary, Costs, GroupReport, NonfiniteResults, ObjectCounts, ObjectReport, PhaseSeconds,
+    RunReport, Tally, Timing,
 };
 pub use settings::{Mode, RenderSettings, SCREEN_TILE};
 
@@ -49,7 +49,7 @@ use crate::film::Film;
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject};
 use crate::scene::{Binding, Scene};
-use crate::shading::MAX_STATIC_CHANNELS;
+use crate::shading::{first_layout_difference, MAX_STATIC_CHANNELS};
 use crate::surface::TriMesh;
 use crate::transform::Transform;
 use passes::{ObjectTileTally, ShadeFrame, TileShading, TileWork};
@@ -59,6 +59,24 @@ use shadermap::{CacheConfig, ChannelLayout, MapId, Pyramid, ShadermapDesc, TileC
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Instant;
+
+/// The most memory one frame may need, by [`frame_bytes`]' estimate: 16 GiB (a fixed,
+/// documented cap rather than the machine's memory, so a render is accepted or refused the same
+/// everywhere).
+pub const MAX_FRAME_BYTES: u64 = 16 << 30;
+
+/// The bytes a frame of `settings` needs at its peak, estimated before allocating: the film's
+/// ([`Film::peak_bytes`]), per sample slot a shaded sample and a data age on their way to the
+/// film, per pixel the age sums, counts and mean.
+pub fn frame_bytes(settings: &RenderSettings) -> u64 {
+    let s = settings;
+    let pixels = s.width as u64 * s.height as u64;
+    let per_slot =
+        (std::mem::size_of::<passes::ShadedSample>() + std::mem::size_of::<(u32, f32)>()) as u64;
+    Film::peak_bytes(s.width, s.height, s.spp, s.pixel_filter)
+        + pixels * s.spp as u64 * per_slot
+        + pixels * 12
+}
 
 /// One rendered frame.
 #[derive(Debug, Clone)]
@@ -98,14 +116,24 @@ impl Renderer {
     /// Prepare a scene: tessellate, register one shadermap per object, validate settings.
     pub fn new(scene: Scene, settings: RenderSettings) -> Result<Self, RenderError> {
         let camera = scene.camera.resized(settings.width, settings.height)?;
-        // Validate spp and pixel filter up front.
-        Film::new(
+        // Validate spp and pixel filter up front, and refuse a frame too big for memory before
+        // allocating any of it.
+        Film::check(
             settings.width,
             settings.height,
             settings.spp,
             settings.pixel_filter,
-            scene.background,
         )?;
+        let needed = frame_bytes(&settings);
+        if needed > MAX_FRAME_BYTES {
+            return Err(RenderError::FrameTooBig {
+                width: settings.width,
+                height: settings.height,
+                spp: settings.spp,
+                needed,
+                limit: MAX_FRAME_BYTES,
+            });
+        }
         let mut cache = TileCache::new(CacheConfig {
             budget_bytes: settings.cache_budget_bytes,
         });
@@ -125,6 +153,21 @@ impl Renderer {
                     written,
                     read: dy.static_channels(),
                 });
+            }
+            let layout = dy
+                .expected_channels()
+                .and_then(|read| first_layout_difference(st.channels(), read));
+            if let Some((channel, written, read)) = layout {
+                return Err(RenderError::ChannelLayoutMismatch(Box::new(
+                    crate::error::LayoutMismatch {
+                        object: o.name.clone(),
+                        static_phase: st.name().into(),
+                        dynamic_phase: dy.name().into(),
+                        channel,
+                        written,
+                        read,
+                    },
+                )));
             }
             let sm = o.binding.shadermap;
             let tile = settings.tile_size.unwrap_or(sm.tile_size);
@@ -284,6 +327,8 @@ impl Renderer {
             tiles_produced: m.tiles(),
             lookups: m.lookups,
             probes: m.probes,
+            static_nonfinite: self.clocks[k].nonfinite() + t.static_nonfinite,
+            dynamic_nonfinite: t.dynamic_nonfinite,
         }
     }
 
@@ -304,6 +349,8 @@ impl Renderer {
                 tiles_produced: now.tiles_produced - before.tiles_produced,
                 lookups: now.lookups - before.lookups,
                 probes: now.probes - before.probes,
+                static_nonfinite: now.static_nonfinite - before.static_nonfinite,
+                dynamic_nonfinite: now.dynamic_nonfinite - before.dynamic_nonfinite,
             };
             if frame.lookups == 0 {
                 continue;
