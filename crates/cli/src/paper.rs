@@ -84,9 +84,11 @@ pub fn row_of(scene: &str, group: &str) -> Option<&'static PaperRow> {
     rows(scene).find(|r| r.groups.contains(&group))
 }
 
-/// The paper's share of `row` in its animation's shader evaluations (the rows it lists).
-pub fn share(row: &PaperRow) -> f64 {
-    row.shader_evals / rows(row.scene).map(|r| r.shader_evals).sum::<f64>()
+/// The paper's share of `row` in its animation's shader evaluations (the rows it lists), where
+/// it lists more than one object (Walking lists only the walls: no share to compare).
+pub fn share(row: &PaperRow) -> Option<f64> {
+    let listed: Vec<f64> = rows(row.scene).map(|r| r.shader_evals).collect();
+    (listed.len() > 1).then(|| row.shader_evals / listed.iter().sum::<f64>())
 }
 
 /// The paper's mean anisotropy of `scene`, where it gives one.
@@ -101,8 +103,9 @@ mod tests {
     #[test]
     fn shares_are_the_issues_and_ratios_are_the_tables_quotients() {
         let pins = row_of("bowling", "pins").unwrap();
-        assert!((share(pins) - 0.607).abs() < 0.005);
-        assert!((share(row_of("spinning", "teapot").unwrap()) - 0.684).abs() < 0.005);
+        assert!((share(pins).unwrap() - 0.607).abs() < 0.005);
+        assert!((share(row_of("spinning", "teapot").unwrap()).unwrap() - 0.684).abs() < 0.005);
+        assert_eq!(share(row_of("walking", "walls").unwrap()), None);
         for r in TABLE1 {
             // The published ratio is the quotient of the published counts, rounded.
             let q = r.shader_evals / r.static_evals;

@@ -52,7 +52,7 @@ impl ObjectRow {
             binding,
             share: c.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64,
             paper_object: paper.map(|r| r.object),
-            paper_share: paper.map(paper::share),
+            paper_share: paper.and_then(paper::share),
             paper_ratio: paper.map(|r| r.ratio),
             name,
             dynamic_evals: c.dynamic_evals,

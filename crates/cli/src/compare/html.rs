@@ -88,7 +88,7 @@ pub fn summary_json(c: &Comparison) -> Value {
                 "mean_probes": k.mean_probes(),
                 "share": k.dynamic_evals as f64 / sm_total.dynamic_evals.max(1) as f64,
                 "paper_object": paper::row_of(&c.scene, &g.name).map(|r| r.object),
-                "paper_share": paper::row_of(&c.scene, &g.name).map(paper::share),
+                "paper_share": paper::row_of(&c.scene, &g.name).and_then(paper::share),
                 "paper_ratio": paper::row_of(&c.scene, &g.name).map(|r| r.ratio),
             })
         })
@@ -225,7 +225,7 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
             "<tr><td>{}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
             esc(g), k.dynamic_evals as f64,
             pct(k.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64),
-            paper.map_or("—".into(), |r| format!("{} {}", r.object, pct(paper::share(r)))),
+            paper.map_or("—".into(), |r| format!("{} {}", r.object, paper::share(r).map_or("—".into(), pct))),
             k.static_evals as f64, k.ratio(),
             paper.map_or("—".into(), |r| format!("{}:1", r.ratio)), k.tiles_produced, k.mean_probes(),
             esc(&group.decision)

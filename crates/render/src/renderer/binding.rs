@@ -4,17 +4,18 @@
 //! C = R·A + (G + O)/U (§4.1, Table 3), against the unfactored static cost G + O, in FLOPs:
 //! G is the static phase's counted FLOPs per evaluation ([`ShaderBinding::static_flops`]),
 //! R a probe's cost per channel in FLOP-equivalents ([`PROBE_FLOPS_PER_CHANNEL`]: the paper
-//! estimates 20, we measured 30), A the object's mean probes per lookup in the
-//! last frame read from its shadermap. O, the surface evaluation, is paid by both sides in this
-//! renderer (direct mode shades the exact surface too). The rule is the one that holds over a
-//! whole animation, where the reuse U is large: **shade directly when R·A ≥ G** — reconstruction
-//! alone costs more than the static phase (constants, the paper's pins). The (G + O)/U term is
-//! not judged frame by frame: a frame's own U (its shader evaluations over the texels it made)
-//! underestimates the reuse of on-demand tiles, which are produced whole and serve later frames
-//! (measured on the spinning teapot: 1.8 in a frame, 12 over the animation), and would send
-//! expensive shaders to direct shading for good. The decision is first taken after the second
-//! frame an object is seen in (the first is the cold start) and revised after every frame while
-//! the object is read from its shadermap; once it is shaded directly there is nothing left to
+//! estimates 20, we measured 30), A the mean probes per lookup of the object's report group
+//! (the paper's object: one decision for the 32 teapot patches, whose silhouette patches alone
+//! would read as anisotropic) over the frames since its cold start. O, the surface evaluation,
+//! is paid by both sides in this renderer (direct mode shades the exact surface too). The rule
+//! is the one that holds over a whole animation, where the reuse U is large: **shade directly
+//! when R·A ≥ G** — reconstruction alone costs more than the static phase (constants, the
+//! paper's pins). The (G + O)/U term is not judged from the counts so far: early U (shader
+//! evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
+//! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
+//! 12 over the animation), and would send expensive shaders to direct shading for good. The decision is first taken after the second
+//! frame a group is seen in (the first is the cold start) and revised after every frame while
+//! it is read from its shadermap; once it is shaded directly there is nothing left to
 //! measure, so that decision stays. Everything it reads is an exact count, so decisions — and
 //! images — never depend on thread count, cache budget or timing.
 //!
@@ -56,9 +57,9 @@ impl BindingDecision {
         }
     }
 
-    /// The decision of an `Auto` object after a frame read from its shadermap with counts
-    /// `frame` (that frame's alone), for a static phase of `static_flops` FLOPs per evaluation
-    /// (`None`: unknown) writing `channels` channels.
+    /// The decision of an `Auto` group read from its shadermaps with counts `frame` (since its
+    /// cold start), for a static phase of `static_flops` FLOPs per evaluation (`None`:
+    /// unknown) writing `channels` channels.
     pub(super) fn revise(static_flops: Option<f64>, channels: usize, frame: &ObjectCounts) -> Self {
         let Some(g) = static_flops else {
             return BindingDecision {

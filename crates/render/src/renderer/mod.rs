@@ -104,10 +104,9 @@ pub struct Renderer {
     policies: Vec<Binding>,
     /// Per object: shaded directly or through its shadermap, and why.
     decisions: Vec<BindingDecision>,
-    /// Per object: the counts after the previous frame (for the next decision).
-    counts_before: Vec<ObjectCounts>,
-    /// Per object: frames it was looked up in so far (the first, all cold start, is not judged).
-    frames_seen: Vec<u32>,
+    /// Per object: its counts at the end of the first frame it was looked up in (the cold
+    /// start, which the decisions leave out); `None` before that frame.
+    cold_start: Vec<Option<ObjectCounts>>,
     timing: Timing,
     frames_rendered: u32,
 }
@@ -205,8 +204,7 @@ impl Renderer {
                 .iter()
                 .map(|&p| BindingDecision::initial(p, settings.mode))
                 .collect(),
-            counts_before: vec![ObjectCounts::default(); scene.objects.len()],
-            frames_seen: vec![0; scene.objects.len()],
+            cold_start: vec![None; scene.objects.len()],
             policies,
             scene,
             settings,
@@ -332,39 +330,48 @@ impl Renderer {
         }
     }
 
-    /// After a frame: revise the decision of every `Auto` object read from its shadermap, from
-    /// that frame's counts — except on the first frame it is seen in, whose cold start (every
-    /// tile new) any animation pays once.
+    /// After a frame: revise the decisions of the `Auto` objects still read from their
+    /// shadermaps, one decision per report group (the paper's objects: the 32 teapot patches
+    /// are one teapot), from the group's counts since each object's cold start (the first frame
+    /// it was seen in, every tile new, which any animation pays once).
     fn revise_bindings(&mut self) {
         let stats = self.cache.stats();
-        for k in 0..self.scene.objects.len() {
-            let now = self.counts_of(k, &stats.per_map[self.maps[k].index()]);
-            let before = std::mem::replace(&mut self.counts_before[k], now);
+        let n = self.scene.objects.len();
+        let now: Vec<ObjectCounts> = (0..n)
+            .map(|k| self.counts_of(k, &stats.per_map[self.maps[k].index()]))
+            .collect();
+        let mut judged: Vec<Option<ObjectCounts>> = vec![None; n];
+        for k in 0..n {
             if self.policies[k] != Binding::Auto || self.decisions[k].direct {
                 continue;
             }
-            let frame = ObjectCounts {
-                dynamic_evals: now.dynamic_evals - before.dynamic_evals,
-                static_evals: now.static_evals - before.static_evals,
-                tiles_produced: now.tiles_produced - before.tiles_produced,
-                lookups: now.lookups - before.lookups,
-                probes: now.probes - before.probes,
-                static_nonfinite: now.static_nonfinite - before.static_nonfinite,
-                dynamic_nonfinite: now.dynamic_nonfinite - before.dynamic_nonfinite,
+            match self.cold_start[k] {
+                None if now[k].lookups > 0 => self.cold_start[k] = Some(now[k]),
+                None => {}
+                Some(cold) => judged[k] = Some(now[k].since(&cold)),
+            }
+        }
+        for group in self.scene.groups() {
+            let members: Vec<usize> = (0..n)
+                .filter(|&k| self.scene.objects[k].group == group && judged[k].is_some())
+                .collect();
+            let mut counts = ObjectCounts::default();
+            members.iter().for_each(|&k| counts.merge(&judged[k].unwrap_or_default()));
+            let Some(&first) = members.first() else {
+                continue;
             };
-            if frame.lookups == 0 {
+            if counts.lookups == 0 {
                 continue;
             }
-            self.frames_seen[k] += 1;
-            if self.frames_seen[k] == 1 {
-                continue;
-            }
-            let b = &self.scene.objects[k].binding;
-            self.decisions[k] = BindingDecision::revise(
+            let b = &self.scene.objects[first].binding;
+            let decision = BindingDecision::revise(
                 b.static_flops,
                 b.shader.static_phase.channels().len(),
-                &frame,
+                &counts,
             );
+            for &k in &members {
+                self.decisions[k] = decision.clone();
+            }
         }
     }
 

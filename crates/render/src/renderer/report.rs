@@ -39,6 +39,19 @@ impl ObjectCounts {
         ratio(self.probes as f64, self.lookups)
     }
 
+    /// The counts added since `before` (an earlier snapshot of the same object).
+    pub fn since(&self, before: &ObjectCounts) -> ObjectCounts {
+        ObjectCounts {
+            dynamic_evals: self.dynamic_evals - before.dynamic_evals,
+            static_evals: self.static_evals - before.static_evals,
+            tiles_produced: self.tiles_produced - before.tiles_produced,
+            lookups: self.lookups - before.lookups,
+            probes: self.probes - before.probes,
+            static_nonfinite: self.static_nonfinite - before.static_nonfinite,
+            dynamic_nonfinite: self.dynamic_nonfinite - before.dynamic_nonfinite,
+        }
+    }
+
     /// Add another object's counts.
     pub fn merge(&mut self, o: &ObjectCounts) {
         self.dynamic_evals += o.dynamic_evals;
