@@ -356,7 +356,9 @@ impl Renderer {
                 .filter(|&k| self.scene.objects[k].group == group && judged[k].is_some())
                 .collect();
             let mut counts = ObjectCounts::default();
-            members.iter().for_each(|&k| counts.merge(&judged[k].unwrap_or_default()));
+            members
+                .iter()
+                .for_each(|&k| counts.merge(&judged[k].unwrap_or_default()));
             let Some(&first) = members.first() else {
                 continue;
             };
