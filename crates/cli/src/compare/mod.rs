@@ -397,15 +397,21 @@ pub fn run(a: CompareConfig) -> Result<()> {
     Ok(())
 }
 
+/// Frames the complexity study times: enough that the cold start (the first frame produces
+/// most tiles) does not stand for the whole animation — over 6 frames the hallway's shadermap
+/// time grew 1.94× at ×8 work, because those frames were mostly tile production.
+const COMPLEXITY_FRAMES: usize = 24;
+
 /// Direct and shadermap seconds per frame as the static phases' work grows (independent noise
-/// layers, 1 to 8), on objects whose shader has a complexity knob (a few frames).
+/// layers, 1 to 8), on objects whose shader has a complexity knob (the first
+/// [`COMPLEXITY_FRAMES`] frames).
 fn complexity_study(
     pool: &rayon::ThreadPool,
     scene: &Scene,
     base: &RenderSettings,
     frames: &[u32],
 ) -> Result<Vec<ComplexityStudy>> {
-    let sample: Vec<u32> = frames.iter().copied().take(6).collect();
+    let sample: Vec<u32> = frames.iter().copied().take(COMPLEXITY_FRAMES).collect();
     let mut out = Vec::new();
     for layers in [1, 2, 4, 8] {
         let mut s = scene.clone();
