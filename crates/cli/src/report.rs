@@ -1,7 +1,7 @@
 //! Run statistics: `stats.json` and the paper's Table 1 printed at the end of a run.
 
 use crate::paper;
-use render::renderer::{ObjectCounts, Renderer};
+use render::renderer::{ObjectCounts, Renderer, Tally};
 use serde::Serialize;
 
 /// One row of Table 1 (a report group: an object, or all patches of the teapot).
@@ -35,19 +35,23 @@ pub struct ObjectRow {
     pub paper_share: Option<f64>,
     /// The paper's ratio U for that object.
     pub paper_ratio: Option<f64>,
+    /// Mean age in frames of the shadermap data the row read (Figure 3, per row).
+    pub mean_data_age_frames: f64,
 }
 
 impl ObjectRow {
     fn new(
         scene: &str,
         name: String,
-        c: &ObjectCounts,
+        t: &Tally,
         total: &ObjectCounts,
         direct_objects: usize,
         binding: String,
     ) -> Self {
         let paper = paper::row_of(scene, &name);
+        let c = &t.counts;
         ObjectRow {
+            mean_data_age_frames: t.mean_age(),
             direct_objects,
             binding,
             share: c.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64,
@@ -181,7 +185,7 @@ impl Stats {
                     ObjectRow::new(
                         &report.scene,
                         g.name.clone(),
-                        &g.tally.counts,
+                        &g.tally,
                         &total.counts,
                         g.direct_objects,
                         g.decision.clone(),
@@ -191,7 +195,7 @@ impl Stats {
             totals: ObjectRow::new(
                 &report.scene,
                 "total".into(),
-                &total.counts,
+                &total,
                 &total.counts,
                 report.groups.iter().map(|g| g.direct_objects).sum(),
                 String::new(),

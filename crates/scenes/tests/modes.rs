@@ -168,6 +168,12 @@ fn a_static_view_produces_no_new_tiles_on_its_second_frame() {
         let seen: Vec<f32> = ages.into_iter().filter(|a| !a.is_nan()).collect();
         let mean = seen.iter().sum::<f32>() / seen.len() as f32;
         assert!(mean > 0.95, "mean age {mean}");
+        // The report's per-object mean data age over both frames: the first read age 0, the
+        // second almost all 1, on about as many lookups.
+        for o in r.report().objects {
+            let age = o.tally.mean_age();
+            assert!((0.4..0.55).contains(&age), "{}: mean age {age}", o.name);
+        }
     }
 }
 

@@ -90,6 +90,7 @@ pub fn summary_json(c: &Comparison) -> Value {
                 "paper_object": paper::row_of(&c.scene, &g.name).map(|r| r.object),
                 "paper_share": paper::row_of(&c.scene, &g.name).and_then(paper::share),
                 "paper_ratio": paper::row_of(&c.scene, &g.name).map(|r| r.ratio),
+                "mean_data_age_frames": g.tally.mean_age(),
             })
         })
         .collect();
@@ -239,9 +240,9 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
     );
     let paper_rows: Vec<_> = paper::rows(&c.scene).collect();
     if !paper_rows.is_empty() {
-        h += "<h3>The paper's Table 1 columns, ours beside theirs</h3><table><tr><th>object</th><th>shader evaluations</th><th>paper</th><th>static evaluations</th><th>paper</th><th>ratio</th><th>paper</th></tr>";
+        h += "<h3>The paper's Table 1 columns, ours beside theirs</h3><table><tr><th>object</th><th>shader evaluations</th><th>paper</th><th>static evaluations</th><th>paper</th><th>ratio</th><th>paper</th><th>mean data age (frames)</th><th>where U falls short of half the paper's</th></tr>";
         for r in paper_rows {
-            let mut ours = render::renderer::ObjectCounts::default();
+            let mut ours = render::renderer::Tally::default();
             for g in c
                 .shadermap
                 .report
@@ -249,13 +250,25 @@ warm {9:.2} s (cold/warm {10:.2}).</p>",
                 .iter()
                 .filter(|g| r.groups.contains(&g.name.as_str()))
             {
-                ours.merge(&g.tally.counts);
+                ours.merge(&g.tally);
             }
+            let k = &ours.counts;
+            let (age, frames) = (ours.mean_age(), c.frames.len());
+            let why = if k.lookups == 0 {
+                "shaded directly (its binding): no shadermap to reuse".to_string()
+            } else if k.ratio() < r.ratio / 2.0 {
+                format!(
+                    "its data is {age:.1} frames old on average over {frames} frames (Figure 3 \
+                     shows it young): surface newly in view frame after frame, which no cache can reuse"
+                )
+            } else {
+                String::new()
+            };
             let _ = write!(
                 h,
-                "<tr><td>{} ({})</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.1}:1</td><td>{}:1</td></tr>",
-                r.object, esc(&r.groups.join(" + ")), ours.dynamic_evals as f64, r.shader_evals,
-                ours.static_evals as f64, r.static_evals, ours.ratio(), r.ratio
+                "<tr><td>{} ({})</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.2e}</td><td>{:.1e}</td><td>{:.1}:1</td><td>{}:1</td><td>{:.1}</td><td>{}</td></tr>",
+                r.object, esc(&r.groups.join(" + ")), k.dynamic_evals as f64, r.shader_evals,
+                k.static_evals as f64, r.static_evals, k.ratio(), r.ratio, age, esc(&why)
             );
         }
         let _ = write!(

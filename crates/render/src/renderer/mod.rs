@@ -289,6 +289,7 @@ impl Renderer {
                             reconstruct_s: ns(t.lookup_ns),
                             dynamic_s: ns(t.dynamic_ns),
                         },
+                        age_frames: t.age_sum,
                     },
                 }
             })

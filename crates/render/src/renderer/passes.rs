@@ -69,6 +69,8 @@ pub(super) struct ObjectTileTally {
     pub static_nonfinite: u64,
     /// Dynamic-phase evaluations with a non-finite colour.
     pub dynamic_nonfinite: u64,
+    /// Sum over lookups of the data age read, in frames (paper Fig. 3, per object).
+    pub age_sum: f64,
 }
 
 impl ObjectTileTally {
@@ -81,6 +83,7 @@ impl ObjectTileTally {
         self.dynamic_ns += o.dynamic_ns;
         self.static_nonfinite += o.static_nonfinite;
         self.dynamic_nonfinite += o.dynamic_nonfinite;
+        self.age_sum += o.age_sum;
     }
 }
 
@@ -197,6 +200,9 @@ impl ShadeFrame<'_> {
             let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
             let s = &work.samples.samples[*slot as usize];
             out.ages.push((s.y * width + s.x, age));
+            if age.is_finite() {
+                out.per_object[o].age_sum += f64::from(age);
+            }
             // A failed tile fails the frame: stop at the first lookup that met one.
             if let Some(e) = sampler.take_error() {
                 return Err(e.into());

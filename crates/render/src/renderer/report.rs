@@ -137,6 +137,8 @@ pub struct Tally {
     pub counts: ObjectCounts,
     /// Measured seconds.
     pub seconds: PhaseSeconds,
+    /// Sum over shadermap lookups of the age, in frames, of the data each read (paper Fig. 3).
+    pub age_frames: f64,
 }
 
 impl Tally {
@@ -144,6 +146,13 @@ impl Tally {
     pub fn merge(&mut self, o: &Tally) {
         self.counts.merge(&o.counts);
         self.seconds.merge(&o.seconds);
+        self.age_frames += o.age_frames;
+    }
+
+    /// Mean age in frames of the shadermap data read (0 without lookups): low where the object
+    /// shows surface it has not shown before, frame after frame, which is what keeps U low.
+    pub fn mean_age(&self) -> f64 {
+        ratio(self.age_frames, self.counts.lookups)
     }
 
     /// The paper's cost terms from these counts and times.
