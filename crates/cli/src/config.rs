@@ -132,6 +132,29 @@ impl BindingArg {
     }
 }
 
+/// The flags `render` and `compare` share on how the static phase is filtered and bound.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct ShadingArgs {
+    /// Shading rate: the footprint area in pixels that shadermap lookups and direct shading filter
+    /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
+    #[arg(long, default_value_t = 1.0)]
+    pub shading_rate: f32,
+    /// How static phases reach dynamic phases in shadermap mode: auto (shadermap only where
+    /// the paper's cost model says it pays), shadermap, or direct.
+    #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
+    pub binding: BindingArg,
+}
+
+impl ShadingArgs {
+    /// The validated shading rate and the renderer's binding (FLOPs counted for `auto`).
+    pub fn apply(self, scene: &mut Scene) -> Result<(f32, Binding)> {
+        Ok((
+            check_shading_rate(self.shading_rate)?,
+            self.binding.apply(scene)?,
+        ))
+    }
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum FormatArg {
@@ -155,14 +178,9 @@ pub struct RenderArgs {
     /// Samples per pixel: 1, 4, 16 or 64.
     #[arg(long, default_value_t = 4)]
     pub spp: u32,
-    /// Shading rate: the footprint area in pixels that shadermap lookups and direct shading filter
-    /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
-    #[arg(long, default_value_t = 1.0)]
-    pub shading_rate: f32,
-    /// How static phases reach dynamic phases in shadermap mode: auto (shadermap only where
-    /// the paper's cost model says it pays), shadermap, or direct.
-    #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
-    pub binding: BindingArg,
+    /// Shading rate and binding.
+    #[command(flatten)]
+    pub shading: ShadingArgs,
     /// Shading mode.
     #[arg(long, value_enum, default_value_t = ModeArg::Shadermap)]
     pub mode: ModeArg,
@@ -342,7 +360,7 @@ impl RenderConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: RenderArgs) -> Result<Self> {
         let mut scene = builtin_scene(&a.scene)?;
-        let binding = a.binding.apply(&mut scene)?;
+        let (shading_rate, binding) = a.shading.apply(&mut scene)?;
         a.shaders.apply(&mut scene, &a.shader_path)?;
         let (width, height) = match &a.size {
             Some(s) => parse_size(s)?,
@@ -369,7 +387,7 @@ impl RenderConfig {
                 width,
                 height,
                 spp: a.spp,
-                shading_rate: check_shading_rate(a.shading_rate)?,
+                shading_rate,
                 mode: match a.mode {
                     ModeArg::Shadermap => Mode::Shadermap,
                     ModeArg::Direct => Mode::Direct,
@@ -411,18 +429,14 @@ pub struct CompareArgs {
     /// Samples per pixel for both modes.
     #[arg(long, default_value_t = 4)]
     pub spp: u32,
-    /// Shading rate: the footprint area in pixels that shadermap lookups and direct shading filter
-    /// over (RenderMan `ShadingRate`; 1 = the pixel, independent of --spp).
-    #[arg(long, default_value_t = 1.0)]
-    pub shading_rate: f32,
-    /// How static phases reach dynamic phases in shadermap mode: auto (shadermap only where
-    /// the paper's cost model says it pays), shadermap, or direct.
-    #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
-    pub binding: BindingArg,
+    /// Shading rate and binding.
+    #[command(flatten)]
+    pub shading: ShadingArgs,
     /// Samples per pixel of the direct reference.
     #[arg(long, default_value_t = 64)]
     pub reference_spp: u32,
-    /// Number of frames rendered as reference (spread over the animation).
+    /// Number of frames rendered as reference (the scene's figure frames where it names them,
+    /// else spread over the animation).
     #[arg(long, default_value_t = 3)]
     pub reference_frames: u32,
     /// Worker threads (default: all cores).
@@ -431,7 +445,7 @@ pub struct CompareArgs {
     /// Most FELINE probes per lookup (1 to 64).
     #[arg(long, default_value_t = FelineParams::default().max_probes())]
     pub max_probes: u32,
-    /// Skip the tile-size, complexity and baking studies.
+    /// Skip the tile-size, probe-budget, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
 }
@@ -472,7 +486,7 @@ impl CompareConfig {
     /// Validate flags into a configuration.
     pub fn from_args(a: CompareArgs) -> Result<Self> {
         let mut scene = builtin_scene(&a.scene)?;
-        let binding = a.binding.apply(&mut scene)?;
+        let (shading_rate, binding) = a.shading.apply(&mut scene)?;
         let (width, height) = match (&a.size, a.full) {
             (Some(_), true) => bail!("--size and --full exclude each other"),
             (Some(s), false) => parse_size(s)?,
@@ -504,7 +518,7 @@ impl CompareConfig {
             first,
             end,
             spp: a.spp,
-            shading_rate: check_shading_rate(a.shading_rate)?,
+            shading_rate,
             binding,
             reference_spp: a.reference_spp,
             reference_frames: a.reference_frames,

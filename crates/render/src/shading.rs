@@ -145,8 +145,11 @@ pub trait DynamicPhase: Send + Sync {
     /// Shader name, for reports.
     fn name(&self) -> &str;
 
-    /// How many static channels it reads.
-    fn static_channels(&self) -> usize;
+    /// How many static channels it reads: by default as many as
+    /// [`expected_channels`](Self::expected_channels) names.
+    fn static_channels(&self) -> usize {
+        self.expected_channels().map_or(0, <[_]>::len)
+    }
 
     /// The names of the static floats it reads, in order, named as static phases name what
     /// they write ([`StaticPhase::channels`]: `Cs.r`, `Cs.g`, `Cs.b`, `spec`), so the renderer

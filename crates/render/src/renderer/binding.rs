@@ -57,17 +57,21 @@ impl BindingDecision {
         }
     }
 
-    /// The decision of an `Auto` group read from its shadermaps with counts `frame` (since its
+    /// The decision of an `Auto` group read from its shadermaps with `counts` (since its
     /// cold start), for a static phase of `static_flops` FLOPs per evaluation (`None`:
     /// unknown) writing `channels` channels.
-    pub(super) fn revise(static_flops: Option<f64>, channels: usize, frame: &ObjectCounts) -> Self {
+    pub(super) fn revise(
+        static_flops: Option<f64>,
+        channels: usize,
+        counts: &ObjectCounts,
+    ) -> Self {
         let Some(g) = static_flops else {
             return BindingDecision {
                 direct: false,
                 reason: "auto: static cost unknown, kept in its shadermap".into(),
             };
         };
-        let a = frame.mean_probes();
+        let a = counts.mean_probes();
         let reconstruction = PROBE_FLOPS_PER_CHANNEL * channels as f64 * a;
         let direct = reconstruction >= g;
         let reason = format!(

@@ -48,7 +48,7 @@ use crate::camera::Camera;
 use crate::film::Film;
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject};
-use crate::scene::{Binding, Scene};
+use crate::scene::{Binding, Object, Scene};
 use crate::shading::{first_layout_difference, MAX_STATIC_CHANNELS};
 use crate::surface::TriMesh;
 use crate::transform::Transform;
@@ -100,8 +100,6 @@ pub struct Renderer {
     clocks: Vec<Arc<ProducerClock>>,
     /// Per object: evaluations and times of the screen-tile passes (production is in `clocks`).
     tallies: Vec<ObjectTileTally>,
-    /// Per object: its binding (the settings' override or its own).
-    policies: Vec<Binding>,
     /// Per object: shaded directly or through its shadermap, and why.
     decisions: Vec<BindingDecision>,
     /// Per object: its counts at the end of the first frame it was looked up in (the cold
@@ -139,35 +137,8 @@ impl Renderer {
         let mut maps = Vec::new();
         let mut clocks = Vec::new();
         for o in &scene.objects {
-            let (st, dy) = (
-                &o.binding.shader.static_phase,
-                &o.binding.shader.dynamic_phase,
-            );
-            let written = st.channels().len();
-            if written != dy.static_channels() || written > MAX_STATIC_CHANNELS {
-                return Err(RenderError::ChannelMismatch {
-                    object: o.name.clone(),
-                    static_phase: st.name().into(),
-                    dynamic_phase: dy.name().into(),
-                    written,
-                    read: dy.static_channels(),
-                });
-            }
-            let layout = dy
-                .expected_channels()
-                .and_then(|read| first_layout_difference(st.channels(), read));
-            if let Some((channel, written, read)) = layout {
-                return Err(RenderError::ChannelLayoutMismatch(Box::new(
-                    crate::error::LayoutMismatch {
-                        object: o.name.clone(),
-                        static_phase: st.name().into(),
-                        dynamic_phase: dy.name().into(),
-                        channel,
-                        written,
-                        read,
-                    },
-                )));
-            }
+            check_channels(o)?;
+            let st = &o.binding.shader.static_phase;
             let sm = o.binding.shadermap;
             let tile = settings.tile_size.unwrap_or(sm.tile_size);
             let desc = ShadermapDesc {
@@ -193,19 +164,14 @@ impl Renderer {
                 None => o.surface.tessellate(o.tessellation),
             })
             .collect();
-        let policies: Vec<Binding> = scene
-            .objects
-            .iter()
-            .map(|o| settings.binding.unwrap_or(o.binding.binding))
-            .collect();
         Ok(Renderer {
             tallies: vec![ObjectTileTally::default(); scene.objects.len()],
-            decisions: policies
+            decisions: scene
+                .objects
                 .iter()
-                .map(|&p| BindingDecision::initial(p, settings.mode))
+                .map(|o| BindingDecision::initial(policy(&settings, o), settings.mode))
                 .collect(),
             cold_start: vec![None; scene.objects.len()],
-            policies,
             scene,
             settings,
             camera,
@@ -279,7 +245,7 @@ impl Renderer {
                         .iter()
                         .position(|&n| n > 0)
                         .map(|l| l as u32),
-                    binding: self.policies[k],
+                    binding: policy(&self.settings, &self.scene.objects[k]),
                     decision: self.decisions[k].clone(),
                     tally: Tally {
                         counts: self.counts_of(k, m),
@@ -343,7 +309,8 @@ impl Renderer {
             .collect();
         let mut judged: Vec<Option<ObjectCounts>> = vec![None; n];
         for k in 0..n {
-            if self.policies[k] != Binding::Auto || self.decisions[k].direct {
+            let auto = policy(&self.settings, &self.scene.objects[k]) == Binding::Auto;
+            if !auto || self.decisions[k].direct {
                 continue;
             }
             match self.cold_start[k] {
@@ -474,4 +441,45 @@ impl Renderer {
         self.timing.wall_s += wall.elapsed().as_secs_f64();
         Ok(FrameOutput { frame, image, ages })
     }
+}
+
+/// An object's binding: the settings' override, or its own.
+fn policy(settings: &RenderSettings, o: &Object) -> Binding {
+    settings.binding.unwrap_or(o.binding.binding)
+}
+
+/// The channels between an object's phases agree: as many floats as the dynamic phase reads
+/// (and no more than the renderer passes), each channel of the width and at the position it
+/// expects where it names them.
+fn check_channels(o: &Object) -> Result<(), RenderError> {
+    let (st, dy) = (
+        &o.binding.shader.static_phase,
+        &o.binding.shader.dynamic_phase,
+    );
+    let written = st.channels().len();
+    if written != dy.static_channels() || written > MAX_STATIC_CHANNELS {
+        return Err(RenderError::ChannelMismatch {
+            object: o.name.clone(),
+            static_phase: st.name().into(),
+            dynamic_phase: dy.name().into(),
+            written,
+            read: dy.static_channels(),
+        });
+    }
+    let layout = dy
+        .expected_channels()
+        .and_then(|read| first_layout_difference(st.channels(), read));
+    if let Some((channel, written, read)) = layout {
+        return Err(RenderError::ChannelLayoutMismatch(Box::new(
+            crate::error::LayoutMismatch {
+                object: o.name.clone(),
+                static_phase: st.name().into(),
+                dynamic_phase: dy.name().into(),
+                channel,
+                written,
+                read,
+            },
+        )));
+    }
+    Ok(())
 }

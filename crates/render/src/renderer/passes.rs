@@ -38,7 +38,7 @@ pub(super) struct TileWork {
     colors: Vec<Vec3>,
     /// The covered samples: (slot in `samples`, hit).
     hits: Vec<(u32, SurfaceHit)>,
-    /// Their runs of one object (pass 1's batches).
+    /// Their runs of one object (both passes' batches).
     runs: Vec<(usize, Range<usize>)>,
 }
 
@@ -139,8 +139,13 @@ impl ShadeFrame<'_> {
         work.statics.clear();
         work.statics
             .resize(work.hits.len() * MAX_STATIC_CHANNELS, 0.0);
-        let pass1 = self.static_channels(sampler, work, &mut out);
-        let pass2 = pass1.and_then(|()| self.dynamic_phases(work, &mut out));
+        // The runs of one object, found once for both passes.
+        let mut runs = std::mem::take(&mut work.runs);
+        runs.clear();
+        runs.extend(object_runs(&work.hits));
+        let pass1 = self.static_channels(&runs, sampler, work, &mut out);
+        let pass2 = pass1.and_then(|()| self.dynamic_phases(&runs, work, &mut out));
+        work.runs = runs;
         if let Err(e) = pass2 {
             out.error = Some(e);
             self.failed.store(true, Ordering::Relaxed);
@@ -152,22 +157,18 @@ impl ShadeFrame<'_> {
     /// object's shadermap, or the static phase itself for objects shaded directly.
     fn static_channels(
         &self,
+        runs: &[(usize, Range<usize>)],
         sampler: &mut Sampler<'_>,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
-        let mut runs = std::mem::take(&mut work.runs);
-        runs.clear();
-        runs.extend(object_runs(&work.hits));
-        let result = runs.iter().try_for_each(|(o, run)| {
+        runs.iter().try_for_each(|(o, run)| {
             if self.renderer.decisions[*o].direct {
                 self.direct_run(*o, run.clone(), work, out)
             } else {
                 self.lookup_run(*o, run.clone(), sampler, work, out)
             }
-        });
-        work.runs = runs;
-        result
+        })
     }
 
     /// The static channels of a run reconstructed from its object's shadermap (tiles produced
@@ -253,6 +254,7 @@ impl ShadeFrame<'_> {
     /// Pass 2: the dynamic phase, one batch per run, with every light sampled over the batch.
     fn dynamic_phases(
         &self,
+        runs: &[(usize, Range<usize>)],
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
@@ -260,7 +262,7 @@ impl ShadeFrame<'_> {
         let eye = self.camera.eye();
         let lights = &self.renderer.scene.lights;
         let nl = lights.len();
-        for (o, run) in object_runs(&work.hits) {
+        for (o, run) in runs.iter().cloned() {
             let start = Instant::now();
             let hits = &work.hits[run.clone()];
             work.points.clear();

@@ -148,10 +148,6 @@ impl DynamicPhase for BowlingBallDynamic {
         "bowling_ball_dynamic"
     }
 
-    fn static_channels(&self) -> usize {
-        1
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(&["index"])
     }

@@ -44,10 +44,6 @@ impl DynamicPhase for ConstantDynamic {
         "constant"
     }
 
-    fn static_channels(&self) -> usize {
-        3
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(super::CS)
     }

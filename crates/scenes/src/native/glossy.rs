@@ -46,10 +46,6 @@ impl DynamicPhase for GlossyDynamic {
         "glossy"
     }
 
-    fn static_channels(&self) -> usize {
-        4
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(super::CS_SPEC)
     }

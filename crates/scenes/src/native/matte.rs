@@ -28,10 +28,6 @@ impl DynamicPhase for MatteDynamic {
         "matte"
     }
 
-    fn static_channels(&self) -> usize {
-        3
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(super::CS)
     }

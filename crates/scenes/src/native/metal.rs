@@ -35,10 +35,6 @@ impl DynamicPhase for MetalDynamic {
         "metal"
     }
 
-    fn static_channels(&self) -> usize {
-        3
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(super::CS)
     }

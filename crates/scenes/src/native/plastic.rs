@@ -41,10 +41,6 @@ impl DynamicPhase for PlasticDynamic {
         "plastic"
     }
 
-    fn static_channels(&self) -> usize {
-        3
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(super::CS)
     }

@@ -85,10 +85,6 @@ impl DynamicPhase for RingsDynamic {
         "rings_dynamic"
     }
 
-    fn static_channels(&self) -> usize {
-        4
-    }
-
     fn expected_channels(&self) -> Option<&[&'static str]> {
         Some(RINGS_CHANNELS)
     }

@@ -38,18 +38,18 @@ pub fn static_phase_flops(
 /// phase once (the 32 teapot patches share one). Count before swapping phases for their SL
 /// twins, so native and SL renders decide alike.
 pub fn count_static_flops(scene: &mut Scene, path: &ShaderPath) -> Result<(), SlError> {
-    let mut counted: Vec<(*const (), Option<f64>)> = Vec::new();
+    let mut counted: Vec<(Arc<dyn StaticPhase>, Option<f64>)> = Vec::new();
     for k in 0..scene.objects.len() {
         let o = &scene.objects[k];
         if o.binding.static_flops.is_some() {
             continue;
         }
-        let key = Arc::as_ptr(&o.binding.shader.static_phase) as *const ();
-        let flops = match counted.iter().find(|(p, _)| *p == key) {
+        let phase = &o.binding.shader.static_phase;
+        let flops = match counted.iter().find(|(p, _)| Arc::ptr_eq(p, phase)) {
             Some(&(_, f)) => f,
             None => {
                 let f = static_phase_flops(o, &scene.texture_path, path)?;
-                counted.push((key, f));
+                counted.push((phase.clone(), f));
                 f
             }
         };
