@@ -21,7 +21,7 @@ use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
 use sl::stdlib::{
-    ambient, diffuse, faceforward, filteredsnoise, specular, spline_vec3, turbulence,
+    ambient, diffuse_specular, faceforward, filteredsnoise, specular, spline_vec3, turbulence,
     OctaveSchedule,
 };
 
@@ -159,8 +159,9 @@ impl DynamicPhase for BowlingBallDynamic {
         let cs = spline_vec3(index, &self.knots).unwrap_or(Vec3::ZERO);
         let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
         let v = -x.i.normalize_or_zero();
-        cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
-            + self.ks * specular(x.lights, nf, v, self.roughness)
+        let (diffuse, highlight) = diffuse_specular(x.lights, nf, v, self.roughness);
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
+            + self.ks * highlight
             + self.kr * specular(x.lights, nf, v, 4.0 * self.roughness)
     }
 

@@ -12,7 +12,7 @@
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase};
 use sl::interp::Value;
-use sl::stdlib::{ambient, diffuse, faceforward, specular};
+use sl::stdlib::{ambient, diffuse_specular, faceforward};
 
 /// Plastic with a per-point specular weight read from the static phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,8 +56,9 @@ impl DynamicPhase for GlossyDynamic {
         let spec = s[3];
         let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
         let v = -x.i.normalize_or_zero();
-        cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
-            + spec * self.ks * self.specularcolor * specular(x.lights, nf, v, self.roughness)
+        let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
+            + spec * self.ks * self.specularcolor * specular
     }
 
     /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `glossy_dynamic.sl`.

@@ -7,7 +7,7 @@
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase};
 use sl::interp::Value;
-use sl::stdlib::{ambient, diffuse, faceforward, specular};
+use sl::stdlib::{ambient, diffuse_specular, faceforward};
 
 /// `plastic` reading `Cs` from a shadermap.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,8 +50,9 @@ impl DynamicPhase for PlasticDynamic {
         let cs = Vec3::new(s[0], s[1], s[2]);
         let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
         let v = -x.i.normalize_or_zero();
-        cs * (self.ka * ambient(x.lights) + self.kd * diffuse(x.lights, nf))
-            + self.specularcolor * self.ks * specular(x.lights, nf, v, self.roughness)
+        let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
+            + self.specularcolor * self.ks * specular
     }
 
     /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `plastic_dynamic.sl`.

@@ -7,7 +7,7 @@
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
-use sl::stdlib::{diffuse, faceforward, mix_vec3, specular};
+use sl::stdlib::{diffuse_specular, faceforward, mix_vec3};
 
 /// `rings_static`: channels `dist, Ci.r, Ci.g, Ci.b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,8 +95,8 @@ impl DynamicPhase for RingsDynamic {
         let ci = Vec3::new(s[1], s[2], s[3]);
         let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
         let v = -x.i.normalize_or_zero();
-        ci * self.kd * diffuse(x.lights, nf)
-            + dist * self.specularcolor * self.ks * specular(x.lights, nf, v, self.roughness)
+        let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
+        ci * self.kd * diffuse + dist * self.specularcolor * self.ks * specular
     }
 
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {

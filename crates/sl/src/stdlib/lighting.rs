@@ -14,9 +14,12 @@
 //! Normals and view vectors are normalized inside (a zero vector contributes nothing, never NaN).
 //! Invariant: pure, allocation-free, no panics.
 
+mod lanes;
+
 use std::ops::Not;
 
 use glam::Vec3;
+use wide::f32x4;
 
 /// Scale of the specular exponent: `exponent = SPECULAR_ROUGHNESS_SCALE / roughness`.
 /// RISpec uses 1 (Aqsis uses 8); we follow the spec.
@@ -129,17 +132,28 @@ pub fn diffuse_term(l: Vec3, n: Vec3) -> f32 {
     }
 }
 
-/// Blinn specular term of one light, `max(0, N·H)^(SPECULAR_ROUGHNESS_SCALE/roughness)`, zero for
+/// The specular exponent of `roughness`: `SPECULAR_ROUGHNESS_SCALE / max(roughness, MIN_ROUGHNESS)`.
+#[inline]
+pub fn specular_exponent(roughness: f32) -> f32 {
+    SPECULAR_ROUGHNESS_SCALE / roughness.max(MIN_ROUGHNESS)
+}
+
+/// Blinn specular term of one light, `max(0, N·H)^exponent` ([`specular_exponent`]), zero for
 /// lights behind the surface. `n`, `v` normalized.
 #[inline]
-pub fn specular_term(l: Vec3, n: Vec3, v: Vec3, roughness: f32) -> f32 {
+pub fn specular_term(l: Vec3, n: Vec3, v: Vec3, exponent: f32) -> f32 {
     let ln = l.normalize_or_zero();
     if (ln.dot(n) > 0.0).not() {
         return 0.0;
     }
+    blinn(ln, n, v, exponent)
+}
+
+/// `max(0, N·normalize(ln + V))^exponent` for the normalized light direction `ln`.
+#[inline(always)]
+fn blinn(ln: Vec3, n: Vec3, v: Vec3, exponent: f32) -> f32 {
     let h = (ln + v).normalize_or_zero();
-    let nh = n.dot(h).max(0.0);
-    nh.powf(SPECULAR_ROUGHNESS_SCALE / roughness.max(MIN_ROUGHNESS))
+    unit_pow(n.dot(h).max(0.0), exponent)
 }
 
 /// Phong term of one light, `max(0, R·normalize(L))^size`, `r` the reflected view direction.
@@ -149,7 +163,23 @@ pub fn phong_term(l: Vec3, n: Vec3, r: Vec3, size: f32) -> f32 {
     if (ln.dot(n) > 0.0).not() {
         return 0.0;
     }
-    r.dot(ln).max(0.0).powf(size)
+    unit_pow(r.dot(ln).max(0.0), size)
+}
+
+/// `x^e` for `x` in [0, 1] and `e > 0`, the power of the highlight models (`specular`,
+/// `phong`): 0 at `x = 0`, 1 at `x = 1`; against libm, relative error ≤ 2e-6 + 1e-7·|log2 x^e|
+/// (the rounding of `e·log2 x` in single precision) where `x^e ≥ 2^-100`, and at most 2^-100
+/// below (tested below).
+///
+/// Decision: the highlight is the hottest call of every dynamic phase (a power per light per
+/// sample), and libm's `powf` was 13% of a whole render. This one is a few multiplies in plain
+/// IEEE single arithmetic — `log2` by an `atanh` series on the mantissa in [√½, √2), `exp2` by
+/// a Taylor polynomial on [−½ ln 2, ½ ln 2] — evaluated on four lanes
+/// ([`lanes::unit_pow4`], four lights at once in [`diffuse_specular`]), so it gives the same bits
+/// on every lane and machine. RSL's `pow()` stays libm's.
+#[inline]
+pub fn unit_pow(x: f32, e: f32) -> f32 {
+    lanes::unit_pow4(f32x4::splat(x), f32x4::splat(e)).to_array()[0]
 }
 
 /// RSL `diffuse(N)` over the given light samples.
@@ -168,11 +198,36 @@ pub fn diffuse(lights: &[LightSample], n: Vec3) -> Vec3 {
 pub fn specular(lights: &[LightSample], n: Vec3, v: Vec3, roughness: f32) -> Vec3 {
     let n = n.normalize_or_zero();
     let v = v.normalize_or_zero();
+    let e = specular_exponent(roughness);
     lights
         .iter()
         .filter(|s| !s.ambient)
-        .map(|s| s.cl * specular_term(s.l, n, v, roughness))
+        .map(|s| s.cl * specular_term(s.l, n, v, e))
         .sum()
+}
+
+/// `(diffuse(N), specular(N, V, roughness))` in one pass over the lights, each bit for bit
+/// what the two functions give: the lighting of `plastic` and its kin. Lights go four at a time
+/// through [`lanes::diffuse_specular4`], and their terms are summed in the lights' order.
+#[inline]
+pub fn diffuse_specular(lights: &[LightSample], n: Vec3, v: Vec3, roughness: f32) -> (Vec3, Vec3) {
+    let n = n.normalize_or_zero();
+    let v = v.normalize_or_zero();
+    let e = specular_exponent(roughness);
+    let (mut d, mut sp) = (Vec3::ZERO, Vec3::ZERO);
+    for four in lights.chunks(4) {
+        let mut l = [[0.0f32; 4]; 3];
+        for (j, s) in four.iter().enumerate() {
+            (l[0][j], l[1][j], l[2][j]) = (s.l.x, s.l.y, s.l.z);
+        }
+        let [kd, ks] = lanes::diffuse_specular4(l.map(f32x4::from), n, v, e);
+        let (kd, ks) = (kd.to_array(), ks.to_array());
+        for (j, s) in four.iter().enumerate().filter(|(_, s)| !s.ambient) {
+            d += s.cl * kd[j];
+            sp += s.cl * ks[j];
+        }
+    }
+    (d, sp)
 }
 
 /// RSL `phong(N, V, size)` over the given light samples.
@@ -204,6 +259,17 @@ mod tests {
             l,
             ambient: false,
         }
+    }
+
+    #[test]
+    fn unit_pow_edges() {
+        assert_eq!(unit_pow(0.0, 12.5), 0.0);
+        assert_eq!(unit_pow(1.0, 12.5), 1.0);
+        assert_eq!(unit_pow(0.5, 1.0), 0.5);
+        assert_eq!(unit_pow(0.25, 0.5), 0.5);
+        assert!(unit_pow(f32::NAN, 2.0).is_nan());
+        let sub = unit_pow(1e-40, 0.5) / 1e-40f32.powf(0.5);
+        assert!((sub - 1.0).abs() < 3e-6, "{sub}");
     }
 
     #[test]
@@ -276,11 +342,36 @@ mod tests {
             let l = Vec3::new(lx, ly, lz);
             let v = Vec3::new(vx, vy, 1.0).normalize();
             let d = diffuse_term(l, n);
-            let s = specular_term(l, n, v, r);
+            let s = specular_term(l, n, v, specular_exponent(r));
             prop_assert!((0.0..=1.0).contains(&d));
             prop_assert!((0.0..=1.0 + 1e-6).contains(&s));
             let f = fresnel(Vec3::new(lx, ly, -1.0), n, 1.0 / 1.33);
             prop_assert!((0.0..=1.0).contains(&f.kr));
+        }
+
+        #[test]
+        fn unit_pow_agrees_with_libm(x in 0.0f32..=1.0, e in 0.01f32..10_000.0) {
+            let (ours, libm) = (unit_pow(x, e), x.powf(e));
+            if libm >= 2f32.powi(-100) {
+                let tol = (2e-6 + 1e-7 * libm.log2().abs()) * libm;
+                prop_assert!((ours - libm).abs() <= tol, "{x}^{e}: {ours} vs {libm}");
+            } else {
+                prop_assert!(ours <= 2f32.powi(-100), "{x}^{e}: {ours} vs {libm}");
+            }
+        }
+
+        #[test]
+        fn fused_lighting_is_bit_identical(ls in proptest::collection::vec(
+                (-5.0f32..5.0, -5.0f32..5.0, -5.0f32..5.0, 0.0f32..2.0, any::<bool>()), 0..6),
+                nx in -1.0f32..1.0, vx in -1.0f32..1.0, r in 0.0f32..1.0) {
+            let lights: Vec<LightSample> = ls
+                .iter()
+                .map(|&(x, y, z, c, ambient)| LightSample { cl: Vec3::splat(c), l: Vec3::new(x, y, z), ambient })
+                .collect();
+            let (n, v) = (Vec3::new(nx, 0.3, 1.0), Vec3::new(vx, -0.2, 1.0));
+            let (d, s) = diffuse_specular(&lights, n, v, r);
+            prop_assert_eq!(d, diffuse(&lights, n));
+            prop_assert_eq!(s, specular(&lights, n, v, r));
         }
     }
 }
