@@ -8,7 +8,7 @@ use render::film::PixelFilter;
 use render::renderer::{Mode, RenderSettings};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{count_static_flops, use_sl_shaders, ShaderPath};
-use shadermap::{EwaParams, FelineParams, Filter};
+use shadermap::{EwaParams, FelineParams, Filter, ProbeSpacing};
 use std::path::PathBuf;
 
 /// Shading mode flag.
@@ -33,19 +33,48 @@ pub enum FilterArg {
     Point,
 }
 
+/// FELINE probe spacing flag.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq, Default)]
+pub enum SpacingArg {
+    /// `2M/m − 1` probes, one texel apart (the paper's FELINE).
+    #[default]
+    Texel,
+    /// `M/m` probes, two texels apart: about half the probes.
+    Minor,
+}
+
+impl SpacingArg {
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpacingArg::Texel => "texel",
+            SpacingArg::Minor => "minor",
+        }
+    }
+
+    /// The library's spacing.
+    pub fn spacing(self) -> ProbeSpacing {
+        match self {
+            SpacingArg::Texel => ProbeSpacing::Texel,
+            SpacingArg::Minor => ProbeSpacing::Minor,
+        }
+    }
+}
+
 impl FilterArg {
     /// The library filter with default parameters.
     pub fn filter(self) -> Filter {
-        self.with_max_probes(FelineParams::default().max_probes())
+        self.with_probes(FelineParams::default().max_probes(), SpacingArg::default())
             .expect("the default probe count is valid")
     }
 
-    /// The library filter, FELINE limited to `max_probes` probes (1 to 64).
-    pub fn with_max_probes(self, max_probes: u32) -> Result<Filter> {
+    /// The library filter, FELINE limited to `max_probes` probes (1 to 64) spaced by `spacing`.
+    pub fn with_probes(self, max_probes: u32, spacing: SpacingArg) -> Result<Filter> {
         Ok(match self {
             FilterArg::Feline => Filter::Feline(
                 FelineParams::new(max_probes, FelineParams::default().alpha())
-                    .map_err(|e| anyhow::anyhow!("bad --max-probes {max_probes}: {e}"))?,
+                    .map_err(|e| anyhow::anyhow!("bad --max-probes {max_probes}: {e}"))?
+                    .with_spacing(spacing.spacing()),
             ),
             FilterArg::Trilinear => Filter::Trilinear,
             FilterArg::Ewa => Filter::Ewa(EwaParams::default()),
@@ -200,6 +229,9 @@ pub struct RenderArgs {
     /// grazing angles but select coarser levels (fewer static evaluations).
     #[arg(long, default_value_t = FelineParams::default().max_probes())]
     pub max_probes: u32,
+    /// FELINE probe spacing along the footprint's major axis.
+    #[arg(long, value_enum, default_value_t = SpacingArg::default())]
+    pub probe_spacing: SpacingArg,
     /// Output directory (default: out/SCENE).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -392,7 +424,7 @@ impl RenderConfig {
                     ModeArg::Shadermap => Mode::Shadermap,
                     ModeArg::Direct => Mode::Direct,
                 },
-                filter: a.filter.with_max_probes(a.max_probes)?,
+                filter: a.filter.with_probes(a.max_probes, a.probe_spacing)?,
                 tile_size: a.tile_size,
                 cache_budget_bytes,
                 pixel_filter: PixelFilter::GAUSSIAN,
@@ -445,6 +477,9 @@ pub struct CompareArgs {
     /// Most FELINE probes per lookup (1 to 64).
     #[arg(long, default_value_t = FelineParams::default().max_probes())]
     pub max_probes: u32,
+    /// FELINE probe spacing along the footprint's major axis.
+    #[arg(long, value_enum, default_value_t = SpacingArg::default())]
+    pub probe_spacing: SpacingArg,
     /// Skip the tile-size, probe-budget, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
@@ -511,7 +546,7 @@ impl CompareConfig {
             .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
         writable_dir(&out)?;
         Ok(CompareConfig {
-            filter: FilterArg::Feline.with_max_probes(a.max_probes)?,
+            filter: FilterArg::Feline.with_probes(a.max_probes, a.probe_spacing)?,
             scene,
             width,
             height,

@@ -47,7 +47,7 @@ mod tile_id;
 
 pub use cache::{CacheConfig, MapId, TileCache};
 pub use error::{Error, ProducerError};
-pub use filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint};
+pub use filter::{EwaParams, FelineParams, FelinePlan, Filter, Footprint, ProbeSpacing};
 pub use map::{ChannelLayout, Producer, ShadermapDesc, TileGrid, MAX_CHANNELS};
 pub use pyramid::{Pyramid, Texel, Wrap};
 pub use sampler::{Sampler, MICRO_CACHE_TILES};

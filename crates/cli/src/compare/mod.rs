@@ -9,7 +9,7 @@
 mod html;
 mod svg;
 
-use crate::config::{CompareConfig, FilterArg};
+use crate::config::{CompareConfig, FilterArg, SpacingArg};
 use anyhow::{Context, Result};
 use render::image::{GrayImage, Image};
 use render::image_io;
@@ -111,9 +111,11 @@ pub struct ComplexityStudy {
     pub shadermap_s_per_frame: f64,
 }
 
-/// One probe budget of the probe-budget study (FELINE's `max_probes`).
+/// One probe budget of the probe-budget study (FELINE's `max_probes` and probe spacing).
 #[derive(Debug, Serialize)]
 pub struct ProbeStudy {
+    /// Probe spacing rule: `texel` (2M/m − 1 probes) or `minor` (M/m).
+    pub spacing: &'static str,
     /// Most probes per lookup.
     pub max_probes: u32,
     /// Mean probes per lookup measured (A).
@@ -446,7 +448,8 @@ fn complexity_study(
 }
 
 /// Quality and reconstruction cost as FELINE's probe budget grows: the reference frames
-/// rendered in shadermap mode (every object through its shadermap) at max probes 1 to 16.
+/// rendered in shadermap mode (every object through its shadermap) at max probes 1 to 16, with
+/// FELINE's `2M/m − 1` probes and with one probe per `M/m` (at one probe the two agree).
 fn probe_study(
     pool: &rayon::ThreadPool,
     scene: &Scene,
@@ -455,10 +458,15 @@ fn probe_study(
 ) -> Result<Vec<ProbeStudy>> {
     let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
     let mut out = Vec::new();
-    for max_probes in [1, 2, 4, 8, 16] {
-        eprintln!("  probe-budget study: {max_probes} probes…");
+    let budgets = [1, 2, 4, 8, 16].map(|n| (SpacingArg::Texel, n));
+    let sparse = [2, 4, 8, 16].map(|n| (SpacingArg::Minor, n));
+    for (spacing, max_probes) in budgets.into_iter().chain(sparse) {
+        eprintln!(
+            "  probe-budget study: {max_probes} probes, {} spacing…",
+            spacing.name()
+        );
         let s = RenderSettings {
-            filter: FilterArg::Feline.with_max_probes(max_probes)?,
+            filter: FilterArg::Feline.with_probes(max_probes, spacing)?,
             binding: Some(Binding::Shadermap),
             ..settings(base, Mode::Shadermap, base.spp, None)
         };
@@ -471,6 +479,7 @@ fn probe_study(
         let total = run.report.total();
         let n = images.len().max(1) as f64;
         out.push(ProbeStudy {
+            spacing: spacing.name(),
             max_probes,
             mean_probes: total.counts.mean_probes(),
             ns_per_lookup: total.seconds.reconstruct_s * 1e9 / total.counts.lookups.max(1) as f64,

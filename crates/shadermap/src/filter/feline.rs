@@ -5,10 +5,12 @@
 //! 2. the footprint ellipse ([`Ellipse`](super::Ellipse)): major radius `M`, minor `m`, major direction;
 //! 3. clamp `m = max(m, 1)`, `M = max(M, m)`;
 //! 4. probes `f = 2M/m − 1`, `n = clamp(round(f), 1, max_probes)`; if `n < f`, lengthen the
-//!    minor axis `m = 2M/(n+1)` (trading aliasing for blur);
+//!    minor axis `m = 2M/(n+1)` (trading aliasing for blur). With [`ProbeSpacing::Minor`]
+//!    (not the paper's; studied by `shadermaps compare`) `f = M/m` and `m = M/n`, so the
+//!    probes sit one minor diameter apart: half as many;
 //! 5. level `LOD = log2(m)`; at or beyond the coarsest level, use it with `n = 1`;
 //! 6. probe `k` at `t = k − (n−1)/2` along the major axis, spacing `2(M−m)/(n−1)`, so the end
-//!    probes sit at `±(M−m)` and the spacing is one texel at `LOD`;
+//!    probes sit at `±(M−m)` and the spacing is one texel at `LOD` (two with `Minor`);
 //! 7. weights `exp(−α·d²)`, `d` = distance from the centre over `M`, normalized (the exp and
 //!    the log2 of step 5 are the crate's polynomial approximations, within 5e-7 relative and
 //!    2e-5 absolute);
@@ -22,11 +24,24 @@ use crate::pyramid::Pyramid;
 /// Largest `max_probes` a FELINE filter accepts.
 pub const MAX_PROBES: usize = 64;
 
+/// How densely FELINE's probes cover the footprint's major axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProbeSpacing {
+    /// FELINE's `2M/m − 1` probes, one texel apart at the level used: neighbouring trilinear
+    /// probes overlap by half, so their sum weighs the line evenly (the paper's).
+    #[default]
+    Texel,
+    /// `M/m` probes, one minor diameter (two texels at the level) apart: about half the probes;
+    /// neighbouring probes' supports only touch, so texels between probes weigh less.
+    Minor,
+}
+
 /// FELINE's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FelineParams {
     max_probes: u32,
     alpha: f32,
+    spacing: ProbeSpacing,
 }
 
 impl Default for FelineParams {
@@ -37,6 +52,7 @@ impl Default for FelineParams {
         FelineParams {
             max_probes: 8,
             alpha: 2.0,
+            spacing: ProbeSpacing::Texel,
         }
     }
 }
@@ -53,7 +69,21 @@ impl FelineParams {
         if !(alpha.is_finite() && alpha >= 0.0) {
             return Err(Error::InvalidFilter(format!("FELINE alpha {alpha}")));
         }
-        Ok(FelineParams { max_probes, alpha })
+        Ok(FelineParams {
+            max_probes,
+            alpha,
+            spacing: ProbeSpacing::default(),
+        })
+    }
+
+    /// The same parameters with probes spaced by `spacing`.
+    pub fn with_spacing(self, spacing: ProbeSpacing) -> Self {
+        FelineParams { spacing, ..self }
+    }
+
+    /// How densely the probes cover the major axis.
+    pub fn spacing(&self) -> ProbeSpacing {
+        self.spacing
     }
 
     /// Most probes per lookup.
@@ -189,14 +219,20 @@ impl ProbeLine {
         let mut m = e.minor.max(1.0);
         let major = e.major.max(m);
         // 4. Probe count, lengthening the minor axis when clamped.
-        let f = 2.0 * major / m - 1.0;
+        let f = match params.spacing {
+            ProbeSpacing::Texel => 2.0 * major / m - 1.0,
+            ProbeSpacing::Minor => major / m,
+        };
         // round(min(f, max)) without a libm call: f ≥ 1 (M ≥ m) and at most 64 after the min,
         // where f + 0.5 truncates exactly to round-half-up (the only rounding of the sum is
         // across a power of two, which it cannot carry past an integer). NaN (infinite M)
         // takes max_probes, and step 5 sends it to the coarsest level.
         let n = (((f.min(params.max_probes as f32)) + 0.5) as u32).max(1) as f32;
         if n < f {
-            m = 2.0 * major / (n + 1.0);
+            m = match params.spacing {
+                ProbeSpacing::Texel => 2.0 * major / (n + 1.0),
+                ProbeSpacing::Minor => major / n,
+            };
         }
         // 5. Level: log2(m) < coarsest exactly when m < 2^coarsest.
         if m.is_nan() || m >= (1u32 << coarsest) as f32 {
@@ -315,6 +351,24 @@ mod tests {
             // 1.4e-5 relative of 2^log2(m).
             prop_assert!((plan.spacing - expect).abs() < 1e-3 * texel, "{} vs {}", plan.spacing, expect);
             prop_assert!(plan.spacing <= texel * (1.0 + 3e-5) && plan.spacing >= 0.5 * texel);
+        }
+
+        #[test]
+        fn minor_spacing_puts_probes_at_most_two_texels_apart_and_halves_them(j in jacobian()) {
+            let fp = Footprint::new(0.5, 0.5, j[0], j[1], j[2], j[3]);
+            let texel_rule = FelineParams::new(16, 2.0).unwrap();
+            let minor_rule = texel_rule.with_spacing(ProbeSpacing::Minor);
+            let dense = FelinePlan::new(&pyr(), &fp, &texel_rule);
+            let sparse = FelinePlan::new(&pyr(), &fp, &minor_rule);
+            // Never more probes, and about half unless the budget caps both (round-off allowed).
+            prop_assert!(sparse.probes <= dense.probes);
+            prop_assert!(2 * sparse.probes <= dense.probes + 2 || dense.probes == 16,
+                "{} vs {}", sparse.probes, dense.probes);
+            if sparse.probes > 1 {
+                let texel = sparse.lod.exp2();
+                prop_assert!(sparse.spacing <= 2.0 * texel * (1.0 + 3e-5), "{} vs {}", sparse.spacing, texel);
+                prop_assert!(sparse.spacing >= texel);
+            }
         }
     }
 

@@ -16,7 +16,7 @@ pub mod feline;
 
 pub use ellipse::Ellipse;
 pub use ewa::EwaParams;
-pub use feline::{FelineParams, FelinePlan, MAX_PROBES};
+pub use feline::{FelineParams, FelinePlan, ProbeSpacing, MAX_PROBES};
 
 /// One sample's (u, v) and screen-space derivatives (per pixel, or per sample footprint).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
