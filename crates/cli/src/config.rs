@@ -46,10 +46,7 @@ pub enum SpacingArg {
 impl SpacingArg {
     /// Lower-case name.
     pub fn name(self) -> &'static str {
-        match self {
-            SpacingArg::Texel => "texel",
-            SpacingArg::Minor => "minor",
-        }
+        self.spacing().name()
     }
 
     /// The library's spacing.

@@ -3,6 +3,7 @@
 use crate::paper;
 use render::renderer::{ObjectCounts, Renderer, Tally};
 use serde::Serialize;
+use shadermap::Filter;
 
 /// One row of Table 1 (a report group: an object, or all patches of the teapot).
 #[derive(Debug, Serialize)]
@@ -109,6 +110,10 @@ pub struct Stats {
     pub mode: String,
     /// Filter name.
     pub filter: String,
+    /// FELINE's most probes per lookup (FELINE only).
+    pub max_probes: Option<u32>,
+    /// FELINE's probe spacing, `texel` or `minor` (FELINE only).
+    pub probe_spacing: Option<&'static str>,
     /// Frames rendered.
     pub frames: u32,
     /// First frame.
@@ -158,10 +163,16 @@ impl Stats {
         let report = r.report();
         let total = report.total();
         let (t, p, cache) = (&report.timing, &total.seconds, &report.cache);
+        let feline = match r.settings().filter {
+            Filter::Feline(p) => Some(p),
+            _ => None,
+        };
         Stats {
             scene: report.scene.clone(),
             mode: report.mode.name().into(),
             filter: filter.into(),
+            max_probes: feline.map(|p| p.max_probes()),
+            probe_spacing: feline.map(|p| p.spacing().name()),
             frames: report.frames,
             first_frame,
             width: report.width,

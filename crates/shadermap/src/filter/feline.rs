@@ -36,6 +36,16 @@ pub enum ProbeSpacing {
     Minor,
 }
 
+impl ProbeSpacing {
+    /// Lower-case name: `texel` or `minor`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProbeSpacing::Texel => "texel",
+            ProbeSpacing::Minor => "minor",
+        }
+    }
+}
+
 /// FELINE's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FelineParams {
