@@ -138,6 +138,10 @@ pub struct DynamicInputs<'a> {
     pub uv: Vec2,
     /// The lights' samples at P.
     pub lights: &'a [LightSample],
+    /// The frame's seed (the raster's [`RasterConfig::seed`](crate::raster::RasterConfig),
+    /// the frame number): what a dynamic phase's `random()` varies with between frames, so
+    /// noise changes from frame to frame while every frame stays reproducible.
+    pub seed: u64,
 }
 
 /// The part of a shader that depends on lighting and view: it completes the shading.

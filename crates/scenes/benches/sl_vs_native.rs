@@ -94,6 +94,7 @@ fn lights_and_dynamic_phase(c: &mut Criterion) {
             i: p - eye,
             uv: glam::Vec2::new(tile[k].u, tile[k].v),
             lights: &lights[k * nl..(k + 1) * nl],
+            seed: 0,
         })
         .collect();
     let native = RingsDynamic::default();

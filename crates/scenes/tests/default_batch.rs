@@ -33,6 +33,7 @@ fn the_default_batch_is_the_per_sample_shade() {
             i: p - Vec3::new(0.0, -5.0, 2.0),
             uv: Vec2::new(p.x, 0.5),
             lights: l,
+            seed: 0,
         })
         .collect();
     let row = 6;

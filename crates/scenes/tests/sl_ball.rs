@@ -180,6 +180,7 @@ fn interpreter_flop_counts_of_the_bowling_ball() {
         i: Vec3::new(-0.1, 2.7, -1.0),
         uv: glam::Vec2::new(0.5, 0.5),
         lights: &lights,
+        seed: 0,
     };
     let (_, stats) = dy.run(&x, &[0.6]).unwrap();
     let dynamic_flops = stats.flops_per_evaluation();

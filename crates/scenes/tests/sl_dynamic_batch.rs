@@ -86,6 +86,7 @@ fn a_batch_equals_its_samples_shaded_one_by_one() {
                 i: p - eye,
                 uv: Vec2::new(k as f32 / n as f32, 0.5),
                 lights: &lights[k * nl..(k + 1) * nl],
+                seed: 0,
             }
         })
         .collect();

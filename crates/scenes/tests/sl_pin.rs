@@ -290,6 +290,7 @@ fn interpreter_flop_counts_of_the_bowling_pin() {
         i: Vec3::new(-0.1, 10.0, -1.0),
         uv: glam::Vec2::new(0.75, 0.4),
         lights: &lights,
+        seed: 0,
     };
     let (_, stats) = dy.run(&x, &[0.8, 0.8, 0.8]).unwrap();
     let dynamic_flops = stats.flops_per_evaluation();

@@ -272,6 +272,7 @@ fn interpreter_flop_counts_of_the_factored_rings() {
         i: glam::Vec3::new(0.3, 0.2, -1.0),
         uv: glam::Vec2::new(0.5, 0.5),
         lights: &lights,
+        seed: 0,
     };
     let (_, stats) = dy.run(&x, &[0.25, 0.6, 0.4, 0.2]).unwrap();
     let dynamic_flops = stats.flops_per_evaluation();

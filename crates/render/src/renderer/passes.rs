@@ -278,6 +278,7 @@ impl ShadeFrame<'_> {
                     i: h.p - eye,
                     uv: h.uv,
                     lights: &work.lights[k * nl..(k + 1) * nl],
+                    seed: self.raster.config().seed,
                 })
                 .collect();
             work.colors.clear();

@@ -15,7 +15,8 @@
 //! none). The samples of a batch are no grid (they are scattered over a screen tile), so
 //! screen derivatives are 0, as for any batch without a grid. Textures are read by static phases
 //! only (view-independent, and a batch of scattered samples has no footprint), so `texture()`
-//! here is a runtime error.
+//! here is a runtime error. `random()` is seeded with the frame's seed
+//! ([`DynamicInputs::seed`]), so it changes between frames and never between runs.
 
 use super::program::SlProgram;
 use super::{identity_space, ChannelOffsets, SlError};
@@ -198,6 +199,12 @@ impl ShadingHost for DynamicHost<'_> {
             *o = *v;
         }
         Ok(())
+    }
+
+    /// The frame's seed (the samples of a batch share one frame), folded to 32 bits.
+    fn random_seed(&self) -> u32 {
+        let seed = self.xs.first().map_or(0, |x| x.seed);
+        (seed ^ (seed >> 32)) as u32
     }
 
     fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {

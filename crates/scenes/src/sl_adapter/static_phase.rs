@@ -14,6 +14,11 @@
 //! Textures: a phase given the scene's [`SlTextures`] ([`SlStaticPhase::with_textures`]) answers
 //! `texture()` from them, one [`TextureReader`] per run; without them `texture()` is a runtime
 //! error.
+//!
+//! `random()`: the host keeps the default seed 0, whatever the frame. A tile's content must be
+//! a pure function of (producer, level, tx, ty) — tiles are kept and reused across frames — so
+//! a static phase's `random()` depends on the texel (P, u, v), the call site and the draw only,
+//! never on the frame.
 
 use super::program::SlProgram;
 use super::texture::{SlTextures, TextureReader};

@@ -71,6 +71,7 @@ pub fn lower_shader(
         last_call_divergent: false,
         too_large: false,
         random_sites: 0,
+        random_counter: None,
     };
     let unsupported = match shader.kind {
         ShaderKind::Volume => Some("shadermaps renders no atmosphere or interior volumes"),
@@ -195,6 +196,8 @@ struct Lowerer<'a> {
     too_large: bool,
     /// `random()` calls lowered so far (each call site hashes its own number).
     random_sites: u32,
+    /// The hidden per-lane count of `random()` calls executed ([`Self::random_draw`]).
+    random_counter: Option<Handle<Local>>,
 }
 
 fn base_ty(t: BaseType) -> Option<Ty> {

@@ -338,7 +338,7 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
         }
         B::Random | B::RandomV => {
             let seed = ctx.host.random_seed();
-            let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3)].map(f32::to_bits);
+            let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3), f(4)].map(f32::to_bits);
             let r = |salt: u32| sl::hash_unit(&key, seed ^ salt);
             if b == B::Random {
                 Out::F(r(0))

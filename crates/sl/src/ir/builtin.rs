@@ -168,8 +168,10 @@ pub enum Builtin {
     DvF,
     DvV,
     Deriv,
-    /// `random()`: a hash of (P, u, v, call site, the host's seed) in [0, 1); the lowering
-    /// passes P, u, v and the call site.
+    /// `random()`: a hash of (P, u, v, call site, draw, the host's seed) in [0, 1); the
+    /// lowering passes P, u, v, the call site and the lane's draw number (how many `random()`
+    /// calls the lane has executed, this one included), so values differ per call site, per
+    /// loop iteration and per sample, and are reproducible.
     Random,
     /// `random()` as a colour or point, three hashes.
     RandomV,
@@ -342,8 +344,8 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "Dv"(T) -> SameAsTriple = B::DvV;
     "Deriv"(F, F) -> F = B::Deriv;
     "Deriv"(T, F) -> SameAsTriple = B::DerivV;
-    "random"(P, F, F, F) -> F = B::Random;
-    "random"(P, F, F, F) -> Triple = B::RandomV;
+    "random"(P, F, F, F, F) -> F = B::Random;
+    "random"(P, F, F, F, F) -> Triple = B::RandomV;
     "area"(P) -> F = B::Area;
     "calculatenormal"(P) -> V = B::CalculateNormal;
     "filterwidth"(F) -> F = B::FilterWidth;

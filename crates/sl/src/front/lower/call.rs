@@ -16,7 +16,7 @@ use crate::source::Span;
 use crate::stdlib::SplineBasis;
 
 use super::{base_ty, names_of, Frame, Lowerer, H};
-use crate::front::ast::{self, Detail, ExprKind, FunctionDef, ShaderKind};
+use crate::front::ast::{self, BinaryOp, Detail, ExprKind, FunctionDef, ShaderKind};
 use crate::front::scope::{global_access, Access};
 
 /// Deepest chain of nested user-function calls inlined (bounds the lowering's recursion).
@@ -388,6 +388,7 @@ impl Lowerer<'_> {
             }
             self.random_sites += 1;
             lowered.push(self.const_f(self.random_sites as f32, span));
+            lowered.push(self.random_draw(span)?);
         }
         if n == "faceforward" && lowered.len() == 2 {
             let ng = if global_access(self.kind, Global::Ng) == Access::None {
@@ -399,6 +400,41 @@ impl Lowerer<'_> {
             lowered.push(self.load(ng, span));
         }
         self.builtin_call(name, lowered, hint, span)
+    }
+
+    /// The lane's draw number for a `random()` call: a hidden varying counter (zero at the
+    /// start of every run, like every local) incremented before each call, so a call site in a
+    /// loop gets a new value each iteration. It counts the calls the lane itself executed, so it
+    /// depends on the sample's own control flow only, never on batch composition or thread
+    /// order.
+    fn random_draw(&mut self, span: Span) -> Option<H> {
+        let counter = match self.random_counter {
+            Some(l) => l,
+            None => {
+                let l = self.new_local(
+                    "random() draws",
+                    Ty::Float,
+                    None,
+                    false,
+                    LocalOrigin::Temp,
+                    span,
+                );
+                self.random_counter = Some(l);
+                l
+            }
+        };
+        let count = self.load(counter, span);
+        let one = self.const_f(1.0, span);
+        let next = self.binary(BinaryOp::Add, count, one, span)?;
+        self.emit(
+            Stmt::Store {
+                local: counter,
+                index: None,
+                value: next,
+            },
+            span,
+        );
+        Some(self.load(counter, span))
     }
 
     /// `concat(s1, s2, …)` of string constants, folded to one constant.
