@@ -28,10 +28,20 @@ fn shade(dy: &SlDynamicPhase, seed: u64) -> Vec<Vec3> {
 #[test]
 fn random_varies_with_the_frame_seed_only() {
     let text = "surface grain() { Ci = shadermap(\"m\", 0) * color random(); }";
-    let shader = sl::compile(sl::Input::Source { name: "grain.sl", text }, &[]).unwrap();
+    let shader = sl::compile(
+        sl::Input::Source {
+            name: "grain.sl",
+            text,
+        },
+        &[],
+    )
+    .unwrap();
     let dy = SlDynamicPhase::new(Arc::new(shader), &[]).unwrap();
     let frame3 = shade(&dy, 3);
     assert_eq!(frame3, shade(&dy, 3));
     let frame4 = shade(&dy, 4);
-    assert!(frame3.iter().zip(&frame4).all(|(a, b)| a != b), "{frame3:?} {frame4:?}");
+    assert!(
+        frame3.iter().zip(&frame4).all(|(a, b)| a != b),
+        "{frame3:?} {frame4:?}"
+    );
 }

@@ -44,7 +44,7 @@
 //!   layout a static phase writes and a dynamic phase reads.
 //!
 //! # Not supported (compile errors, never silent)
-//! `environment`, `shadow`, `match`, `ptlined`, `depth`, `bump`, `textureinfo`,
+//! `shadow`, `ptlined`, `depth`, `bump`, `textureinfo`,
 //! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
 //! (`surface()`, `displacement()`, `atmosphere()`), array parameters, volume and imager
 //! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are

@@ -50,7 +50,10 @@ fn each_iteration_and_call_site_draws_anew() {
         assert!(c.x != c.y && c.y != c.z && c.x != c.z, "{c:?}");
         assert!(c.to_array().iter().all(|v| (0.0..1.0).contains(v)), "{c:?}");
     }
-    assert!(ci.windows(2).all(|w| w[0] != w[1]), "samples share values: {ci:?}");
+    assert!(
+        ci.windows(2).all(|w| w[0] != w[1]),
+        "samples share values: {ci:?}"
+    );
 }
 
 #[test]

@@ -61,14 +61,6 @@ fn unsupported_features_are_named() {
             "`shadow` is not supported: shadermaps renders no shadow maps",
         ),
         (
-            "surface s() { Ci = environment(\"m\", I); }",
-            "`environment` is not supported",
-        ),
-        (
-            "surface s() { float m = match(\"a\", \"abc\"); }",
-            "`match` is not supported",
-        ),
-        (
             "surface s(string n = \"a\") { string m = concat(n, \"b\"); }",
             "string constants only",
         ),

@@ -147,3 +147,37 @@ fn malformed_texture_calls_are_compile_errors() {
         assert!(e.contains(message), "{body}: {e}");
     }
 }
+
+#[test]
+fn environment_looks_up_the_lat_long_region_of_its_directions() {
+    // D = (cos πu, sin πu, 0) (s = 2u): along the equator, the map's s = u/2, t = ½. The grid
+    // differences D over du = 1/8, a turn of π/8, whose tangential part sin(π/8) maps to
+    // ds = sin(π/8)/2π.
+    let body = "vector D = vector(cos(PI * s / 2), sin(PI * s / 2), 0);
+                Ci = color environment(\"sky.png\"[1], D);";
+    let l = lookups(body);
+    assert_eq!(l.len(), 12);
+    for (lane, name, ch, wrap, r) in &l {
+        assert_eq!((name.as_str(), *ch), ("sky.png", 1));
+        assert_eq!(*wrap, [TextureWrap::Periodic, TextureWrap::Clamp]);
+        let u = (lane % 4) as f32 / 8.0;
+        let ds = (std::f32::consts::PI / 8.0).sin() / std::f32::consts::TAU;
+        let want = [u / 2.0, 0.5, ds, 0.0, 0.0, 0.0];
+        assert!(close(*r, want), "lane {lane}: {r:?} vs {want:?}");
+    }
+    // Four directions: the centre is their mean's, the axes the quadrilateral's.
+    let l = lookups("Ci = color environment(tex, vector(1, 0, 0), vector(1, 0, 0), vector(1, 0, 0), vector(1, 0, 0));");
+    assert!(
+        close(l[0].4, [0.0, 0.5, 0.0, 0.0, 0.0, 0.0]),
+        "{:?}",
+        l[0].4
+    );
+    for (body, message) in [
+        ("Ci = environment(tex, I, I);", "1 or 4 directions"),
+        ("Ci = environment(tex);", "1 or 4 directions"),
+        ("Ci = environment();", "needs a map name"),
+    ] {
+        let e = compile(body).unwrap_err();
+        assert!(e.contains(message), "{body}: {e}");
+    }
+}

@@ -406,17 +406,43 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 along_u: [f(6), f(7)],
                 along_v: [f(8), f(9)],
             };
-            let mut out = [0.0f32; 3];
-            let n = if b == B::Texture { 1 } else { 3 };
-            ctx.host
-                .texture(ctx.lane, &lookup, &mut out[..n])
-                .map_err(|e| e.0)?;
-            if n == 1 {
-                Out::F(out[0])
-            } else {
-                Out::V(Vec3::from_array(out))
-            }
+            host_texture(ctx, &lookup, b == B::Texture)?
         }
+        B::Environment | B::EnvironmentV => {
+            let [s0, t0, su, tu, sv, tv] = sl::latlong_region(v(2), v(3), v(4));
+            let lookup = TextureLookup {
+                name: s(0),
+                channel: channel_index(f(1), "environment")?,
+                wrap: [TextureWrap::Periodic, TextureWrap::Clamp],
+                st: [s0, t0],
+                along_u: [su, tu],
+                along_v: [sv, tv],
+            };
+            host_texture(ctx, &lookup, b == B::Environment)?
+        }
+        B::Match => {
+            let re = regex::Regex::new(s(0))
+                .map_err(|e| format!("match(): bad regular expression \"{}\": {e}", s(0)))?;
+            Out::F(if re.is_match(s(1)) { 1.0 } else { 0.0 })
+        }
+    })
+}
+
+/// The host's filtered texture lookup, one float (`float`) or a colour.
+fn host_texture(
+    ctx: &mut LaneCtx<'_>,
+    lookup: &TextureLookup<'_>,
+    float: bool,
+) -> Result<Out, String> {
+    let mut out = [0.0f32; 3];
+    let n = if float { 1 } else { 3 };
+    ctx.host
+        .texture(ctx.lane, lookup, &mut out[..n])
+        .map_err(|e| e.0)?;
+    Ok(if n == 1 {
+        Out::F(out[0])
+    } else {
+        Out::V(Vec3::from_array(out))
     })
 }
 

@@ -195,6 +195,14 @@ pub enum Builtin {
     ShadermapStoreV,
     Texture,
     TextureV,
+    /// `environment(name, channel, D, dD_u, dD_v)`: a lat-long map looked up in direction D
+    /// over the region with axes dD_u, dD_v ([`latlong_region`](crate::stdlib::latlong_region)),
+    /// answered by the host's `texture()` with s periodic and t clamped.
+    Environment,
+    EnvironmentV,
+    /// `match(pattern, subject)`: 1 where the regular expression matches anywhere in the
+    /// subject, else 0.
+    Match,
 }
 
 /// Parameter kinds in signatures.
@@ -362,6 +370,9 @@ pub const SIGNATURES: &[Signature] = sigs! {
     // (name, channel, swrap, twrap, s, t, ds_u, dt_u, ds_v, dt_v): see `front::lower::texture`.
     "texture"(S, F, S, S, F, F, F, F, F, F) -> F = B::Texture;
     "texture"(S, F, S, S, F, F, F, F, F, F) -> Triple = B::TextureV;
+    "environment"(S, F, T, T, T) -> F = B::Environment;
+    "environment"(S, F, T, T, T) -> Triple = B::EnvironmentV;
+    "match"(S, S) -> F = B::Match;
 };
 
 impl Builtin {
@@ -422,6 +433,8 @@ impl Builtin {
             B::Ambient => 3,
             B::Diffuse | B::Specular | B::Phong => 0, // counted per light at run time
             B::Shadermap | B::ShadermapV | B::Texture | B::TextureV => 0, // host reports cost
+            B::Environment | B::EnvironmentV => 60, // the lat-long region; filtering is the host's
+            B::Match => 0,
             B::ShadermapStore | B::ShadermapStoreV => 0,
         }
     }
@@ -455,7 +468,12 @@ impl Builtin {
 
     /// Result differs per lane even for uniform arguments (host lookups, lighting).
     pub fn is_always_varying(self) -> bool {
-        self.is_lighting() || self.is_shadermap_lookup() || matches!(self, B::Texture | B::TextureV)
+        self.is_lighting()
+            || self.is_shadermap_lookup()
+            || matches!(
+                self,
+                B::Texture | B::TextureV | B::Environment | B::EnvironmentV
+            )
     }
 
     /// Needs the values of neighbouring lanes (derivatives): evaluated over the whole batch.

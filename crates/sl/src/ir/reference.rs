@@ -68,6 +68,9 @@ fn restriction(b: Builtin) -> &'static str {
     }
 }
 
+/// Built-ins whose table entries are lowered forms, described by a line of their own.
+const SPECIAL_FORMS: [&str; 2] = ["texture", "environment"];
+
 /// The reference text: a header, then `name(params) -> result | FLOPs | restriction` per
 /// overload, then the built-ins with special forms (`spline`, `texture`), whose overloads the
 /// lowering resolves itself (the table holds `texture`'s lowered form, not what shaders write).
@@ -76,7 +79,10 @@ pub fn builtin_reference() -> String {
         "# Built-in functions (generated from the compiler's overload table)\n\
          # signature -> result | FLOPs charged per evaluation | where\n",
     );
-    for s in SIGNATURES.iter().filter(|s| s.name != "texture") {
+    for s in SIGNATURES
+        .iter()
+        .filter(|s| !SPECIAL_FORMS.contains(&s.name))
+    {
         let params: Vec<&str> = s.params.iter().map(|&p| param(p)).collect();
         let sig = format!("{}({}) -> {}", s.name, params.join(", "), ret(s.ret));
         let _ = writeln!(
@@ -113,6 +119,13 @@ pub fn builtin_reference() -> String {
          scene's texture path",
         cost(Builtin::Texture)
     );
+    let _ = writeln!(
+        out,
+        "environment(name, D) / environment(name, D1, D2, D3, D4), with texture()'s options \
+         -> float or color | {} + the renderer's filtering | a lat-long map (+z up, s from +x) \
+         read as texture() reads it, s periodic, t clamped",
+        Builtin::Environment.flops()
+    );
     out
 }
 
@@ -125,7 +138,11 @@ mod tests {
         let text = builtin_reference();
         assert_eq!(
             text.lines().filter(|l| !l.starts_with('#')).count(),
-            SIGNATURES.iter().filter(|s| s.name != "texture").count() + 2
+            SIGNATURES
+                .iter()
+                .filter(|s| !SPECIAL_FORMS.contains(&s.name))
+                .count()
+                + 3
         );
         let fbm = text.lines().find(|l| l.starts_with("fbm(")).unwrap();
         assert!(

@@ -319,9 +319,7 @@ impl Lowerer<'_> {
             return self.call_user(&f, args, &lowered, span);
         }
         let unsupported = match n {
-            "environment" => Some("environment maps need a renderer lookup shadermaps lacks"),
             "shadow" => Some("shadermaps renders no shadow maps"),
-            "match" => Some("regular expressions on strings are not implemented"),
             "ptlined" | "depth" | "bump" | "textureinfo" | "lightsource" | "attribute"
             | "option" | "incident" | "opposite" | "surface" | "displacement" | "atmosphere" => {
                 Some("not implemented")
@@ -355,6 +353,7 @@ impl Lowerer<'_> {
             "fresnel" => return self.fresnel(args, span),
             "spline" => return self.spline(args, hint, span),
             "texture" => return self.texture(name, args, hint, span),
+            "environment" => return self.environment(name, args, hint, span),
             "printf" => {
                 // Arguments are still checked; the output is not produced.
                 self.lower_args(args)?;
@@ -506,6 +505,7 @@ impl Lowerer<'_> {
                                 | Builtin::CellNoise3
                                 | Builtin::Shadermap
                                 | Builtin::Texture
+                                | Builtin::Environment
                         ) =>
                 {
                     score += 10

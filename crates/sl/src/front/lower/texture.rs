@@ -20,6 +20,16 @@
 //! `"clamp"` (the default) or `"periodic"`; other options (`"blur"`, `"width"`, …) are accepted
 //! and ignored with a warning — filtering is the host's business.
 //!
+//! `environment()` (RISpec §15.7.2) is lowered in the same shape to
+//! `environment(name, channel, D, dD_u, dD_v)`, a lat-long lookup in direction D over the region
+//! with axes dD_u, dD_v (the interpreter maps it to (s, t) and calls the host's `texture()`):
+//! - `environment(name, D)`: axes `Du(D)·du` and `Dv(D)·dv`;
+//! - `environment(name, D1, D2, D3, D4)`: the quadrilateral of directions, corners in
+//!   `texture()`'s order, centre and axes as there.
+//!
+//! Options are `texture()`'s pairs; the wrap modes are the map's own (s periodic, t clamped), so
+//! they and the filter options are accepted and ignored.
+//!
 //! Invariant: a lowered `texture` call has the built-in's ten arguments, the name a string and
 //! both wrap modes names of [`TextureWrap`] modes.
 
@@ -82,6 +92,49 @@ impl Lowerer<'_> {
             }
         };
         let mut lowered = vec![tex, channel, swrap, twrap];
+        lowered.extend(region);
+        self.builtin_call(name, lowered, hint, span)
+    }
+
+    /// Lowers an `environment(…)` call in either of the module's forms.
+    pub(super) fn environment(
+        &mut self,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        hint: Option<Ty>,
+        span: Span,
+    ) -> Option<H> {
+        let Some(first) = args.first() else {
+            self.error("environment() needs a map name", span);
+            return None;
+        };
+        let (map, channel) = self.texture_name(first)?;
+        let opts = args
+            .iter()
+            .skip(1)
+            .position(|a| matches!(a.kind, ExprKind::Str(_)))
+            .map_or(args.len(), |k| k + 1);
+        self.texture_options(&args[opts..], span)?;
+        let dirs = args[1..opts]
+            .iter()
+            .map(|a| {
+                let h = self.expr(a, Some(Ty::Vector))?;
+                let h = self.coerce(h, Ty::Vector, a.span)?;
+                Some(self.temp_of(h, Ty::Vector, span))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        let region = match dirs.len() {
+            1 => self.derivative_region_of(&dirs, span)?,
+            4 => self.quadrilateral_region_of(&dirs, 1, span)?,
+            n => {
+                self.error(
+                    format!("environment() takes 1 or 4 directions, not {n}"),
+                    span,
+                );
+                return None;
+            }
+        };
+        let mut lowered = vec![map, channel];
         lowered.extend(region);
         self.builtin_call(name, lowered, hint, span)
     }
@@ -177,11 +230,16 @@ impl Lowerer<'_> {
         ))
     }
 
-    /// `h` stored in a fresh temporary (the IR is a tree: a value used twice is re-loaded).
+    /// `h` stored in a fresh float temporary (the IR is a tree: a value used twice is re-loaded).
     fn temp(&mut self, h: H, span: Span) -> Handle<Local> {
+        self.temp_of(h, Ty::Float, span)
+    }
+
+    /// `h` of type `ty` stored in a fresh temporary.
+    fn temp_of(&mut self, h: H, ty: Ty, span: Span) -> Handle<Local> {
         let l = self.new_local(
             "texture coordinate",
-            Ty::Float,
+            ty,
             None,
             false,
             LocalOrigin::Temp,
@@ -205,13 +263,23 @@ impl Lowerer<'_> {
         t: Handle<Local>,
         span: Span,
     ) -> Option<Vec<H>> {
+        self.derivative_region_of(&[s, t], span)
+    }
+
+    /// `[x…, Du(x)·du…, Dv(x)·dv…]` of the coordinates `xs` (floats or triples).
+    fn derivative_region_of(&mut self, xs: &[Handle<Local>], span: Span) -> Option<Vec<H>> {
         let du = self.global(Global::Du, span)?;
         let dv = self.global(Global::Dv, span)?;
-        let mut out = vec![self.load(s, span), self.load(t, span)];
-        for (d, step) in [(Builtin::DuF, du), (Builtin::DvF, dv)] {
-            for x in [s, t] {
+        let mut out: Vec<H> = xs.iter().map(|&x| self.load(x, span)).collect();
+        for (step, float_d, triple_d) in [
+            (du, Builtin::DuF, Builtin::DuV),
+            (dv, Builtin::DvF, Builtin::DvV),
+        ] {
+            for &x in xs {
                 let x = self.load(x, span);
-                let dx = self.call(d, vec![x], Ty::Float, span);
+                let ty = self.ty(x);
+                let d = if ty == Ty::Float { float_d } else { triple_d };
+                let dx = self.call(d, vec![x], ty, span);
                 let step = self.load(step, span);
                 out.push(self.binary(BinaryOp::Mul, dx, step, span)?);
             }
@@ -221,15 +289,26 @@ impl Lowerer<'_> {
 
     /// `[s, t, ds_u, dt_u, ds_v, dt_v]` of the quadrilateral `c` = s1, t1, …, s4, t4.
     fn quadrilateral_region(&mut self, c: &[Handle<Local>], span: Span) -> Option<Vec<H>> {
-        let mut out = Vec::with_capacity(6);
+        self.quadrilateral_region_of(c, 2, span)
+    }
+
+    /// The centre and the u and v axes of the quadrilateral whose four corners are `c`, `per`
+    /// coordinates each (2: s, t; 1: a direction), each part `per` values.
+    fn quadrilateral_region_of(
+        &mut self,
+        c: &[Handle<Local>],
+        per: usize,
+        span: Span,
+    ) -> Option<Vec<H>> {
+        let mut out = Vec::with_capacity(3 * per);
         let at = |l: &mut Self, k: usize| l.load(c[k], span);
-        // Centre: ¼·(x1 + x2 + x3 + x4) for x = s, t.
-        for k in 0..2 {
+        // Centre: ¼·(x1 + x2 + x3 + x4).
+        for k in 0..per {
             let (c1, c2, c3, c4) = (
                 at(self, k),
-                at(self, 2 + k),
-                at(self, 4 + k),
-                at(self, 6 + k),
+                at(self, per + k),
+                at(self, 2 * per + k),
+                at(self, 3 * per + k),
             );
             let a = self.binary(BinaryOp::Add, c1, c2, span)?;
             let b = self.binary(BinaryOp::Add, c3, c4, span)?;
@@ -239,10 +318,10 @@ impl Lowerer<'_> {
         }
         // u axis: ½·((x2 − x1) + (x4 − x3)); v axis: ½·((x3 − x1) + (x4 − x2)).
         for (p, q, r, w) in [(1, 0, 3, 2), (2, 0, 3, 1)] {
-            for k in 0..2 {
-                let (a, b) = (at(self, 2 * p + k), at(self, 2 * q + k));
+            for k in 0..per {
+                let (a, b) = (at(self, per * p + k), at(self, per * q + k));
                 let e1 = self.binary(BinaryOp::Sub, a, b, span)?;
-                let (a, b) = (at(self, 2 * r + k), at(self, 2 * w + k));
+                let (a, b) = (at(self, per * r + k), at(self, per * w + k));
                 let e2 = self.binary(BinaryOp::Sub, a, b, span)?;
                 let sum = self.binary(BinaryOp::Add, e1, e2, span)?;
                 let half = self.const_f(0.5, span);
