@@ -775,21 +775,24 @@ fn illuminance_passes_its_category_to_the_host() {
 #[test]
 fn divergent_exit_makes_a_uniform_loop_varying() {
     // Lanes with s > 0.5 leave the loop early, so `i += 1` afterwards no longer runs on every
-    // lane: a uniform `i` would be wrong, and is rejected.
+    // lane: a uniform `i` would be wrong, so it is lowered as varying with a warning (as aqsl
+    // accepts it) and counts per lane.
     let bad = "surface b() {\n  uniform float i;\n  for (i = 0; i < 4; i += 1) {\n    if (s > 0.5) break;\n  }\n  Ci = i;\n}\n";
-    let d = sl::compile(
-        sl::Input::Source {
-            name: "b.sl",
-            text: bad,
-        },
-        &[],
-    )
-    .unwrap_err();
-    let text = d.render_to_string();
+    let demoted = compile_text(bad);
+    let text = demoted.warnings.render_to_string();
     assert!(
-        text.contains("uniform variable `i` assigned under a varying condition"),
+        text.contains("uniform variable `i` takes varying values: lowered as varying"),
         "{text}"
     );
+    let mut b = grid_batch(8);
+    BatchInterpreter::new(&demoted, &[])
+        .unwrap()
+        .run(&mut b, &mut host())
+        .unwrap();
+    for k in 0..8 {
+        let want = if b.s[k] > 0.5 { 0.0 } else { 4.0 };
+        assert_eq!(b.ci[k], Vec3::splat(want), "lane {k}");
+    }
     // The same without the divergent break is fine.
     let ok =
         "surface o() {\n  uniform float i;\n  for (i = 0; i < 4; i += 1) {\n    Ci += s;\n  }\n}\n";
@@ -824,21 +827,26 @@ fn divergent_exit_makes_a_uniform_loop_varying() {
 
 #[test]
 fn divergent_return_makes_an_inlined_body_varying() {
+    // A uniform output argument assigned under the callee's divergent return is lowered as
+    // varying (with a warning), like the varying version below.
     let bad = "void f(output float q) {\n  if (s > 0.5) return;\n  q = 1;\n}\nsurface t() {\n  uniform float u = 0;\n  f(u);\n  Ci = u;\n}\n";
-    let d = sl::compile(
-        sl::Input::Source {
-            name: "t.sl",
-            text: bad,
-        },
-        &[],
-    )
-    .unwrap_err();
-    let text = d.render_to_string();
+    let demoted = compile_text(bad);
+    let text = demoted.warnings.render_to_string();
     assert!(
-        text.contains("uniform variable `u` assigned under a varying condition"),
+        text.contains("uniform variable `u` takes varying values"),
         "{text}"
     );
-    assert!(text.contains("in this call of `f`"), "{text}");
+    let c = compile_text(&bad.replace("uniform float u", "float u"));
+    let (mut b1, mut b2) = (grid_batch(8), grid_batch(8));
+    BatchInterpreter::new(&demoted, &[])
+        .unwrap()
+        .run(&mut b1, &mut host())
+        .unwrap();
+    BatchInterpreter::new(&c, &[])
+        .unwrap()
+        .run(&mut b2, &mut host())
+        .unwrap();
+    assert_eq!(b1.ci, b2.ci);
     // A varying output works and agrees with the oracle.
     let c = compile_text(&bad.replace("uniform float u", "float u"));
     let mut b1 = grid_batch(8);

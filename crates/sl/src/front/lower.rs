@@ -38,14 +38,58 @@ mod texture;
 
 type H = Handle<Expr>;
 
+/// Most lowering passes [`lower_shader`] makes while it finds `uniform` variables that must be
+/// varying.
+const MAX_DEMOTION_PASSES: usize = 8;
+
 /// Lowers one shader (with the file's top-level functions) to IR.
+///
+/// A declared `uniform` variable that the shader assigns a varying value or assigns under a
+/// varying condition is lowered as varying, with a warning, as aqsl accepts such shaders: the
+/// shader is lowered again with those declarations varying until no new one is found (at
+/// most [`MAX_DEMOTION_PASSES`] passes; the last reports what remains as errors).
 pub fn lower_shader(
     shader: &ShaderDef,
     functions: &[Rc<FunctionDef>],
     map: &SourceMap,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<ir::Shader> {
+    let mut varying_decls = Vec::new();
+    for pass in 1..=MAX_DEMOTION_PASSES {
+        let last = pass == MAX_DEMOTION_PASSES;
+        let mut pass_diags = Vec::new();
+        let (lowered, demote) = lower_pass(
+            shader,
+            functions,
+            map,
+            &mut pass_diags,
+            &varying_decls,
+            !last,
+        );
+        if demote.is_empty() || last {
+            diags.append(&mut pass_diags);
+            return lowered;
+        }
+        varying_decls.extend(demote);
+    }
+    None
+}
+
+/// One lowering pass with the declarations at `varying_decls` (their name spans) varying;
+/// with `demoting`, returns the uniform declarations found to need varying storage instead
+/// of reporting them.
+fn lower_pass(
+    shader: &ShaderDef,
+    functions: &[Rc<FunctionDef>],
+    map: &SourceMap,
+    diags: &mut Vec<Diagnostic>,
+    varying_decls: &[Span],
+    demoting: bool,
+) -> (Option<ir::Shader>, Vec<Span>) {
     let mut l = Lowerer {
+        varying_decls,
+        demoting,
+        demote: Vec::new(),
         map,
         diags: Vec::new(),
         quiet: 0,
@@ -118,10 +162,13 @@ pub fn lower_shader(
         .iter()
         .any(|d| d.severity == crate::diag::Severity::Error);
     diags.append(&mut l.diags);
-    if failed {
-        return None;
+    if !l.demote.is_empty() {
+        return (None, l.demote);
     }
-    Some(ir::Shader {
+    if failed {
+        return (None, Vec::new());
+    }
+    let shader = ir::Shader {
         kind: shader.kind,
         name: shader.name.name.clone(),
         params,
@@ -129,7 +176,8 @@ pub fn lower_shader(
         exprs: l.exprs,
         info: l.info,
         body,
-    })
+    };
+    (Some(shader), Vec::new())
 }
 
 /// Per inlined function: result slot and loop nesting (for break/continue checks).
@@ -194,6 +242,12 @@ struct Lowerer<'a> {
     last_call_divergent: bool,
     /// [`call::MAX_IR_EXPRS`] was exceeded (reported once).
     too_large: bool,
+    /// Name spans of `uniform` declarations lowered as varying ([`lower_shader`]).
+    varying_decls: &'a [Span],
+    /// Collect uniform declarations that need varying storage instead of reporting them.
+    demoting: bool,
+    /// The declarations found so (name spans).
+    demote: Vec<Span>,
     /// `random()` calls lowered so far (each call site hashes its own number).
     random_sites: u32,
     /// The hidden per-lane count of `random()` calls executed ([`Self::random_draw`]).
@@ -493,7 +547,21 @@ impl Lowerer<'_> {
             );
             return;
         }
-        let uniform = d.detail == Some(Detail::Uniform) && !self.in_varying_call();
+        let demoted = self.varying_decls.contains(&d.name.span);
+        if demoted && d.detail == Some(Detail::Uniform) && self.quiet == 0 {
+            self.diags.push(
+                Diagnostic::error_at(
+                    format!(
+                        "uniform variable `{}` takes varying values: lowered as varying (as aqsl does)",
+                        d.name.name
+                    ),
+                    self.map,
+                    d.name.span,
+                )
+                .warning(),
+            );
+        }
+        let uniform = d.detail == Some(Detail::Uniform) && !self.in_varying_call() && !demoted;
         if ty == Ty::String && d.detail == Some(Detail::Varying) {
             self.error("strings are always uniform", d.ty_span);
         }
@@ -551,6 +619,15 @@ impl Lowerer<'_> {
         if l.uniform {
             let name = l.name.clone();
             let index_varying = index.is_some_and(|i| !self.uniform(i));
+            let needs_varying = !self.uniform(value) || index_varying || self.varying_depth > 0;
+            if needs_varying && self.demoting && l.origin == LocalOrigin::Var && l.ty != Ty::String
+            {
+                let at = l.span;
+                if !self.demote.contains(&at) {
+                    self.demote.push(at);
+                }
+                return;
+            }
             if !self.uniform(value) || index_varying {
                 self.error_label(
                     format!("varying value assigned to uniform variable `{name}`"),
