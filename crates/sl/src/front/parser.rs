@@ -831,8 +831,10 @@ impl Parser<'_> {
                         | "extern"
                         | "output"
                         | "void"
-                ) || ShaderKind::from_keyword(&name).is_some()
-                {
+                ) {
+                    // Shader kinds (`light`, `surface`, …) are keywords only where a shader is
+                    // defined: elsewhere they name variables (`color light`) and the
+                    // message-passing calls (`surface("Kd", x)`), as in other RSL compilers.
                     return self.error(format!("expected an expression, found keyword `{name}`"));
                 }
                 let id = Ident { name, span: start };

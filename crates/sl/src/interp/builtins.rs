@@ -336,6 +336,10 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 "{b:?} needs neighbouring lanes: derivatives are only available in the batched interpreter"
             ))
         }
+        B::SpecularBrdf => {
+            let (n, view) = (v(1).normalize_or_zero(), v(2).normalize_or_zero());
+            Out::V(Vec3::splat(sl::specular_term(v(0), n, view, f(3))))
+        }
         B::Random | B::RandomV => {
             let seed = ctx.host.random_seed();
             let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3), f(4)].map(f32::to_bits);

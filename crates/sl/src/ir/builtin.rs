@@ -188,6 +188,9 @@ pub enum Builtin {
     Diffuse,
     Specular,
     Phong,
+    /// `specularbrdf(L, N, V, roughness)`: one light's `specular()` weight (no `Cl`), the term
+    /// `specular()` sums, for shaders that loop over lights themselves.
+    SpecularBrdf,
     // Shadermaps and textures.
     Shadermap,
     ShadermapV,
@@ -362,6 +365,7 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "ambient"() -> C = B::Ambient;
     "diffuse"(P) -> C = B::Diffuse;
     "specular"(P, P, F) -> C = B::Specular;
+    "specularbrdf"(T, T, T, F) -> C = B::SpecularBrdf;
     "phong"(P, P, F) -> C = B::Phong;
     "shadermap"(S, F) -> F = B::Shadermap;
     "shadermap"(S, F) -> Triple = B::ShadermapV;
@@ -435,6 +439,7 @@ impl Builtin {
             B::Shadermap | B::ShadermapV | B::Texture | B::TextureV => 0, // host reports cost
             B::Environment | B::EnvironmentV => 60, // the lat-long region; filtering is the host's
             B::Match => 0,
+            B::SpecularBrdf => 30,
             B::ShadermapStore | B::ShadermapStoreV => 0,
         }
     }

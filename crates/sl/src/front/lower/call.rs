@@ -320,6 +320,10 @@ impl Lowerer<'_> {
         }
         let unsupported = match n {
             "shadow" => Some("shadermaps renders no shadow maps"),
+            "trace" | "transmission" | "gather" | "raylevel" | "isshadowray" | "occlusion"
+            | "indirectdiffuse" | "bake3d" | "texture3d" => {
+                Some("shadermaps traces no rays and keeps no point clouds")
+            }
             "ptlined" | "depth" | "bump" | "textureinfo" | "lightsource" | "attribute"
             | "option" | "incident" | "opposite" | "surface" | "displacement" | "atmosphere" => {
                 Some("not implemented")
