@@ -9,7 +9,7 @@ use render::image_io::{read_png, write_png};
 use render::shading::StaticInputs;
 use scenes::sl_adapter::{SlStaticPhase, SlTextures};
 use std::f32::consts::{PI, TAU};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 const W: u32 = 64;
@@ -36,7 +36,7 @@ fn env_dir(tag: &str) -> (PathBuf, Image) {
 }
 
 /// The colour `environment(args)` returns in a one-sample static phase.
-fn lookup(dir: &PathBuf, args: &str) -> Vec3 {
+fn lookup(dir: &Path, args: &str) -> Vec3 {
     let text = format!(
         "shadermap_shader e(string shadermap_name;) {{
             shadermap_store(shadermap_name, 0, color environment(\"env.png\", {args}));
@@ -52,7 +52,7 @@ fn lookup(dir: &PathBuf, args: &str) -> Vec3 {
     .unwrap_or_else(|d| panic!("{}", d.render_to_string()));
     let phase = SlStaticPhase::new(Arc::new(c), &[])
         .unwrap()
-        .with_textures(Arc::new(SlTextures::new(vec![dir.clone()])));
+        .with_textures(Arc::new(SlTextures::new(vec![dir.to_path_buf()])));
     let mut out = [0.0; 3];
     phase.run(&[StaticInputs::default()], &mut out).unwrap();
     Vec3::from_array(out)
