@@ -1,5 +1,6 @@
 //! `match(pattern, subject)` (RSL): 1 where the regular expression matches anywhere in the
-//! subject, 0 where not; a malformed pattern is a runtime error naming it.
+//! subject, 0 where not; a malformed constant pattern is a compile error, a malformed pattern
+//! from a parameter a runtime error, each naming it.
 
 use sl::interp::{BatchInterpreter, ShadingBatch, StandardHost};
 
@@ -44,5 +45,10 @@ fn patterns_match_anywhere_in_the_subject() {
 #[test]
 fn a_malformed_pattern_is_an_error_naming_it() {
     let e = run("Ci = match(\"(unclosed\", name);").unwrap_err();
-    assert!(e.contains("(unclosed"), "{e}");
+    assert!(e.contains("bad regular expression \"(unclosed\""), "{e}");
+    // From a parameter, only the run knows it.
+    let e = run("Ci = match(name, \"x\");").map(|_| ());
+    assert!(e.is_ok(), "a valid pattern from a parameter: {e:?}");
+    let e = run("string p = \"[z-a]\"; Ci = match(p, name);").unwrap_err();
+    assert!(e.contains("[z-a]"), "{e}");
 }

@@ -381,6 +381,16 @@ impl Lowerer<'_> {
         if n == "concat" {
             return self.concat(&lowered, span);
         }
+        if let (Some(&pattern), "match") = (lowered.first(), n) {
+            // A constant pattern is checked now; others when they run.
+            if let Some(Expr::Const(ir::Const::Str(p))) = self.exprs.get(pattern) {
+                if let Err(e) = regex::Regex::new(p) {
+                    let at = self.span_of(pattern);
+                    self.error(format!("bad regular expression \"{p}\": {e}"), at);
+                    return None;
+                }
+            }
+        }
         // Implicit arguments.
         if n == "random" && lowered.is_empty() {
             // Hashed with the lane's position and parameters and the call site, so each call
