@@ -38,6 +38,16 @@ pub enum TextureError {
 /// Why a `texture()` lookup failed.
 #[derive(Debug, thiserror::Error)]
 pub enum TextureLookupError {
+    /// A cube face was asked of an image that is not six square faces side by side.
+    #[error("environment \"{name}\" is {width}×{height}, not a cube map (width = 6 × height)")]
+    NotCube {
+        /// The name as written.
+        name: String,
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+    },
     /// The name is absolute or climbs out of the search path.
     #[error(
         "texture \"{name}\": absolute paths and `..` are not allowed (names resolve on the \

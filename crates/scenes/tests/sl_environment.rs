@@ -1,7 +1,8 @@
 //! `environment()` in SL static phases reads a lat-long map through the texture path (the
 //! same search path, pyramid and FELINE filter as `texture()`): a direction to a texel's
 //! centre reads that texel, the map is continuous across the seam at s = 0 ≡ 1, and a wider
-//! region of directions filters the map more.
+//! region of directions filters the map more. A file of six square faces side by side is a
+//! cube map: a direction reads its major axis' face, where the face's convention puts it.
 
 use glam::Vec3;
 use render::image::Image;
@@ -143,4 +144,87 @@ fn a_wider_region_filters_more() {
         wide < 0.25 * narrow,
         "variance {wide} (wide) vs {narrow} (narrow)"
     );
+}
+
+/// A directory with `cube.png`: six 8×8 faces side by side, each texel a hashed colour, and
+/// the image as read back.
+fn cube_dir(tag: &str) -> (PathBuf, Image) {
+    let dir = std::env::temp_dir().join(format!("sl_cube_{}_{tag}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (w, h) = (48, 8);
+    let px = (0..w * h)
+        .map(|k: u32| {
+            let x = k.wrapping_mul(2_246_822_519).rotate_left(13);
+            Vec3::new(
+                (x >> 24) as f32 / 255.0,
+                ((x >> 16) & 255) as f32 / 255.0,
+                ((x >> 8) & 255) as f32 / 255.0,
+            )
+        })
+        .collect();
+    write_png(dir.join("cube.png"), &Image::from_pixels(w, h, px).unwrap()).unwrap();
+    let back = read_png(dir.join("cube.png")).unwrap();
+    (dir, back)
+}
+
+#[test]
+fn a_cube_map_reads_the_face_of_the_major_axis() {
+    let (dir, map) = cube_dir("faces");
+    let lookup_cube = |d: Vec3| {
+        let text = format!(
+            "shadermap_shader e(string shadermap_name;) {{
+                shadermap_store(shadermap_name, 0, color environment(\"cube.png\", {}));
+            }}",
+            vector(d)
+        );
+        let c = sl::compile(
+            sl::Input::Source {
+                name: "e.sl",
+                text: &text,
+            },
+            &[],
+        )
+        .unwrap();
+        let phase = SlStaticPhase::new(Arc::new(c), &[])
+            .unwrap()
+            .with_textures(Arc::new(SlTextures::new(vec![dir.clone()])));
+        let mut out = [0.0; 3];
+        phase.run(&[StaticInputs::default()], &mut out).unwrap();
+        Vec3::from_array(out)
+    };
+    // Texel (i, j) of a face is at (s, t) = ((i + ½)/8, (j + ½)/8); on +x, (s, t) = ((1 − z/x)/2,
+    // (1 − y/x)/2), on −z, ((1 − x/|z|)/2, (1 − y/|z|)/2), on +y, ((1 + x/y)/2, (1 + z/y)/2).
+    let centre = |k: u32| 2.0 * (k as f32 + 0.5) / 8.0 - 1.0;
+    for (face, i, j) in [(0u32, 1u32, 6u32), (5, 4, 2), (2, 7, 0), (0, 3, 3)] {
+        let (a, b) = (centre(i), centre(j));
+        let d = match face {
+            0 => Vec3::new(1.0, -b, -a),
+            2 => Vec3::new(a, 1.0, b),
+            _ => Vec3::new(-a, -b, -1.0),
+        };
+        let got = lookup_cube(d * 4.0);
+        let want = map.get(face * 8 + i, j);
+        assert!(
+            (got - want).abs().max_element() < 1e-3,
+            "face {face} texel ({i}, {j}): {got} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn an_image_that_is_neither_is_read_as_lat_long() {
+    // A square map is lat-long (only width = 6 × height is a cube): the +z pole reads its top row.
+    let dir = std::env::temp_dir().join(format!("sl_env_{}_square", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let px = (0..16 * 16)
+        .map(|k| Vec3::splat(if k < 16 { 0.9 } else { 0.1 }))
+        .collect();
+    write_png(
+        dir.join("env.png"),
+        &Image::from_pixels(16, 16, px).unwrap(),
+    )
+    .unwrap();
+    let top = read_png(dir.join("env.png")).unwrap().get(0, 0);
+    let got = lookup(&dir, &vector(Vec3::Z));
+    assert!((got - top).abs().max_element() < 1e-3, "{got} vs {top}");
 }

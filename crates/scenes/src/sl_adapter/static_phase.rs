@@ -26,7 +26,8 @@ use super::{identity_space, ChannelOffsets, SlError};
 use glam::{Mat4, Vec3};
 use render::shading::{ShadingError, StaticInputs, StaticPhase};
 use sl::interp::{
-    HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup, Value,
+    EnvironmentLookup, HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup,
+    Value,
 };
 use sl::ir::analysis::shadermap_layout;
 use sl::ir::ShaderKind;
@@ -215,6 +216,23 @@ impl ShadingHost for StaticHost<'_> {
         })?;
         reader
             .lookup(lookup, out)
+            .map_err(|e| HostError(e.to_string()))
+    }
+
+    fn environment(
+        &mut self,
+        _: usize,
+        lookup: &EnvironmentLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        let reader = self.textures.as_mut().ok_or_else(|| {
+            HostError(format!(
+                "environment \"{}\": a static phase without a texture path reads no maps",
+                lookup.name
+            ))
+        })?;
+        reader
+            .environment(lookup, out)
             .map_err(|e| HostError(e.to_string()))
     }
 

@@ -12,7 +12,7 @@ use crate::ir::builtin::{TransformForm, TransformKind};
 use crate::ir::Builtin;
 use crate::stdlib::{self as sl, ColorSpace, LightSample, OctaveSchedule, SplineBasis};
 
-use super::host::{ShadingHost, TextureLookup, TextureWrap};
+use super::host::{EnvironmentLookup, ShadingHost, TextureLookup, TextureWrap};
 
 /// A borrowed argument value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -410,19 +410,27 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 along_u: [f(6), f(7)],
                 along_v: [f(8), f(9)],
             };
-            host_texture(ctx, &lookup, b == B::Texture)?
+            let mut out = [0.0f32; 3];
+            let n = if b == B::Texture { 1 } else { 3 };
+            ctx.host
+                .texture(ctx.lane, &lookup, &mut out[..n])
+                .map_err(|e| e.0)?;
+            floats_out(&out, n)
         }
         B::Environment | B::EnvironmentV => {
-            let [s0, t0, su, tu, sv, tv] = sl::latlong_region(v(2), v(3), v(4));
-            let lookup = TextureLookup {
+            let lookup = EnvironmentLookup {
                 name: s(0),
                 channel: channel_index(f(1), "environment")?,
-                wrap: [TextureWrap::Periodic, TextureWrap::Clamp],
-                st: [s0, t0],
-                along_u: [su, tu],
-                along_v: [sv, tv],
+                dir: v(2),
+                along_u: v(3),
+                along_v: v(4),
             };
-            host_texture(ctx, &lookup, b == B::Environment)?
+            let mut out = [0.0f32; 3];
+            let n = if b == B::Environment { 1 } else { 3 };
+            ctx.host
+                .environment(ctx.lane, &lookup, &mut out[..n])
+                .map_err(|e| e.0)?;
+            floats_out(&out, n)
         }
         B::Match => {
             let re = regex::Regex::new(s(0))
@@ -432,22 +440,13 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
     })
 }
 
-/// The host's filtered texture lookup, one float (`float`) or a colour.
-fn host_texture(
-    ctx: &mut LaneCtx<'_>,
-    lookup: &TextureLookup<'_>,
-    float: bool,
-) -> Result<Out, String> {
-    let mut out = [0.0f32; 3];
-    let n = if float { 1 } else { 3 };
-    ctx.host
-        .texture(ctx.lane, lookup, &mut out[..n])
-        .map_err(|e| e.0)?;
-    Ok(if n == 1 {
+/// A host lookup's `n` values (1: a float, 3: a colour) as a result.
+fn floats_out(out: &[f32; 3], n: usize) -> Out {
+    if n == 1 {
         Out::F(out[0])
     } else {
-        Out::V(Vec3::from_array(out))
-    })
+        Out::V(Vec3::from_array(*out))
+    }
 }
 
 /// A channel argument of a `what` (shadermap, texture) call as an index.

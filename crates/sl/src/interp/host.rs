@@ -44,6 +44,40 @@ pub struct TextureLookup<'a> {
     pub along_v: [f32; 2],
 }
 
+/// One `environment()` lookup: which channels of which map, and the region of directions —
+/// centred on `dir`, with axes `along_u` and `along_v` (the change of the direction over one
+/// `du` and one `dv` step).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvironmentLookup<'a> {
+    /// The map name as the shader wrote it (the host resolves it).
+    pub name: &'a str,
+    /// The first channel read (`environment("name"[channel], …)`).
+    pub channel: u32,
+    /// Centre of the region (any length).
+    pub dir: Vec3,
+    /// Change of the direction over one du step.
+    pub along_u: Vec3,
+    /// Change of the direction over one dv step.
+    pub along_v: Vec3,
+}
+
+impl<'a> EnvironmentLookup<'a> {
+    /// The lookup as a `texture()` of a lat-long map
+    /// ([`latlong_region`](crate::stdlib::latlong_region): s periodic, t clamped).
+    pub fn latlong(&self) -> TextureLookup<'a> {
+        let [s, t, su, tu, sv, tv] =
+            crate::stdlib::latlong_region(self.dir, self.along_u, self.along_v);
+        TextureLookup {
+            name: self.name,
+            channel: self.channel,
+            wrap: [TextureWrap::Periodic, TextureWrap::Clamp],
+            st: [s, t],
+            along_u: [su, tu],
+            along_v: [sv, tv],
+        }
+    }
+}
+
 /// Services the renderer provides to shaders. A host provides what its kind of shader may use;
 /// the others keep the default answers — no lights, and an error naming the host's
 /// [`role`](ShadingHost::role) for shadermaps and textures.
@@ -107,6 +141,18 @@ pub trait ShadingHost {
             lookup.name,
             self.role()
         )))
+    }
+
+    /// Filtered environment lookup for the lane into `out` (1 or 3 values from the lookup's
+    /// channel). By default the map is lat-long, read through [`texture`](Self::texture); a
+    /// host that knows other layouts (cube maps) overrides this.
+    fn environment(
+        &mut self,
+        lane: usize,
+        lookup: &EnvironmentLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        self.texture(lane, &lookup.latlong(), out)
     }
 
     /// The seed of `random()` (which hashes it with the lane's P, u, v): a renderer varies it

@@ -34,7 +34,9 @@ use glam::{Mat4, Vec3};
 use thiserror::Error;
 
 pub use batch::BatchInterpreter;
-pub use host::{HostError, ShadingHost, StandardHost, TextureLookup, TextureWrap};
+pub use host::{
+    EnvironmentLookup, HostError, ShadingHost, StandardHost, TextureLookup, TextureWrap,
+};
 pub use scalar::ScalarInterpreter;
 
 use crate::ir::{Global, Ty};

@@ -15,7 +15,7 @@
 //! | [`spline`](mod@spline) | `spline(basis, x, &[K]) -> Result<K, SplineError>` for `K` = f32 or Vec3, `spline_f32`, `spline_vec3`, `SplineBasis` (CatmullRom default, BSpline, Bezier, Hermite, Linear; `from_name`) |
 //! | [`color`] | `rgb_to_hsv`, `hsv_to_rgb`, `rgb_to_hsl`, `hsl_to_rgb`, `luminance`, `ctransform(from, to, c)`, `ColorSpace` |
 //! | [`lighting`] | `LightSample { cl, l, ambient }`, `diffuse(&[LightSample], n)`, `specular(&[…], n, v, roughness)`, `phong(&[…], n, v, size)`, `ambient(&[…])`, per-light `diffuse_term`, `specular_term`, `phong_term`, `faceforward(n, i, nref)`, `reflect`, `refract`, `fresnel -> Fresnel`, `SPECULAR_ROUGHNESS_SCALE` |
-//! | [`environment`] | `latlong_region(d, d_u, d_v)`: a direction and its footprint as lat-long (s, t) and `texture()` axes (+z up, s periodic from +x) |
+//! | [`environment`] | `latlong_region(d, d_u, d_v)`: a direction and its footprint as lat-long (s, t) and `texture()` axes (+z up, s periodic from +x); `cube_face_region` the same on a cube face (+x, −x, +y, −y, +z, −z) |
 //! | [`lights`] | `AmbientLight`, `DistantLight`, `PointLight`, `SpotLight` (RISpec parameters and defaults via `Default`), each `.sample(p) -> LightSample`; `StandardLight` enum over them |
 //!
 //! The only fallible functions are the spline and name lookups, which return typed errors.
@@ -33,7 +33,7 @@ pub use color::{
     ctransform, hsl_to_rgb, hsv_to_rgb, luminance, rgb_to_hsl, rgb_to_hsv, ColorSpace,
     UnknownColorSpace,
 };
-pub use environment::latlong_region;
+pub use environment::{cube_face_region, latlong_region};
 pub use filter::{
     fbm, filteredabs, filteredpulsetrain, filteredsnoise, filterstep, filterwidth, filterwidthp,
     sincbox, turbulence, Octave, OctaveSchedule,
