@@ -246,7 +246,7 @@ struct Lowerer<'a> {
     varying_decls: &'a [Span],
     /// Collect uniform declarations that need varying storage instead of reporting them.
     demoting: bool,
-    /// The declarations found so (name spans).
+    /// The declarations found so far (name spans).
     demote: Vec<Span>,
     /// `random()` calls lowered so far (each call site hashes its own number).
     random_sites: u32,
