@@ -49,7 +49,8 @@
 //! (`surface()`, `displacement()`, `atmosphere()`), ray tracing and point clouds (`trace`,
 //! `transmission`, `gather`, `occlusion`, `indirectdiffuse`, `bake3d`, …), array parameters,
 //! local function definitions, volume and imager
-//! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are
+//! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"`,
+//! `"width"`, `"swidth"`, `"twidth"` are
 //! accepted with a warning and have no effect. Both operands of `?:`, `&&`
 //! and `||` are always evaluated (lane semantics), so assignments inside their conditional
 //! operands are rejected.

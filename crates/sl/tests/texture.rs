@@ -181,3 +181,34 @@ fn environment_looks_up_the_lat_long_region_of_its_directions() {
         assert!(e.contains(message), "{body}: {e}");
     }
 }
+
+#[test]
+fn width_options_scale_the_region() {
+    let axes = |body: &str| lookups(body)[0].4;
+    let base = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2);");
+    let wide = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"width\", 2);");
+    assert!(close(wide, [0.5, 0.25, 0.2, 0.04, -0.06, 0.4]), "{wide:?}");
+    let s_only = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"swidth\", 3);");
+    assert!(
+        close(s_only, [0.5, 0.25, 0.3, 0.02, -0.09, 0.2]),
+        "{s_only:?}"
+    );
+    let t_only = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"twidth\", 0.5);");
+    assert!(
+        close(t_only, [0.5, 0.25, 0.1, 0.01, -0.03, 0.1]),
+        "{t_only:?} vs {base:?}"
+    );
+    // The grid's derivative region scales too, and the environment's region of directions.
+    let d = axes("Ci = color texture(tex, s, t, \"width\", 4);");
+    assert!(close(d, [0.0, 0.0, 1.0, 0.0, 0.0, 3.0]), "{d:?}");
+    let env = "vector D = vector(cos(PI * s / 2), sin(PI * s / 2), 0);
+               Ci = color environment(tex, D, \"width\", 2);";
+    let plain = lookups(&env.replace(", \"width\", 2", ""))[0].4;
+    let twice = lookups(env)[0].4;
+    assert!(
+        (twice[2] - 2.0 * plain[2]).abs() < 1e-6 && plain[2] > 0.0,
+        "{twice:?} {plain:?}"
+    );
+    let e = compile("Ci = environment(tex, I, \"swidth\", 2);").unwrap_err();
+    assert!(e.contains("takes \"width\""), "{e}");
+}

@@ -114,7 +114,8 @@ pub fn builtin_reference() -> String {
         out,
         "texture(name[, s, t]) / texture(name, s, t, ds_u, dt_u, ds_v, dt_v) / \
          texture(name, s1, t1, s2, t2, s3, t3, s4, t4), each with options \
-         (\"wrap\"|\"swrap\"|\"twrap\", \"clamp\"|\"periodic\") -> float or color | {} | \
+         (\"wrap\"|\"swrap\"|\"twrap\", \"clamp\"|\"periodic\"; \"width\"|\"swidth\"|\"twidth\", \
+         float) -> float or color | {} | \
          the renderer answers it in static phases; name \"file\"[c] picks the first channel; files only from the \
          scene's texture path",
         cost(Builtin::Texture)
@@ -122,8 +123,9 @@ pub fn builtin_reference() -> String {
     let _ = writeln!(
         out,
         "environment(name, D) / environment(name, D1, D2, D3, D4), with texture()'s options \
-         -> float or color | {} + the renderer's filtering | a lat-long map (+z up, s from +x) \
-         read as texture() reads it, s periodic, t clamped",
+         (\"width\" scales the region) -> float or color | {} + the renderer's filtering | a \
+         lat-long map (+z up, s from +x; s periodic, t clamped) or a cube map (six square \
+         faces side by side: +x, -x, +y, -y, +z, -z) read as texture() reads it",
         Builtin::Environment.flops()
     );
     out

@@ -17,8 +17,9 @@
 //!   corners and the axes are the means of the two u edges and of the two v edges.
 //!
 //! Optional `"name", value` pairs follow: `"wrap"`, `"swrap"`, `"twrap"` with the literal
-//! `"clamp"` (the default) or `"periodic"`; other options (`"blur"`, `"width"`, …) are accepted
-//! and ignored with a warning — filtering is the host's business.
+//! `"clamp"` (the default) or `"periodic"`; `"width"`, `"swidth"`, `"twidth"` (RISpec's
+//! filter-width multipliers) scale the s and t components of both axes; other options
+//! (`"blur"`, `"fill"`, `"samples"`, …) are accepted and ignored with a warning.
 //!
 //! `environment()` (RISpec §15.7.2) is lowered in the same shape to
 //! `environment(name, channel, D, dD_u, dD_v)`, a lat-long lookup in direction D over the region
@@ -27,8 +28,10 @@
 //! - `environment(name, D1, D2, D3, D4)`: the quadrilateral of directions, corners in
 //!   `texture()`'s order, centre and axes as there.
 //!
-//! Options are `texture()`'s pairs; the wrap modes are the map's own (s periodic, t clamped), so
-//! they and the filter options are accepted and ignored.
+//! Options are `texture()`'s pairs: `"width"` scales both axes of the region of directions
+//! (`"swidth"`/`"twidth"` have no meaning there and are errors); the wrap modes are the map's
+//! own (s periodic, t clamped), so they are accepted and ignored, as the other options are
+//! with a warning.
 //!
 //! Invariant: a lowered `texture` call has the built-in's ten arguments, the name a string and
 //! both wrap modes names of [`TextureWrap`] modes.
@@ -40,6 +43,16 @@ use crate::source::Span;
 
 use super::{Lowerer, H};
 use crate::front::ast::{self, BinaryOp, ExprKind};
+
+/// The options of a `texture()` or `environment()` call.
+struct TextureOptions {
+    /// The wrap modes of s and t, as string constants.
+    swrap: H,
+    twrap: H,
+    /// The filter-width multipliers of s and t (`"swidth"`, `"twidth"`, both `"width"`),
+    /// each in a temporary.
+    width: [Option<Handle<Local>>; 2],
+}
 
 impl Lowerer<'_> {
     /// Lowers a `texture(…)` call in any of the module's forms.
@@ -60,7 +73,7 @@ impl Lowerer<'_> {
             .skip(1)
             .position(|a| matches!(a.kind, ExprKind::Str(_)))
             .map_or(args.len(), |k| k + 1);
-        let (swrap, twrap) = self.texture_options(&args[opts..], span)?;
+        let options = self.texture_options(&args[opts..], span)?;
         let coords = args[1..opts]
             .iter()
             .map(|a| {
@@ -91,9 +104,29 @@ impl Lowerer<'_> {
                 return None;
             }
         };
-        let mut lowered = vec![tex, channel, swrap, twrap];
+        // "swidth" scales the s components of both axes, "twidth" the t components.
+        let region = region
+            .into_iter()
+            .enumerate()
+            .map(|(k, h)| match (k, options.width) {
+                (2..=5, [ws, wt]) => self.scaled(h, if k % 2 == 0 { ws } else { wt }, span),
+                _ => Some(h),
+            })
+            .collect::<Option<Vec<H>>>()?;
+        let mut lowered = vec![tex, channel, options.swrap, options.twrap];
         lowered.extend(region);
         self.builtin_call(name, lowered, hint, span)
+    }
+
+    /// `h · w` for a width multiplier `w`, `h` itself without one.
+    fn scaled(&mut self, h: H, w: Option<Handle<Local>>, span: Span) -> Option<H> {
+        match w {
+            Some(w) => {
+                let w = self.load(w, span);
+                self.binary(BinaryOp::Mul, h, w, span)
+            }
+            None => Some(h),
+        }
     }
 
     /// Lowers an `environment(…)` call in either of the module's forms.
@@ -114,7 +147,18 @@ impl Lowerer<'_> {
             .skip(1)
             .position(|a| matches!(a.kind, ExprKind::Str(_)))
             .map_or(args.len(), |k| k + 1);
-        self.texture_options(&args[opts..], span)?;
+        let options = self.texture_options(&args[opts..], span)?;
+        let width = match options.width {
+            [None, None] => None,
+            [Some(a), Some(b)] if a == b => Some(a),
+            _ => {
+                self.error(
+                    "environment() takes \"width\" (both axes), not \"swidth\" or \"twidth\"",
+                    span,
+                );
+                return None;
+            }
+        };
         let dirs = args[1..opts]
             .iter()
             .map(|a| {
@@ -135,7 +179,13 @@ impl Lowerer<'_> {
             }
         };
         let mut lowered = vec![map, channel];
-        lowered.extend(region);
+        for (k, h) in region.into_iter().enumerate() {
+            lowered.push(if k == 0 {
+                h
+            } else {
+                self.scaled(h, width, span)?
+            });
+        }
         self.builtin_call(name, lowered, hint, span)
     }
 
@@ -175,13 +225,14 @@ impl Lowerer<'_> {
             .is_some_and(|x| x.ty == Ty::String && x.array.is_none())
     }
 
-    /// `(swrap, twrap)` from the `"name", value` option pairs.
-    fn texture_options(&mut self, opts: &[ast::Expr], span: Span) -> Option<(H, H)> {
+    /// The wraps and widths of the `"name", value` option pairs.
+    fn texture_options(&mut self, opts: &[ast::Expr], span: Span) -> Option<TextureOptions> {
         if opts.len() % 2 != 0 {
             self.error("texture options come in \"name\", value pairs", span);
             return None;
         }
         let mut wrap = [TextureWrap::Clamp; 2];
+        let mut width = [None; 2];
         for pair in opts.chunks_exact(2) {
             let (ExprKind::Str(key), value) = (&pair[0].kind, &pair[1]) else {
                 self.error(
@@ -190,6 +241,21 @@ impl Lowerer<'_> {
                 );
                 return None;
             };
+            let widths: &[usize] = match key.as_str() {
+                "width" => &[0, 1],
+                "swidth" => &[0],
+                "twidth" => &[1],
+                _ => &[],
+            };
+            if !widths.is_empty() {
+                let h = self.expr(value, Some(Ty::Float))?;
+                let h = self.coerce(h, Ty::Float, value.span)?;
+                let w = self.temp(h, value.span);
+                for &a in widths {
+                    width[a] = Some(w);
+                }
+                continue;
+            }
             let axes: &[usize] = match key.as_str() {
                 "wrap" => &[0, 1],
                 "swrap" => &[0],
@@ -224,10 +290,11 @@ impl Lowerer<'_> {
                 wrap[a] = mode;
             }
         }
-        Some((
-            self.const_s(wrap[0].name(), span),
-            self.const_s(wrap[1].name(), span),
-        ))
+        Some(TextureOptions {
+            swrap: self.const_s(wrap[0].name(), span),
+            twrap: self.const_s(wrap[1].name(), span),
+            width,
+        })
     }
 
     /// `h` stored in a fresh float temporary (the IR is a tree: a value used twice is re-loaded).
