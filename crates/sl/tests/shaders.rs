@@ -50,7 +50,7 @@ fn printed_rings_is_rejected_at_nf() {
 #[test]
 fn printf_and_texture_options_compile_with_warnings() {
     let src = "surface w(string tex = \"wood.tx\") {\n  printf(\"s = %f\\n\", s);\n  \
-               Ci = color texture(tex, \"blur\", 0.1) + texture(tex, s, t, \"width\", 2);\n}\n";
+               Ci = color texture(tex, \"blur\", 0.1) + texture(tex, s, t, \"fill\", 2, \"width\", 2);\n}\n";
     let c = sl::compile(
         sl::Input::Source {
             name: "w.sl",
@@ -61,7 +61,9 @@ fn printf_and_texture_options_compile_with_warnings() {
     .unwrap_or_else(|d| panic!("{}", d.render_to_string()));
     let w = c.warnings.render_to_string();
     assert!(w.contains("printf is ignored"), "{w}");
+    // printf, "blur" and "fill"; "width" scales the region.
     assert_eq!(c.warnings.list().len(), 3, "{w}");
+    assert!(!w.contains("\"width\" is ignored"), "{w}");
     assert!(!c.warnings.has_errors());
     // printf has no value.
     let bad = "surface b() { float x = printf(\"x\"); }";
