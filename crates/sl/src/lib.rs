@@ -44,10 +44,13 @@
 //!   layout a static phase writes and a dynamic phase reads.
 //!
 //! # Not supported (compile errors, never silent)
-//! `environment`, `shadow`, `match`, `ptlined`, `depth`, `bump`, `textureinfo`,
+//! `shadow`, `ptlined`, `depth`, `bump`, `textureinfo`,
 //! `lightsource`, `attribute`, `option`, `incident`, `opposite`, message passing
-//! (`surface()`, `displacement()`, `atmosphere()`), array parameters, volume and imager
-//! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"` are
+//! (`surface()`, `displacement()`, `atmosphere()`), ray tracing and point clouds (`trace`,
+//! `transmission`, `gather`, `occlusion`, `indirectdiffuse`, `bake3d`, …), array parameters,
+//! local function definitions, volume and imager
+//! shaders, `concat` of non-constant strings. `printf` and texture options other than `"wrap"`, `"swrap"`, `"twrap"`,
+//! `"width"`, `"swidth"`, `"twidth"` are
 //! accepted with a warning and have no effect. Both operands of `?:`, `&&`
 //! and `||` are always evaluated (lane semantics), so assignments inside their conditional
 //! operands are rejected.

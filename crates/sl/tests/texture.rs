@@ -147,3 +147,68 @@ fn malformed_texture_calls_are_compile_errors() {
         assert!(e.contains(message), "{body}: {e}");
     }
 }
+
+#[test]
+fn environment_looks_up_the_lat_long_region_of_its_directions() {
+    // D = (cos πu, sin πu, 0) (s = 2u): along the equator, the map's s = u/2, t = ½. The grid
+    // differences D over du = 1/8, a turn of π/8, whose tangential part sin(π/8) maps to
+    // ds = sin(π/8)/2π.
+    let body = "vector D = vector(cos(PI * s / 2), sin(PI * s / 2), 0);
+                Ci = color environment(\"sky.png\"[1], D);";
+    let l = lookups(body);
+    assert_eq!(l.len(), 12);
+    for (lane, name, ch, wrap, r) in &l {
+        assert_eq!((name.as_str(), *ch), ("sky.png", 1));
+        assert_eq!(*wrap, [TextureWrap::Periodic, TextureWrap::Clamp]);
+        let u = (lane % 4) as f32 / 8.0;
+        let ds = (std::f32::consts::PI / 8.0).sin() / std::f32::consts::TAU;
+        let want = [u / 2.0, 0.5, ds, 0.0, 0.0, 0.0];
+        assert!(close(*r, want), "lane {lane}: {r:?} vs {want:?}");
+    }
+    // Four directions: the centre is their mean's, the axes the quadrilateral's.
+    let l = lookups("Ci = color environment(tex, vector(1, 0, 0), vector(1, 0, 0), vector(1, 0, 0), vector(1, 0, 0));");
+    assert!(
+        close(l[0].4, [0.0, 0.5, 0.0, 0.0, 0.0, 0.0]),
+        "{:?}",
+        l[0].4
+    );
+    for (body, message) in [
+        ("Ci = environment(tex, I, I);", "1 or 4 directions"),
+        ("Ci = environment(tex);", "1 or 4 directions"),
+        ("Ci = environment();", "needs a map name"),
+    ] {
+        let e = compile(body).unwrap_err();
+        assert!(e.contains(message), "{body}: {e}");
+    }
+}
+
+#[test]
+fn width_options_scale_the_region() {
+    let axes = |body: &str| lookups(body)[0].4;
+    let base = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2);");
+    let wide = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"width\", 2);");
+    assert!(close(wide, [0.5, 0.25, 0.2, 0.04, -0.06, 0.4]), "{wide:?}");
+    let s_only = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"swidth\", 3);");
+    assert!(
+        close(s_only, [0.5, 0.25, 0.3, 0.02, -0.09, 0.2]),
+        "{s_only:?}"
+    );
+    let t_only = axes("Ci = color texture(tex, .5, .25, .1, .02, -.03, .2, \"twidth\", 0.5);");
+    assert!(
+        close(t_only, [0.5, 0.25, 0.1, 0.01, -0.03, 0.1]),
+        "{t_only:?} vs {base:?}"
+    );
+    // The grid's derivative region scales too, and the environment's region of directions.
+    let d = axes("Ci = color texture(tex, s, t, \"width\", 4);");
+    assert!(close(d, [0.0, 0.0, 1.0, 0.0, 0.0, 3.0]), "{d:?}");
+    let env = "vector D = vector(cos(PI * s / 2), sin(PI * s / 2), 0);
+               Ci = color environment(tex, D, \"width\", 2);";
+    let plain = lookups(&env.replace(", \"width\", 2", ""))[0].4;
+    let twice = lookups(env)[0].4;
+    assert!(
+        (twice[2] - 2.0 * plain[2]).abs() < 1e-6 && plain[2] > 0.0,
+        "{twice:?} {plain:?}"
+    );
+    let e = compile("Ci = environment(tex, I, \"swidth\", 2);").unwrap_err();
+    assert!(e.contains("takes \"width\""), "{e}");
+}

@@ -12,7 +12,7 @@ use crate::ir::builtin::{TransformForm, TransformKind};
 use crate::ir::Builtin;
 use crate::stdlib::{self as sl, ColorSpace, LightSample, OctaveSchedule, SplineBasis};
 
-use super::host::{ShadingHost, TextureLookup, TextureWrap};
+use super::host::{EnvironmentLookup, ShadingHost, TextureLookup, TextureWrap};
 
 /// A borrowed argument value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -336,9 +336,13 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
                 "{b:?} needs neighbouring lanes: derivatives are only available in the batched interpreter"
             ))
         }
+        B::SpecularBrdf => {
+            let (n, view) = (v(1).normalize_or_zero(), v(2).normalize_or_zero());
+            Out::V(Vec3::splat(sl::specular_term(v(0), n, view, sl::specular_exponent(f(3)))))
+        }
         B::Random | B::RandomV => {
             let seed = ctx.host.random_seed();
-            let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3)].map(f32::to_bits);
+            let key = [v(0).x, v(0).y, v(0).z, f(1), f(2), f(3), f(4)].map(f32::to_bits);
             let r = |salt: u32| sl::hash_unit(&key, seed ^ salt);
             if b == B::Random {
                 Out::F(r(0))
@@ -411,13 +415,38 @@ pub fn eval_lane(b: Builtin, a: &[Arg<'_>], ctx: &mut LaneCtx<'_>) -> Result<Out
             ctx.host
                 .texture(ctx.lane, &lookup, &mut out[..n])
                 .map_err(|e| e.0)?;
-            if n == 1 {
-                Out::F(out[0])
-            } else {
-                Out::V(Vec3::from_array(out))
-            }
+            floats_out(&out, n)
+        }
+        B::Environment | B::EnvironmentV => {
+            let lookup = EnvironmentLookup {
+                name: s(0),
+                channel: channel_index(f(1), "environment")?,
+                dir: v(2),
+                along_u: v(3),
+                along_v: v(4),
+            };
+            let mut out = [0.0f32; 3];
+            let n = if b == B::Environment { 1 } else { 3 };
+            ctx.host
+                .environment(ctx.lane, &lookup, &mut out[..n])
+                .map_err(|e| e.0)?;
+            floats_out(&out, n)
+        }
+        B::Match => {
+            let re = regex::Regex::new(s(0))
+                .map_err(|e| format!("match(): bad regular expression \"{}\": {e}", s(0)))?;
+            Out::F(if re.is_match(s(1)) { 1.0 } else { 0.0 })
         }
     })
+}
+
+/// A host lookup's `n` values (1: a float, 3: a colour) as a result.
+fn floats_out(out: &[f32; 3], n: usize) -> Out {
+    if n == 1 {
+        Out::F(out[0])
+    } else {
+        Out::V(Vec3::from_array(*out))
+    }
 }
 
 /// A channel argument of a `what` (shadermap, texture) call as an index.

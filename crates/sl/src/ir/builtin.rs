@@ -168,8 +168,10 @@ pub enum Builtin {
     DvF,
     DvV,
     Deriv,
-    /// `random()`: a hash of (P, u, v, call site, the host's seed) in [0, 1); the lowering
-    /// passes P, u, v and the call site.
+    /// `random()`: a hash of (P, u, v, call site, draw, the host's seed) in [0, 1); the
+    /// lowering passes P, u, v, the call site and the lane's draw number (how many `random()`
+    /// calls the lane has executed, this one included), so values differ per call site, per
+    /// loop iteration and per sample, and are reproducible.
     Random,
     /// `random()` as a colour or point, three hashes.
     RandomV,
@@ -186,6 +188,9 @@ pub enum Builtin {
     Diffuse,
     Specular,
     Phong,
+    /// `specularbrdf(L, N, V, roughness)`: one light's `specular()` weight (no `Cl`), the term
+    /// `specular()` sums, for shaders that loop over lights themselves.
+    SpecularBrdf,
     // Shadermaps and textures.
     Shadermap,
     ShadermapV,
@@ -193,6 +198,14 @@ pub enum Builtin {
     ShadermapStoreV,
     Texture,
     TextureV,
+    /// `environment(name, channel, D, dD_u, dD_v)`: a lat-long map looked up in direction D
+    /// over the region with axes dD_u, dD_v ([`latlong_region`](crate::stdlib::latlong_region)),
+    /// answered by the host's `texture()` with s periodic and t clamped.
+    Environment,
+    EnvironmentV,
+    /// `match(pattern, subject)`: 1 where the regular expression matches anywhere in the
+    /// subject, else 0.
+    Match,
 }
 
 /// Parameter kinds in signatures.
@@ -342,8 +355,8 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "Dv"(T) -> SameAsTriple = B::DvV;
     "Deriv"(F, F) -> F = B::Deriv;
     "Deriv"(T, F) -> SameAsTriple = B::DerivV;
-    "random"(P, F, F, F) -> F = B::Random;
-    "random"(P, F, F, F) -> Triple = B::RandomV;
+    "random"(P, F, F, F, F) -> F = B::Random;
+    "random"(P, F, F, F, F) -> Triple = B::RandomV;
     "area"(P) -> F = B::Area;
     "calculatenormal"(P) -> V = B::CalculateNormal;
     "filterwidth"(F) -> F = B::FilterWidth;
@@ -352,6 +365,7 @@ pub const SIGNATURES: &[Signature] = sigs! {
     "ambient"() -> C = B::Ambient;
     "diffuse"(P) -> C = B::Diffuse;
     "specular"(P, P, F) -> C = B::Specular;
+    "specularbrdf"(T, T, T, F) -> C = B::SpecularBrdf;
     "phong"(P, P, F) -> C = B::Phong;
     "shadermap"(S, F) -> F = B::Shadermap;
     "shadermap"(S, F) -> Triple = B::ShadermapV;
@@ -360,6 +374,9 @@ pub const SIGNATURES: &[Signature] = sigs! {
     // (name, channel, swrap, twrap, s, t, ds_u, dt_u, ds_v, dt_v): see `front::lower::texture`.
     "texture"(S, F, S, S, F, F, F, F, F, F) -> F = B::Texture;
     "texture"(S, F, S, S, F, F, F, F, F, F) -> Triple = B::TextureV;
+    "environment"(S, F, T, T, T) -> F = B::Environment;
+    "environment"(S, F, T, T, T) -> Triple = B::EnvironmentV;
+    "match"(S, S) -> F = B::Match;
 };
 
 impl Builtin {
@@ -420,6 +437,9 @@ impl Builtin {
             B::Ambient => 3,
             B::Diffuse | B::Specular | B::Phong => 0, // counted per light at run time
             B::Shadermap | B::ShadermapV | B::Texture | B::TextureV => 0, // host reports cost
+            B::Environment | B::EnvironmentV => 60, // the lat-long region; filtering is the host's
+            B::Match => 0,
+            B::SpecularBrdf => 30,
             B::ShadermapStore | B::ShadermapStoreV => 0,
         }
     }
@@ -453,7 +473,12 @@ impl Builtin {
 
     /// Result differs per lane even for uniform arguments (host lookups, lighting).
     pub fn is_always_varying(self) -> bool {
-        self.is_lighting() || self.is_shadermap_lookup() || matches!(self, B::Texture | B::TextureV)
+        self.is_lighting()
+            || self.is_shadermap_lookup()
+            || matches!(
+                self,
+                B::Texture | B::TextureV | B::Environment | B::EnvironmentV
+            )
     }
 
     /// Needs the values of neighbouring lanes (derivatives): evaluated over the whole batch.
