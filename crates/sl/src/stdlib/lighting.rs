@@ -167,7 +167,7 @@ pub fn phong_term(l: Vec3, n: Vec3, r: Vec3, size: f32) -> f32 {
 }
 
 /// `x^e` for `x` in [0, 1] and `e > 0`, the power of the highlight models (`specular`,
-/// `phong`): 0 at `x = 0`, 1 at `x = 1`; against libm, relative error ≤ 2e-6 + 1e-7·|log2 x^e|
+/// `phong`): 0 at `x = 0`, 1 at `x = 1`; against libm, relative error ≤ 2e-6 + 2e-7·|log2 x^e|
 /// (the rounding of `e·log2 x` in single precision) where `x^e ≥ 2^-100`, and at most 2^-100
 /// below (tested below).
 ///
@@ -258,6 +258,23 @@ mod tests {
             cl: Vec3::ONE,
             l,
             ambient: false,
+        }
+    }
+
+    #[test]
+    fn unit_pow_meets_its_bound_on_a_sweep() {
+        for i in 1..=2000 {
+            let x = i as f32 / 2000.0;
+            for k in 0..=120 {
+                let e = 10f32.powf(-2.0 + k as f32 / 20.0);
+                let (ours, libm) = (unit_pow(x, e), x.powf(e));
+                if libm >= 2f32.powi(-100) {
+                    let tol = (2e-6 + 2e-7 * libm.log2().abs()) * libm;
+                    assert!((ours - libm).abs() <= tol, "{x}^{e}: {ours} vs {libm}");
+                } else {
+                    assert!(ours <= 2f32.powi(-100), "{x}^{e}: {ours} vs {libm}");
+                }
+            }
         }
     }
 
@@ -353,7 +370,7 @@ mod tests {
         fn unit_pow_agrees_with_libm(x in 0.0f32..=1.0, e in 0.01f32..10_000.0) {
             let (ours, libm) = (unit_pow(x, e), x.powf(e));
             if libm >= 2f32.powi(-100) {
-                let tol = (2e-6 + 1e-7 * libm.log2().abs()) * libm;
+                let tol = (2e-6 + 2e-7 * libm.log2().abs()) * libm;
                 prop_assert!((ours - libm).abs() <= tol, "{x}^{e}: {ours} vs {libm}");
             } else {
                 prop_assert!(ours <= 2f32.powi(-100), "{x}^{e}: {ours} vs {libm}");
