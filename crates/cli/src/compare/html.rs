@@ -117,6 +117,8 @@ pub fn summary_json(c: &Comparison) -> Value {
             "shadermap_s": sm_s,
             "warm_s": warm_s,
             "speedup": direct_s / sm_s,
+            "ceiling": ceiling(&c.direct),
+            "share_of_ceiling": direct_s / sm_s / ceiling(&c.direct),
             "cold_over_warm": sm_s / warm_s,
             "direct_per_frame_s": c.direct.frame_s,
             "shadermap_per_frame_s": c.shadermap.frame_s,
@@ -146,6 +148,15 @@ pub fn summary_json(c: &Comparison) -> Value {
     })
 }
 
+/// The animation's speedup ceiling, from the direct run's split (summed over threads): its
+/// time over the part shadermaps cannot remove, raster + dynamic phase (issue 14's definition).
+fn ceiling(direct: &Run) -> f64 {
+    let t = &direct.report.timing;
+    let p = direct.report.total().seconds;
+    let all = t.raster_s + p.static_s + p.overhead_s + p.reconstruct_s + p.dynamic_s;
+    all / (t.raster_s + p.dynamic_s)
+}
+
 fn timing_json(r: &Run) -> Value {
     let t = &r.report.timing;
     let p = r.report.total().seconds;
@@ -163,8 +174,9 @@ pub fn text_summary(c: &Comparison) -> String {
         sum(&c.warm_frame_s),
     );
     let mut o = format!(
-        "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x), warm {:.2} s (cold/warm {:.2})\n",
-        c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s, w, s / w
+        "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x of a ceiling {:.2}x: {:.0}%), warm {:.2} s (cold/warm {:.2})\n",
+        c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s,
+        ceiling(&c.direct), 100.0 * d / s / ceiling(&c.direct), w, s / w
     );
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
@@ -210,8 +222,10 @@ td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}th{{background:#f
 img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;margin:4px}}figcaption{{font-size:12px;text-align:center}}\
 .note{{color:#666;font-size:13px}}</style></head><body><h1>shadermaps — {0}</h1>\
 <p>{1} frames at {2}×{3}, {4} spp; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
-warm {9:.2} s (cold/warm {10:.2}).</p>",
-        esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w
+warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over its raster + dynamic phase, which shadermaps \
+cannot remove): {12:.0}% of it reached.</p>",
+        esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
+        ceiling(&c.direct), 100.0 * d / s / ceiling(&c.direct)
     );
 
     // Table 1.
