@@ -1,10 +1,12 @@
 //! `shadermaps sl`: the shading-language tools. `sl check FILE.sl…` compiles every file and
 //! prints every diagnostic (file:line:column and a caret excerpt, codespan style) — exit 2 when
-//! any file has errors, 0 otherwise; `sl ir FILE.sl` prints the verified IR.
+//! any file has errors, 0 otherwise; `sl ir FILE.sl` prints the verified IR; `sl factor FILE.sl
+//! [--static G…] [--dynamic PARAM…] [--ir]` factors a surface shader automatically
+//! (`sl::factor`) and prints the split (channels, FLOPs, source lines per phase).
 
 use anyhow::{bail, Result};
 use clap::{Args, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `shadermaps sl` flags.
 #[derive(Args, Debug, Clone)]
@@ -34,6 +36,24 @@ enum SlCommand {
         #[arg(short = 'I', long = "include")]
         include: Vec<PathBuf>,
     },
+    /// Factor a surface shader automatically and print the split.
+    Factor {
+        /// Shader file.
+        file: PathBuf,
+        /// A current-space global (P, N, dPdu, dPdv) to take as static: current space is
+        /// shader space for this shader's use of it.
+        #[arg(long = "static", value_name = "NAME")]
+        statics: Vec<String>,
+        /// A parameter that animates (parameters are static by default).
+        #[arg(long = "dynamic", value_name = "PARAM")]
+        dynamics: Vec<String>,
+        /// Also print the IR of both generated phases.
+        #[arg(long)]
+        ir: bool,
+        /// Extra `#include` directories.
+        #[arg(short = 'I', long = "include")]
+        include: Vec<PathBuf>,
+    },
 }
 
 /// Include directories: the given ones, then the standard shaders.
@@ -51,18 +71,62 @@ pub fn run(args: SlArgs) -> Result<()> {
             Ok(())
         }
         SlCommand::Ir { file, include } => {
-            match sl::compile(sl::Input::Path(&file), &include_dirs(include)) {
-                Ok(shader) => {
-                    crate::out!("{}", shader.ir_text())?;
-                    Ok(())
-                }
-                Err(d) => {
-                    eprint!("{}", d.render_to_string());
-                    bail!("`{}` does not compile", file.display())
-                }
-            }
+            let shader = compile_one(&file, include)?;
+            crate::out!("{}", shader.ir_text())?;
+            Ok(())
+        }
+        SlCommand::Factor {
+            file,
+            statics,
+            dynamics,
+            ir,
+            include,
+        } => factor(&file, &statics, dynamics, ir, include),
+    }
+}
+
+/// Compile one file or print its diagnostics and fail.
+fn compile_one(file: &Path, include: Vec<PathBuf>) -> Result<sl::CompiledShader> {
+    sl::compile(sl::Input::Path(file), &include_dirs(include)).or_else(|d| {
+        eprint!("{}", d.render_to_string());
+        bail!("`{}` does not compile", file.display())
+    })
+}
+
+/// `sl factor`: the automatic split of one surface shader.
+fn factor(
+    file: &Path,
+    statics: &[String],
+    dynamic_params: Vec<String>,
+    ir: bool,
+    include: Vec<PathBuf>,
+) -> Result<()> {
+    use sl::factor::staticness::SHADER_SPACE_GLOBALS;
+    let mut ctx = sl::factor::StaticContext {
+        dynamic_params,
+        ..Default::default()
+    };
+    for name in statics {
+        match SHADER_SPACE_GLOBALS.iter().find(|g| g.name() == name) {
+            Some(g) => ctx.static_globals.push(*g),
+            None => bail!("--static {name}: not one of P, N, dPdu, dPdv"),
         }
     }
+    let shader = compile_one(file, include)?;
+    for p in &ctx.dynamic_params {
+        if shader.ir.param(p).is_none() {
+            bail!("--dynamic {p}: `{}` has no such parameter", shader.ir.name);
+        }
+    }
+    let f = sl::factor::factor(&shader, &ctx)?;
+    crate::out!("{}", sl::factor::report::report(&shader, &f))?;
+    if ir {
+        if let Some(s) = &f.static_phase {
+            crate::out!("\n{}", s.ir_text())?;
+        }
+        crate::out!("\n{}", f.dynamic_phase.ir_text())?;
+    }
+    Ok(())
 }
 
 /// Compile each file, printing its diagnostics (warnings too) on stderr and `FILE: ok` on stdout.

@@ -67,6 +67,7 @@
 
 pub mod compile;
 pub mod diag;
+pub mod factor;
 pub mod front;
 pub mod interp;
 pub mod ir;

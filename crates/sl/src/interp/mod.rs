@@ -28,7 +28,7 @@ pub mod host;
 pub mod lanes;
 pub mod light;
 pub mod scalar;
-mod semantics;
+pub(crate) mod semantics;
 
 use glam::{Mat4, Vec3};
 use thiserror::Error;

@@ -1,0 +1,879 @@
+//! Code generation: one `surface` shader and its [`Staticness`] become a `shadermap_shader`
+//! (the static phase: the static statements, then `shadermap_store` of every boundary value)
+//! and a `surface` (the dynamic phase: the dynamic statements, reading the boundary with
+//! `shadermap()`), both as IR the interpreters run and the verifier accepts.
+//!
+//! One forward walk builds both phases side by side, so a boundary value is stored by the
+//! static phase at the program point where the dynamic phase reads it: after a static
+//! statement for its locals, before a dynamic statement for its static subexpressions (a
+//! dynamic loop or illuminance reads only values assigned before it, so the store before it
+//! holds for every iteration). Mixed `if`s and scopes appear in both phases, each with its own
+//! statements. Every channel starts as a candidate; dead-store removal
+//! ([`super::liveness::prune`]) of the dynamic phase keeps only the lookups it reads, the
+//! static phase then keeps only the stores of those channels (and the work they need), and
+//! channels are numbered in order from 0.
+//!
+//! Both phases keep the original's locals arena (handles unchanged) and parameters; the map
+//! is named by a string literal, since a phase uses exactly one map.
+
+use std::collections::HashSet;
+
+use crate::ir::{
+    Arena, Block, Builtin, Const, Expr, ExprInfo, Handle, Local, LocalOrigin, Global, Param,
+    Shader, ShaderKind, Statement, Stmt, Ty,
+};
+use crate::source::Span;
+
+use super::cut::{materializable, recomputable, storable};
+use super::liveness::prune;
+use super::staticness::{Class, Note, Staticness};
+
+/// Where a boundary channel's value comes from in the original shader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// A local's value after the static statement at `span`.
+    Local(Handle<Local>),
+    /// A static subexpression of a dynamic statement.
+    Expr(Handle<Expr>),
+}
+
+/// One generated channel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoundaryChannel {
+    /// Channel index in both phases.
+    pub index: u32,
+    /// Its type (float or a triple).
+    pub ty: Ty,
+    /// What it holds.
+    pub source: Source,
+    /// Where, in the original's sources (the statement or expression).
+    pub span: Span,
+}
+
+/// The generated phases and their channels.
+#[derive(Clone, Debug)]
+pub struct Phases {
+    /// The `shadermap_shader`.
+    pub static_phase: Shader,
+    /// The `surface`.
+    pub dynamic_phase: Shader,
+    /// The boundary, by index.
+    pub channels: Vec<BoundaryChannel>,
+}
+
+/// Expressions of one phase under construction.
+struct Builder<'a> {
+    src: &'a Shader,
+    exprs: Arena<Expr>,
+    info: Vec<ExprInfo>,
+}
+
+impl<'a> Builder<'a> {
+    fn new(src: &'a Shader) -> Self {
+        Builder {
+            src,
+            exprs: Arena::default(),
+            info: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, e: Expr, info: ExprInfo) -> Handle<Expr> {
+        self.info.push(info);
+        self.exprs.push(e)
+    }
+
+    /// A deep copy of the original's expression `h`.
+    fn copy(&mut self, h: Handle<Expr>) -> Handle<Expr> {
+        self.map(h, Self::copy)
+    }
+
+    /// The original's node `h` with its children replaced by `f(child)`.
+    fn map(&mut self, h: Handle<Expr>, f: fn(&mut Self, Handle<Expr>) -> Handle<Expr>) -> Handle<Expr> {
+        let info = self.src.info(h);
+        let e = match self.src.exprs.get(h) {
+            Some(e) => e.clone(),
+            None => Expr::Const(Const::Float(0.0)),
+        };
+        let e = match e {
+            Expr::Const(_) | Expr::Load(_) => e,
+            Expr::LoadIndex(l, i) => Expr::LoadIndex(l, f(self, i)),
+            Expr::Unary(op, a) => Expr::Unary(op, f(self, a)),
+            Expr::Splat(a) => Expr::Splat(f(self, a)),
+            Expr::Retag(a) => Expr::Retag(f(self, a)),
+            Expr::Binary(op, a, b) => {
+                let a = f(self, a);
+                Expr::Binary(op, a, f(self, b))
+            }
+            Expr::Select(c, a, b) => {
+                let c = f(self, c);
+                let a = f(self, a);
+                Expr::Select(c, a, f(self, b))
+            }
+            Expr::Construct(hs) => Expr::Construct(hs.into_iter().map(|h| f(self, h)).collect()),
+            Expr::Call(b, hs) => Expr::Call(b, hs.into_iter().map(|h| f(self, h)).collect()),
+        };
+        self.push(e, info)
+    }
+
+    fn constant(&mut self, c: Const, ty: Ty, span: Span) -> Handle<Expr> {
+        self.push(
+            Expr::Const(c),
+            ExprInfo {
+                ty,
+                uniform: true,
+                span,
+            },
+        )
+    }
+
+    /// `shadermap(map, index)` of type `ty`.
+    fn lookup(&mut self, map: &str, index: u32, ty: Ty, span: Span) -> Handle<Expr> {
+        let name = self.constant(Const::Str(map.into()), Ty::String, span);
+        let k = self.constant(Const::Float(index as f32), Ty::Float, span);
+        let b = if ty == Ty::Float {
+            Builtin::Shadermap
+        } else {
+            Builtin::ShadermapV
+        };
+        self.push(
+            Expr::Call(b, vec![name, k]),
+            ExprInfo {
+                ty,
+                uniform: false,
+                span,
+            },
+        )
+    }
+
+    /// `shadermap_store(map, index, value)` as a statement.
+    fn store(&mut self, map: &str, index: u32, value: Handle<Expr>, span: Span) -> Statement {
+        let ty = self.info.get(value.index()).map_or(Ty::Float, |i| i.ty);
+        let name = self.constant(Const::Str(map.into()), Ty::String, span);
+        let k = self.constant(Const::Float(index as f32), Ty::Float, span);
+        let b = if ty == Ty::Float {
+            Builtin::ShadermapStore
+        } else {
+            Builtin::ShadermapStoreV
+        };
+        let call = self.push(
+            Expr::Call(b, vec![name, k, value]),
+            ExprInfo {
+                ty: Ty::Float,
+                uniform: false,
+                span,
+            },
+        );
+        Statement {
+            kind: Stmt::Eval(call),
+            span,
+        }
+    }
+
+    fn load(&mut self, l: Handle<Local>, span: Span) -> Handle<Expr> {
+        let (ty, uniform) = self
+            .src
+            .locals
+            .get(l)
+            .map_or((Ty::Float, false), |l| (l.ty, l.uniform));
+        self.push(Expr::Load(l), ExprInfo { ty, uniform, span })
+    }
+
+    fn finish(self, kind: ShaderKind, name: String, body: Block) -> Shader {
+        let mut b = self;
+        let params = b
+            .src
+            .params
+            .iter()
+            .map(|p| Param {
+                local: p.local,
+                default: p.default.map(|d| b.copy(d)),
+                output: p.output,
+            })
+            .collect();
+        Shader {
+            kind,
+            name,
+            params,
+            locals: b.src.locals.clone(),
+            exprs: b.exprs,
+            info: b.info,
+            body,
+        }
+    }
+}
+
+/// Locals a statement stores into (deep).
+fn defs(st: &Stmt, out: &mut Vec<Handle<Local>>) {
+    let block = |b: &Block, out: &mut Vec<Handle<Local>>| {
+        for s in b {
+            defs(&s.kind, out);
+        }
+    };
+    match st {
+        Stmt::Store { local, .. } => out.push(*local),
+        Stmt::CallOut { outputs, .. } => out.extend(outputs.iter().copied()),
+        Stmt::If { accept, reject, .. } => {
+            block(accept, out);
+            block(reject, out);
+        }
+        Stmt::Loop {
+            header, body, step, ..
+        } => {
+            block(header, out);
+            block(body, out);
+            block(step, out);
+        }
+        Stmt::Scope(b)
+        | Stmt::Illuminance { body: b, .. }
+        | Stmt::Illuminate { body: b, .. }
+        | Stmt::Solar { body: b, .. } => block(b, out),
+        Stmt::Eval(_) | Stmt::Break(_) | Stmt::Continue(_) | Stmt::Return => {}
+    }
+}
+
+/// Expression roots of a statement itself (not of its child blocks).
+pub(crate) fn stmt_roots(st: &Stmt) -> Vec<Handle<Expr>> {
+    match st {
+        Stmt::Store { index, value, .. } => index.iter().copied().chain([*value]).collect(),
+        Stmt::Eval(e) => vec![*e],
+        Stmt::CallOut { args, .. } => args.clone(),
+        Stmt::If { cond, .. } | Stmt::Loop { cond, .. } => vec![*cond],
+        Stmt::Illuminance {
+            category,
+            position,
+            cone,
+            ..
+        } => category
+            .iter()
+            .copied()
+            .chain([*position])
+            .chain(cone.iter().flat_map(|&(a, b)| [a, b]))
+            .collect(),
+        Stmt::Illuminate { position, cone, .. } => std::iter::once(*position)
+            .chain(cone.iter().flat_map(|&(a, b)| [a, b]))
+            .collect(),
+        Stmt::Solar { cone, .. } => cone.iter().flat_map(|&(a, b)| [a, b]).collect(),
+        Stmt::Scope(_) | Stmt::Break(_) | Stmt::Continue(_) | Stmt::Return => Vec::new(),
+    }
+}
+
+/// Loads per local in expression `h` (deep).
+fn count_reads(s: &Shader, h: Handle<Expr>, counts: &mut [u32]) {
+    let mut bump = |l: Handle<Local>| {
+        if let Some(c) = counts.get_mut(l.index()) {
+            *c += 1;
+        }
+    };
+    match s.exprs.get(h) {
+        Some(Expr::Load(l)) => bump(*l),
+        Some(Expr::LoadIndex(l, i)) => {
+            bump(*l);
+            count_reads(s, *i, counts);
+        }
+        Some(Expr::Unary(_, a) | Expr::Splat(a) | Expr::Retag(a)) => count_reads(s, *a, counts),
+        Some(Expr::Binary(_, a, b)) => {
+            count_reads(s, *a, counts);
+            count_reads(s, *b, counts);
+        }
+        Some(Expr::Select(c, a, b)) => {
+            for k in [c, a, b] {
+                count_reads(s, *k, counts);
+            }
+        }
+        Some(Expr::Construct(hs) | Expr::Call(_, hs)) => {
+            for k in hs {
+                count_reads(s, *k, counts);
+            }
+        }
+        Some(Expr::Const(_)) | None => {}
+    }
+}
+
+fn block_reads(s: &Shader, b: &Block, counts: &mut [u32]) {
+    for st in b {
+        stmt_reads(s, &st.kind, counts);
+    }
+}
+
+fn stmt_reads(s: &Shader, st: &Stmt, counts: &mut [u32]) {
+    for h in stmt_roots(st) {
+        count_reads(s, h, counts);
+    }
+    for b in stmt_blocks(st) {
+        block_reads(s, b, counts);
+    }
+}
+
+pub(crate) fn stmt_blocks(st: &Stmt) -> Vec<&Block> {
+    match st {
+        Stmt::If { accept, reject, .. } => vec![accept, reject],
+        Stmt::Loop {
+            header, body, step, ..
+        } => vec![header, body, step],
+        Stmt::Scope(b)
+        | Stmt::Illuminance { body: b, .. }
+        | Stmt::Illuminate { body: b, .. }
+        | Stmt::Solar { body: b, .. } => vec![b],
+        _ => Vec::new(),
+    }
+}
+
+/// The locals a surface shader's caller reads: `Ci`, `Oi` and output parameters.
+pub fn outputs(s: &Shader) -> Vec<Handle<Local>> {
+    s.locals
+        .iter()
+        .filter(|(_, l)| {
+            matches!(
+                l.origin,
+                LocalOrigin::Global(Global::Ci) | LocalOrigin::Global(Global::Oi)
+            )
+        })
+        .map(|(h, _)| h)
+        .chain(s.params.iter().filter(|p| p.output).map(|p| p.local))
+        .collect()
+}
+
+struct Generator<'a> {
+    src: &'a Shader,
+    stat: &'a Staticness,
+    map: String,
+    st: Builder<'a>,
+    dy: Builder<'a>,
+    channels: Vec<BoundaryChannel>,
+    /// Channels the dynamic statement being cut reads: (index, original expression).
+    pending: Vec<(u32, Handle<Expr>)>,
+    /// Loads of each local in the whole shader (outputs count as read).
+    reads: Vec<u32>,
+}
+
+impl<'a> Generator<'a> {
+    fn channel(&mut self, ty: Ty, source: Source, span: Span) -> u32 {
+        let index = self.channels.len() as u32;
+        self.channels.push(BoundaryChannel {
+            index,
+            ty,
+            source,
+            span,
+        });
+        index
+    }
+
+    /// The dynamic phase's copy of expression `h` of a dynamic statement, its boundary
+    /// subexpressions replaced by lookups.
+    fn cut(&mut self, h: Handle<Expr>) -> Handle<Expr> {
+        if !self.stat.is_static(h) {
+            return self.cut_children(h);
+        }
+        let info = self.src.info(h);
+        if info.uniform {
+            return self.dy.copy(h);
+        }
+        if info.ty == Ty::Bool {
+            return self.cut_children(h);
+        }
+        if storable(info.ty) && !recomputable(self.src, h, true) {
+            let k = self.channel(info.ty, Source::Expr(h), info.span);
+            self.pending.push((k, h));
+            let map = self.map.clone();
+            return self.dy.lookup(&map, k, info.ty, info.span);
+        }
+        self.dy.copy(h)
+    }
+
+    fn cut_children(&mut self, h: Handle<Expr>) -> Handle<Expr> {
+        // `Builder::map` takes a plain function of the builder; the cut needs the generator,
+        // so children are cut first and the node rebuilt from them.
+        let kids: Vec<Handle<Expr>> = match self.src.exprs.get(h) {
+            Some(Expr::LoadIndex(_, i)) => vec![*i],
+            Some(Expr::Unary(_, a) | Expr::Splat(a) | Expr::Retag(a)) => vec![*a],
+            Some(Expr::Binary(_, a, b)) => vec![*a, *b],
+            Some(Expr::Select(c, a, b)) => vec![*c, *a, *b],
+            Some(Expr::Construct(hs) | Expr::Call(_, hs)) => hs.clone(),
+            Some(Expr::Const(_) | Expr::Load(_)) | None => Vec::new(),
+        };
+        let new: Vec<Handle<Expr>> = kids.into_iter().map(|k| self.cut(k)).collect();
+        let e = match self.src.exprs.get(h) {
+            Some(Expr::LoadIndex(l, _)) => Expr::LoadIndex(*l, new[0]),
+            Some(Expr::Unary(op, _)) => Expr::Unary(*op, new[0]),
+            Some(Expr::Splat(_)) => Expr::Splat(new[0]),
+            Some(Expr::Retag(_)) => Expr::Retag(new[0]),
+            Some(Expr::Binary(op, _, _)) => Expr::Binary(*op, new[0], new[1]),
+            Some(Expr::Select(..)) => Expr::Select(new[0], new[1], new[2]),
+            Some(Expr::Construct(_)) => Expr::Construct(new),
+            Some(Expr::Call(b, _)) => Expr::Call(*b, new),
+            Some(e) => e.clone(),
+            None => Expr::Const(Const::Float(0.0)),
+        };
+        self.dy.push(e, self.src.info(h))
+    }
+
+    /// Static-phase stores of the channels the last cut statement reads.
+    fn flush(&mut self, out: &mut Block) {
+        let map = self.map.clone();
+        for (k, h) in std::mem::take(&mut self.pending) {
+            let v = self.st.copy(h);
+            let span = self.src.info(h).span;
+            out.push(self.st.store(&map, k, v, span));
+        }
+    }
+
+    /// Both phases of a block: (static, dynamic).
+    fn block(&mut self, b: &Block, notes: &[Note]) -> (Block, Block) {
+        let (mut sb, mut db) = (Vec::new(), Vec::new());
+        for (st, note) in b.iter().zip(notes) {
+            match note.class {
+                Class::Static => self.static_stmt(st, &mut sb, &mut db),
+                Class::Dynamic => {
+                    let d = self.dynamic_stmt(st);
+                    self.flush(&mut sb);
+                    db.push(d);
+                }
+                Class::Control => {
+                    sb.push(st.clone());
+                    db.push(st.clone());
+                }
+                Class::Mixed => self.mixed_stmt(st, note, &mut sb, &mut db),
+            }
+        }
+        (sb, db)
+    }
+
+    /// A static statement: kept by the static phase; the dynamic phase reads the locals it
+    /// defines from channels (or recomputes a cheap store, or keeps a statement whose values
+    /// cannot be stored).
+    fn static_stmt(&mut self, st: &Statement, sb: &mut Block, db: &mut Block) {
+        sb.push(self.copy_stmt(st, true));
+        let mut ds = Vec::new();
+        defs(&st.kind, &mut ds);
+        let mut seen = HashSet::new();
+        ds.retain(|l| seen.insert(*l));
+        if let Stmt::Store {
+            index: None, value, ..
+        } = &st.kind
+        {
+            if recomputable(self.src, *value, false) {
+                db.push(self.copy_stmt(st, false));
+                return;
+            }
+        }
+        let mut inside = vec![0u32; self.src.locals.len()];
+        stmt_reads(self.src, &st.kind, &mut inside);
+        let read_after = |l: &Handle<Local>| {
+            self.reads.get(l.index()).copied().unwrap_or(1) > inside.get(l.index()).copied().unwrap_or(0)
+        };
+        if ds
+            .iter()
+            .any(|l| !materializable(self.src, *l) && read_after(l))
+        {
+            db.push(self.copy_stmt(st, false));
+            return;
+        }
+        let map = self.map.clone();
+        for l in ds.into_iter().filter(|l| materializable(self.src, *l)) {
+            let ty = self.src.locals.get(l).map_or(Ty::Float, |l| l.ty);
+            let k = self.channel(ty, Source::Local(l), st.span);
+            let v = self.st.load(l, st.span);
+            sb.push(self.st.store(&map, k, v, st.span));
+            let value = self.dy.lookup(&map, k, ty, st.span);
+            db.push(Statement {
+                kind: Stmt::Store {
+                    local: l,
+                    index: None,
+                    value,
+                },
+                span: st.span,
+            });
+        }
+    }
+
+    /// A mixed `if` or scope: in both phases, each with its own statements.
+    fn mixed_stmt(&mut self, st: &Statement, note: &Note, sb: &mut Block, db: &mut Block) {
+        let empty = Vec::new();
+        let notes = |i: usize| note.blocks.get(i).unwrap_or(&empty);
+        match &st.kind {
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => {
+                let dc = self.cut(*cond);
+                self.flush(sb);
+                let sc = self.st.copy(*cond);
+                let (sa, da) = self.block(accept, notes(0));
+                let (sr, dr) = self.block(reject, notes(1));
+                sb.push(Statement {
+                    kind: Stmt::If {
+                        cond: sc,
+                        accept: sa,
+                        reject: sr,
+                    },
+                    span: st.span,
+                });
+                db.push(Statement {
+                    kind: Stmt::If {
+                        cond: dc,
+                        accept: da,
+                        reject: dr,
+                    },
+                    span: st.span,
+                });
+            }
+            Stmt::Scope(b) => {
+                let (s, d) = self.block(b, notes(0));
+                sb.push(Statement {
+                    kind: Stmt::Scope(s),
+                    span: st.span,
+                });
+                db.push(Statement {
+                    kind: Stmt::Scope(d),
+                    span: st.span,
+                });
+            }
+            // Only ifs and scopes are mixed; anything else is kept whole by the dynamic phase.
+            _ => {
+                let d = self.dynamic_stmt(st);
+                self.flush(sb);
+                db.push(d);
+            }
+        }
+    }
+
+    /// A dynamic statement for the dynamic phase, its static subexpressions cut.
+    fn dynamic_stmt(&mut self, st: &Statement) -> Statement {
+        let kind = match &st.kind {
+            Stmt::Store {
+                local,
+                index,
+                value,
+            } => {
+                let index = index.map(|i| self.cut(i));
+                Stmt::Store {
+                    local: *local,
+                    index,
+                    value: self.cut(*value),
+                }
+            }
+            Stmt::Eval(e) => Stmt::Eval(self.cut(*e)),
+            Stmt::CallOut {
+                builtin,
+                args,
+                outputs,
+            } => Stmt::CallOut {
+                builtin: *builtin,
+                args: args.iter().map(|a| self.cut(*a)).collect(),
+                outputs: outputs.clone(),
+            },
+            Stmt::If {
+                cond,
+                accept,
+                reject,
+            } => Stmt::If {
+                cond: self.cut(*cond),
+                accept: self.dynamic_block(accept),
+                reject: self.dynamic_block(reject),
+            },
+            Stmt::Loop {
+                header,
+                cond,
+                body,
+                step,
+            } => {
+                let header = self.dynamic_block(header);
+                Stmt::Loop {
+                    header,
+                    cond: self.cut(*cond),
+                    body: self.dynamic_block(body),
+                    step: self.dynamic_block(step),
+                }
+            }
+            Stmt::Scope(b) => Stmt::Scope(self.dynamic_block(b)),
+            Stmt::Illuminance {
+                category,
+                position,
+                cone,
+                body,
+            } => Stmt::Illuminance {
+                category: category.map(|c| self.cut(c)),
+                position: self.cut(*position),
+                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
+                body: self.dynamic_block(body),
+            },
+            Stmt::Illuminate {
+                position,
+                cone,
+                body,
+            } => Stmt::Illuminate {
+                position: self.cut(*position),
+                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
+                body: self.dynamic_block(body),
+            },
+            Stmt::Solar { cone, body } => Stmt::Solar {
+                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
+                body: self.dynamic_block(body),
+            },
+            Stmt::Break(n) => Stmt::Break(*n),
+            Stmt::Continue(n) => Stmt::Continue(*n),
+            Stmt::Return => Stmt::Return,
+        };
+        Statement {
+            kind,
+            span: st.span,
+        }
+    }
+
+    fn dynamic_block(&mut self, b: &Block) -> Block {
+        b.iter().map(|s| self.dynamic_stmt(s)).collect()
+    }
+
+    /// A plain copy of a statement into the static (`to_static`) or dynamic phase.
+    fn copy_stmt(&mut self, st: &Statement, to_static: bool) -> Statement {
+        let bl = if to_static { &mut self.st } else { &mut self.dy };
+        copy_into(bl, st)
+    }
+}
+
+fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
+    let block = |bl: &mut Builder<'_>, b: &Block| -> Block {
+        b.iter().map(|s| copy_into(bl, s)).collect()
+    };
+    let kind = match &st.kind {
+        Stmt::Store {
+            local,
+            index,
+            value,
+        } => {
+            let index = index.map(|i| bl.copy(i));
+            Stmt::Store {
+                local: *local,
+                index,
+                value: bl.copy(*value),
+            }
+        }
+        Stmt::Eval(e) => Stmt::Eval(bl.copy(*e)),
+        Stmt::CallOut {
+            builtin,
+            args,
+            outputs,
+        } => Stmt::CallOut {
+            builtin: *builtin,
+            args: args.iter().map(|a| bl.copy(*a)).collect(),
+            outputs: outputs.clone(),
+        },
+        Stmt::If {
+            cond,
+            accept,
+            reject,
+        } => {
+            let cond = bl.copy(*cond);
+            Stmt::If {
+                cond,
+                accept: block(bl, accept),
+                reject: block(bl, reject),
+            }
+        }
+        Stmt::Loop {
+            header,
+            cond,
+            body,
+            step,
+        } => {
+            let header = block(bl, header);
+            let cond = bl.copy(*cond);
+            Stmt::Loop {
+                header,
+                cond,
+                body: block(bl, body),
+                step: block(bl, step),
+            }
+        }
+        Stmt::Scope(b) => Stmt::Scope(block(bl, b)),
+        Stmt::Illuminance {
+            category,
+            position,
+            cone,
+            body,
+        } => {
+            let category = category.map(|c| bl.copy(c));
+            let position = bl.copy(*position);
+            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            Stmt::Illuminance {
+                category,
+                position,
+                cone,
+                body: block(bl, body),
+            }
+        }
+        Stmt::Illuminate {
+            position,
+            cone,
+            body,
+        } => {
+            let position = bl.copy(*position);
+            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            Stmt::Illuminate {
+                position,
+                cone,
+                body: block(bl, body),
+            }
+        }
+        Stmt::Solar { cone, body } => {
+            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            Stmt::Solar {
+                cone,
+                body: block(bl, body),
+            }
+        }
+        Stmt::Break(n) => Stmt::Break(*n),
+        Stmt::Continue(n) => Stmt::Continue(*n),
+        Stmt::Return => Stmt::Return,
+    };
+    Statement {
+        kind,
+        span: st.span,
+    }
+}
+
+/// The `(map, channel)` of a `shadermap`/`shadermap_store` call, if `h` is one.
+fn channel_of(s: &Shader, h: Handle<Expr>) -> Option<Handle<Expr>> {
+    match s.exprs.get(h) {
+        Some(Expr::Call(b, args)) if b.is_shadermap_lookup() || b.is_shadermap_store() => {
+            args.get(1).copied()
+        }
+        _ => None,
+    }
+}
+
+/// Channels a phase still uses (every lookup or store reachable from its body).
+fn used_channels(s: &Shader, b: &[Statement], out: &mut HashSet<u32>) {
+    fn visit(s: &Shader, h: Handle<Expr>, out: &mut HashSet<u32>) {
+        if let Some(k) = channel_of(s, h) {
+            if let Some(Expr::Const(Const::Float(f))) = s.exprs.get(k) {
+                out.insert(*f as u32);
+            }
+        }
+        match s.exprs.get(h) {
+            Some(Expr::LoadIndex(_, a) | Expr::Unary(_, a) | Expr::Splat(a) | Expr::Retag(a)) => {
+                visit(s, *a, out)
+            }
+            Some(Expr::Binary(_, a, b)) => {
+                visit(s, *a, out);
+                visit(s, *b, out);
+            }
+            Some(Expr::Select(c, a, b)) => {
+                for k in [c, a, b] {
+                    visit(s, *k, out);
+                }
+            }
+            Some(Expr::Construct(hs) | Expr::Call(_, hs)) => {
+                for k in hs {
+                    visit(s, *k, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    for st in b {
+        for h in stmt_roots(&st.kind) {
+            visit(s, h, out);
+        }
+        for c in stmt_blocks(&st.kind) {
+            used_channels(s, c, out);
+        }
+    }
+}
+
+/// Drops stores of channels not in `keep`.
+fn drop_stores(s: &Shader, b: Block, keep: &HashSet<u32>) -> Block {
+    b.into_iter()
+        .filter(|st| {
+            if !matches!(st.kind, Stmt::Eval(_)) {
+                return true;
+            }
+            let mut used = HashSet::new();
+            used_channels(s, std::slice::from_ref(st), &mut used);
+            used.is_subset(keep)
+        })
+        .map(|mut st| {
+            match &mut st.kind {
+                Stmt::If { accept, reject, .. } => {
+                    *accept = drop_stores(s, std::mem::take(accept), keep);
+                    *reject = drop_stores(s, std::mem::take(reject), keep);
+                }
+                Stmt::Scope(b) => *b = drop_stores(s, std::mem::take(b), keep),
+                _ => {}
+            }
+            st
+        })
+        .collect()
+}
+
+/// Renumbers channel constants by `remap` (old index → new).
+fn renumber(s: &mut Shader, remap: &[Option<u32>]) {
+    let calls: Vec<Handle<Expr>> = s
+        .exprs
+        .iter()
+        .filter_map(|(h, _)| channel_of(s, h))
+        .collect();
+    for k in calls {
+        if let Some(Expr::Const(Const::Float(f))) = s.exprs.get_mut(k) {
+            if let Some(Some(n)) = remap.get(*f as usize) {
+                *f = *n as f32;
+            }
+        }
+    }
+}
+
+/// Generates both phases of `src` (a surface shader) from its staticness.
+pub fn generate(src: &Shader, stat: &Staticness, map: &str) -> Phases {
+    let mut reads = vec![0u32; src.locals.len()];
+    block_reads(src, &src.body, &mut reads);
+    for l in outputs(src) {
+        if let Some(r) = reads.get_mut(l.index()) {
+            *r += 1;
+        }
+    }
+    let mut g = Generator {
+        src,
+        stat,
+        map: map.into(),
+        st: Builder::new(src),
+        dy: Builder::new(src),
+        channels: Vec::new(),
+        pending: Vec::new(),
+        reads,
+    };
+    let (sb, db) = g.block(&src.body, &stat.body);
+    let Generator {
+        st, dy, channels, ..
+    } = g;
+    let mut dynamic_phase = dy.finish(ShaderKind::Surface, format!("{}_dynamic", src.name), db);
+    prune(&mut dynamic_phase, &outputs(src));
+    let mut used = HashSet::new();
+    used_channels(&dynamic_phase, &dynamic_phase.body, &mut used);
+    let mut static_phase = st.finish(
+        ShaderKind::ShadermapShader,
+        format!("{}_static", src.name),
+        sb,
+    );
+    let body = std::mem::take(&mut static_phase.body);
+    static_phase.body = drop_stores(&static_phase, body, &used);
+    prune(&mut static_phase, &[]);
+    let mut remap = vec![None; channels.len()];
+    let mut kept = Vec::new();
+    for c in channels {
+        if used.contains(&c.index) {
+            remap[c.index as usize] = Some(kept.len() as u32);
+            kept.push(BoundaryChannel {
+                index: kept.len() as u32,
+                ..c
+            });
+        }
+    }
+    renumber(&mut dynamic_phase, &remap);
+    renumber(&mut static_phase, &remap);
+    Phases {
+        static_phase,
+        dynamic_phase,
+        channels: kept,
+    }
+}
