@@ -478,7 +478,8 @@ impl Analyser<'_> {
                 accept,
                 reject,
             } => {
-                let inner = ctl && self.expr(*cond, st);
+                let c = self.expr(*cond, st);
+                let inner = ctl && c;
                 let mut other = st.clone();
                 let a = self.block(accept, st, inner);
                 let r = self.block(reject, &mut other, inner);
