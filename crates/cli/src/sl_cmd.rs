@@ -47,6 +47,9 @@ enum SlCommand {
         /// A parameter that animates (parameters are static by default).
         #[arg(long = "dynamic", value_name = "PARAM")]
         dynamics: Vec<String>,
+        /// FLOPs per value the dynamic phase may recompute to save channels.
+        #[arg(long, default_value_t = sl::factor::cut::RECOMPUTE_FLOPS)]
+        recompute_flops: u64,
         /// Also print the IR of both generated phases.
         #[arg(long)]
         ir: bool,
@@ -79,9 +82,17 @@ pub fn run(args: SlArgs) -> Result<()> {
             file,
             statics,
             dynamics,
+            recompute_flops,
             ir,
             include,
-        } => factor(&file, &statics, dynamics, ir, include),
+        } => {
+            let ctx = sl::factor::StaticContext {
+                dynamic_params: dynamics,
+                recompute_flops,
+                ..Default::default()
+            };
+            factor(&file, &statics, ctx, ir, include)
+        }
     }
 }
 
@@ -97,15 +108,11 @@ fn compile_one(file: &Path, include: Vec<PathBuf>) -> Result<sl::CompiledShader>
 fn factor(
     file: &Path,
     statics: &[String],
-    dynamic_params: Vec<String>,
+    mut ctx: sl::factor::StaticContext,
     ir: bool,
     include: Vec<PathBuf>,
 ) -> Result<()> {
     use sl::factor::staticness::SHADER_SPACE_GLOBALS;
-    let mut ctx = sl::factor::StaticContext {
-        dynamic_params,
-        ..Default::default()
-    };
     for name in statics {
         match SHADER_SPACE_GLOBALS.iter().find(|g| g.name() == name) {
             Some(g) => ctx.static_globals.push(*g),

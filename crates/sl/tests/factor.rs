@@ -10,12 +10,12 @@ use std::path::Path;
 use proptest::prelude::*;
 use sl::factor::staticness::Class;
 use sl::factor::{factor, Factoring, StaticContext, Verdict};
+use sl::glam::Mat4;
 use sl::glam::Vec3;
 use sl::interp::{
     BatchInterpreter, HostError, ShadingBatch, ShadingHost, StandardHost, TextureLookup,
 };
 use sl::ir::analysis::shadermap_layout;
-use sl::glam::Mat4;
 use sl::ir::Global;
 use sl::stdlib::{LightSample, PointLight, StandardLight};
 
@@ -43,13 +43,30 @@ impl ShadingHost for TexturedHost {
     fn light_samples(&mut self, lane: usize, p: Vec3, c: Option<&str>, out: &mut Vec<LightSample>) {
         self.0.light_samples(lane, p, c, out)
     }
-    fn shadermap(&mut self, lane: usize, n: &str, ch: u32, out: &mut [f32]) -> Result<(), HostError> {
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        n: &str,
+        ch: u32,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
         self.0.shadermap(lane, n, ch, out)
     }
-    fn shadermap_store(&mut self, lane: usize, n: &str, ch: u32, v: &[f32]) -> Result<(), HostError> {
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        n: &str,
+        ch: u32,
+        v: &[f32],
+    ) -> Result<(), HostError> {
         self.0.shadermap_store(lane, n, ch, v)
     }
-    fn texture(&mut self, _: usize, l: &TextureLookup<'_>, out: &mut [f32]) -> Result<(), HostError> {
+    fn texture(
+        &mut self,
+        _: usize,
+        l: &TextureLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
         for (k, o) in out.iter_mut().enumerate() {
             *o = 0.5 + 0.4 * (7.0 * l.st[0] + 3.0 * l.st[1] + k as f32).sin();
         }
@@ -142,26 +159,55 @@ fn ctx_with(globals: &[Global]) -> StaticContext {
     ctx
 }
 
-/// (unfactored original, hand static phase, hand dynamic phase, current-space globals its
-/// hand split takes as static).
-const HAND_SPLITS: &[(&str, &str, &str, &[Global])] = &[
-    ("rings", "rings_static", "rings_dynamic", &[]),
-    ("oakplank", "oakplank_static", "glossy_dynamic", &[Global::DPdu, Global::DPdv]),
-    ("marble", "marble_static", "glossy_dynamic", &[Global::DPdu, Global::DPdv]),
-    ("tiles", "tiles_static", "glossy_dynamic", &[Global::DPdu, Global::DPdv]),
-    ("bowling_ball", "bowling_ball_static", "bowling_ball_dynamic", &[]),
-    ("bowling_pin", "bowling_pin_static", "plastic_dynamic", &[]),
-    ("plastic", "constant_static", "plastic_dynamic", &[]),
-    ("matte", "constant_static", "matte_dynamic", &[]),
-    ("metal", "constant_static", "metal_dynamic", &[]),
-    ("paintedplastic", "paintedplastic_static", "plastic_dynamic", &[]),
+const DEFAULT_BUDGET: u64 = sl::factor::cut::RECOMPUTE_FLOPS;
+
+/// (unfactored original, hand static phase, current-space globals its hand split takes as
+/// static, the cut's recompute budget). The bowling ball's hand split stores the spline index
+/// and evaluates the 61-FLOP colour spline per sample; the default budget stores the colour
+/// instead (see `the_bowling_ball_stores_its_colour_by_default`), a budget above the spline's
+/// cost finds the hand split.
+const HAND_SPLITS: &[(&str, &str, &[Global], u64)] = &[
+    ("rings", "rings_static", &[], DEFAULT_BUDGET),
+    (
+        "oakplank",
+        "oakplank_static",
+        &[Global::DPdu, Global::DPdv],
+        DEFAULT_BUDGET,
+    ),
+    (
+        "marble",
+        "marble_static",
+        &[Global::DPdu, Global::DPdv],
+        DEFAULT_BUDGET,
+    ),
+    (
+        "tiles",
+        "tiles_static",
+        &[Global::DPdu, Global::DPdv],
+        DEFAULT_BUDGET,
+    ),
+    ("bowling_ball", "bowling_ball_static", &[], 64),
+    ("bowling_pin", "bowling_pin_static", &[], DEFAULT_BUDGET),
+    ("plastic", "constant_static", &[], DEFAULT_BUDGET),
+    ("matte", "constant_static", &[], DEFAULT_BUDGET),
+    ("metal", "constant_static", &[], DEFAULT_BUDGET),
+    (
+        "paintedplastic",
+        "paintedplastic_static",
+        &[],
+        DEFAULT_BUDGET,
+    ),
 ];
 
 #[test]
 fn automatic_splits_are_no_worse_than_the_hand_splits_and_exact_at_texel_centres() {
-    for &(name, hand_static, _, globals) in HAND_SPLITS {
+    for &(name, hand_static, globals, budget) in HAND_SPLITS {
         let original = compile_file(&format!("{name}.sl"));
-        let f = factor(&original, &ctx_with(globals)).unwrap();
+        let ctx = StaticContext {
+            recompute_flops: budget,
+            ..ctx_with(globals)
+        };
+        let f = factor(&original, &ctx).unwrap();
         let hand = compile_file(&format!("{hand_static}.sl"));
         let hand_floats: usize = shadermap_layout(&hand.ir)
             .unwrap()
@@ -185,6 +231,16 @@ fn automatic_splits_are_no_worse_than_the_hand_splits_and_exact_at_texel_centres
 }
 
 #[test]
+fn the_bowling_ball_stores_its_colour_by_default() {
+    let original = compile_file("bowling_ball.sl");
+    let f = factor(&original, &StaticContext::default()).unwrap();
+    let types: Vec<&str> = f.channels.iter().map(|c| c.ty.name()).collect();
+    assert_eq!(types, ["color"]);
+    assert!(!f.dynamic_phase.ir_text().contains("spline"));
+    assert!(factored_difference(&original, &f, &patch(), textured_host) <= 1e-5);
+}
+
+#[test]
 fn the_paper_rings_split_is_found_automatically() {
     let original = compile_file("rings.sl");
     let f = factor(&original, &StaticContext::default()).unwrap();
@@ -193,7 +249,10 @@ fn the_paper_rings_split_is_found_automatically() {
     // Appendix A: dist (float) and Ci (color).
     assert_eq!(types, ["float", "color"]);
     let dynamic = f.dynamic_phase.ir_text();
-    assert!(!dynamic.contains("transform") && !dynamic.contains("sqrt"), "{dynamic}");
+    assert!(
+        !dynamic.contains("transform") && !dynamic.contains("sqrt"),
+        "{dynamic}"
+    );
     let static_text = f.static_phase.as_ref().unwrap().ir_text();
     assert!(!static_text.contains("(diffuse") && !static_text.contains("(specular"));
 }
@@ -210,7 +269,8 @@ fn a_shader_without_static_work_gets_no_shadermap() {
 
 #[test]
 fn a_trivially_cheap_static_part_is_not_worth_a_shadermap() {
-    let original = compile_text("surface f() { Ci = color(du) * diffuse(faceforward(normalize(N), I)); }");
+    let original =
+        compile_text("surface f() { Ci = color(du) * diffuse(faceforward(normalize(N), I)); }");
     let f = factor(&original, &StaticContext::default()).unwrap();
     assert_eq!(f.verdict, Verdict::NotWorthIt);
     assert_eq!(f.channels.len(), 1);
@@ -240,7 +300,12 @@ fn loops_are_static_or_dynamic_as_a_whole() {
          Ci = a * diffuse(N); }",
     );
     let f = factor(&stat, &StaticContext::default()).unwrap();
-    assert_eq!(f.staticness.body[2].class, Class::Static, "{:?}", classes(&f));
+    assert_eq!(
+        f.staticness.body[2].class,
+        Class::Static,
+        "{:?}",
+        classes(&f)
+    );
     assert_eq!(f.channels.len(), 1, "only the sum crosses");
     assert!(factored_difference(&stat, &f, &patch(), textured_host) <= 1e-6);
 
@@ -285,7 +350,12 @@ fn textures_are_static_lighting_and_dynamic_parameters_are_not() {
     let original = compile_text(src);
     let f = factor(&original, &StaticContext::default()).unwrap();
     assert!(!f.dynamic_phase.ir_text().contains("texture"));
-    assert!(!f.static_phase.as_ref().unwrap().ir_text().contains("diffuse"));
+    assert!(!f
+        .static_phase
+        .as_ref()
+        .unwrap()
+        .ir_text()
+        .contains("diffuse"));
     assert!(factored_difference(&original, &f, &patch(), textured_host) <= 1e-6);
     let animated = StaticContext {
         dynamic_params: vec!["k".into()],
@@ -293,7 +363,10 @@ fn textures_are_static_lighting_and_dynamic_parameters_are_not() {
     };
     let f = factor(&original, &animated).unwrap();
     let dynamic = f.dynamic_phase.ir_text();
-    assert!(dynamic.contains("sin") && !dynamic.contains("texture"), "{dynamic}");
+    assert!(
+        dynamic.contains("sin") && !dynamic.contains("texture"),
+        "{dynamic}"
+    );
 }
 
 #[test]
@@ -302,7 +375,12 @@ fn every_builtin_with_lights_or_shadermaps_is_dynamic() {
     for sig in sl::ir::builtin::SIGNATURES {
         let b = sig.builtin;
         if b.is_lighting() || b.is_shadermap_lookup() || b.is_shadermap_store() {
-            assert_eq!(builtin_staticness(b), BuiltinStaticness::Dynamic, "{}", sig.name);
+            assert_eq!(
+                builtin_staticness(b),
+                BuiltinStaticness::Dynamic,
+                "{}",
+                sig.name
+            );
         }
     }
     assert_eq!(

@@ -19,12 +19,12 @@
 use std::collections::HashSet;
 
 use crate::ir::{
-    Arena, Block, Builtin, Const, Expr, ExprInfo, Handle, Local, LocalOrigin, Global, Param,
+    Arena, Block, Builtin, Const, Expr, ExprInfo, Global, Handle, Local, LocalOrigin, Param,
     Shader, ShaderKind, Statement, Stmt, Ty,
 };
 use crate::source::Span;
 
-use super::cut::{materializable, recomputable, storable};
+use super::cut::{floats_read, materializable, recomputable, storable};
 use super::liveness::prune;
 use super::staticness::{Class, Note, Staticness};
 
@@ -88,7 +88,11 @@ impl<'a> Builder<'a> {
     }
 
     /// The original's node `h` with its children replaced by `f(child)`.
-    fn map(&mut self, h: Handle<Expr>, f: fn(&mut Self, Handle<Expr>) -> Handle<Expr>) -> Handle<Expr> {
+    fn map(
+        &mut self,
+        h: Handle<Expr>,
+        f: fn(&mut Self, Handle<Expr>) -> Handle<Expr>,
+    ) -> Handle<Expr> {
         let info = self.src.info(h);
         let e = match self.src.exprs.get(h) {
             Some(e) => e.clone(),
@@ -344,6 +348,8 @@ struct Generator<'a> {
     pending: Vec<(u32, Handle<Expr>)>,
     /// Loads of each local in the whole shader (outputs count as read).
     reads: Vec<u32>,
+    /// FLOPs the dynamic phase may recompute to save channels.
+    budget: u64,
 }
 
 impl<'a> Generator<'a> {
@@ -371,7 +377,7 @@ impl<'a> Generator<'a> {
         if info.ty == Ty::Bool {
             return self.cut_children(h);
         }
-        if storable(info.ty) && !recomputable(self.src, h, true) {
+        if storable(info.ty) && !recomputable(self.src, h, true, self.budget) {
             let k = self.channel(info.ty, Source::Expr(h), info.span);
             self.pending.push((k, h));
             let map = self.map.clone();
@@ -448,10 +454,21 @@ impl<'a> Generator<'a> {
         let mut seen = HashSet::new();
         ds.retain(|l| seen.insert(*l));
         if let Stmt::Store {
-            index: None, value, ..
+            local,
+            index: None,
+            value,
         } = &st.kind
         {
-            if recomputable(self.src, *value, false) {
+            let width =
+                self.src
+                    .locals
+                    .get(*local)
+                    .map_or(0, |l| if l.ty.is_triple() { 3 } else { 1 });
+            if recomputable(self.src, *value, false, self.budget)
+                || (materializable(self.src, *local)
+                    && floats_read(self.src, *value) < width
+                    && recomputable(self.src, *value, true, self.budget))
+            {
                 db.push(self.copy_stmt(st, false));
                 return;
             }
@@ -459,7 +476,8 @@ impl<'a> Generator<'a> {
         let mut inside = vec![0u32; self.src.locals.len()];
         stmt_reads(self.src, &st.kind, &mut inside);
         let read_after = |l: &Handle<Local>| {
-            self.reads.get(l.index()).copied().unwrap_or(1) > inside.get(l.index()).copied().unwrap_or(0)
+            self.reads.get(l.index()).copied().unwrap_or(1)
+                > inside.get(l.index()).copied().unwrap_or(0)
         };
         if ds
             .iter()
@@ -627,15 +645,18 @@ impl<'a> Generator<'a> {
 
     /// A plain copy of a statement into the static (`to_static`) or dynamic phase.
     fn copy_stmt(&mut self, st: &Statement, to_static: bool) -> Statement {
-        let bl = if to_static { &mut self.st } else { &mut self.dy };
+        let bl = if to_static {
+            &mut self.st
+        } else {
+            &mut self.dy
+        };
         copy_into(bl, st)
     }
 }
 
 fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
-    let block = |bl: &mut Builder<'_>, b: &Block| -> Block {
-        b.iter().map(|s| copy_into(bl, s)).collect()
-    };
+    let block =
+        |bl: &mut Builder<'_>, b: &Block| -> Block { b.iter().map(|s| copy_into(bl, s)).collect() };
     let kind = match &st.kind {
         Stmt::Store {
             local,
@@ -823,8 +844,9 @@ fn renumber(s: &mut Shader, remap: &[Option<u32>]) {
     }
 }
 
-/// Generates both phases of `src` (a surface shader) from its staticness.
-pub fn generate(src: &Shader, stat: &Staticness, map: &str) -> Phases {
+/// Generates both phases of `src` (a surface shader) from its staticness, recomputing at most
+/// `budget` FLOPs per value to save channels.
+pub fn generate(src: &Shader, stat: &Staticness, map: &str, budget: u64) -> Phases {
     let mut reads = vec![0u32; src.locals.len()];
     block_reads(src, &src.body, &mut reads);
     for l in outputs(src) {
@@ -841,6 +863,7 @@ pub fn generate(src: &Shader, stat: &Staticness, map: &str) -> Phases {
         channels: Vec::new(),
         pending: Vec::new(),
         reads,
+        budget,
     };
     let (sb, db) = g.block(&src.body, &stat.body);
     let Generator {

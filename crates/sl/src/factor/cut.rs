@@ -12,8 +12,8 @@
 //!   as its own channel unless [`recomputable`].
 //!
 //! The rule (a documented simplification of a min-cut over FLOP costs): an expression is
-//! recomputed in the dynamic phase when it is cheap (at most [`RECOMPUTE_FLOPS`] per lane)
-//! and means the same there (no named-space transforms, texture lookups or grid derivatives,
+//! recomputed in the dynamic phase when it is cheap (at most [`RECOMPUTE_FLOPS`] per lane by
+//! default, `StaticContext::recompute_flops`) and means the same there (no named-space transforms, texture lookups or grid derivatives,
 //! and of the globals only `s`, `t`, `u`, `v`, which both phases get), its static locals
 //! being read from their own channels. So `dist * specularcolor * Ks` (rings) costs the one
 //! channel of `dist` (shared with every other reader) rather than three, and a copy of a
@@ -21,6 +21,10 @@
 //! work moves into the dynamic phase. Uniform values are always recomputed (a channel is
 //! varying), as are booleans (a condition is recomputed from its stored operands: see the
 //! filtering note in the module docs of `factor`), strings and matrices.
+//!
+//! A static store `x = e` is recomputed instead of stored on the same budget when the
+//! locals `e` reads need fewer floats than `x` ([`floats_read`]): `Cs = spline(index, …)`
+//! with a budget above the spline's cost stores the float index, not the colour.
 //!
 //! Invariant: a recomputable expression reads no global whose value differs between phases.
 
@@ -67,11 +71,48 @@ pub fn op_flops(s: &Shader, h: Handle<Expr>) -> u64 {
     }
 }
 
-/// Whether the dynamic phase may recompute expression `h`: cheap and phase-invariant
-/// (module docs). `varying_locals`: whether reading varying locals is allowed.
-pub fn recomputable(s: &Shader, h: Handle<Expr>, varying_locals: bool) -> bool {
-    let mut budget = RECOMPUTE_FLOPS;
+/// Whether the dynamic phase may recompute expression `h`: at most `budget` FLOPs and
+/// phase-invariant (module docs). `varying_locals`: whether reading varying locals is allowed.
+pub fn recomputable(s: &Shader, h: Handle<Expr>, varying_locals: bool, budget: u64) -> bool {
+    let mut budget = budget;
     invariant(s, h, varying_locals, &mut budget)
+}
+
+/// Floats of the distinct varying locals `h` reads: the channels recomputing `h` needs.
+pub fn floats_read(s: &Shader, h: Handle<Expr>) -> usize {
+    fn visit(s: &Shader, h: Handle<Expr>, seen: &mut Vec<Handle<crate::ir::Local>>) {
+        match s.exprs.get(h) {
+            Some(Expr::Load(l)) => {
+                if !seen.contains(l) && materializable(s, *l) {
+                    seen.push(*l);
+                }
+            }
+            Some(Expr::LoadIndex(_, a) | Expr::Unary(_, a) | Expr::Splat(a) | Expr::Retag(a)) => {
+                visit(s, *a, seen)
+            }
+            Some(Expr::Binary(_, a, b)) => {
+                visit(s, *a, seen);
+                visit(s, *b, seen);
+            }
+            Some(Expr::Select(c, a, b)) => {
+                for k in [c, a, b] {
+                    visit(s, *k, seen);
+                }
+            }
+            Some(Expr::Construct(hs) | Expr::Call(_, hs)) => {
+                for k in hs {
+                    visit(s, *k, seen);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut seen = Vec::new();
+    visit(s, h, &mut seen);
+    seen.iter()
+        .filter_map(|l| s.locals.get(*l))
+        .map(|l| if l.ty.is_triple() { 3 } else { 1 })
+        .sum()
 }
 
 fn invariant(s: &Shader, h: Handle<Expr>, varying_locals: bool, budget: &mut u64) -> bool {
@@ -92,8 +133,7 @@ fn invariant(s: &Shader, h: Handle<Expr>, varying_locals: bool, budget: &mut u64
         None => false,
     };
     let kids = |hs: &[Handle<Expr>], budget: &mut u64| {
-        hs.iter()
-            .all(|&k| invariant(s, k, varying_locals, budget))
+        hs.iter().all(|&k| invariant(s, k, varying_locals, budget))
     };
     match s.exprs.get(h) {
         None => false,

@@ -318,7 +318,11 @@ impl Walker<'_> {
                 }
                 (l, keep)
             }
-            Stmt::Illuminate { position, cone, body } => {
+            Stmt::Illuminate {
+                position,
+                cone,
+                body,
+            } => {
                 let (mut l, keep) = self.repeated(body, out);
                 self.uses(*position, &mut l);
                 if let Some((a, b)) = cone {

@@ -84,7 +84,9 @@ pub enum FactorError {
         kind: &'static str,
     },
     /// A generated phase failed verification (a factoring bug, reported, never run).
-    #[error("internal error: the generated {phase} phase of `{name}` fails verification: {message}")]
+    #[error(
+        "internal error: the generated {phase} phase of `{name}` fails verification: {message}"
+    )]
     Verify {
         /// Shader name.
         name: String,
@@ -155,7 +157,7 @@ pub fn factor(shader: &CompiledShader, ctx: &StaticContext) -> Result<Factoring,
         });
     }
     let staticness = staticness::analyse(&shader.ir, ctx);
-    let phases = codegen::generate(&shader.ir, &staticness, MAP_NAME);
+    let phases = codegen::generate(&shader.ir, &staticness, MAP_NAME, ctx.recompute_flops);
     if phases.channels.is_empty() {
         return Ok(Factoring {
             static_phase: None,

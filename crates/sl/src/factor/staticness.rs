@@ -37,6 +37,9 @@ pub struct StaticContext {
     pub static_globals: Vec<Global>,
     /// Parameters that animate (dynamic), by name.
     pub dynamic_params: Vec<String>,
+    /// The cut's budget: at most this many FLOPs per lane of static work are recomputed by
+    /// the dynamic phase when that saves channels ([`super::cut`]).
+    pub recompute_flops: u64,
 }
 
 impl Default for StaticContext {
@@ -51,6 +54,7 @@ impl Default for StaticContext {
                 Global::Dv,
             ],
             dynamic_params: Vec::new(),
+            recompute_flops: super::cut::RECOMPUTE_FLOPS,
         }
     }
 }
@@ -585,7 +589,11 @@ impl Analyser<'_> {
                     blocks: vec![notes],
                 }
             }
-            Stmt::Illuminate { position, cone, body } => {
+            Stmt::Illuminate {
+                position,
+                cone,
+                body,
+            } => {
                 self.expr(*position, st);
                 if let Some((a, b)) = cone {
                     self.expr(*a, st);
