@@ -7,7 +7,9 @@ use clap::{Args, ValueEnum};
 use render::film::PixelFilter;
 use render::renderer::{Mode, RenderSettings};
 use render::scene::{Binding, Scene};
-use scenes::sl_adapter::{count_static_flops, use_sl_shaders, ShaderPath};
+use scenes::sl_adapter::{
+    count_static_flops, use_auto_factored_shaders, use_sl_shaders, ShaderPath,
+};
 use shadermap::{EwaParams, FelineParams, Filter};
 use std::path::PathBuf;
 
@@ -72,6 +74,9 @@ pub enum ShadersArg {
     /// The SL twin of every native phase that has one, phase by phase (the rest stay native),
     /// and the RISpec standard light shaders for the scene's lights.
     Sl,
+    /// Like `sl`, but each object whose native pair has an unfactored SL original is shaded
+    /// by that original, factored automatically (`sl factor`).
+    SlAuto,
 }
 
 impl ShadersArg {
@@ -82,7 +87,7 @@ impl ShadersArg {
     pub fn apply(self, scene: &mut Scene, shader_path: &[PathBuf]) -> Result<()> {
         if let (ShadersArg::Native, Some(dir)) = (self, shader_path.first()) {
             bail!(
-                "--shader-path `{}` needs --shaders sl (native shaders read no SL files)",
+                "--shader-path `{}` needs --shaders sl or sl-auto (native shaders read no SL files)",
                 dir.display()
             );
         }
@@ -93,9 +98,16 @@ impl ShadersArg {
                 Err(e) => bail!("bad --shader-path `{}`: {e}", dir.display()),
             }
         }
+        let mut path = ShaderPath::default();
+        path.dirs.splice(0..0, shader_path.iter().cloned());
+        if self == ShadersArg::SlAuto {
+            let done = use_auto_factored_shaders(scene, &path)?;
+            eprintln!(
+                "shadermaps: note: scene `{}`: {} objects factored automatically, {} phases kept their hand-factored SL twins",
+                scene.name, done.factored, done.twins
+            );
+        }
         if self == ShadersArg::Sl {
-            let mut path = ShaderPath::default();
-            path.dirs.splice(0..0, shader_path.iter().cloned());
             if use_sl_shaders(scene, &path)? == 0 {
                 eprintln!(
                     "shadermaps: note: scene `{}` has no shader with an SL equivalent",

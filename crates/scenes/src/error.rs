@@ -154,4 +154,7 @@ pub enum SlError {
     /// Bad parameter values.
     #[error(transparent)]
     Runtime(#[from] RuntimeError),
+    /// Automatic factoring failed (`--shaders sl-auto`).
+    #[error(transparent)]
+    Factor(#[from] sl::factor::FactorError),
 }

@@ -12,6 +12,8 @@
 //!   and `illuminance` with its light samples.
 //! - [`light`]: [`SlLight`] runs a `light` shader over a batch of points (a scene light);
 //!   [`use_sl_lights`] swaps a scene's standard lights for the standard light shaders.
+//! - [`auto`]: `--shaders sl-auto`: [`use_auto_factored_shaders`] factors the unfactored
+//!   original of each native (static, dynamic) pair automatically (`sl::factor`).
 //! - [`library`]: the shader search path, compilation, [`rings_from_sl`] and
 //!   [`use_sl_shaders`] (swap every native phase that has an SL twin for it, phase by phase).
 //! - [`texture`]: [`SlTextures`], `texture()` for static phases: names resolved only on the
@@ -30,6 +32,7 @@
 //! NaN) and keep the first error for [`SlStaticPhase::take_error`] /
 //! [`SlDynamicPhase::take_error`].
 
+pub mod auto;
 pub mod dynamic_phase;
 pub mod flops;
 pub mod library;
@@ -39,6 +42,7 @@ pub mod static_phase;
 pub mod texture;
 
 pub use crate::error::{SlError, TextureLookupError};
+pub use auto::{use_auto_factored_shaders, AutoFactored, SL_AUTO_ORIGINALS};
 pub use dynamic_phase::SlDynamicPhase;
 pub use flops::{count_static_flops, static_phase_flops};
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};

@@ -459,11 +459,11 @@ impl<'a> Generator<'a> {
             value,
         } = &st.kind
         {
-            let width =
-                self.src
-                    .locals
-                    .get(*local)
-                    .map_or(0, |l| if l.ty.is_triple() { 3 } else { 1 });
+            let width = self
+                .src
+                .locals
+                .get(*local)
+                .map_or(0, |l| if l.ty.is_triple() { 3 } else { 1 });
             if recomputable(self.src, *value, false, self.budget)
                 || (materializable(self.src, *local)
                     && floats_read(self.src, *value) < width
@@ -844,6 +844,15 @@ fn renumber(s: &mut Shader, remap: &[Option<u32>]) {
     }
 }
 
+/// `s` with only the expressions its body and parameter defaults reach (pruning leaves the
+/// removed statements' trees in the arena, where whole-arena analyses such as
+/// `shadermap_lookups` would still see them).
+fn compact(s: &Shader) -> Shader {
+    let mut b = Builder::new(s);
+    let body = s.body.iter().map(|st| copy_into(&mut b, st)).collect();
+    b.finish(s.kind, s.name.clone(), body)
+}
+
 /// Generates both phases of `src` (a surface shader) from its staticness, recomputing at most
 /// `budget` FLOPs per value to save channels.
 pub fn generate(src: &Shader, stat: &Staticness, map: &str, budget: u64) -> Phases {
@@ -871,6 +880,7 @@ pub fn generate(src: &Shader, stat: &Staticness, map: &str, budget: u64) -> Phas
     } = g;
     let mut dynamic_phase = dy.finish(ShaderKind::Surface, format!("{}_dynamic", src.name), db);
     prune(&mut dynamic_phase, &outputs(src));
+    let dynamic_phase = compact(&dynamic_phase);
     let mut used = HashSet::new();
     used_channels(&dynamic_phase, &dynamic_phase.body, &mut used);
     let mut static_phase = st.finish(
@@ -881,6 +891,8 @@ pub fn generate(src: &Shader, stat: &Staticness, map: &str, budget: u64) -> Phas
     let body = std::mem::take(&mut static_phase.body);
     static_phase.body = drop_stores(&static_phase, body, &used);
     prune(&mut static_phase, &[]);
+    let mut static_phase = compact(&static_phase);
+    let mut dynamic_phase = dynamic_phase;
     let mut remap = vec![None; channels.len()];
     let mut kept = Vec::new();
     for c in channels {
