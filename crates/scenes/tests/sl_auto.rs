@@ -3,9 +3,10 @@
 //! with the hand-factored twins (`use_sl_shaders`), in shadermap and in direct mode, at 32×18
 //! and 1 spp on one frame: max channel difference at most 1e-5. The automatic splits store the
 //! same values as the hand splits, computed by the same built-ins in the same order, so the
-//! images agree to rounding (measured: 0 everywhere but `spinning` in shadermap mode, 1.2e-7,
-//! one f32 ulp at 1: its wood and tiles channels are laid out in a different order, and the
-//! renderer's per-channel reconstruction then sums in another order); each test also checks how
+//! images agree to rounding (measured: 0 everywhere but `spinning` and `walking` in shadermap
+//! mode, 1.2e-7, one f32 ulp at 1, where an automatic layout differs from the hand one — the
+//! marble's uniform `polish` is read from its parameter instead of a fourth channel — and the
+//! filtered reconstruction rounds differently); each test also checks how
 //! many objects were factored automatically, so a renamed native phase cannot silently fall
 //! back to the twins.
 
@@ -66,7 +67,7 @@ fn spinning_auto_factored_matches_the_hand_split() {
 
 #[test]
 fn walking_auto_factored_matches_the_hand_split() {
-    check(scenes::builtin::walking::scene, 7, 3);
+    check(scenes::builtin::walking::scene, 6, 3);
 }
 
 #[test]

@@ -11,7 +11,12 @@
 //!
 //! A pair with no original, or whose original has no static work for the shadermap (the
 //! RISpec `plastic`, `matte`, `metal` read the `Cs` attribute, which is not a static input),
-//! keeps the hand-factored SL twins of [`use_sl_shaders`]. Generated phases are named
+//! keeps the hand-factored SL twins of [`use_sl_shaders`]. So does the painting
+//! (`paintedplastic_static` + `plastic`): the standard `paintedplastic.sl` colours the texture
+//! with the `Cs` and `Os` attributes and reads it over the (s, t) grid's footprint, while the
+//! scenes' painting takes its colour from a parameter and the texel's (u, v) footprint —
+//! the same shader only on the test grid of `crates/scenes/tests/sl_painted.rs`, not in a
+//! scene, where the renderer passes no `Cs`. Generated phases are named
 //! `NAME_auto_static` / `NAME_auto_dynamic`, so the twin tables never match them.
 
 use super::library::use_sl_shaders;
@@ -78,13 +83,6 @@ pub const SL_AUTO_ORIGINALS: &[AutoOriginal] = &[
         64,
     ),
     original("bowling_pin_static", "plastic", "bowling_pin", &[], BUDGET),
-    original(
-        "paintedplastic_static",
-        "plastic",
-        "paintedplastic",
-        &[],
-        BUDGET,
-    ),
     original("constant", "plastic", "plastic", &[], BUDGET),
     original("constant", "matte", "matte", &[], BUDGET),
     original("constant", "metal", "metal", &[], BUDGET),
