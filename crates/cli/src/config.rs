@@ -100,18 +100,21 @@ impl ShadersArg {
         }
         let mut path = ShaderPath::default();
         path.dirs.splice(0..0, shader_path.iter().cloned());
-        if self == ShadersArg::SlAuto {
-            let done = use_auto_factored_shaders(scene, &path)?;
-            eprintln!(
-                "shadermaps: note: scene `{}`: {} objects factored automatically, {} phases kept their hand-factored SL twins",
-                scene.name, done.factored, done.twins
-            );
-        }
-        if self == ShadersArg::Sl {
-            if use_sl_shaders(scene, &path)? == 0 {
+        match self {
+            ShadersArg::Native => {}
+            ShadersArg::Sl => {
+                if use_sl_shaders(scene, &path)? == 0 {
+                    eprintln!(
+                        "shadermaps: note: scene `{}` has no shader with an SL equivalent",
+                        scene.name
+                    );
+                }
+            }
+            ShadersArg::SlAuto => {
+                let done = use_auto_factored_shaders(scene, &path)?;
                 eprintln!(
-                    "shadermaps: note: scene `{}` has no shader with an SL equivalent",
-                    scene.name
+                    "shadermaps: note: scene `{}`: {} objects factored automatically, {} phases kept their hand-factored SL twins",
+                    scene.name, done.factored, done.twins
                 );
             }
         }

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use sl::glam::Vec3;
-use sl::interp::{BatchInterpreter, ScalarInterpreter, ShadingBatch, StandardHost};
+use sl::interp::{BatchInterpreter, ScalarInterpreter};
 
 mod gen;
 

@@ -82,11 +82,7 @@ pub fn recomputable(s: &Shader, h: Handle<Expr>, varying_locals: bool, budget: u
 pub fn floats_read(s: &Shader, h: Handle<Expr>) -> usize {
     fn visit(s: &Shader, h: Handle<Expr>, seen: &mut Vec<Handle<crate::ir::Local>>) {
         match s.exprs.get(h) {
-            Some(Expr::Load(l)) => {
-                if !seen.contains(l) && materializable(s, *l) {
-                    seen.push(*l);
-                }
-            }
+            Some(Expr::Load(l)) if !seen.contains(l) && materializable(s, *l) => seen.push(*l),
             Some(Expr::LoadIndex(_, a) | Expr::Unary(_, a) | Expr::Splat(a) | Expr::Retag(a)) => {
                 visit(s, *a, seen)
             }

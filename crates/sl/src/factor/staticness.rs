@@ -342,7 +342,9 @@ impl Analyser<'_> {
     }
 
     fn all(&mut self, hs: &[Handle<Expr>], st: &State) -> bool {
-        hs.iter().fold(true, |acc, &h| self.expr(h, st) && acc)
+        // Every operand is analysed (its flag recorded), so no short circuit.
+        let flags: Vec<bool> = hs.iter().map(|&h| self.expr(h, st)).collect();
+        flags.into_iter().all(|f| f)
     }
 
     /// `transform("shader", G)` / `transform("current", "shader", G)` of the current-space
