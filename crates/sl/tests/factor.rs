@@ -370,6 +370,27 @@ fn textures_are_static_lighting_and_dynamic_parameters_are_not() {
 }
 
 #[test]
+fn static_and_dynamic_qualifiers() {
+    // A `dynamic` (or `varying dynamic`) parameter animates: what it feeds is dynamic.
+    for q in ["dynamic", "varying dynamic", "dynamic varying"] {
+        let src = format!("surface f({q} float k = 2) {{ Ci = color(sin(k * s)) * diffuse(N); }}");
+        let original = compile_text(&src);
+        let f = factor(&original, &StaticContext::default()).unwrap();
+        assert_eq!(f.verdict, Verdict::NoStaticWork, "{q}");
+    }
+    // `static` is the parameters' default.
+    let original = compile_text("surface f(static float k = 2) { Ci = color(sin(k * s)) * diffuse(N); }");
+    let f = factor(&original, &StaticContext::default()).unwrap();
+    assert_eq!(f.channels.len(), 1);
+    // A `static` variable must be computable by the static phase.
+    let original = compile_text("surface f() { static float x = sin(s); x += comp(diffuse(N), 0); Ci = x; }");
+    let err = factor(&original, &StaticContext::default()).unwrap_err();
+    assert!(err.to_string().contains("`x` is declared static"), "{err}");
+    let original = compile_text("surface f() { static float x = sin(s); Ci = x * diffuse(N); }");
+    assert!(factor(&original, &StaticContext::default()).is_ok());
+}
+
+#[test]
 fn every_builtin_with_lights_or_shadermaps_is_dynamic() {
     use sl::factor::{builtin_staticness, BuiltinStaticness};
     for sig in sl::ir::builtin::SIGNATURES {

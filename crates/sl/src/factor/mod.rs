@@ -83,6 +83,14 @@ pub enum FactorError {
         /// Its kind's keyword.
         kind: &'static str,
     },
+    /// A variable declared `static` is assigned a dynamic value.
+    #[error("`{variable}` is declared static but is assigned a dynamic value at {at}")]
+    NotStatic {
+        /// The variable.
+        variable: String,
+        /// `file:line:col` of the store.
+        at: String,
+    },
     /// A generated phase failed verification (a factoring bug, reported, never run).
     #[error(
         "internal error: the generated {phase} phase of `{name}` fails verification: {message}"
@@ -157,6 +165,16 @@ pub fn factor(shader: &CompiledShader, ctx: &StaticContext) -> Result<Factoring,
         });
     }
     let staticness = staticness::analyse(&shader.ir, ctx);
+    if let Some(&(l, span)) = staticness.violations.first() {
+        return Err(FactorError::NotStatic {
+            variable: shader
+                .ir
+                .locals
+                .get(l)
+                .map_or_else(String::new, |l| l.name.clone()),
+            at: shader.describe(span),
+        });
+    }
     let phases = codegen::generate(&shader.ir, &staticness, MAP_NAME, ctx.recompute_flops);
     if phases.channels.is_empty() {
         return Ok(Factoring {

@@ -24,7 +24,10 @@
 use std::collections::HashSet;
 
 use crate::ir::builtin::{TransformForm, TransformKind};
-use crate::ir::{Block, Builtin, Const, Expr, Global, Handle, LocalOrigin, Shader, Stmt};
+use crate::ir::{
+    Block, Builtin, Const, Expr, Global, Handle, Local, LocalOrigin, PhaseQualifier, Shader, Stmt,
+};
+use crate::source::Span;
 
 /// Inputs taken as static: by default the static globals a `shadermap_shader` may read that
 /// mean the same in both phases (`s`, `t`, `u`, `v`, `du`, `dv`), shader-space `P`, `N`,
@@ -229,6 +232,8 @@ pub struct Staticness {
     pub expr_static: Vec<bool>,
     /// Notes of the shader body.
     pub body: Vec<Note>,
+    /// Stores of dynamic values into variables declared `static` (the first per variable).
+    pub violations: Vec<(Handle<Local>, Span)>,
 }
 
 impl Staticness {
@@ -254,8 +259,11 @@ pub fn analyse(shader: &Shader, ctx: &StaticContext) -> Staticness {
         .iter()
         .map(|(_, l)| match l.origin {
             LocalOrigin::Global(g) => ctx.static_globals.contains(&g),
-            LocalOrigin::Param(_) => !dynamic_params.contains(l.name.as_str()),
-            LocalOrigin::Var | LocalOrigin::Temp => true,
+            LocalOrigin::Param(_) => {
+                !dynamic_params.contains(l.name.as_str())
+                    && l.phase != Some(PhaseQualifier::Dynamic)
+            }
+            LocalOrigin::Var | LocalOrigin::Temp => l.phase != Some(PhaseQualifier::Dynamic),
         })
         .collect();
     let mut a = Analyser {
@@ -264,11 +272,13 @@ pub fn analyse(shader: &Shader, ctx: &StaticContext) -> Staticness {
         loops: Vec::new(),
         returns: Vec::new(),
         dynamic_return: false,
+        violations: Vec::new(),
     };
     let body = a.scope(&shader.body, &mut state, true).1;
     Staticness {
         expr_static: a.expr_static,
         body,
+        violations: a.violations,
     }
 }
 
@@ -299,6 +309,8 @@ struct Analyser<'a> {
     returns: Vec<Vec<State>>,
     /// A `return` ran under dynamic control in the innermost scope.
     dynamic_return: bool,
+    /// See [`Staticness::violations`].
+    violations: Vec<(Handle<Local>, Span)>,
 }
 
 impl Analyser<'_> {
@@ -383,7 +395,7 @@ impl Analyser<'_> {
     }
 
     fn block(&mut self, b: &Block, st: &mut State, ctl: bool) -> Vec<Note> {
-        b.iter().map(|s| self.stmt(&s.kind, st, ctl)).collect()
+        b.iter().map(|s| self.stmt(&s.kind, s.span, st, ctl)).collect()
     }
 
     /// An inlined scope (or the body): returns whether its control was static, and its notes.
@@ -446,7 +458,22 @@ impl Analyser<'_> {
         }
     }
 
-    fn stmt(&mut self, kind: &Stmt, st: &mut State, ctl: bool) -> Note {
+    /// A store's staticness under its local's qualifier: `dynamic` forces dynamic; a dynamic
+    /// store into a `static` variable is recorded as a violation.
+    fn qualified(&mut self, local: Handle<Local>, stat: bool, span: Span) -> bool {
+        match self.s.locals.get(local).and_then(|l| l.phase) {
+            Some(PhaseQualifier::Dynamic) => false,
+            Some(PhaseQualifier::Static) if !stat => {
+                if !self.violations.iter().any(|(l, _)| *l == local) {
+                    self.violations.push((local, span));
+                }
+                false
+            }
+            _ => stat,
+        }
+    }
+
+    fn stmt(&mut self, kind: &Stmt, span: Span, st: &mut State, ctl: bool) -> Note {
         match kind {
             Stmt::Store {
                 local,
@@ -455,7 +482,7 @@ impl Analyser<'_> {
             } => {
                 let i = index.is_none_or(|i| self.expr(i, st));
                 let v = self.expr(*value, st);
-                let stat = ctl && i && v;
+                let stat = self.qualified(*local, ctl && i && v, span);
                 if let Some(f) = st.get_mut(local.index()) {
                     *f = if index.is_some() { *f && stat } else { stat };
                 }
@@ -469,8 +496,9 @@ impl Analyser<'_> {
                 let a = self.all(args, st);
                 let stat = ctl && a && builtin_staticness(*builtin) == BuiltinStaticness::Pure;
                 for o in outputs {
+                    let s = self.qualified(*o, stat, span);
                     if let Some(f) = st.get_mut(o.index()) {
-                        *f = stat;
+                        *f = s;
                     }
                 }
                 Note::leaf(if stat { Class::Static } else { Class::Dynamic })

@@ -75,6 +75,8 @@ pub struct VarDecl {
     pub is_extern: bool,
     /// Written storage class, if any.
     pub detail: Option<Detail>,
+    /// Written `static` / `dynamic`, if any.
+    pub phase: Option<crate::ir::PhaseQualifier>,
     /// Element type.
     pub ty: BaseType,
     /// Span of the type keyword.

@@ -287,6 +287,7 @@ impl Lowerer<'_> {
         span: Span,
     ) -> Handle<Local> {
         self.locals.push(Local {
+            phase: None,
             name: name.to_owned(),
             ty,
             array,
@@ -294,6 +295,13 @@ impl Lowerer<'_> {
             origin,
             span,
         })
+    }
+
+    /// Records a written `static` / `dynamic` on a declared local.
+    fn set_phase(&mut self, local: Handle<Local>, phase: Option<crate::ir::PhaseQualifier>) {
+        if let Some(l) = self.locals.get_mut(local) {
+            l.phase = phase;
+        }
     }
 
     fn const_f(&mut self, v: f32, span: Span) -> H {
@@ -426,6 +434,7 @@ impl Lowerer<'_> {
                 LocalOrigin::Param(u32::try_from(i).unwrap_or(u32::MAX)),
                 d.name.span,
             );
+            self.set_phase(local, d.phase);
             let default = d.init.as_ref().and_then(|init| {
                 let mut h = None;
                 let block = self.sub_block(|l| {
@@ -503,6 +512,7 @@ impl Lowerer<'_> {
             LocalOrigin::Var,
             d.name.span,
         );
+        self.set_phase(local, d.phase);
         if let Some(init) = &d.init {
             self.init_local(local, ty, d.array, init);
         }

@@ -278,16 +278,17 @@ impl Parser<'_> {
             } else {
                 false
             };
-            let detail = self.detail();
+            let (detail, phase) = self.qualifiers();
             let (ty, ty_span) = self.type_keyword()?;
             loop {
                 let mut d = self.def_expression(ty, ty_span, detail)?;
                 d.output = output;
+                d.phase = phase;
                 params.push(d);
                 if self.is_punct(",") {
                     // `, type name` starts a new group (C style).
                     let next_is_group = matches!(self.peek_at(1), TokenKind::Ident(s)
-                        if is_type_keyword(s) || s == "output" || s == "uniform" || s == "varying");
+                        if is_type_keyword(s) || matches!(s.as_str(), "output" | "uniform" | "varying" | "static" | "dynamic"));
                     self.bump();
                     if next_is_group {
                         break;
@@ -311,6 +312,25 @@ impl Parser<'_> {
         }
         self.bump();
         Ok(params)
+    }
+
+    /// `uniform`/`varying` and `static`/`dynamic`, in either order.
+    fn qualifiers(&mut self) -> (Option<Detail>, Option<crate::ir::PhaseQualifier>) {
+        let first = self.phase();
+        let detail = self.detail();
+        (detail, first.or_else(|| self.phase()))
+    }
+
+    fn phase(&mut self) -> Option<crate::ir::PhaseQualifier> {
+        let q = if self.is_ident("static") {
+            crate::ir::PhaseQualifier::Static
+        } else if self.is_ident("dynamic") {
+            crate::ir::PhaseQualifier::Dynamic
+        } else {
+            return None;
+        };
+        self.bump();
+        Some(q)
     }
 
     fn detail(&mut self) -> Option<Detail> {
@@ -387,6 +407,7 @@ impl Parser<'_> {
             output: false,
             is_extern: false,
             detail,
+            phase: None,
             ty,
             ty_span,
             name,
@@ -586,7 +607,9 @@ impl Parser<'_> {
                         body: Box::new(self.stmt()?),
                     }
                 }
-                "extern" | "uniform" | "varying" | "output" => self.declaration()?,
+                "extern" | "uniform" | "varying" | "output" | "static" | "dynamic" => {
+                    self.declaration()?
+                }
                 s if is_type_keyword(s) => {
                     // `type name (` is a nested function; otherwise declarations.
                     if matches!(self.peek_at(1), TokenKind::Ident(_))
@@ -629,7 +652,7 @@ impl Parser<'_> {
                 break;
             }
         }
-        let detail = self.detail();
+        let (detail, phase) = self.qualifiers();
         let (ty, ty_span) = self.type_keyword()?;
         if ty == BaseType::Void {
             return self.error_at("variables cannot have type void", ty_span);
@@ -639,6 +662,7 @@ impl Parser<'_> {
             let mut d = self.def_expression(ty, ty_span, detail)?;
             d.is_extern = is_extern;
             d.output = output;
+            d.phase = phase;
             decls.push(d);
             if !self.eat_punct(",") {
                 break;

@@ -200,6 +200,17 @@ pub enum LocalOrigin {
     Temp,
 }
 
+/// A `static` / `dynamic` qualifier as written on a parameter or variable (automatic
+/// factoring, `crate::factor`: parameters are static unless `dynamic`; a `static` variable
+/// must be computable by the static phase).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhaseQualifier {
+    /// `static`
+    Static,
+    /// `dynamic`
+    Dynamic,
+}
+
 /// A storage location: variable, parameter, global or temporary.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Local {
@@ -215,6 +226,8 @@ pub struct Local {
     pub origin: LocalOrigin,
     /// Declaration site.
     pub span: Span,
+    /// `static` / `dynamic` as written.
+    pub phase: Option<PhaseQualifier>,
 }
 
 /// Constant values.

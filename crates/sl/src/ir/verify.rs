@@ -427,6 +427,7 @@ mod tests {
 
     fn local(s: &mut Shader, ty: Ty, uniform: bool) -> Handle<crate::ir::Local> {
         s.locals.push(Local {
+            phase: None,
             name: "x".into(),
             ty,
             array: None,
