@@ -47,6 +47,10 @@ enum SlCommand {
         /// A parameter that animates (parameters are static by default).
         #[arg(long = "dynamic", value_name = "PARAM")]
         dynamics: Vec<String>,
+        /// The lights are fixed: diffuse lighting of static normals moves into the static phase
+        /// (with `--static P --static N`; a host must give the static phase its lights).
+        #[arg(long)]
+        static_lights: bool,
         /// FLOPs per value the dynamic phase may recompute to save channels.
         #[arg(long, default_value_t = sl::factor::cut::RECOMPUTE_FLOPS)]
         recompute_flops: u64,
@@ -82,6 +86,7 @@ pub fn run(args: SlArgs) -> Result<()> {
             file,
             statics,
             dynamics,
+            static_lights,
             recompute_flops,
             ir,
             include,
@@ -89,6 +94,7 @@ pub fn run(args: SlArgs) -> Result<()> {
             let ctx = sl::factor::StaticContext {
                 dynamic_params: dynamics,
                 recompute_flops,
+                static_lights,
                 ..Default::default()
             };
             factor(&file, &statics, ctx, ir, include)

@@ -379,11 +379,13 @@ fn static_and_dynamic_qualifiers() {
         assert_eq!(f.verdict, Verdict::NoStaticWork, "{q}");
     }
     // `static` is the parameters' default.
-    let original = compile_text("surface f(static float k = 2) { Ci = color(sin(k * s)) * diffuse(N); }");
+    let original =
+        compile_text("surface f(static float k = 2) { Ci = color(sin(k * s)) * diffuse(N); }");
     let f = factor(&original, &StaticContext::default()).unwrap();
     assert_eq!(f.channels.len(), 1);
     // A `static` variable must be computable by the static phase.
-    let original = compile_text("surface f() { static float x = sin(s); x += comp(diffuse(N), 0); Ci = x; }");
+    let original =
+        compile_text("surface f() { static float x = sin(s); x += comp(diffuse(N), 0); Ci = x; }");
     let err = factor(&original, &StaticContext::default()).unwrap_err();
     assert!(err.to_string().contains("`x` is declared static"), "{err}");
     let original = compile_text("surface f() { static float x = sin(s); Ci = x * diffuse(N); }");
@@ -391,11 +393,19 @@ fn static_and_dynamic_qualifiers() {
 }
 
 #[test]
-fn every_builtin_with_lights_or_shadermaps_is_dynamic() {
+fn every_builtin_with_lights_or_shadermaps_is_dynamic_unless_the_lights_are_static() {
     use sl::factor::{builtin_staticness, BuiltinStaticness};
     for sig in sl::ir::builtin::SIGNATURES {
         let b = sig.builtin;
-        if b.is_lighting() || b.is_shadermap_lookup() || b.is_shadermap_store() {
+        if b.is_lighting() {
+            assert_eq!(
+                builtin_staticness(b),
+                BuiltinStaticness::Lighting,
+                "{}",
+                sig.name
+            );
+        }
+        if b.is_shadermap_lookup() || b.is_shadermap_store() {
             assert_eq!(
                 builtin_staticness(b),
                 BuiltinStaticness::Dynamic,
@@ -408,6 +418,30 @@ fn every_builtin_with_lights_or_shadermaps_is_dynamic() {
         builtin_staticness(sl::ir::Builtin::TextureV),
         BuiltinStaticness::Pure
     );
+}
+
+#[test]
+fn static_lights_move_diffuse_lighting_into_the_static_phase() {
+    let original = compile_text(
+        "surface f(color base = color(.8, .5, .2)) {\n\
+         Ci = base * diffuse(normalize(N)) + specular(normalize(N), -normalize(I), .1); }",
+    );
+    let moving = factor(&original, &ctx_with(&[Global::P, Global::N])).unwrap();
+    assert!(moving.dynamic_phase.ir_text().contains("(diffuse"));
+    let fixed = StaticContext {
+        static_lights: true,
+        ..ctx_with(&[Global::P, Global::N])
+    };
+    let f = factor(&original, &fixed).unwrap();
+    let dynamic = f.dynamic_phase.ir_text();
+    // The view-dependent highlight stays dynamic; the diffuse term is stored (and so is the
+    // static normalize(N) the highlight reads).
+    assert!(
+        !dynamic.contains("(diffuse") && dynamic.contains("(specular"),
+        "{dynamic}"
+    );
+    assert_eq!(f.verdict, Verdict::Factored);
+    assert!(factored_difference(&original, &f, &patch(), textured_host) <= 1e-6);
 }
 
 proptest! {

@@ -43,6 +43,12 @@ pub struct StaticContext {
     /// The cut's budget: at most this many FLOPs per lane of static work are recomputed by
     /// the dynamic phase when that saves channels ([`super::cut`]).
     pub recompute_flops: u64,
+    /// The lights are fixed (`--static-lights`, the paper's §2 "static lighting
+    /// conditions"): `ambient`, `diffuse`, `specular` and `phong` are pure functions of their
+    /// arguments, so diffuse lighting of a static normal moves into the static phase. The
+    /// static phase then needs the lights (its host's `light_samples`) and the same space as
+    /// the lights (take `P` and `N` as static); `illuminance` loops stay dynamic.
+    pub static_lights: bool,
 }
 
 impl Default for StaticContext {
@@ -58,6 +64,7 @@ impl Default for StaticContext {
             ],
             dynamic_params: Vec::new(),
             recompute_flops: super::cut::RECOMPUTE_FLOPS,
+            static_lights: false,
         }
     }
 }
@@ -75,14 +82,16 @@ pub enum BuiltinStaticness {
     /// "current" to "shader") of a current-space geometric global `G`, which is the static
     /// phase's own shader-space input.
     ToShaderSpace,
-    /// Always dynamic: lights, shadermap lookups and stores, per-sample random numbers,
-    /// matrices in named spaces.
+    /// Lighting: dynamic unless the context's lights are static ([`StaticContext`]).
+    Lighting,
+    /// Always dynamic: shadermap lookups and stores, per-sample random numbers, matrices in
+    /// named spaces.
     Dynamic,
 }
 
 /// The staticness class of a built-in. Exhaustive on purpose: a new built-in must be classified.
 pub fn builtin_staticness(b: Builtin) -> BuiltinStaticness {
-    use BuiltinStaticness::{Dynamic, Pure, ToShaderSpace};
+    use BuiltinStaticness::{Dynamic, Lighting, Pure, ToShaderSpace};
     match b {
         Builtin::Sin
         | Builtin::Cos
@@ -171,13 +180,10 @@ pub fn builtin_staticness(b: Builtin) -> BuiltinStaticness {
         | Builtin::TextureV
         | Builtin::Transform(_, TransformForm::Matrix) => Pure,
         Builtin::Transform(_, TransformForm::To | TransformForm::FromTo) => ToShaderSpace,
+        Builtin::Ambient | Builtin::Diffuse | Builtin::Specular | Builtin::Phong => Lighting,
         Builtin::MatrixInSpace
         | Builtin::Random
         | Builtin::RandomV
-        | Builtin::Ambient
-        | Builtin::Diffuse
-        | Builtin::Specular
-        | Builtin::Phong
         | Builtin::Shadermap
         | Builtin::ShadermapV
         | Builtin::ShadermapStore
@@ -273,6 +279,7 @@ pub fn analyse(shader: &Shader, ctx: &StaticContext) -> Staticness {
         returns: Vec::new(),
         dynamic_return: false,
         violations: Vec::new(),
+        static_lights: ctx.static_lights,
     };
     let body = a.scope(&shader.body, &mut state, true).1;
     Staticness {
@@ -311,6 +318,8 @@ struct Analyser<'a> {
     dynamic_return: bool,
     /// See [`Staticness::violations`].
     violations: Vec<(Handle<Local>, Span)>,
+    /// See [`StaticContext::static_lights`].
+    static_lights: bool,
 }
 
 impl Analyser<'_> {
@@ -342,6 +351,7 @@ impl Analyser<'_> {
                 let all = self.all(args, st);
                 match builtin_staticness(*b) {
                     BuiltinStaticness::Pure => all,
+                    BuiltinStaticness::Lighting => all && self.static_lights,
                     BuiltinStaticness::Dynamic => false,
                     BuiltinStaticness::ToShaderSpace => all || self.to_shader_space(*b, args),
                 }
@@ -395,7 +405,9 @@ impl Analyser<'_> {
     }
 
     fn block(&mut self, b: &Block, st: &mut State, ctl: bool) -> Vec<Note> {
-        b.iter().map(|s| self.stmt(&s.kind, s.span, st, ctl)).collect()
+        b.iter()
+            .map(|s| self.stmt(&s.kind, s.span, st, ctl))
+            .collect()
     }
 
     /// An inlined scope (or the body): returns whether its control was static, and its notes.
