@@ -1,7 +1,9 @@
 //! `shadermaps sl check` / `sl ir` end to end (issue 5): the paper's printed rings (`normal NF;`
 //! but `Nf` used) is rejected with file:line:column and a caret under `Nf`, exit 2; the factored
 //! rings compile (exit 0); the IR is printed; `render --shaders sl` renders; `filtertest
-//! --shaders sl` reports what the native shaders do.
+//! --shaders sl` reports what the native shaders do; `sl factor` prints the automatic split
+//! (bad `--static`/`--dynamic` names and non-surface shaders: one line, exit 2) and
+//! `render --shaders sl-auto` renders.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -290,4 +292,66 @@ fn a_runaway_static_phase_fails_a_shadermap_render_soon_with_one_line() {
             start.elapsed()
         );
     }
+}
+
+#[test]
+fn factor_prints_the_automatic_split_and_refuses_bad_arguments() {
+    let o = shadermaps(&["sl", "factor", &sl_file("shaders/rings.sl")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        out.contains("rings: factored: 2 channels, 4 floats per texel"),
+        "{out}"
+    );
+    assert!(out.contains("channel 0: float  dist"), "{out}");
+    assert!(
+        out.contains("static") && out.contains("dist -= floor(dist);"),
+        "{out}"
+    );
+    assert!(
+        out.contains("dynamic") && out.contains("Ci *= Kd*diffuse(Nf);"),
+        "{out}"
+    );
+    let o = shadermaps(&["sl", "factor", &sl_file("shaders/constant.sl")]);
+    assert!(text(&o).0.contains("no shadermap"));
+    for args in [vec!["--static", "Q"], vec!["--dynamic", "nosuchparameter"]] {
+        let mut all = vec!["sl", "factor"];
+        let file = sl_file("shaders/rings.sl");
+        all.push(&file);
+        all.extend(args);
+        let o = shadermaps(&all);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    let o = shadermaps(&["sl", "factor", &sl_file("shaders/distantlight.sl")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("only surface shaders are factored"), "{err}");
+}
+
+#[test]
+fn render_with_automatically_factored_shaders() {
+    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-slauto", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let o = shadermaps(&[
+        "render",
+        "rings",
+        "--frames",
+        "0",
+        "--size",
+        "16x9",
+        "--spp",
+        "1",
+        "--shaders",
+        "sl-auto",
+        "--out",
+        d,
+    ]);
+    let (_, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("3 objects factored automatically"), "{err}");
+    assert!(dir.join("frame_0000.png").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
 }
