@@ -7,6 +7,7 @@
 //!   [`front::lexer`] → [`front::parser`] ([`front::ast`]) → [`front::lower`] (name resolution,
 //!   types, uniform/varying, per-shader-type rules, inlining) → IR.
 //! - [`ir`]: arenas with typed handles, the [`ir::verify`] contract, the [`ir::print`] text.
+//! - [`factor`]: automatic factoring of a surface shader into a static and a dynamic phase.
 //! - [`interp`]: the batched SoA interpreter, the scalar oracle, the [`interp::ShadingHost`]
 //!   trait through which shaders reach the renderer, light-shader evaluation.
 //! - [`compile()`]: the pipeline; [`Diagnostics`] render with codespan-reporting.
@@ -42,6 +43,8 @@
 //! - [`interp::light::light_samples`]: a compiled light shader as [`stdlib::LightSample`]s.
 //! - [`ir::analysis::shadermap_layout`] / [`ir::analysis::shadermap_lookups`]: the channel
 //!   layout a static phase writes and a dynamic phase reads.
+//! - [`factor::factor`]: an unfactored `surface` split automatically into both phases
+//!   ([`factor::Factoring`]: the generated shaders, channels, verdict; [`factor::report`]).
 //!
 //! # Not supported (compile errors, never silent)
 //! `environment`, `shadow`, `match`, `ptlined`, `depth`, `bump`, `textureinfo`,

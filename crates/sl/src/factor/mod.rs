@@ -76,7 +76,7 @@ pub enum Verdict {
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum FactorError {
     /// Only surface shaders are factored.
-    #[error("`{name}` is a {kind} shader; only surface shaders are factored")]
+    #[error("`{name}` is not a surface shader (it is `{kind}`); only surface shaders are factored")]
     NotSurface {
         /// Shader name.
         name: String,
