@@ -275,6 +275,10 @@ fn a_trivially_cheap_static_part_is_not_worth_a_shadermap() {
     assert_eq!(f.verdict, Verdict::NotWorthIt);
     assert_eq!(f.channels.len(), 1);
     assert!(sl::factor::report::report(&original, &f).contains("not worth a shadermap"));
+    // A texture lookup is the host's work, not counted in FLOPs: worth caching.
+    let textured = compile_text("surface f() { Ci = color texture(\"w.png\") * diffuse(N); }");
+    let f = factor(&textured, &StaticContext::default()).unwrap();
+    assert_eq!(f.verdict, Verdict::Factored);
 }
 
 fn classes(f: &Factoring) -> Vec<Class> {

@@ -11,7 +11,8 @@
 //!
 //! [`factor`] runs them and says whether a shadermap is worth having ([`Verdict`]): a shader
 //! with no static value the dynamic phase reads gets none; one whose static phase costs less
-//! than [`WORTH_FLOPS`] per texel is reported as not worth one.
+//! than [`WORTH_FLOPS`] per texel and reads no texture (a lookup is the host's filtering work,
+//! which the FLOP estimate does not see) is reported as not worth one.
 //!
 //! # Filtering and the split (paper §3.5)
 //! The renderer reconstructs a stored channel with FELINE: a weighted average of texels over
@@ -49,7 +50,7 @@ use std::sync::Arc;
 use thiserror::Error;
 
 use crate::diag::Diagnostics;
-use crate::ir::{verify, Shader, ShaderKind};
+use crate::ir::{verify, Builtin, Expr, Shader, ShaderKind};
 use crate::CompiledShader;
 
 pub use codegen::{BoundaryChannel, Source};
@@ -68,7 +69,8 @@ pub enum Verdict {
     Factored,
     /// The dynamic phase reads no static value: no shadermap.
     NoStaticWork,
-    /// A static phase, but cheaper than [`WORTH_FLOPS`] per texel: not worth a shadermap.
+    /// A static phase, but cheaper than [`WORTH_FLOPS`] per texel and without texture
+    /// lookups: not worth a shadermap.
     NotWorthIt,
 }
 
@@ -76,7 +78,9 @@ pub enum Verdict {
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum FactorError {
     /// Only surface shaders are factored.
-    #[error("`{name}` is not a surface shader (it is `{kind}`); only surface shaders are factored")]
+    #[error(
+        "`{name}` is not a surface shader (it is `{kind}`); only surface shaders are factored"
+    )]
     NotSurface {
         /// Shader name.
         name: String,
@@ -189,11 +193,16 @@ pub fn factor(shader: &CompiledShader, ctx: &StaticContext) -> Result<Factoring,
     }
     let static_flops = report::estimate_flops(&phases.static_phase);
     let dynamic_flops = report::estimate_flops(&phases.dynamic_phase);
+    let reads_texture = phases
+        .static_phase
+        .exprs
+        .iter()
+        .any(|(_, e)| matches!(e, Expr::Call(Builtin::Texture | Builtin::TextureV, _)));
     Ok(Factoring {
         static_phase: Some(checked(phases.static_phase, shader, "static")?),
         dynamic_phase: checked(phases.dynamic_phase, shader, "dynamic")?,
         channels: phases.channels,
-        verdict: if static_flops < WORTH_FLOPS {
+        verdict: if static_flops < WORTH_FLOPS && !reads_texture {
             Verdict::NotWorthIt
         } else {
             Verdict::Factored

@@ -121,7 +121,7 @@ pub fn report(original: &CompiledShader, f: &Factoring) -> String {
         ),
         Verdict::NotWorthIt => writeln!(
             out,
-            "{name}: not worth a shadermap: its static phase costs {} FLOPs per texel (below {WORTH_FLOPS}); {} channels, {} floats per texel",
+            "{name}: not worth a shadermap: its static phase costs {} FLOPs per texel (below {WORTH_FLOPS}, no textures); {} channels, {} floats per texel",
             f.static_flops,
             f.channels.len(),
             f.floats()
