@@ -61,6 +61,11 @@ fn bowling_auto_factored_matches_the_hand_split() {
 }
 
 #[test]
+fn bowling_approach_auto_factored_matches_the_hand_split() {
+    check(scenes::builtin::bowling::approach, 14, 40);
+}
+
+#[test]
 fn spinning_auto_factored_matches_the_hand_split() {
     check(scenes::builtin::spinning::scene, 33, 5);
 }
