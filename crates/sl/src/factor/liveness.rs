@@ -356,3 +356,47 @@ impl Walker<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::prune;
+    use crate::factor::codegen::outputs;
+    use crate::ir::print::print_shader;
+
+    fn pruned(text: &str) -> String {
+        let c = crate::compile(crate::Input::Source { name: "t.sl", text }, &[])
+            .unwrap_or_else(|d| panic!("{}", d.render_to_string()));
+        let mut s = c.ir;
+        let live = outputs(&s);
+        prune(&mut s, &live);
+        print_shader(&s)
+    }
+
+    #[test]
+    fn overwritten_stores_go_and_conditional_ones_keep_what_they_may_not_overwrite() {
+        let text = pruned(
+            "surface f() { float a = sin(s); a = t; float b = cos(s); if (t > .5) b = 1;\n\
+             float unused = exp(s); Ci = color(a, b, 0); }",
+        );
+        assert!(!text.contains("(sin"), "overwritten on every lane:\n{text}");
+        assert!(!text.contains("(exp"), "never read:\n{text}");
+        assert!(text.contains("(cos"), "read where t <= .5:\n{text}");
+    }
+
+    #[test]
+    fn loops_and_early_returns_keep_their_live_values() {
+        let text = pruned(
+            "float g(float x) { float r = sqrt(x); if (x > .5) return r; r = 2; return r; }\n\
+             surface f() { float a = 0, i; for (i = 0; i < 3; i += 1) a += log(i + 2);\n\
+             Ci = color(a, g(s), 0); }",
+        );
+        assert!(
+            text.contains("(log"),
+            "the loop's sum is read after it:\n{text}"
+        );
+        assert!(
+            text.contains("(sqrt"),
+            "returned before the overwrite:\n{text}"
+        );
+    }
+}
