@@ -253,6 +253,12 @@ fn the_paper_rings_split_is_found_automatically() {
         !dynamic.contains("transform") && !dynamic.contains("sqrt"),
         "{dynamic}"
     );
+    // The interpreter's count: the dynamic phase does less than the unfactored shader.
+    let [unfactored, stat, dynamic_flops] = sl::factor::report::measure(&original, &f).unwrap();
+    assert!(
+        stat > 20.0 && dynamic_flops + stat <= unfactored + 1.0,
+        "{unfactored} {stat} {dynamic_flops}"
+    );
     let static_text = f.static_phase.as_ref().unwrap().ir_text();
     assert!(!static_text.contains("(diffuse") && !static_text.contains("(specular"));
 }

@@ -122,9 +122,9 @@ pub struct Factoring {
     pub verdict: Verdict,
     /// The analysis (for the report).
     pub staticness: Staticness,
-    /// Estimated FLOPs per evaluation of the static phase (loops counted once).
+    /// Estimated FLOPs per evaluation of the static phase ([`report::estimate_flops`]).
     pub static_flops: u64,
-    /// Estimated FLOPs per evaluation of the dynamic phase, lighting per light.
+    /// Estimated FLOPs per evaluation of the dynamic phase (as `static_flops`).
     pub dynamic_flops: u64,
 }
 

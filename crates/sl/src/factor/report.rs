@@ -4,13 +4,20 @@
 //! (`file:line`, a gutter, the line).
 //!
 //! FLOP estimates are static: every operation reachable from the body counted once (a loop
-//! body once, lighting per light, `fbm`/`turbulence` at four octaves), with the interpreters'
+//! body once, lighting at four lights, `fbm`/`turbulence` at four octaves), with the interpreters'
 //! per-operation costs ([`super::cut::op_flops`]), so phases compare on the same scale.
+//! [`measure`] adds the interpreter's own count on a small grid ([`MeasureHost`]), which
+//! runs loops and octaves as they are.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
+use crate::glam::{Mat4, Vec3};
+use crate::interp::{
+    BatchInterpreter, HostError, ShadingBatch, ShadingHost, StandardHost, TextureLookup,
+};
 use crate::ir::{Block, Expr, Handle, Shader, Stmt};
+use crate::stdlib::{DistantLight, LightSample, StandardLight};
 use crate::CompiledShader;
 
 use super::codegen::Source;
@@ -50,6 +57,86 @@ fn block_flops(s: &Shader, b: &Block) -> u64 {
 /// Estimated FLOPs per evaluation of a shader (module docs).
 pub fn estimate_flops(s: &Shader) -> u64 {
     block_flops(s, &s.body)
+}
+
+/// The host of [`measure`]: identity spaces, one distant light, every texture 0.5.
+pub struct MeasureHost(StandardHost);
+
+impl Default for MeasureHost {
+    fn default() -> Self {
+        MeasureHost(StandardHost::identity_spaces(vec![StandardLight::Distant(
+            DistantLight {
+                to: Vec3::new(0.3, -0.2, -1.0),
+                ..Default::default()
+            },
+        )]))
+    }
+}
+
+impl ShadingHost for MeasureHost {
+    fn role(&self) -> &'static str {
+        "measurement"
+    }
+    fn light_samples(&mut self, lane: usize, p: Vec3, c: Option<&str>, out: &mut Vec<LightSample>) {
+        self.0.light_samples(lane, p, c, out)
+    }
+    fn shadermap(
+        &mut self,
+        lane: usize,
+        n: &str,
+        ch: u32,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        self.0.shadermap(lane, n, ch, out)
+    }
+    fn shadermap_store(
+        &mut self,
+        lane: usize,
+        n: &str,
+        ch: u32,
+        v: &[f32],
+    ) -> Result<(), HostError> {
+        self.0.shadermap_store(lane, n, ch, v)
+    }
+    fn texture(
+        &mut self,
+        _: usize,
+        _: &TextureLookup<'_>,
+        out: &mut [f32],
+    ) -> Result<(), HostError> {
+        out.fill(0.5);
+        Ok(())
+    }
+    fn space_transform(&mut self, from: &str, to: &str) -> Result<Mat4, HostError> {
+        self.0.space_transform(from, to)
+    }
+}
+
+/// FLOPs per evaluation counted by the batched interpreter, `[unfactored, static, dynamic]`,
+/// on an 8×8 grid over the unit square of z = 0 seen from above ([`MeasureHost`]); `None`
+/// when a run fails (a parameter without a default, a space the host lacks).
+pub fn measure(original: &CompiledShader, f: &Factoring) -> Option<[f64; 3]> {
+    let mut batch = ShadingBatch::grid(8, 8);
+    for k in 0..batch.len {
+        batch.p[k] = Vec3::new(batch.u[k], batch.v[k], 0.0);
+        batch.n[k] = Vec3::Z;
+        batch.ng[k] = Vec3::Z;
+        batch.i[k] = batch.p[k] - Vec3::new(0.5, 0.5, 3.0);
+        batch.dpdu[k] = Vec3::X;
+        batch.dpdv[k] = Vec3::Y;
+    }
+    let mut host = MeasureHost::default();
+    let mut run = |s: &CompiledShader| -> Option<f64> {
+        let interp = BatchInterpreter::new(s, &[]).ok()?;
+        let stats = interp.run(&mut batch.clone(), &mut host).ok()?;
+        Some(stats.flops_per_evaluation())
+    };
+    let unfactored = run(original)?;
+    let stat = match &f.static_phase {
+        Some(s) => run(s)?,
+        None => 0.0,
+    };
+    Some([unfactored, stat, run(&f.dynamic_phase)?])
 }
 
 /// Marks the source lines of `span` with `class` (a line with two classes runs in both).
@@ -147,11 +234,17 @@ pub fn report(original: &CompiledShader, f: &Factoring) -> String {
     }
     let _ = writeln!(
         out,
-        "FLOPs per evaluation (estimated, loops once, lighting per light): unfactored {}, static {}, dynamic {}",
+        "FLOPs per evaluation (estimated: loops once, 4 lights, 4 octaves): unfactored {}, static {}, dynamic {}",
         estimate_flops(&original.ir),
         f.static_flops,
         f.dynamic_flops
     );
+    if let Some([u, s, d]) = measure(original, f) {
+        let _ = writeln!(
+            out,
+            "FLOPs per evaluation (interpreter, 8x8 grid, one distant light): unfactored {u:.0}, static {s:.0}, dynamic {d:.0}"
+        );
+    }
     let mut marks = BTreeMap::new();
     lines(original, &original.ir.body, &f.staticness.body, &mut marks);
     let files = original.source_map.files();
