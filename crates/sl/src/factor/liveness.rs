@@ -360,7 +360,7 @@ impl Walker<'_> {
 #[cfg(test)]
 mod tests {
     use super::prune;
-    use crate::factor::codegen::outputs;
+    use crate::factor::walk::outputs;
     use crate::ir::print::print_shader;
 
     fn pruned(text: &str) -> String {

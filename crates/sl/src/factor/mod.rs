@@ -6,7 +6,8 @@
 //! Stages, one per file:
 //! - [`staticness`]: which values are static in a [`StaticContext`] (forward analysis).
 //! - [`cut`]: which static values cross the boundary as channels, which are recomputed.
-//! - [`codegen`]: both phases as verified IR; [`liveness`]: dead-store removal for both.
+//! - [`codegen`]: both phases as verified IR (expressions built by `builder`, statements
+//!   walked by [`walk`]); [`liveness`]: dead-store removal for both.
 //! - [`report`]: the split as text (`shadermaps sl factor`).
 //!
 //! [`factor`] runs them and says whether a shadermap is worth having ([`Verdict`]): a shader
@@ -39,11 +40,13 @@
 //! cross product under a rotation): the filter widths of `oakplank`, `marble` and `tiles` are
 //! written that way, and their hand splits make the same assumption.
 
+mod builder;
 pub mod codegen;
 pub mod cut;
 pub mod liveness;
 pub mod report;
 pub mod staticness;
+pub mod walk;
 
 use std::sync::Arc;
 

@@ -41,11 +41,11 @@ fn expr_flops(s: &Shader, h: Handle<Expr>) -> u64 {
 fn block_flops(s: &Shader, b: &Block) -> u64 {
     b.iter()
         .map(|st| {
-            let own: u64 = super::codegen::stmt_roots(&st.kind)
+            let own: u64 = super::walk::stmt_roots(&st.kind)
                 .into_iter()
                 .map(|h| expr_flops(s, h))
                 .sum();
-            let kids: u64 = super::codegen::stmt_blocks(&st.kind)
+            let kids: u64 = super::walk::stmt_blocks(&st.kind)
                 .into_iter()
                 .map(|b| block_flops(s, b))
                 .sum();
@@ -179,7 +179,7 @@ fn lines(
             }
             (Stmt::If { cond, .. }, Class::Mixed) => {
                 mark(shader, shader.ir.info(*cond).span, Class::Mixed, out);
-                for (cb, cn) in super::codegen::stmt_blocks(&st.kind)
+                for (cb, cn) in super::walk::stmt_blocks(&st.kind)
                     .into_iter()
                     .zip(&note.blocks)
                 {
