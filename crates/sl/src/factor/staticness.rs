@@ -178,6 +178,10 @@ pub fn builtin_staticness(b: Builtin) -> BuiltinStaticness {
         | Builtin::FilterStepAuto
         | Builtin::Texture
         | Builtin::TextureV
+        | Builtin::Environment
+        | Builtin::EnvironmentV
+        | Builtin::SpecularBrdf
+        | Builtin::Match
         | Builtin::Transform(_, TransformForm::Matrix) => Pure,
         Builtin::Transform(_, TransformForm::To | TransformForm::FromTo) => ToShaderSpace,
         Builtin::Ambient | Builtin::Diffuse | Builtin::Specular | Builtin::Phong => Lighting,
