@@ -3,7 +3,7 @@
 //! Owns the [`Surface`] trait, [`SurfacePoint`], [`TriMesh`], [`TessQuality`], [`Sidedness`] and
 //! the helpers every surface shares: degenerate-normal handling ([`normal_from_partials`]) and
 //! regular-grid tessellation ([`tessellate_grid`]). One file per surface kind lives beside this
-//! one: [`bilinear`], [`sphere`], [`revolution`], [`bezier`] (and crack-free sets of them, [`patch_set`]), [`teapot`], [`mesh`] (with its uv-space index [`uv_grid`]).
+//! one: [`bilinear`], [`sphere`], the RISpec quadrics ([`quadric`]), [`revolution`], [`bezier`] (and crack-free sets of them, [`patch_set`]), [`teapot`], [`mesh`] (with its uv-space index [`uv_grid`]).
 //!
 //! Contract of [`Surface::eval`] (the static phase calls it once per shadermap texel, so it is a
 //! hot path: no allocation, no `Result`, no panic):
@@ -21,6 +21,7 @@ pub mod bezier;
 pub mod bilinear;
 pub mod mesh;
 pub mod patch_set;
+pub mod quadric;
 pub mod revolution;
 pub mod sphere;
 pub mod teapot;
@@ -32,6 +33,7 @@ pub use bezier::BezierPatch;
 pub use bilinear::BilinearPatch;
 pub use mesh::MeshSurface;
 pub use patch_set::tessellate_patch_set;
+pub use quadric::{Quadric, QuadricKind};
 pub use revolution::{Profile, ProfileKind, SurfaceOfRevolution};
 pub use sphere::Sphere;
 pub use teapot::{
