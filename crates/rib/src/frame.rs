@@ -194,6 +194,11 @@ impl FrameReader {
         std::mem::take(&mut self.warnings)
     }
 
+    /// The options set outside any frame block so far.
+    pub fn file_options(&self) -> &Options {
+        &self.options
+    }
+
     /// The directory the top-level file is in.
     pub fn base_dir(&self) -> &std::path::Path {
         self.reader.base_dir()

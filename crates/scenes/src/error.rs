@@ -1,6 +1,7 @@
 //! Typed errors of the content layer, in one place: building an image texture
 //! ([`TextureError`]), resolving and reading one from a shader ([`TextureLookupError`]), and
-//! using a shading-language shader as a phase or light ([`SlError`]).
+//! using a shading-language shader as a phase or light ([`SlError`]), and turning a RIB frame
+//! into the engine's scene ([`RibSceneError`]).
 
 use sl::interp::RuntimeError;
 use sl::ir::analysis::LayoutError;
@@ -154,4 +155,43 @@ pub enum SlError {
     /// Bad parameter values.
     #[error(transparent)]
     Runtime(#[from] RuntimeError),
+}
+
+/// Why a RIB frame cannot become a scene: the reader's error, or a request that is well formed
+/// RIB but cannot be rendered here, each located in the RIB text.
+#[derive(Debug, thiserror::Error)]
+pub enum RibSceneError {
+    /// The RIB reader's error (already located).
+    #[error(transparent)]
+    Rib(#[from] rib::RibError),
+    /// A request we cannot render, at its location.
+    #[error("{at}: {message}")]
+    At {
+        /// Where.
+        at: rib::Location,
+        /// What (one line).
+        message: String,
+    },
+    /// A shader named by a request cannot be used.
+    #[error("{at}: {source}")]
+    Shader {
+        /// The `Surface` or `LightSource` request.
+        at: rib::Location,
+        /// Why.
+        #[source]
+        source: SlError,
+    },
+    /// The engine refused the scene (e.g. channel layouts that disagree).
+    #[error(transparent)]
+    Render(#[from] render::error::RenderError),
+}
+
+impl RibSceneError {
+    /// An error at `at`.
+    pub fn at(at: &rib::Location, message: impl Into<String>) -> Self {
+        RibSceneError::At {
+            at: at.clone(),
+            message: message.into(),
+        }
+    }
 }

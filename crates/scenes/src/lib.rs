@@ -12,11 +12,13 @@
 //! | [`sl_adapter`] | shading-language shaders as static/dynamic phases and light shaders, the shader search path, the twin swaps (`use_sl_shaders`, `rings_from_sl`, `use_sl_lights`) and Table 2's FLOP count (`static_phase_flops`) |
 //! | [`texture`] | image textures read through the same FELINE code as shadermaps |
 //! | [`builtin`] | the built-in animations by name ([`SCENES`], [`find`]) |
+//! | [`rib`](mod@rib) | RenderMan RIB animations frame by frame, shadermaps kept across frames (the identity rule) |
 //! | [`error`] | the layer's typed errors: textures, texture lookups, SL shaders |
 
 pub mod builtin;
 pub mod error;
 pub mod native;
+pub mod rib;
 pub mod sl_adapter;
 pub mod texture;
 

@@ -20,6 +20,7 @@
 //! | `producer` | the tile producer: an object's static phase over a tile, timed as G and O |
 //! | `passes` | one screen tile: rasterize, pass 1 (static channels, one function per mode), pass 2 (dynamic phases) |
 //! | [`report`] | [`RunReport`]: counts and times per object, per group, in total |
+//! | `stream` | changes between frames for scenes read frame by frame (RIB): camera, lights, poses, objects added and hidden |
 //!
 //! Shaders that can fail (SL ones) are called through `try_eval_batch` / `try_shade_batch`: a
 //! failure ends the frame with a typed error (a failed tile in shadermap mode,
@@ -35,6 +36,7 @@ mod passes;
 mod producer;
 pub mod report;
 pub mod settings;
+mod stream;
 
 pub use crate::error::RenderError;
 pub use binding::BindingDecision;
@@ -95,6 +97,10 @@ pub struct Renderer {
     settings: RenderSettings,
     camera: Camera,
     meshes: Vec<TriMesh>,
+    /// Per object: left out of the raster (a streamed scene's object that is gone).
+    hidden: Vec<bool>,
+    /// The mesh a hidden object is rasterized with (no triangles).
+    empty: TriMesh,
     cache: TileCache,
     maps: Vec<MapId>,
     clocks: Vec<Arc<ProducerClock>>,
@@ -137,23 +143,8 @@ impl Renderer {
         let mut maps = Vec::new();
         let mut clocks = Vec::new();
         for o in &scene.objects {
-            check_channels(o)?;
-            let st = &o.binding.shader.static_phase;
-            let sm = o.binding.shadermap;
-            let tile = settings.tile_size.unwrap_or(sm.tile_size);
-            let desc = ShadermapDesc {
-                name: o.name.clone(),
-                channels: ChannelLayout::new(st.channels().iter().copied())?,
-                pyramid: Pyramid::new(sm.width, sm.height, tile, sm.wrap_u, sm.wrap_v)?,
-            };
-            let clock = Arc::new(ProducerClock::default());
-            let producer = StaticProducer {
-                surface: o.surface.clone(),
-                phase: st.clone(),
-                shader_from_object: o.binding.shader_from_object,
-                clock: clock.clone(),
-            };
-            maps.push(cache.register(desc, producer)?);
+            let (map, clock) = register(&mut cache, &settings, o)?;
+            maps.push(map);
             clocks.push(clock);
         }
         let meshes = scene
@@ -172,9 +163,11 @@ impl Renderer {
                 .map(|o| BindingDecision::initial(policy(&settings, o), settings.mode))
                 .collect(),
             cold_start: vec![None; scene.objects.len()],
+            hidden: vec![false; scene.objects.len()],
             scene,
             settings,
             camera,
+            empty: TriMesh::default(),
             meshes,
             cache,
             maps,
@@ -369,8 +362,9 @@ impl Renderer {
             .iter()
             .zip(&self.meshes)
             .zip(&poses)
-            .map(|((o, mesh), &world_from_object)| RasterObject {
-                mesh,
+            .zip(&self.hidden)
+            .map(|(((o, mesh), &world_from_object), &hidden)| RasterObject {
+                mesh: if hidden { &self.empty } else { mesh },
                 world_from_object,
                 sidedness: o.surface.sidedness(),
             })
@@ -441,6 +435,32 @@ impl Renderer {
         self.timing.wall_s += wall.elapsed().as_secs_f64();
         Ok(FrameOutput { frame, image, ages })
     }
+}
+
+/// Checks `o`'s channels and registers its shadermap in `cache`, with the clock its producer
+/// times G and O on.
+fn register(
+    cache: &mut TileCache,
+    settings: &RenderSettings,
+    o: &Object,
+) -> Result<(MapId, Arc<ProducerClock>), RenderError> {
+    check_channels(o)?;
+    let st = &o.binding.shader.static_phase;
+    let sm = o.binding.shadermap;
+    let tile = settings.tile_size.unwrap_or(sm.tile_size);
+    let desc = ShadermapDesc {
+        name: o.name.clone(),
+        channels: ChannelLayout::new(st.channels().iter().copied())?,
+        pyramid: Pyramid::new(sm.width, sm.height, tile, sm.wrap_u, sm.wrap_v)?,
+    };
+    let clock = Arc::new(ProducerClock::default());
+    let producer = StaticProducer {
+        surface: o.surface.clone(),
+        phase: st.clone(),
+        shader_from_object: o.binding.shader_from_object,
+        clock: clock.clone(),
+    };
+    Ok((cache.register(desc, producer)?, clock))
 }
 
 /// An object's binding: the settings' override, or its own.

@@ -1,0 +1,395 @@
+//! RIB animations as the engine's scenes, frame by frame, with shadermaps kept across frames.
+//!
+//! [`RibAnimation`] reads one `FrameBegin … FrameEnd` world at a time (`rib::FrameReader`
+//! streams) and applies it to one [`Renderer`] through its between-frames calls
+//! (`set_camera`, `set_lights`, `set_pose`, `add_object`, `set_visible`), so a long animation
+//! is rendered in constant memory apart from the shadermaps themselves.
+//!
+//! **Identity across frames** (the paper keeps a shadermap while the static inputs stay):
+//! a primitive is the same object as in the previous frame when it has the same
+//! `Attribute "identifier" "name"` (the n-th primitive of that name), or, without one, the same
+//! position in the world block; it keeps its shadermap when its static inputs are unchanged —
+//! the same geometry in object space (request, arguments, parameter list), the same shaders and
+//! parameter values, the same shader space relative to the object and shadermap settings
+//! (compared as a 64-bit hash of their exact text). Then only its pose is updated: rigid motion
+//! keeps the shadermap. Otherwise the old object is hidden and a new one, with a new shadermap,
+//! takes its place ([`IdentityStats::replaced`]). Objects missing from a frame are hidden.
+//! Decision: a changed *dynamic* shader or parameter also makes a new object (the engine binds
+//! one shader per object); lights and camera change freely.
+//!
+//! Sub-modules: [`space`] (RIB matrices and camera), [`geometry`] (primitives as surfaces;
+//! [`patch_mesh`], [`polygons`]), [`shading`] (shaders and lights by name).
+
+pub mod geometry;
+pub mod patch_mesh;
+pub mod polygons;
+pub mod shading;
+pub mod space;
+
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use render::animation::Animated;
+use render::camera::{Camera, CameraPose};
+use render::renderer::{RenderSettings, Renderer};
+use render::scene::{Object, Scene, ShaderBinding};
+use render::surface::TessQuality;
+use rib::{Frame, FrameReader, Primitive, RibReader, Warning};
+
+use crate::error::RibSceneError;
+use geometry::object_geometry;
+use shading::ShaderLibrary;
+use space::{camera_space, similarity};
+
+/// How objects fared across the frames read so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IdentityStats {
+    /// Frames read.
+    pub frames: u32,
+    /// Objects created (each with a new shadermap), first frame included.
+    pub created: u32,
+    /// Primitives matched to the previous frame's object with unchanged static inputs.
+    pub kept: u32,
+    /// Primitives whose static inputs changed: a new object and shadermap replaced the old.
+    pub replaced: u32,
+}
+
+/// What a frame read from the RIB says beyond its scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RibFrameInfo {
+    /// `FrameBegin`'s number (`None` without frame blocks).
+    pub number: Option<i32>,
+    /// The `Display` file name in force, and whether the frame block set it (a per-frame
+    /// name) rather than the file.
+    pub display: Option<(String, bool)>,
+    /// Whether the image must be flipped left to right (a left-handed RIB camera).
+    pub mirrored: bool,
+    /// `Format` width and height.
+    pub format: (u32, u32),
+    /// `PixelSamples` x × y and `ShadingRate`.
+    pub samples: (f32, f32),
+}
+
+/// One object slot of the identity rule.
+struct Slot {
+    object: usize,
+    key: u64,
+    /// Objects made for this identity so far (names the next one).
+    generation: u32,
+}
+
+/// A RIB animation being rendered.
+pub struct RibAnimation {
+    name: String,
+    reader: FrameReader,
+    library: ShaderLibrary,
+    base: PathBuf,
+    slots: HashMap<String, Slot>,
+    stats: IdentityStats,
+    /// Warnings of the conversion (once per message), beside the reader's.
+    warnings: Vec<Warning>,
+    warned: std::collections::HashSet<String>,
+}
+
+/// A hasher fed by `Debug` text, so keys are hashed without building the text.
+struct HashWriter(std::collections::hash_map::DefaultHasher);
+
+impl std::fmt::Write for HashWriter {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        s.hash(&mut self.0);
+        Ok(())
+    }
+}
+
+fn hash_of(parts: &[&dyn std::fmt::Debug]) -> u64 {
+    let mut w = HashWriter(Default::default());
+    for p in parts {
+        let _ = std::fmt::write(&mut w, format_args!("{p:?}\u{1f}"));
+    }
+    w.0.finish()
+}
+
+impl RibAnimation {
+    /// Opens a RIB file; shaders are searched on its search path, then `shader_dirs`.
+    pub fn open(path: &Path, shader_dirs: Vec<PathBuf>) -> Result<Self, RibSceneError> {
+        let reader = FrameReader::new(RibReader::open(path)?);
+        Ok(Self::with(reader, path, shader_dirs))
+    }
+
+    /// RIB text in memory (tests), resolved relative to the current directory.
+    pub fn from_text(label: &str, text: &str, shader_dirs: Vec<PathBuf>) -> Self {
+        let reader = FrameReader::new(RibReader::from_text(label, text));
+        Self::with(reader, Path::new(label), shader_dirs)
+    }
+
+    fn with(reader: FrameReader, path: &Path, shader_dirs: Vec<PathBuf>) -> Self {
+        RibAnimation {
+            name: path
+                .file_stem()
+                .map_or_else(|| "rib".into(), |s| s.to_string_lossy().into_owned()),
+            base: reader.base_dir().to_path_buf(),
+            reader,
+            library: ShaderLibrary::new(shader_dirs),
+            slots: HashMap::new(),
+            stats: IdentityStats::default(),
+            warnings: Vec::new(),
+            warned: Default::default(),
+        }
+    }
+
+    /// The scene name (the file's stem).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// How objects fared so far.
+    pub fn stats(&self) -> IdentityStats {
+        self.stats
+    }
+
+    /// Warnings met since the last call (unsupported requests, once per name).
+    pub fn take_warnings(&mut self) -> Vec<Warning> {
+        let mut w = self.reader.take_warnings();
+        w.append(&mut self.warnings);
+        w
+    }
+
+    /// Reads the first frame and makes a renderer for it with `settings` (`width`/`height`
+    /// of 0 take the RIB's `Format`); `None` for a file without frames.
+    pub fn start(
+        &mut self,
+        mut settings: RenderSettings,
+    ) -> Result<Option<(Renderer, RibFrameInfo)>, RibSceneError> {
+        let Some(frame) = self.reader.next_frame()? else {
+            return Ok(None);
+        };
+        if settings.width == 0 || settings.height == 0 {
+            (settings.width, settings.height) = (frame.options.format.0, frame.options.format.1);
+        }
+        let (camera, info) = self.camera(&frame)?;
+        let scene = Scene {
+            name: self.name.clone(),
+            camera,
+            lights: Vec::new(),
+            objects: Vec::new(),
+            // A streamed animation does not know its length.
+            frames: u32::MAX,
+            fps: 24.0,
+            background: Vec3::ZERO,
+            texture_path: frame
+                .options
+                .texture_path
+                .iter()
+                .map(|d| self.base.join(d))
+                .collect(),
+        };
+        let mut renderer = Renderer::new(scene, settings)?;
+        self.apply(&frame, &mut renderer)?;
+        Ok(Some((renderer, info)))
+    }
+
+    /// Reads the next frame and applies it to `renderer`; `None` at the end of the file.
+    pub fn advance(
+        &mut self,
+        renderer: &mut Renderer,
+    ) -> Result<Option<RibFrameInfo>, RibSceneError> {
+        let Some(frame) = self.reader.next_frame()? else {
+            return Ok(None);
+        };
+        let (camera, info) = self.camera(&frame)?;
+        renderer.set_camera(camera)?;
+        self.apply(&frame, renderer)?;
+        Ok(Some(info))
+    }
+
+    fn camera(&self, frame: &Frame) -> Result<(Camera, RibFrameInfo), RibSceneError> {
+        let o = &frame.options;
+        let (w, h, _) = o.format;
+        let (projection, fov) = &o.projection;
+        if projection != "perspective" {
+            return Err(RibSceneError::at(
+                &frame.at,
+                format!("Projection \"{projection}\" is not supported (only \"perspective\")"),
+            ));
+        }
+        // RISpec's fov spans the shorter image side; the engine's is vertical.
+        let fov = fov.unwrap_or(90.0);
+        let fov_y = if w >= h {
+            fov
+        } else {
+            (2.0 * ((fov.to_radians() * 0.5).tan() * h as f32 / w as f32).atan()).to_degrees()
+        };
+        let space = camera_space(&frame.camera_from_world).ok_or_else(|| {
+            RibSceneError::at(
+                &frame.at,
+                "the camera transform is not a rotation, uniform scale and translation",
+            )
+        })?;
+        let mut camera = Camera::new(
+            CameraPose::Transform(Animated::Constant(space.world_from_camera)),
+            fov_y,
+            w,
+            h,
+        )
+        .map_err(|e| RibSceneError::at(&frame.at, e.to_string()))?;
+        let near = o.clipping.0;
+        if near.is_finite() && near > render::camera::DEFAULT_NEAR {
+            camera = camera
+                .with_near(near)
+                .map_err(|e| RibSceneError::at(&frame.at, e.to_string()))?;
+        }
+        let per_frame = o.display != self.reader.file_options().display;
+        Ok((
+            camera,
+            RibFrameInfo {
+                number: frame.number,
+                display: o.display.as_ref().map(|(n, _, _)| (n.clone(), per_frame)),
+                mirrored: space.mirrored,
+                format: (w, h),
+                samples: (o.pixel_samples.0 * o.pixel_samples.1, o.shading_rate),
+            },
+        ))
+    }
+
+    /// Matches the frame's primitives to the objects (the identity rule) and updates the
+    /// renderer.
+    fn apply(&mut self, frame: &Frame, renderer: &mut Renderer) -> Result<(), RibSceneError> {
+        let o = &frame.options;
+        let lights = self
+            .library
+            .lights(&frame.world.lights, &o.shader_path, &self.base)?;
+        renderer.set_lights(lights);
+        let mut seen = vec![false; renderer.scene().objects.len()];
+        let mut occurrences: HashMap<&str, u32> = HashMap::new();
+        for (k, prim) in frame.world.primitives.iter().enumerate() {
+            let id = match &prim.attributes.identifier {
+                Some(name) => {
+                    let n = occurrences.entry(name.as_str()).or_insert(0);
+                    *n += 1;
+                    if *n == 1 {
+                        name.clone()
+                    } else {
+                        format!("{name}.{n}")
+                    }
+                }
+                None => format!("{} {k}", geometry_name(prim)),
+            };
+            let shading = self.library.shading(
+                &prim.attributes,
+                &o.shader_path,
+                &o.texture_path,
+                &self.base,
+                &prim.at,
+            )?;
+            // Shader space relative to the object (RISpec: the CTM at `Surface`).
+            let shader_from_object =
+                prim.attributes.world_from_shader.inverse() * prim.world_from_object;
+            let rigid = similarity(&prim.world_from_object);
+            let key = hash_of(&[
+                &prim.geometry,
+                &prim.params,
+                &rigid.is_none().then_some(prim.world_from_object),
+                &shader_from_object,
+                &shading.key,
+                &prim.attributes.basis,
+            ]);
+            match self.slots.get_mut(&id) {
+                Some(slot) if slot.key == key => {
+                    if let Some(t) = rigid {
+                        renderer.set_pose(slot.object, Animated::Constant(t));
+                    }
+                    renderer.set_visible(slot.object, true);
+                    seen[slot.object] = true;
+                    self.stats.kept += 1;
+                    continue;
+                }
+                _ => {}
+            }
+            let mut lossy = Vec::new();
+            let g = object_geometry(prim, &mut |m| lossy.push(m.to_string()))?;
+            for message in lossy {
+                if self.warned.insert(message.clone()) {
+                    self.warnings.push(Warning {
+                        at: prim.at.clone(),
+                        message,
+                    });
+                }
+            }
+            let shader_from_object = similarity(&shader_from_object).ok_or_else(|| {
+                RibSceneError::at(
+                    &prim.at,
+                    "shader space is not a rotation, uniform scale and translation of the object",
+                )
+            })?;
+            let generation = self.slots.get(&id).map_or(0, |s| s.generation + 1);
+            let name = if generation == 0 {
+                id.clone()
+            } else {
+                format!("{id} ({})", generation + 1)
+            };
+            let mut shadermap = shading.shadermap;
+            (shadermap.wrap_u, shadermap.wrap_v) = g.wrap;
+            let mut binding = ShaderBinding::new(shading.shader, shader_from_object, shadermap);
+            binding.binding = shading.binding;
+            let object = Object {
+                name,
+                group: prim
+                    .attributes
+                    .identifier
+                    .clone()
+                    .unwrap_or_else(|| id.clone()),
+                surface: g.surface,
+                tessellation: TessQuality::default(),
+                mesh: None,
+                world_from_object: Animated::Constant(g.world_from_object),
+                binding,
+            };
+            let index = renderer.add_object(object)?;
+            seen.push(true);
+            if let Some(old) = self.slots.insert(
+                id,
+                Slot {
+                    object: index,
+                    key,
+                    generation,
+                },
+            ) {
+                renderer.set_visible(old.object, false);
+                seen[old.object] = false;
+                self.stats.replaced += 1;
+            } else {
+                self.stats.created += 1;
+            }
+            if generation > 0 {
+                self.stats.created += 1;
+            }
+        }
+        for (k, s) in seen.iter().enumerate() {
+            if !s {
+                renderer.set_visible(k, false);
+            }
+        }
+        self.stats.frames += 1;
+        Ok(())
+    }
+}
+
+/// The request name of a primitive (names objects without an identifier).
+fn geometry_name(prim: &Primitive) -> &'static str {
+    match prim.geometry {
+        rib::Geometry::Sphere { .. } => "Sphere",
+        rib::Geometry::Cylinder { .. } => "Cylinder",
+        rib::Geometry::Cone { .. } => "Cone",
+        rib::Geometry::Disk { .. } => "Disk",
+        rib::Geometry::Torus { .. } => "Torus",
+        rib::Geometry::Hyperboloid { .. } => "Hyperboloid",
+        rib::Geometry::Paraboloid { .. } => "Paraboloid",
+        rib::Geometry::Patch { .. } => "Patch",
+        rib::Geometry::PatchMesh { .. } => "PatchMesh",
+        rib::Geometry::Polygon { .. } => "Polygon",
+        rib::Geometry::PointsPolygons { .. } => "PointsPolygons",
+        rib::Geometry::PointsGeneralPolygons { .. } => "PointsGeneralPolygons",
+    }
+}
