@@ -167,7 +167,7 @@ pub enum FormatArg {
 /// `shadermaps render` flags.
 #[derive(Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// Built-in scene (see `shadermaps scenes`).
+    /// Built-in scene (see `shadermaps scenes`), or a RenderMan RIB file (`*.rib`).
     pub scene: String,
     /// Frames to render: `A..B` (B excluded), or one frame `N` (default: all).
     #[arg(long)]
@@ -288,7 +288,7 @@ pub fn writable_dir(dir: &std::path::Path) -> Result<()> {
 }
 
 /// Samples per pixel must be 1, 4, 16 or 64.
-fn check_spp(flag: &str, spp: u32) -> Result<()> {
+pub(crate) fn check_spp(flag: &str, spp: u32) -> Result<()> {
     if !matches!(spp, 1 | 4 | 16 | 64) {
         bail!("bad {flag} {spp}: must be 1, 4, 16 or 64");
     }
@@ -296,7 +296,7 @@ fn check_spp(flag: &str, spp: u32) -> Result<()> {
 }
 
 /// `--shading-rate`: a footprint area in pixels, in (0, 1024].
-fn check_shading_rate(rate: f32) -> Result<f32> {
+pub(crate) fn check_shading_rate(rate: f32) -> Result<f32> {
     if !(rate > 0.0 && rate <= render::raster::MAX_SHADING_RATE) {
         bail!("bad --shading-rate {rate}: must be a positive area in pixels, at most 1024");
     }
@@ -304,7 +304,7 @@ fn check_shading_rate(rate: f32) -> Result<f32> {
 }
 
 /// `--threads`: 1 to 1024, all cores by default.
-fn thread_count(threads: Option<usize>) -> Result<usize> {
+pub(crate) fn thread_count(threads: Option<usize>) -> Result<usize> {
     Ok(match threads {
         Some(0) => bail!("bad --threads 0: need at least one thread"),
         Some(n) if n > 1024 => bail!("bad --threads {n}: at most 1024"),

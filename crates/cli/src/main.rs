@@ -11,6 +11,7 @@ mod filtertest;
 mod paper;
 mod render_cmd;
 mod report;
+mod rib_cmd;
 mod sl_cmd;
 mod stdout;
 
@@ -57,6 +58,7 @@ fn main() -> ExitCode {
         Command::Scenes => scenes::builtin::SCENES.iter().try_for_each(|s| {
             out!("{:10} {}\n", s.name, s.description).map_err(anyhow::Error::from)
         }),
+        Command::Render(args) if rib_cmd::is_rib(&args.scene) => rib_cmd::run(args),
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
         Command::Compare(args) => config::CompareConfig::from_args(args).and_then(compare::run),
         Command::Filtertest(args) => filtertest::run(args),

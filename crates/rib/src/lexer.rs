@@ -44,7 +44,7 @@ pub struct Token {
 
 /// A streaming tokenizer over one source.
 pub struct Lexer {
-    input: Box<dyn BufRead>,
+    input: Box<dyn BufRead + Send>,
     source: Arc<SourceName>,
     offset: u64,
     line: u32,
@@ -53,7 +53,7 @@ pub struct Lexer {
 
 impl Lexer {
     /// A lexer over `input`, named `source` in locations.
-    pub fn new(input: Box<dyn BufRead>, source: Arc<SourceName>) -> Self {
+    pub fn new(input: Box<dyn BufRead + Send>, source: Arc<SourceName>) -> Self {
         Lexer {
             input,
             source,

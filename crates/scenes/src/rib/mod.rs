@@ -39,6 +39,7 @@ use render::surface::TessQuality;
 use rib::{Frame, FrameReader, Primitive, RibReader, Warning};
 
 use crate::error::RibSceneError;
+use crate::sl_adapter::sl_phase_flops;
 use geometry::object_geometry;
 use shading::ShaderLibrary;
 use space::{camera_space, similarity};
@@ -287,9 +288,16 @@ impl RibAnimation {
             let shader_from_object =
                 prim.attributes.world_from_shader.inverse() * prim.world_from_object;
             let rigid = similarity(&prim.world_from_object);
+            // The parameter list without its locations (a later frame is elsewhere in the file).
+            let params: Vec<_> = prim
+                .params
+                .0
+                .iter()
+                .map(|p| (&p.name, p.decl, &p.values))
+                .collect();
             let key = hash_of(&[
                 &prim.geometry,
-                &prim.params,
+                &params,
                 &rigid.is_none().then_some(prim.world_from_object),
                 &shader_from_object,
                 &shading.key,
@@ -333,7 +341,7 @@ impl RibAnimation {
             (shadermap.wrap_u, shadermap.wrap_v) = g.wrap;
             let mut binding = ShaderBinding::new(shading.shader, shader_from_object, shadermap);
             binding.binding = shading.binding;
-            let object = Object {
+            let mut object = Object {
                 name,
                 group: prim
                     .attributes
@@ -346,6 +354,14 @@ impl RibAnimation {
                 world_from_object: Animated::Constant(g.world_from_object),
                 binding,
             };
+            // What the auto binding weighs (counted once per new object).
+            let flops = sl_phase_flops(&shading.static_phase, &object).map_err(|source| {
+                RibSceneError::Shader {
+                    at: prim.at.clone(),
+                    source,
+                }
+            })?;
+            object.binding.static_flops = Some(flops);
             let index = renderer.add_object(object)?;
             seen.push(true);
             if let Some(old) = self.slots.insert(

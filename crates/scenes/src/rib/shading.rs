@@ -55,6 +55,8 @@ pub const DEFAULT_SURFACE: &str = "matte";
 pub struct Shading {
     /// The phases.
     pub shader: FactoredShader,
+    /// The static phase (also in `shader`), for counting its FLOPs.
+    pub static_phase: Arc<SlStaticPhase>,
     /// The shadermap's settings (wrap modes are the geometry's to set).
     pub shadermap: ShadermapSettings,
     /// Its binding.
@@ -182,18 +184,21 @@ impl ShaderLibrary {
         let textures = self.textures(texture_dirs.iter().map(|d| base.join(d)).collect());
         let sp_ref = as_refs(&sp);
         let dp_ref = as_refs(&dp);
-        let static_phase = SlStaticPhase::new(static_shader, &sp_ref)
-            .map_err(shader_err)?
-            .with_textures(textures);
+        let static_phase = Arc::new(
+            SlStaticPhase::new(static_shader, &sp_ref)
+                .map_err(shader_err)?
+                .with_textures(textures),
+        );
         let dynamic_phase = SlDynamicPhase::new(dynamic_shader, &dp_ref).map_err(shader_err)?;
         let (shadermap, binding) =
             shadermap_settings(sm).map_err(|m| RibSceneError::at(&call.at, m))?;
         let key = format!("{st}{sp:?}|{dy}{dp:?}|{shadermap:?}|{binding:?}");
         Ok(Shading {
             shader: FactoredShader {
-                static_phase: Arc::new(static_phase),
+                static_phase: static_phase.clone(),
                 dynamic_phase: Arc::new(dynamic_phase),
             },
+            static_phase,
             shadermap,
             binding,
             key,

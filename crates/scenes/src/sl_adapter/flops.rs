@@ -8,7 +8,7 @@
 //! interpreter, and the pin's label and scratches are most of the pin's cost).
 
 use super::library::static_twin;
-use super::{ShaderPath, SlError};
+use super::{ShaderPath, SlError, SlStaticPhase};
 use render::scene::{Object, Scene};
 use render::shading::StaticPhase;
 use std::path::PathBuf;
@@ -24,13 +24,17 @@ pub fn static_phase_flops(
     let Some(sl) = static_twin(&*object.binding.shader.static_phase, texture_path, path)? else {
         return Ok(None);
     };
+    sl_phase_flops(&sl, object).map(Some)
+}
+
+/// FLOPs per evaluation of the SL static phase `sl` over `object`'s level-0 middle tile (as
+/// [`static_phase_flops`] measures a twin; RIB objects' phases are SL already).
+pub fn sl_phase_flops(sl: &SlStaticPhase, object: &Object) -> Result<f64, SlError> {
     let xs = object.level0_tile(16);
     let mut out = vec![0.0f32; xs.len() * sl.channels().len()];
     let run = sl.run(&xs, &mut out)?;
     let filtering = sl.textures().map_or(0.0, |t| t.filtering_flops());
-    Ok(Some(
-        run.flops_per_evaluation() + filtering / run.evaluations.max(1) as f64,
-    ))
+    Ok(run.flops_per_evaluation() + filtering / run.evaluations.max(1) as f64)
 }
 
 /// Fill in every object's unknown [`static_flops`](render::scene::ShaderBinding::static_flops)

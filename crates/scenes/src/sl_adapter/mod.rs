@@ -40,7 +40,7 @@ pub mod texture;
 
 pub use crate::error::{SlError, TextureLookupError};
 pub use dynamic_phase::SlDynamicPhase;
-pub use flops::{count_static_flops, static_phase_flops};
+pub use flops::{count_static_flops, sl_phase_flops, static_phase_flops};
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
 pub use light::{use_sl_lights, SlLight};
 pub use static_phase::SlStaticPhase;

@@ -1,0 +1,263 @@
+//! `shadermaps render SCENE.rib`: a RenderMan RIB animation rendered frame by frame, its
+//! shadermaps kept across frames by the identity rule (`scenes::rib`).
+//!
+//! The RIB's `Format` sets the image size unless `--size` is given; `--spp`, `--shading-rate`
+//! and the other render flags apply as for built-in scenes (the command line wins over
+//! `PixelSamples` and `ShadingRate`, with a warning when they differ). Frames are named from
+//! `Display`: a name set inside the frame block is the frame's file name (extension from
+//! `--format`), a name set for the whole file gets `_NNNN` (the `FrameBegin` number) added, and
+//! without `Display` frames are `frame_NNNN`. `--frames A..B` selects `FrameBegin` numbers.
+//! Shaders are SL, by name (`--shader-path` directories are searched after the RIB's own
+//! search path). Warnings (unsupported requests, once per name) go to stderr with their
+//! location; errors are one located line and exit code 2. `stats.json` is the built-in
+//! scenes' schema; `identity.json` counts objects created, kept and replaced.
+
+use crate::config::{
+    check_shading_rate, check_spp, parse_frames, parse_size, thread_count, writable_dir, FormatArg,
+    RenderArgs,
+};
+use crate::report::Stats;
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use render::film::PixelFilter;
+use render::image::GrayImage;
+use render::image_io;
+use render::renderer::{Mode, RenderSettings, Renderer};
+use render::scene::Binding;
+use render::shading::MAX_STATIC_CHANNELS;
+use scenes::rib::{IdentityStats, RibAnimation, RibFrameInfo};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Whether a render's SCENE names a RIB file rather than a built-in scene.
+pub fn is_rib(scene: &str) -> bool {
+    Path::new(scene)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("rib"))
+}
+
+/// What a RIB render did.
+#[derive(Debug, serde::Serialize)]
+pub struct RibRun {
+    /// Frames rendered (their `FrameBegin` numbers).
+    pub frames: Vec<Option<i32>>,
+    /// Files written, in frame order.
+    pub files: Vec<PathBuf>,
+    /// Objects created, kept and replaced across frames.
+    pub identity: Identity,
+}
+
+/// [`IdentityStats`] as written to `identity.json`.
+#[derive(Debug, serde::Serialize, PartialEq, Eq, Clone, Copy)]
+pub struct Identity {
+    /// Frames read.
+    pub frames_read: u32,
+    /// Objects (shadermaps) created.
+    pub created: u32,
+    /// Primitives that kept their shadermap from the previous frame.
+    pub kept: u32,
+    /// Primitives whose static inputs changed (a new shadermap).
+    pub replaced: u32,
+}
+
+impl From<IdentityStats> for Identity {
+    fn from(s: IdentityStats) -> Self {
+        Identity {
+            frames_read: s.frames,
+            created: s.created,
+            kept: s.kept,
+            replaced: s.replaced,
+        }
+    }
+}
+
+/// Render a RIB file with the render flags `a`, printing the summary.
+pub fn run(a: RenderArgs) -> Result<()> {
+    let run = render_rib(a, &mut |w| eprintln!("shadermaps: warning: {w}"))?;
+    let id = run.identity;
+    crate::out!(
+        "rendered {} frames; shadermaps: {} created, {} kept across frames, {} replaced (static inputs changed)\n",
+        run.frames.len(),
+        id.created,
+        id.kept,
+        id.replaced
+    )?;
+    Ok(())
+}
+
+/// Flip rows of `width` items left to right (a left-handed RIB camera's image).
+fn mirror<T>(items: &mut [T], width: usize) {
+    for row in items.chunks_mut(width.max(1)) {
+        row.reverse();
+    }
+}
+
+/// The file stem of a frame.
+fn stem(info: &RibFrameInfo) -> String {
+    let number = info.number.unwrap_or(0);
+    match &info.display {
+        Some((name, per_frame)) => {
+            let base = Path::new(name)
+                .file_stem()
+                .map_or_else(|| "frame".into(), |s| s.to_string_lossy().into_owned());
+            if *per_frame {
+                base
+            } else {
+                format!("{base}_{number:04}")
+            }
+        }
+        None => format!("frame_{number:04}"),
+    }
+}
+
+/// Render and write every selected frame; `warn` receives each warning line.
+pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
+    let path = PathBuf::from(&a.scene);
+    let (width, height) = match &a.size {
+        Some(s) => parse_size(s)?,
+        None => (0, 0),
+    };
+    let range = match &a.frames {
+        Some(s) => Some(parse_frames(s, u32::MAX)?),
+        None => None,
+    };
+    check_spp("--spp", a.spp)?;
+    let shading_rate = check_shading_rate(a.shading.shading_rate)?;
+    if let Some(t) = a.tile_size {
+        if !matches!(t, 8 | 16 | 32 | 64) {
+            bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
+        }
+    }
+    let threads = thread_count(a.threads)?;
+    let cache_budget_bytes = match a.cache_mb {
+        None => None,
+        Some(mb) => {
+            // Objects arrive frame by frame, so the budget must hold the largest tile any
+            // object may have, per thread.
+            let least = 64 * 64 * MAX_STATIC_CHANNELS * 4 * threads;
+            if !(mb.is_finite() && mb * 1048576.0 >= least as f64) {
+                bail!("bad --cache-mb {mb}: a RIB render needs at least {least} bytes (one 64×64 tile of {MAX_STATIC_CHANNELS} channels per thread)");
+            }
+            Some((mb * 1048576.0) as usize)
+        }
+    };
+    for dir in &a.shader_path {
+        if !dir.is_dir() {
+            bail!("bad --shader-path `{}`: not a directory", dir.display());
+        }
+    }
+    let binding = match a.shading.binding {
+        crate::config::BindingArg::Auto => Binding::Auto,
+        crate::config::BindingArg::Shadermap => Binding::Shadermap,
+        crate::config::BindingArg::Direct => Binding::Direct,
+    };
+    let mut anim = RibAnimation::open(&path, a.shader_path.clone())?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(anim.name()));
+    writable_dir(&out)?;
+    let settings = RenderSettings {
+        width,
+        height,
+        spp: a.spp,
+        shading_rate,
+        mode: match a.mode {
+            crate::config::ModeArg::Shadermap => Mode::Shadermap,
+            crate::config::ModeArg::Direct => Mode::Direct,
+        },
+        filter: a.filter.with_max_probes(a.max_probes)?,
+        tile_size: a.tile_size,
+        cache_budget_bytes,
+        pixel_filter: PixelFilter::GAUSSIAN,
+        binding: Some(binding),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start worker threads")?;
+    let started = pool.install(|| anim.start(settings));
+    flush_warnings(&mut anim, warn);
+    let Some((mut renderer, mut info)) = started? else {
+        bail!("{}: no frame (no WorldBegin … WorldEnd)", path.display());
+    };
+    let (spp, rate) = info.samples;
+    if spp != a.spp as f32 || rate != shading_rate {
+        warn(&format!(
+            "{}: PixelSamples ({spp} per pixel) and ShadingRate {rate} are overridden by --spp {} and --shading-rate {shading_rate}",
+            path.display(),
+            a.spp
+        ));
+    }
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {pos} frames  {per_sec}")
+            .expect("the progress template is valid"),
+    );
+    let mut run = RibRun {
+        frames: Vec::new(),
+        files: Vec::new(),
+        identity: anim.stats().into(),
+    };
+    let mut rendered = 0u32;
+    loop {
+        let wanted = range.is_none_or(|(first, end)| {
+            info.number
+                .is_some_and(|n| n >= 0 && (first..end).contains(&(n as u32)))
+        });
+        if wanted {
+            let frame = pool.install(|| renderer.render_frame(rendered))?;
+            let name = stem(&info);
+            let (w, h) = (frame.image.width(), frame.image.height());
+            let mut image = frame.image;
+            let mut ages = frame.ages;
+            if info.mirrored {
+                mirror(image.pixels_mut(), w as usize);
+                if let Some(a) = &mut ages {
+                    mirror(a, w as usize);
+                }
+            }
+            let file = out.join(match a.format {
+                FormatArg::Png => format!("{name}.png"),
+                FormatArg::Exr => format!("{name}.exr"),
+            });
+            match a.format {
+                FormatArg::Png => image_io::write_png(&file, &image)?,
+                FormatArg::Exr => image_io::write_exr(&file, &image)?,
+            }
+            if let Some(ages) = &ages {
+                let img = GrayImage::from_ages(w, h, ages, rendered.max(1) as f32)?;
+                image_io::write_png_gray(out.join(format!("age_{name}.png")), &img)?;
+            }
+            run.frames.push(info.number);
+            run.files.push(file);
+            rendered += 1;
+            bar.inc(1);
+        }
+        let next = pool.install(|| anim.advance(&mut renderer));
+        flush_warnings(&mut anim, warn);
+        match next? {
+            Some(i) => info = i,
+            None => break,
+        }
+    }
+    bar.finish_and_clear();
+    run.identity = anim.stats().into();
+    write_stats(&renderer, threads, a.filter.name(), &out, &run)?;
+    Ok(run)
+}
+
+fn flush_warnings(anim: &mut RibAnimation, warn: &mut dyn FnMut(&str)) {
+    for w in anim.take_warnings() {
+        warn(&w.to_string());
+    }
+}
+
+fn write_stats(r: &Renderer, threads: usize, filter: &str, out: &Path, run: &RibRun) -> Result<()> {
+    let stats = Stats::collect(r, 0, threads, filter);
+    let json = serde_json::to_string_pretty(&stats)? + "\n";
+    image_io::write_atomic(out.join("stats.json"), |w| w.write_all(json.as_bytes()))?;
+    let json = serde_json::to_string_pretty(run)? + "\n";
+    image_io::write_atomic(out.join("identity.json"), |w| w.write_all(json.as_bytes()))?;
+    Ok(())
+}
