@@ -10,8 +10,9 @@
 //! Options given inside a frame block last until its `FrameEnd`; those outside frames last
 //! for the rest of the file. A file without `FrameBegin` is one frame, numbered `None`.
 //! Unsupported requests, options and attributes are reported once per name as
-//! [`Warning`]s; more than [`MAX_UNKNOWN_NAMES`] names that are no requests at all mean the
-//! input is not RIB (an error, so garbage stops early).
+//! [`Warning`]s; more than [`MAX_UNKNOWN_NAMES`] names that are no requests at all, or
+//! [`MAX_UNKNOWN_REQUESTS`] such requests, mean the input is not RIB (an error, so garbage
+//! stops early).
 
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -23,7 +24,7 @@ use crate::diag::{Location, RibError, Warning};
 use crate::param::{ClassCounts, ParamList, Values};
 use crate::reader::RibReader;
 use crate::request::{BasisMatrix, Geometry, Request};
-use crate::{MAX_FRAME_VALUES, MAX_NESTING, MAX_UNKNOWN_NAMES};
+use crate::{MAX_FRAME_VALUES, MAX_NESTING, MAX_UNKNOWN_NAMES, MAX_UNKNOWN_REQUESTS};
 
 /// The options a frame is rendered with.
 #[derive(Debug, Clone, PartialEq)]
@@ -157,7 +158,9 @@ pub struct FrameReader {
     /// Options outside any frame block.
     options: Options,
     warned: HashSet<String>,
+    /// Distinct unknown names, and unknown requests in all.
     unknown: usize,
+    unknown_requests: usize,
     warnings: Vec<Warning>,
     done: bool,
 }
@@ -184,6 +187,7 @@ impl FrameReader {
             options: Options::default(),
             warned: HashSet::new(),
             unknown: 0,
+            unknown_requests: 0,
             warnings: Vec::new(),
             done: false,
         }
@@ -517,6 +521,13 @@ impl FrameReader {
                 format!("{name} is not supported (ignored)"),
             ),
             Request::Unknown(name) => {
+                self.unknown_requests += 1;
+                if self.unknown_requests > MAX_UNKNOWN_REQUESTS {
+                    return Err(RibError::at(
+                        at,
+                        format!("more than {MAX_UNKNOWN_REQUESTS} unknown requests: this is not RIB"),
+                    ));
+                }
                 if !self.warned.contains(&name) {
                     self.unknown += 1;
                     if self.unknown > MAX_UNKNOWN_NAMES {

@@ -50,3 +50,5 @@ pub const MAX_FRAME_VALUES: usize = 1 << 26;
 pub const MAX_NESTING: usize = 1 << 10;
 /// Most distinct request names that are not RIB requests: beyond it the input is not RIB.
 pub const MAX_UNKNOWN_NAMES: usize = 64;
+/// Most requests (in all) whose names are not RIB requests: beyond it the input is not RIB.
+pub const MAX_UNKNOWN_REQUESTS: usize = 1 << 12;
