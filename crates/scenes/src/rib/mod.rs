@@ -284,9 +284,15 @@ impl RibAnimation {
                 &self.base,
                 &prim.at,
             )?;
-            // Shader space relative to the object (RISpec: the CTM at `Surface`).
-            let shader_from_object =
-                prim.attributes.world_from_shader.inverse() * prim.world_from_object;
+            // Shader space relative to the object (RISpec: the CTM at `Surface`): exactly the
+            // identity when the CTM did not change since `Surface` (no rounding noise that
+            // would differ from frame to frame as the object moves).
+            let shader_from_object = if prim.attributes.world_from_shader == prim.world_from_object
+            {
+                glam::Mat4::IDENTITY
+            } else {
+                prim.attributes.world_from_shader.inverse() * prim.world_from_object
+            };
             let rigid = similarity(&prim.world_from_object);
             // The parameter list without its locations (a later frame is elsewhere in the file).
             let params: Vec<_> = prim
