@@ -7,6 +7,7 @@
 
 mod compare;
 mod config;
+mod export_cmd;
 mod filtertest;
 mod paper;
 mod render_cmd;
@@ -38,6 +39,8 @@ enum Command {
     Filtertest(filtertest::FiltertestArgs),
     /// Shading-language tools: `sl check FILE.sl…`, `sl ir FILE.sl`.
     Sl(sl_cmd::SlArgs),
+    /// Write a built-in scene as a RenderMan RIB file (all frames).
+    Export(export_cmd::ExportArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +66,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => config::CompareConfig::from_args(args).and_then(compare::run),
         Command::Filtertest(args) => filtertest::run(args),
         Command::Sl(args) => sl_cmd::run(args),
+        Command::Export(args) => export_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -120,6 +120,11 @@ impl Camera {
         })
     }
 
+    /// How the pose varies with time (what a scene writer writes out).
+    pub fn pose(&self) -> &CameraPose {
+        &self.pose
+    }
+
     /// Image width in pixels.
     pub fn width(&self) -> u32 {
         self.width

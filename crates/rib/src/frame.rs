@@ -45,6 +45,9 @@ pub struct Options {
     pub shader_path: Vec<PathBuf>,
     /// `Option "searchpath" "texture"` entries.
     pub texture_path: Vec<PathBuf>,
+    /// `Option "shadermaps" …`: our exact-scene extension (the exporter's camera pose and
+    /// background; see `scenes::rib::export`).
+    pub extension: ParamList,
 }
 
 impl Default for Options {
@@ -58,6 +61,7 @@ impl Default for Options {
             display: None,
             shader_path: Vec::new(),
             texture_path: Vec::new(),
+            extension: ParamList::default(),
         }
     }
 }
@@ -87,8 +91,11 @@ pub struct Attributes {
     pub shadermap: ParamList,
     /// `Basis` u and v.
     pub basis: (BasisMatrix, BasisMatrix),
-    /// `shader_from_world` at the `Surface` request (the shader's own space).
+    /// `world_from_shader`: the CTM at the `Surface` request (the shader's own space).
     pub world_from_shader: Mat4,
+    /// `Attribute "shadermaps" …`: our exact-scene extension (poses, wrap modes, surfaces
+    /// with no RIB form; see `scenes::rib::export`).
+    pub extension: ParamList,
 }
 
 impl Default for Attributes {
@@ -100,6 +107,7 @@ impl Default for Attributes {
             shadermap: ParamList::default(),
             basis: (BasisMatrix::BEZIER, BasisMatrix::BEZIER),
             world_from_shader: Mat4::IDENTITY,
+            extension: ParamList::default(),
         }
     }
 }
@@ -548,6 +556,10 @@ impl FrameReader {
     }
 
     fn option(&mut self, f: &mut FrameState, name: &str, params: &ParamList, at: &Location) {
+        if name == "shadermaps" {
+            f.options.extension.0.extend(params.0.iter().cloned());
+            return;
+        }
         if name != "searchpath" {
             self.warn_once(
                 format!("Option {name}"),
@@ -592,11 +604,8 @@ impl FrameReader {
                     f.attributes.identifier = Some(n.to_string());
                 }
             }
-            "shadermap" => {
-                let mut merged = std::mem::take(&mut f.attributes.shadermap);
-                merged.0.extend(params.0);
-                f.attributes.shadermap = merged;
-            }
+            "shadermap" => f.attributes.shadermap.0.extend(params.0),
+            "shadermaps" => f.attributes.extension.0.extend(params.0),
             other => self.warn_once(
                 format!("Attribute {other}"),
                 at,

@@ -181,7 +181,12 @@ impl Lexer {
                 format!("number {s} is out of range (beyond single precision)"),
             ));
         }
-        Ok(x as f32)
+        // Parsed as f32 directly (not through f64), so a number written from an f32 reads
+        // back bit for bit.
+        s.parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| RibError::at(&at, format!("number {s} is out of range")))
     }
 
     fn string(&mut self, at: &Location) -> Result<String, RibError> {

@@ -195,3 +195,19 @@ impl RibSceneError {
         }
     }
 }
+
+/// Why a scene cannot be written as RIB that renders the same images.
+#[derive(Debug, thiserror::Error)]
+pub enum RibExportError {
+    /// Something of the scene has no exact RIB form here.
+    #[error("{object}: {what} cannot be written as RIB")]
+    Unsupported {
+        /// The object (or camera, light).
+        object: String,
+        /// What.
+        what: String,
+    },
+    /// Writing failed.
+    #[error("cannot write the RIB: {0}")]
+    Io(#[source] std::io::Error),
+}

@@ -90,7 +90,11 @@ fn a_rigid_move_keeps_the_shadermap_and_a_changed_colour_makes_a_new_one() {
     anim.advance(&mut r).unwrap().unwrap();
     let third = r.render_frame(2).unwrap();
     // Only the new, blue ball is drawn: the old red one is hidden.
-    let sum = third.image.pixels().iter().fold(glam::Vec3::ZERO, |a, p| a + *p);
+    let sum = third
+        .image
+        .pixels()
+        .iter()
+        .fold(glam::Vec3::ZERO, |a, p| a + *p);
     assert!(sum.z > 2.0 * sum.x, "{sum}");
     let after_third = tiles(&r);
     assert_eq!(

@@ -124,6 +124,10 @@ impl Surface for BezierPatch {
     fn sidedness(&self) -> Sidedness {
         Sidedness::TwoSided
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

@@ -107,6 +107,10 @@ impl Surface for BilinearPatch {
     fn sidedness(&self) -> Sidedness {
         Sidedness::TwoSided
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

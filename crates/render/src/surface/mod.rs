@@ -172,6 +172,12 @@ pub trait Surface: Send + Sync {
     fn is_closed(&self) -> bool {
         self.sidedness() == Sidedness::Closed
     }
+
+    /// The concrete surface, for code that writes scenes out (the RIB exporter); `None` for a
+    /// surface that does not say what it is.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
 }
 
 /// Clamps a parameter to [0, 1], mapping NaN to 0.

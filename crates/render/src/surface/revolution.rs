@@ -61,7 +61,12 @@ impl Profile {
         Ok(Self { points, kind })
     }
 
-    /// The profile points.
+    /// How the points are joined.
+    pub fn kind(&self) -> ProfileKind {
+        self.kind
+    }
+
+    /// The profile's points `(r, z)`.
     pub fn points(&self) -> &[Vec2] {
         &self.points
     }
@@ -185,6 +190,10 @@ impl Surface for SurfaceOfRevolution {
         } else {
             Sidedness::TwoSided
         }
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 }
 

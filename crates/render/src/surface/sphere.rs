@@ -74,6 +74,10 @@ impl Surface for Sphere {
     fn sidedness(&self) -> Sidedness {
         Sidedness::Closed
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

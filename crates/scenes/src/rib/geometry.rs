@@ -2,6 +2,9 @@
 //! takes: quadrics ([`Quadric`]), patches and patch meshes ([`PatchGrid`]), polygons
 //! ([`polygon_surface`]).
 //!
+//! A whole sphere (`zmin ≤ −r`, `zmax ≥ r`, θmax 360) is the engine's [`Sphere`], whose
+//! (u, v) are RISpec's and which is closed; partial spheres are quadrics.
+//!
 //! The engine moves objects by similarities only. A point-based primitive under another
 //! transform (non-uniform scale, shear) has that transform baked into its points and sits at
 //! the world origin (it then has no rigid motion to keep: a changed transform is changed
@@ -10,7 +13,7 @@
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use render::surface::{BilinearPatch, Quadric, QuadricKind, Surface};
+use render::surface::{BilinearPatch, Quadric, QuadricKind, Sphere, Surface};
 use render::transform::Transform;
 use rib::{Geometry, Primitive};
 use shadermap::Wrap;
@@ -76,6 +79,24 @@ pub fn object_geometry(
         })
     };
     match &prim.geometry {
+        &Geometry::Sphere {
+            radius,
+            zmin,
+            zmax,
+            thetamax,
+        } if radius > 0.0 && zmin <= -radius && zmax >= radius && thetamax == 360.0 => {
+            // The whole sphere: the engine's own (RISpec's u, v; closed).
+            Ok(ObjectGeometry {
+                surface: Arc::new(Sphere::new(radius)),
+                world_from_object: rigid.ok_or_else(|| {
+                    err(
+                        "a quadric under a non-uniform scale, shear or mirror is not supported"
+                            .into(),
+                    )
+                })?,
+                wrap: (Wrap::Periodic, Wrap::Clamp),
+            })
+        }
         &Geometry::Sphere {
             radius,
             zmin,

@@ -20,6 +20,7 @@
 //! Sub-modules: [`space`] (RIB matrices and camera), [`geometry`] (primitives as surfaces;
 //! [`patch_mesh`], [`polygons`]), [`shading`] (shaders and lights by name).
 
+pub mod export;
 pub mod geometry;
 pub mod patch_mesh;
 pub mod polygons;
@@ -178,7 +179,12 @@ impl RibAnimation {
             // A streamed animation does not know its length.
             frames: u32::MAX,
             fps: 24.0,
-            background: Vec3::ZERO,
+            background: frame
+                .options
+                .extension
+                .floats("background")
+                .filter(|v| v.len() == 3)
+                .map_or(Vec3::ZERO, |v| Vec3::new(v[0], v[1], v[2])),
             texture_path: frame
                 .options
                 .texture_path
@@ -222,19 +228,41 @@ impl RibAnimation {
         } else {
             (2.0 * ((fov.to_radians() * 0.5).tan() * h as f32 / w as f32).atan()).to_degrees()
         };
+        let ext = &o.extension;
+        let point = |n: &str| {
+            ext.floats(n)
+                .filter(|v| v.len() == 3)
+                .map(|v| Vec3::new(v[0], v[1], v[2]))
+        };
+        let exact_pose = match (point("eye"), point("target"), point("up")) {
+            (Some(eye), Some(target), Some(up)) => Some(CameraPose::LookAt {
+                eye: Animated::Constant(eye),
+                target: Animated::Constant(target),
+                up,
+            }),
+            _ => match (ext.floats("camerarotation"), point("cameraposition")) {
+                (Some(&[x, y, z, w]), Some(p)) => Some(CameraPose::Transform(Animated::Constant(
+                    render::transform::Transform {
+                        rotation: glam::Quat::from_xyzw(x, y, z, w),
+                        scale: 1.0,
+                        translation: p,
+                    },
+                ))),
+                _ => None,
+            },
+        };
         let space = camera_space(&frame.camera_from_world).ok_or_else(|| {
             RibSceneError::at(
                 &frame.at,
                 "the camera transform is not a rotation, uniform scale and translation",
             )
         })?;
-        let mut camera = Camera::new(
-            CameraPose::Transform(Animated::Constant(space.world_from_camera)),
-            fov_y,
-            w,
-            h,
-        )
-        .map_err(|e| RibSceneError::at(&frame.at, e.to_string()))?;
+        let mirrored = space.mirrored && exact_pose.is_none();
+        let pose = exact_pose.unwrap_or(CameraPose::Transform(Animated::Constant(
+            space.world_from_camera,
+        )));
+        let mut camera = Camera::new(pose, fov_y, w, h)
+            .map_err(|e| RibSceneError::at(&frame.at, e.to_string()))?;
         let near = o.clipping.0;
         if near.is_finite() && near > render::camera::DEFAULT_NEAR {
             camera = camera
@@ -247,7 +275,7 @@ impl RibAnimation {
             RibFrameInfo {
                 number: frame.number,
                 display: o.display.as_ref().map(|(n, _, _)| (n.clone(), per_frame)),
-                mirrored: space.mirrored,
+                mirrored,
                 format: (w, h),
                 samples: (o.pixel_samples.0 * o.pixel_samples.1, o.shading_rate),
             },
@@ -293,17 +321,24 @@ impl RibAnimation {
             } else {
                 prim.attributes.world_from_shader.inverse() * prim.world_from_object
             };
-            let rigid = similarity(&prim.world_from_object);
-            // The parameter list without its locations (a later frame is elsewhere in the file).
-            let params: Vec<_> = prim
-                .params
-                .0
-                .iter()
-                .map(|p| (&p.name, p.decl, &p.values))
-                .collect();
+            let ext = &prim.attributes.extension;
+            // Our extension's exact pose wins over the CTM's decomposition (`export`).
+            let rigid = match exact_similarity(ext, "", &prim.at)? {
+                Some(t) => Some(t),
+                None => similarity(&prim.world_from_object),
+            };
+            // Parameter lists without their locations (a later frame is elsewhere in the
+            // file), and without the pose, which may change.
+            let strip = |l: &rib::ParamList| -> Vec<_> {
+                l.0.iter()
+                    .filter(|p| !POSE.contains(&p.name.as_str()))
+                    .map(|p| (p.name.clone(), p.decl, p.values.clone()))
+                    .collect()
+            };
             let key = hash_of(&[
                 &prim.geometry,
-                &params,
+                &strip(&prim.params),
+                &strip(ext),
                 &rigid.is_none().then_some(prim.world_from_object),
                 &shader_from_object,
                 &shading.key,
@@ -322,7 +357,11 @@ impl RibAnimation {
                 _ => {}
             }
             let mut lossy = Vec::new();
-            let g = object_geometry(prim, &mut |m| lossy.push(m.to_string()))?;
+            let mut g = object_geometry(prim, &mut |m| lossy.push(m.to_string()))?;
+            if let Some(t) = rigid {
+                g.world_from_object = t;
+            }
+            extension_geometry(ext, &prim.at, &mut g)?;
             for message in lossy {
                 if self.warned.insert(message.clone()) {
                     self.warnings.push(Warning {
@@ -331,12 +370,15 @@ impl RibAnimation {
                     });
                 }
             }
-            let shader_from_object = similarity(&shader_from_object).ok_or_else(|| {
-                RibSceneError::at(
+            let exact_shader = exact_similarity(ext, "shader", &prim.at)?;
+            let shader_from_object = exact_shader
+                .or_else(|| similarity(&shader_from_object))
+                .ok_or_else(|| {
+                    RibSceneError::at(
                     &prim.at,
                     "shader space is not a rotation, uniform scale and translation of the object",
                 )
-            })?;
+                })?;
             let generation = self.slots.get(&id).map_or(0, |s| s.generation + 1);
             let name = if generation == 0 {
                 id.clone()
@@ -414,4 +456,89 @@ fn geometry_name(prim: &Primitive) -> &'static str {
         rib::Geometry::PointsPolygons { .. } => "PointsPolygons",
         rib::Geometry::PointsGeneralPolygons { .. } => "PointsGeneralPolygons",
     }
+}
+
+/// The extension's names of an object's pose (not part of its identity).
+const POSE: &[&str] = &["rotation", "scale", "translation"];
+
+/// The similarity our extension gives with names prefixed by `prefix` (`rotation`, `scale`,
+/// `translation`), taken as is (no renormalization, so it is the engine's bit for bit).
+fn exact_similarity(
+    ext: &rib::ParamList,
+    prefix: &str,
+    at: &rib::Location,
+) -> Result<Option<render::transform::Transform>, RibSceneError> {
+    let get = |n: &str| ext.floats(&format!("{prefix}{n}"));
+    match (get("rotation"), get("scale"), get("translation")) {
+        (None, None, None) => Ok(None),
+        (Some(&[x, y, z, w]), Some(&[s]), Some(&[tx, ty, tz])) => {
+            let rotation = glam::Quat::from_xyzw(x, y, z, w);
+            if !(rotation.is_normalized() && s > 0.0) {
+                return Err(RibSceneError::at(at, format!("shadermaps {prefix}rotation must be a unit quaternion and {prefix}scale positive")));
+            }
+            Ok(Some(render::transform::Transform {
+                rotation,
+                scale: s,
+                translation: Vec3::new(tx, ty, tz),
+            }))
+        }
+        _ => Err(RibSceneError::at(
+            at,
+            format!("shadermaps {prefix}rotation, {prefix}scale and {prefix}translation take 4, 1 and 3 numbers, all three"),
+        )),
+    }
+}
+
+/// Our extension's wrap modes and surface of revolution, over the primitive's.
+fn extension_geometry(
+    ext: &rib::ParamList,
+    at: &rib::Location,
+    g: &mut geometry::ObjectGeometry,
+) -> Result<(), RibSceneError> {
+    use render::surface::revolution::{Profile, ProfileKind, SurfaceOfRevolution};
+    use shadermap::Wrap;
+    if let Some(rib::Param {
+        values: rib::Values::Strings(w),
+        ..
+    }) = ext.get("wrap")
+    {
+        let mode = |s: &str| match s {
+            "periodic" => Ok(Wrap::Periodic),
+            "clamp" => Ok(Wrap::Clamp),
+            other => Err(RibSceneError::at(
+                at,
+                format!("shadermaps wrap {other:?}: periodic or clamp"),
+            )),
+        };
+        match w.as_slice() {
+            [u, v] => g.wrap = (mode(u)?, mode(v)?),
+            _ => return Err(RibSceneError::at(at, "shadermaps wrap takes two modes")),
+        }
+    }
+    if let Some(p) = ext.floats("profile") {
+        let kind = match ext.string("profilekind") {
+            None | Some("linear") => ProfileKind::Linear,
+            Some("catmull-rom") => ProfileKind::CatmullRom,
+            Some(other) => {
+                return Err(RibSceneError::at(
+                    at,
+                    format!("shadermaps profilekind {other:?}"),
+                ))
+            }
+        };
+        if p.len() % 2 != 0 {
+            return Err(RibSceneError::at(
+                at,
+                "shadermaps profile takes (r, z) pairs",
+            ));
+        }
+        let points = p
+            .chunks_exact(2)
+            .map(|c| glam::Vec2::new(c[0], c[1]))
+            .collect();
+        let profile =
+            Profile::new(points, kind).map_err(|e| RibSceneError::at(at, e.to_string()))?;
+        g.surface = std::sync::Arc::new(SurfaceOfRevolution::new(profile));
+    }
+    Ok(())
 }

@@ -1,0 +1,135 @@
+//! The round trip: a built-in scene written as RIB (`rib::export`) and read back renders the
+//! same images bit for bit as the scene itself through the SL twins it names, in both modes
+//! (tiny sizes, a few frames).
+
+use render::image::Image;
+use render::renderer::{Mode, RenderSettings, Renderer};
+use scenes::rib::export::export_rib;
+use scenes::rib::RibAnimation;
+use scenes::sl_adapter::{use_sl_shaders, ShaderPath};
+
+/// The built-in scene through the SL twins of its phases (what the exported RIB names) and
+/// its native standard lights (what the RIB's `LightSource`s read back as).
+fn builtin(name: &str, s: &RenderSettings, frames: &[u32]) -> Vec<Image> {
+    let mut scene = (scenes::find(name).unwrap().build)();
+    let lights = scene.lights.clone();
+    use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
+    scene.lights = lights;
+    let mut r = Renderer::new(scene, s.clone()).unwrap();
+    frames
+        .iter()
+        .map(|&f| r.render_frame(f).unwrap().image)
+        .collect()
+}
+
+fn through_rib(name: &str, s: &RenderSettings, frames: &[u32]) -> Vec<Image> {
+    let scene = (scenes::find(name).unwrap().build)();
+    let mut text = Vec::new();
+    export_rib(&scene, &mut text).unwrap();
+    let text = String::from_utf8(text).unwrap();
+    let mut anim = RibAnimation::from_text(&format!("{name}.rib"), &text, Vec::new());
+    let (mut r, mut info) = anim.start(s.clone()).unwrap().unwrap();
+    let mut out = Vec::new();
+    loop {
+        let n = info.number.unwrap() as u32;
+        assert!(!info.mirrored);
+        if frames.contains(&n) {
+            out.push(r.render_frame(n).unwrap().image);
+        }
+        if n >= *frames.iter().max().unwrap() {
+            break;
+        }
+        info = anim.advance(&mut r).unwrap().unwrap();
+    }
+    let stats = anim.stats();
+    assert_eq!(stats.replaced, 0, "{stats:?}");
+    out
+}
+
+#[test]
+fn rings_round_trips_bit_for_bit_in_both_modes() {
+    for mode in [Mode::Shadermap, Mode::Direct] {
+        let s = RenderSettings::new(32, 18, 1, mode);
+        let frames = [0, 5];
+        let a = builtin("rings", &s, &frames);
+        let b = through_rib("rings", &s, &frames);
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            let differ = x
+                .pixels()
+                .iter()
+                .zip(y.pixels())
+                .filter(|(p, q)| p != q)
+                .count();
+            assert_eq!(
+                differ, 0,
+                "{mode:?} frame {}: {differ} pixels differ",
+                frames[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn every_exportable_builtin_round_trips_in_both_modes() {
+    // spinning's teapot is tessellated as a crack-free patch set, which RIB cannot say: its
+    // export is refused (tested in crates/cli/tests/rib.rs).
+    for (name, frame) in [("bowling", 60), ("bowling-approach", 10), ("walking", 30)] {
+        for mode in [Mode::Shadermap, Mode::Direct] {
+            let s = RenderSettings::new(24, 14, 1, mode);
+            let a = builtin(name, &s, &[frame]);
+            let b = through_rib(name, &s, &[frame]);
+            let differ = a[0]
+                .pixels()
+                .iter()
+                .zip(b[0].pixels())
+                .filter(|(p, q)| p != q)
+                .count();
+            assert_eq!(differ, 0, "{name} {mode:?}: {differ} pixels differ");
+        }
+    }
+}
+
+#[test]
+fn the_exported_animation_reuses_its_shadermaps_as_the_builtin_does() {
+    // The paper's kind of shot (the camera moves over procedurally shaded objects): the RIB's
+    // counts — static and dynamic evaluations, tiles, lookups — are the built-in scene's,
+    // so its reuse ratios are too.
+    let s = RenderSettings::new(32, 18, 1, Mode::Shadermap);
+    let frames: Vec<u32> = (0..6).collect();
+    let mut scene = (scenes::find("rings").unwrap().build)();
+    let lights = scene.lights.clone();
+    use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
+    scene.lights = lights;
+    let mut a = Renderer::new(scene.clone(), s.clone()).unwrap();
+    for &f in &frames {
+        a.render_frame(f).unwrap();
+    }
+    let mut text = Vec::new();
+    export_rib(&scene, &mut text).unwrap();
+    let mut anim =
+        RibAnimation::from_text("rings.rib", std::str::from_utf8(&text).unwrap(), Vec::new());
+    let (mut b, mut info) = anim.start(s).unwrap().unwrap();
+    let mut first_tiles = 0;
+    loop {
+        b.render_frame(info.number.unwrap() as u32).unwrap();
+        if info.number == Some(0) {
+            first_tiles = b.report().total().counts.tiles_produced;
+        }
+        if info.number == Some(5) {
+            break;
+        }
+        info = anim.advance(&mut b).unwrap().unwrap();
+    }
+    let counts =
+        |r: &Renderer| -> Vec<_> { r.report().objects.iter().map(|o| o.tally.counts).collect() };
+    assert_eq!(counts(&a), counts(&b));
+    let total = b.report().total();
+    // The shadermaps were reused: the five later frames together produced fewer tiles than
+    // the first frame did.
+    let later = total.counts.tiles_produced - first_tiles;
+    assert!(
+        later < first_tiles,
+        "{later} tiles after a first frame of {first_tiles}"
+    );
+    assert_eq!(anim.stats().kept, 3 * 5);
+}
