@@ -200,13 +200,21 @@ pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
         identity: anim.stats().into(),
     };
     let mut rendered = 0u32;
+    let mut next_index = 0u32;
     loop {
         let wanted = range.is_none_or(|(first, end)| {
             info.number
                 .is_some_and(|n| n >= 0 && (first..end).contains(&(n as u32)))
         });
         if wanted {
-            let frame = pool.install(|| renderer.render_frame(rendered))?;
+            // The engine's frame (its jitter seed and data-age clock) is the FrameBegin
+            // number where that counts up, so an exported scene renders as the built-in one.
+            let index = match info.number {
+                Some(n) if n >= 0 && (n as u32) >= next_index => n as u32,
+                _ => next_index,
+            };
+            next_index = index + 1;
+            let frame = pool.install(|| renderer.render_frame(index))?;
             let name = stem(&info);
             let (w, h) = (frame.image.width(), frame.image.height());
             let mut image = frame.image;

@@ -190,3 +190,24 @@ fn a_file_too_big_is_refused_before_reading() {
 fn rib_limit() -> u64 {
     1 << 31
 }
+
+#[test]
+fn export_writes_a_rib_that_renders_and_refuses_what_it_cannot_write() {
+    let dir = scratch("export");
+    let rib = dir.join("rings.rib");
+    let o = shadermaps(&["export", "rings", "--out", rib.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&rib).unwrap();
+    assert_eq!(text.matches("FrameBegin").count(), 48);
+    let out = dir.join("out");
+    let o = shadermaps(&[
+        "render", rib.to_str().unwrap(), "--frames", "3..5", "--size", "16x9", "--spp", "1",
+        "--out", out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("frame_0003.png").is_file() && out.join("frame_0004.png").is_file());
+    assert!(!out.join("frame_0005.png").exists());
+    let o = shadermaps(&["export", "spinning"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("teapot") && stderr(&o).contains("cannot be written"), "{}", stderr(&o));
+}
