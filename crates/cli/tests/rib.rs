@@ -201,13 +201,25 @@ fn export_writes_a_rib_that_renders_and_refuses_what_it_cannot_write() {
     assert_eq!(text.matches("FrameBegin").count(), 48);
     let out = dir.join("out");
     let o = shadermaps(&[
-        "render", rib.to_str().unwrap(), "--frames", "3..5", "--size", "16x9", "--spp", "1",
-        "--out", out.to_str().unwrap(),
+        "render",
+        rib.to_str().unwrap(),
+        "--frames",
+        "3..5",
+        "--size",
+        "16x9",
+        "--spp",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("frame_0003.png").is_file() && out.join("frame_0004.png").is_file());
     assert!(!out.join("frame_0005.png").exists());
     let o = shadermaps(&["export", "spinning"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("teapot") && stderr(&o).contains("cannot be written"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("teapot") && stderr(&o).contains("cannot be written"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -15,7 +15,7 @@ fn builtin(name: &str, s: &RenderSettings, frames: &[u32]) -> Vec<Image> {
     let lights = scene.lights.clone();
     use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
     scene.lights = lights;
-    let mut r = Renderer::new(scene, s.clone()).unwrap();
+    let mut r = Renderer::new(scene, *s).unwrap();
     frames
         .iter()
         .map(|&f| r.render_frame(f).unwrap().image)
@@ -28,7 +28,7 @@ fn through_rib(name: &str, s: &RenderSettings, frames: &[u32]) -> Vec<Image> {
     export_rib(&scene, &mut text).unwrap();
     let text = String::from_utf8(text).unwrap();
     let mut anim = RibAnimation::from_text(&format!("{name}.rib"), &text, Vec::new());
-    let (mut r, mut info) = anim.start(s.clone()).unwrap().unwrap();
+    let (mut r, mut info) = anim.start(*s).unwrap().unwrap();
     let mut out = Vec::new();
     loop {
         let n = info.number.unwrap() as u32;
@@ -100,7 +100,7 @@ fn the_exported_animation_reuses_its_shadermaps_as_the_builtin_does() {
     let lights = scene.lights.clone();
     use_sl_shaders(&mut scene, &ShaderPath::default()).unwrap();
     scene.lights = lights;
-    let mut a = Renderer::new(scene.clone(), s.clone()).unwrap();
+    let mut a = Renderer::new(scene.clone(), s).unwrap();
     for &f in &frames {
         a.render_frame(f).unwrap();
     }
