@@ -24,7 +24,7 @@ use crate::diag::{Location, RibError, Warning};
 use crate::param::{ClassCounts, ParamList, Values};
 use crate::reader::RibReader;
 use crate::request::{BasisMatrix, Geometry, Request};
-use crate::{MAX_FRAME_VALUES, MAX_NESTING, MAX_UNKNOWN_NAMES, MAX_UNKNOWN_REQUESTS};
+use crate::{MAX_FRAME_VALUES, MAX_NESTING, MAX_UNKNOWN_NAMES, MAX_UNKNOWN_REQUESTS, MAX_WARNINGS};
 
 /// The options a frame is rendered with.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,7 +167,7 @@ pub struct FrameReader {
     options: Options,
     warned: HashSet<String>,
     /// Distinct unknown names, and unknown requests in all.
-    unknown: usize,
+    unknown_names: HashSet<String>,
     unknown_requests: usize,
     warnings: Vec<Warning>,
     done: bool,
@@ -194,7 +194,7 @@ impl FrameReader {
             reader,
             options: Options::default(),
             warned: HashSet::new(),
-            unknown: 0,
+            unknown_names: HashSet::new(),
             unknown_requests: 0,
             warnings: Vec::new(),
             done: false,
@@ -217,12 +217,19 @@ impl FrameReader {
     }
 
     fn warn_once(&mut self, key: String, at: &Location, message: String) {
-        if self.warned.insert(key) {
-            self.warnings.push(Warning {
-                at: at.clone(),
-                message,
-            });
+        if self.warned.len() > MAX_WARNINGS || self.warned.contains(&key) {
+            return;
         }
+        let message = if self.warned.len() == MAX_WARNINGS {
+            format!("{message} (and more warnings, not shown)")
+        } else {
+            message
+        };
+        self.warned.insert(key);
+        self.warnings.push(Warning {
+            at: at.clone(),
+            message,
+        });
     }
 
     /// The next frame, `None` at the end of the file. After an error the reader is done.
@@ -536,9 +543,8 @@ impl FrameReader {
                         format!("more than {MAX_UNKNOWN_REQUESTS} unknown requests: this is not RIB"),
                     ));
                 }
-                if !self.warned.contains(&name) {
-                    self.unknown += 1;
-                    if self.unknown > MAX_UNKNOWN_NAMES {
+                if self.unknown_names.insert(name.clone()) {
+                    if self.unknown_names.len() > MAX_UNKNOWN_NAMES {
                         return Err(RibError::at(
                             at,
                             format!("more than {MAX_UNKNOWN_NAMES} unknown request names: this is not RIB"),

@@ -52,3 +52,7 @@ pub const MAX_NESTING: usize = 1 << 10;
 pub const MAX_UNKNOWN_NAMES: usize = 64;
 /// Most requests (in all) whose names are not RIB requests: beyond it the input is not RIB.
 pub const MAX_UNKNOWN_REQUESTS: usize = 1 << 12;
+/// Most distinct warnings kept (the last one says more were not shown).
+pub const MAX_WARNINGS: usize = 256;
+/// Most names `Declare` may declare.
+pub const MAX_DECLARATIONS: usize = 1 << 16;

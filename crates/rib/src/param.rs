@@ -231,9 +231,14 @@ impl Default for Declarations {
 }
 
 impl Declarations {
-    /// Declares `name` (a `Declare` request).
-    pub fn declare(&mut self, name: &str, decl: Declaration) {
+    /// Declares `name` (a `Declare` request); `false` when that would make more than
+    /// [`MAX_DECLARATIONS`](crate::MAX_DECLARATIONS) names.
+    pub fn declare(&mut self, name: &str, decl: Declaration) -> bool {
+        if self.map.len() >= crate::MAX_DECLARATIONS && !self.map.contains_key(name) {
+            return false;
+        }
         self.map.insert(name.to_string(), decl);
+        true
     }
 
     /// The declaration of `name`.

@@ -15,7 +15,7 @@ use crate::diag::{Location, RibError, SourceName};
 use crate::lexer::{Lexer, Token, TokenKind};
 use crate::param::{Arg, Declarations, Values};
 use crate::request::{RawRequest, Request};
-use crate::{MAX_ARCHIVE_DEPTH, MAX_ARGUMENTS, MAX_ARRAY_VALUES, MAX_FILE_BYTES};
+use crate::{MAX_ARCHIVE_DEPTH, MAX_ARGUMENTS, MAX_ARRAY_VALUES, MAX_DECLARATIONS, MAX_FILE_BYTES};
 
 /// One open source: its lexer, the token read ahead, where it lives.
 struct Open {
@@ -128,7 +128,14 @@ impl RibReader {
             };
             let request = raw.check(&self.declarations)?;
             match &request {
-                Request::Declare(n, d) => self.declarations.declare(n, *d),
+                Request::Declare(n, d) => {
+                    if !self.declarations.declare(n, *d) {
+                        return Err(RibError::at(
+                            &t.at,
+                            format!("Declare: more than {MAX_DECLARATIONS} names declared"),
+                        ));
+                    }
+                }
                 Request::Option(o, params) if o == "searchpath" => {
                     if let Some(Values::Strings(v)) = params.get("archive").map(|p| &p.values) {
                         let previous = std::mem::take(&mut self.archive_path);

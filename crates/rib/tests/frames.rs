@@ -243,3 +243,17 @@ fn garbage_stops_early() {
     let e = error(&words);
     assert!(e.contains("not RIB"), "{e}");
 }
+
+#[test]
+fn warnings_and_declarations_are_bounded() {
+    let options: String = (0..1000)
+        .map(|k| format!("Option \"o{k}\" \"x\" 1\n"))
+        .collect();
+    let (_, w) = frames(&format!("{options}WorldBegin WorldEnd")).unwrap();
+    assert_eq!(w.len(), rib::MAX_WARNINGS + 1);
+    assert!(w.last().unwrap().contains("not shown"));
+    let declares: String = (0..=rib::MAX_DECLARATIONS)
+        .map(|k| format!("Declare \"d{k}\" \"float\"\n"))
+        .collect();
+    assert!(error(&declares).contains("names declared"));
+}
