@@ -543,13 +543,13 @@ impl FrameReader {
                         format!("more than {MAX_UNKNOWN_REQUESTS} unknown requests: this is not RIB"),
                     ));
                 }
-                if self.unknown_names.insert(name.clone()) {
-                    if self.unknown_names.len() > MAX_UNKNOWN_NAMES {
-                        return Err(RibError::at(
-                            at,
-                            format!("more than {MAX_UNKNOWN_NAMES} unknown request names: this is not RIB"),
-                        ));
-                    }
+                if self.unknown_names.insert(name.clone())
+                    && self.unknown_names.len() > MAX_UNKNOWN_NAMES
+                {
+                    return Err(RibError::at(
+                        at,
+                        format!("more than {MAX_UNKNOWN_NAMES} unknown request names: this is not RIB"),
+                    ));
                 }
                 self.warn_once(name.clone(), at, format!("unknown request {name} (ignored)"));
             }

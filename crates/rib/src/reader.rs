@@ -128,13 +128,11 @@ impl RibReader {
             };
             let request = raw.check(&self.declarations)?;
             match &request {
-                Request::Declare(n, d) => {
-                    if !self.declarations.declare(n, *d) {
-                        return Err(RibError::at(
-                            &t.at,
-                            format!("Declare: more than {MAX_DECLARATIONS} names declared"),
-                        ));
-                    }
+                Request::Declare(n, d) if !self.declarations.declare(n, *d) => {
+                    return Err(RibError::at(
+                        &t.at,
+                        format!("Declare: more than {MAX_DECLARATIONS} names declared"),
+                    ));
                 }
                 Request::Option(o, params) if o == "searchpath" => {
                     if let Some(Values::Strings(v)) = params.get("archive").map(|p| &p.values) {
