@@ -73,7 +73,7 @@ impl From<IdentityStats> for Identity {
 
 /// Render a RIB file with the render flags `a`, printing the summary.
 pub fn run(a: RenderArgs) -> Result<()> {
-    let run = render_rib(a, &mut |w| eprintln!("shadermaps: warning: {w}"))?;
+    let run = render_rib(a, &mut |w| eprintln!("shadermaps: {w}"))?;
     let id = run.identity;
     crate::out!(
         "rendered {} frames; shadermaps: {} created, {} kept across frames, {} replaced (static inputs changed)\n",
@@ -110,7 +110,8 @@ fn stem(info: &RibFrameInfo) -> String {
     }
 }
 
-/// Render and write every selected frame; `warn` receives each warning line.
+/// Render and write every selected frame; `warn` receives each warning line
+/// (`file:line:col: warning: …`).
 pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
     let path = PathBuf::from(&a.scene);
     let (width, height) = match &a.size {
@@ -184,7 +185,7 @@ pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
     let (spp, rate) = info.samples;
     if spp != a.spp as f32 || rate != shading_rate {
         warn(&format!(
-            "{}: PixelSamples ({spp} per pixel) and ShadingRate {rate} are overridden by --spp {} and --shading-rate {shading_rate}",
+            "{}: warning: PixelSamples ({spp} per pixel) and ShadingRate {rate} are overridden by --spp {} and --shading-rate {shading_rate}",
             path.display(),
             a.spp
         ));

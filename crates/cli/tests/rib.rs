@@ -223,3 +223,46 @@ fn export_writes_a_rib_that_renders_and_refuses_what_it_cannot_write() {
         stderr(&o)
     );
 }
+
+#[test]
+fn an_exporter_style_rib_renders_and_says_what_it_ignores() {
+    let dir = scratch("exporter");
+    let rib = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/data/rib/exporter_style.rib"
+    );
+    let out = dir.join("out");
+    let o = shadermaps(&[
+        "render",
+        rib,
+        "--size",
+        "32x24",
+        "--spp",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("exporter_style.0001.png").is_file());
+    let e = stderr(&o);
+    for ignored in [
+        "Option \"statistics\"",
+        "PixelFilter",
+        "Exposure",
+        "Quantize",
+        "Hider",
+        "Sides",
+        "ShadingInterpolation",
+        "Attribute \"displacementbound\"",
+        "\"N\" on primitives",
+        "PixelSamples",
+    ] {
+        assert_eq!(e.matches(ignored).count(), 1, "{ignored}: {e}");
+    }
+    assert_eq!(e.lines().count(), 10, "{e}");
+    assert!(
+        e.lines()
+            .all(|l| l.starts_with("shadermaps: ") && l.contains(": warning: ")),
+        "{e}"
+    );
+}

@@ -339,6 +339,17 @@ const UNSUPPORTED: &[&str] = &[
     "Shader",
     "System",
     "MotionEnd",
+    "Integrator",
+    "Bxdf",
+    "Pattern",
+    "Light",
+    "DisplayFilter",
+    "SampleFilter",
+    "PixelSampleImager",
+    "Volume",
+    "HierarchicalSubdivisionMesh",
+    "MakeBrickMap",
+    "ErrorHandler",
 ];
 
 /// A request's arguments as read, with their locations.

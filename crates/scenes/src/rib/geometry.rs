@@ -58,6 +58,13 @@ pub fn object_geometry(
             .collect()
     };
     let clamp = (Wrap::Clamp, Wrap::Clamp);
+    for unused in ["N", "Cs", "Os", "s", "t"] {
+        if prim.params.get(unused).is_some() {
+            warn(&format!(
+                "\"{unused}\" on primitives is not used (normals and colours come from the surface and Color)"
+            ));
+        }
+    }
     let quadric = |kind: QuadricKind, thetamax: f32, wrap_v: bool| {
         if rigid.is_none() {
             return Err(err(
