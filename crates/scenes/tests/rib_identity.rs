@@ -169,3 +169,36 @@ fn unknown_shaders_and_parameters_are_located_errors() {
         "{e}"
     );
 }
+
+#[test]
+fn a_thousand_frame_animation_streams_with_one_object() {
+    // The ball rolls along x for 1000 frames: one object and one shadermap the whole way, the
+    // reader holding one frame at a time.
+    let mut text = String::from("Format 8 6 1\nProjection \"perspective\" \"fov\" [40]\n");
+    for f in 0..1000 {
+        let x = f as f32 * 0.001;
+        text.push_str(&format!(
+            "FrameBegin {f}\n Scale 1 1 -1\n Translate 0 0 -5\n WorldBegin\n  AttributeBegin\n   \
+             Translate {x} 0 0\n   Attribute \"shadermap\" \"resolution\" [32 32]\n   \
+             Surface \"constant\"\n   Sphere 1 -1 1 360\n  AttributeEnd\n WorldEnd\nFrameEnd\n"
+        ));
+    }
+    let mut anim = RibAnimation::from_text("long.rib", &text, Vec::new());
+    let (mut r, mut info) = anim
+        .start(RenderSettings::new(0, 0, 1, Mode::Shadermap))
+        .unwrap()
+        .unwrap();
+    loop {
+        let n = info.number.unwrap();
+        if n % 250 == 0 {
+            r.render_frame(n as u32).unwrap();
+        }
+        match anim.advance(&mut r).unwrap() {
+            Some(i) => info = i,
+            None => break,
+        }
+    }
+    assert_eq!(r.scene().objects.len(), 1);
+    let s = anim.stats();
+    assert_eq!((s.frames, s.created, s.kept, s.replaced), (1000, 1, 999, 0));
+}
