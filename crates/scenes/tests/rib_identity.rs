@@ -202,3 +202,54 @@ fn a_thousand_frame_animation_streams_with_one_object() {
     let s = anim.stats();
     assert_eq!((s.frames, s.created, s.kept, s.replaced), (1000, 1, 999, 0));
 }
+
+#[test]
+fn every_geometry_request_renders_in_both_modes() {
+    let text = r#"Format 24 18 1
+Projection "perspective" "fov" [60]
+Scale 1 1 -1
+Translate 0 0 -8
+WorldBegin
+LightSource "distantlight" 1 "from" [0 0 0] "to" [0 0 -1]
+Surface "plastic"
+Attribute "shadermap" "resolution" [64 64]
+TransformBegin Translate -3 2 0 Sphere 1 -0.5 0.8 270 TransformEnd
+TransformBegin Translate -1 2 0 Cylinder 0.5 -0.5 0.5 300 TransformEnd
+TransformBegin Translate 1 2 0 Cone 1 0.6 360 TransformEnd
+TransformBegin Translate 3 2 0 Disk 0 0.7 360 TransformEnd
+TransformBegin Translate -3 0 0 Torus 0.6 0.2 0 360 360 TransformEnd
+TransformBegin Translate -1 0 0 Hyperboloid 0.5 0 -0.5 0.2 0.4 0.5 360 TransformEnd
+TransformBegin Translate 1 0 0 Paraboloid 0.6 0 1 360 TransformEnd
+TransformBegin Translate 3 0 0 Patch "bilinear" "P" [0 0 0 1 0 0 0 1 0 1 1 0.3] TransformEnd
+TransformBegin Translate -3 -2 0
+  Basis "catmull-rom" 1 "b-spline" 1
+  PatchMesh "bicubic" 5 "nonperiodic" 4 "periodic" "P" [
+    0 0 0  0.5 0 0.2  1 0 0  1.5 0 0.2  2 0 0
+    0 0.5 0.1  0.5 0.5 0.3  1 0.5 0.1  1.5 0.5 0.3  2 0.5 0.1
+    0 1 0  0.5 1 0.2  1 1 0  1.5 1 0.2  2 1 0
+    0 1.5 0.1  0.5 1.5 0.3  1 1.5 0.1  1.5 1.5 0.3  2 1.5 0.1]
+TransformEnd
+TransformBegin Translate 0 -2 0 Polygon "P" [0 0 0 1 0 0 1 1 0 0.5 0.4 0 0 1 0] TransformEnd
+TransformBegin Translate 1.5 -2 0
+  PointsGeneralPolygons [2] [4 3] [0 1 2 3 4 5 6]
+    "P" [0 0 0 1 0 0 1 1 0 0 1 0 0.2 0.2 0 0.5 0.2 0 0.2 0.5 0]
+TransformEnd
+TransformBegin Translate 3 -2 0 Scale 1 0.5 1
+  PointsPolygons [3 3] [0 1 2 0 2 3] "P" [0 0 0 1 0 0 1 1 0 0 1 0]
+TransformEnd
+WorldEnd
+"#;
+    for mode in [Mode::Shadermap, Mode::Direct] {
+        let mut anim = RibAnimation::from_text("all.rib", text, Vec::new());
+        let (mut r, _) = anim
+            .start(RenderSettings::new(0, 0, 1, mode))
+            .unwrap()
+            .unwrap();
+        assert_eq!(r.scene().objects.len(), 12);
+        let out = r.render_frame(0).unwrap();
+        assert!(out.image.pixels().iter().all(|p| p.is_finite()));
+        // Holes are filled, with a warning; the non-uniform Scale is baked into the points.
+        let w = anim.take_warnings();
+        assert!(w.iter().any(|w| w.message.contains("holes")), "{w:?}");
+    }
+}

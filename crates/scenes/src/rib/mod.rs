@@ -312,20 +312,23 @@ impl RibAnimation {
                 &self.base,
                 &prim.at,
             )?;
-            // Shader space relative to the object (RISpec: the CTM at `Surface`): exactly the
-            // identity when the CTM did not change since `Surface` (no rounding noise that
-            // would differ from frame to frame as the object moves).
-            let shader_from_object = if prim.attributes.world_from_shader == prim.world_from_object
-            {
-                glam::Mat4::IDENTITY
-            } else {
-                prim.attributes.world_from_shader.inverse() * prim.world_from_object
-            };
             let ext = &prim.attributes.extension;
             // Our extension's exact pose wins over the CTM's decomposition (`export`).
             let rigid = match exact_similarity(ext, "", &prim.at)? {
                 Some(t) => Some(t),
                 None => similarity(&prim.world_from_object),
+            };
+            // Shader space relative to the object (RISpec: the CTM at `Surface`): exactly the
+            // identity when the CTM did not change since `Surface` (no rounding noise that
+            // would differ from frame to frame as the object moves); relative to the world
+            // when the object's transform is baked into its points.
+            let world_from_shader = prim.attributes.world_from_shader;
+            let shader_from_object = if world_from_shader == prim.world_from_object {
+                glam::Mat4::IDENTITY
+            } else if rigid.is_none() {
+                world_from_shader.inverse()
+            } else {
+                world_from_shader.inverse() * prim.world_from_object
             };
             // Parameter lists without their locations (a later frame is elsewhere in the
             // file), and without the pose, which may change.
