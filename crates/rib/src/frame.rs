@@ -294,13 +294,15 @@ impl FrameReader {
                     f.world = Some((World::default(), at.clone()));
                 }
                 Request::WorldEnd => {
-                    let Some(mut f) = frame.take().filter(|f| f.world.is_some()) else {
+                    let Some((mut f, (world, _))) = frame
+                        .take()
+                        .and_then(|mut f| f.world.take().map(|w| (f, w)))
+                    else {
                         return Err(RibError::at(&at, "WorldEnd without WorldBegin"));
                     };
-                    if let Some((_, _, open)) = f.stack.last() {
-                        return Err(RibError::at(open, "this block is still open at WorldEnd"));
+                    if let Some((_, _, open)) = f.stack.pop() {
+                        return Err(RibError::at(&open, "this block is still open at WorldEnd"));
                     }
-                    let (world, _) = f.world.take().expect("checked above");
                     if f.number.is_some() {
                         self.expect_frame_end(&f.at)?;
                     }
@@ -556,7 +558,8 @@ impl FrameReader {
             Request::FrameBegin(_)
             | Request::FrameEnd
             | Request::WorldBegin
-            | Request::WorldEnd => unreachable!("frame structure is handled by read_frame"),
+            // The frame structure is `read_frame`'s; it never passes these here.
+            | Request::WorldEnd => {}
         }
         Ok(())
     }
