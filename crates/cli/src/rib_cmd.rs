@@ -9,13 +9,15 @@
 //! without `Display` frames are `frame_NNNN`. `--frames A..B` selects `FrameBegin` numbers.
 //! Shaders are SL, by name (`--shader-path` directories are searched after the RIB's own
 //! search path). Warnings (unsupported requests, once per name) go to stderr with their
-//! location; errors are one located line and exit code 2. `stats.json` is the built-in
-//! scenes' schema; `identity.json` counts objects created, kept and replaced.
+//! location; errors are one located line and exit code 2; Ctrl-C keeps the frames done (exit
+//! 130). `stats.json` is the built-in scenes' schema; `identity.json` counts objects created,
+//! kept and replaced.
 
 use crate::config::{
     check_shading_rate, check_spp, parse_frames, parse_size, thread_count, writable_dir, FormatArg,
     RenderArgs,
 };
+use crate::render_cmd::Interrupted;
 use crate::report::Stats;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -28,6 +30,7 @@ use render::shading::MAX_STATIC_CHANNELS;
 use scenes::rib::{IdentityStats, RibAnimation, RibFrameInfo};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Whether a render's SCENE names a RIB file rather than a built-in scene.
 pub fn is_rib(scene: &str) -> bool {
@@ -45,6 +48,9 @@ pub struct RibRun {
     pub files: Vec<PathBuf>,
     /// Objects created, kept and replaced across frames.
     pub identity: Identity,
+    /// Whether the render stopped early (Ctrl-C).
+    #[serde(skip)]
+    pub interrupted: bool,
 }
 
 /// [`IdentityStats`] as written to `identity.json`.
@@ -71,9 +77,25 @@ impl From<IdentityStats> for Identity {
     }
 }
 
-/// Render a RIB file with the render flags `a`, printing the summary.
+/// Set by the first Ctrl-C during a RIB render.
+static INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Render a RIB file with the render flags `a`, printing the summary. Ctrl-C finishes the
+/// frame in flight, writes `stats.json` and `identity.json` for the frames done and ends with
+/// [`Interrupted`] (exit 130); a second Ctrl-C exits at once.
 pub fn run(a: RenderArgs) -> Result<()> {
-    let run = render_rib(a, &mut |w| eprintln!("shadermaps: {w}"))?;
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPT.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    let run = render_rib(a, &|| INTERRUPT.load(Ordering::SeqCst), &mut |w| {
+        eprintln!("shadermaps: {w}")
+    })?;
+    if run.interrupted {
+        let done = run.frames.len() as u32;
+        return Err(Interrupted { done, total: done }.into());
+    }
     let id = run.identity;
     crate::out!(
         "rendered {} frames; shadermaps: {} created, {} kept across frames, {} replaced (static inputs changed)\n",
@@ -110,9 +132,13 @@ fn stem(info: &RibFrameInfo) -> String {
     }
 }
 
-/// Render and write every selected frame; `warn` receives each warning line
-/// (`file:line:col: warning: …`).
-pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
+/// Render and write every selected frame, asking `stop` before each; `warn` receives each
+/// warning line (`file:line:col: warning: …`).
+pub fn render_rib(
+    a: RenderArgs,
+    stop: &dyn Fn() -> bool,
+    warn: &mut dyn FnMut(&str),
+) -> Result<RibRun> {
     let path = PathBuf::from(&a.scene);
     let (width, height) = match &a.size {
         Some(s) => parse_size(s)?,
@@ -199,6 +225,7 @@ pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
         frames: Vec::new(),
         files: Vec::new(),
         identity: anim.stats().into(),
+        interrupted: false,
     };
     let mut rendered = 0u32;
     let mut next_index = 0u32;
@@ -207,6 +234,10 @@ pub fn render_rib(a: RenderArgs, warn: &mut dyn FnMut(&str)) -> Result<RibRun> {
             info.number
                 .is_some_and(|n| n >= 0 && (first..end).contains(&(n as u32)))
         });
+        if wanted && stop() {
+            run.interrupted = true;
+            break;
+        }
         if wanted {
             // The engine's frame (its jitter seed and data-age clock) is the FrameBegin
             // number where that counts up, so an exported scene renders as the built-in one.
@@ -269,4 +300,56 @@ fn write_stats(r: &Renderer, threads: usize, filter: &str, out: &Path, run: &Rib
     let json = serde_json::to_string_pretty(run)? + "\n";
     image_io::write_atomic(out.join("identity.json"), |w| w.write_all(json.as_bytes()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+    use std::cell::Cell;
+
+    #[derive(Parser)]
+    struct Flags {
+        #[command(flatten)]
+        render: RenderArgs,
+    }
+
+    #[test]
+    fn a_stop_keeps_the_frames_done_and_their_stats() {
+        let dir = std::env::temp_dir().join(format!("shadermaps-rib-stop-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let frame = |n: u32| {
+            format!("FrameBegin {n}\nTranslate 0 0 4\nWorldBegin\nSurface \"matte\"\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n")
+        };
+        let text = format!(
+            "Projection \"perspective\"\n{}{}{}",
+            frame(1),
+            frame(2),
+            frame(3)
+        );
+        let rib = dir.join("stop.rib");
+        std::fs::write(&rib, text).unwrap();
+        let out = dir.join("out");
+        let flags = Flags::parse_from([
+            "t",
+            rib.to_str().unwrap(),
+            "--size",
+            "8x6",
+            "--spp",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let calls = Cell::new(0);
+        let stop = || {
+            calls.set(calls.get() + 1);
+            calls.get() > 2
+        };
+        let run = render_rib(flags.render, &stop, &mut |_| {}).unwrap();
+        assert!(run.interrupted);
+        assert_eq!(run.frames, vec![Some(1), Some(2)]);
+        assert!(out.join("frame_0002.png").is_file() && !out.join("frame_0003.png").exists());
+        assert!(out.join("stats.json").is_file() && out.join("identity.json").is_file());
+    }
 }
