@@ -169,7 +169,8 @@ pub enum FormatArg {
 pub struct RenderArgs {
     /// Built-in scene (see `shadermaps scenes`), or a RenderMan RIB file (`*.rib`).
     pub scene: String,
-    /// Frames to render: `A..B` (B excluded), or one frame `N` (default: all).
+    /// Frames to render: `A..B` (B excluded), or one frame `N` (default: all); for a RIB,
+    /// `FrameBegin` numbers.
     #[arg(long)]
     pub frames: Option<String>,
     /// Image size `WxH` (default: the scene's).
