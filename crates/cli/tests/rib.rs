@@ -192,7 +192,7 @@ fn rib_limit() -> u64 {
 }
 
 #[test]
-fn export_writes_a_rib_that_renders_and_refuses_what_it_cannot_write() {
+fn export_writes_a_rib_that_renders() {
     let dir = scratch("export");
     let rib = dir.join("rings.rib");
     let o = shadermaps(&["export", "rings", "--out", rib.to_str().unwrap()]);
@@ -216,12 +216,11 @@ fn export_writes_a_rib_that_renders_and_refuses_what_it_cannot_write() {
     assert!(out.join("frame_0003.png").is_file() && out.join("frame_0004.png").is_file());
     assert!(!out.join("frame_0005.png").exists());
     let o = shadermaps(&["export", "spinning"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("\"string patchset\" [\"teapot\"]"));
+    let o = shadermaps(&["export", "nosuch"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("teapot") && stderr(&o).contains("cannot be written"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("unknown scene"), "{}", stderr(&o));
 }
 
 #[test]

@@ -71,9 +71,12 @@ fn rings_round_trips_bit_for_bit_in_both_modes() {
 
 #[test]
 fn every_exportable_builtin_round_trips_in_both_modes() {
-    // spinning's teapot is tessellated as a crack-free patch set, which RIB cannot say: its
-    // export is refused (tested in crates/cli/tests/rib.rs).
-    for (name, frame) in [("bowling", 60), ("bowling-approach", 10), ("walking", 30)] {
+    for (name, frame) in [
+        ("bowling", 60),
+        ("bowling-approach", 10),
+        ("walking", 30),
+        ("spinning", 12),
+    ] {
         for mode in [Mode::Shadermap, Mode::Direct] {
             let s = RenderSettings::new(24, 14, 1, mode);
             let a = builtin(name, &s, &[frame]);
@@ -132,4 +135,18 @@ fn the_exported_animation_reuses_its_shadermaps_as_the_builtin_does() {
         "{later} tiles after a first frame of {first_tiles}"
     );
     assert_eq!(anim.stats().kept, 3 * 5);
+}
+
+#[test]
+fn what_rib_cannot_say_is_refused() {
+    // A scene-provided mesh that is no patch set.
+    let mut scene = (scenes::find("rings").unwrap().build)();
+    let floor = &mut scene.objects[0];
+    floor.mesh = Some(std::sync::Arc::new(
+        floor
+            .surface
+            .tessellate(render::surface::TessQuality::default()),
+    ));
+    let e = export_rib(&scene, &mut Vec::new()).unwrap_err().to_string();
+    assert!(e.contains("floor") && e.contains("tessellation"), "{e}");
 }

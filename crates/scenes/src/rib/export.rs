@@ -13,13 +13,16 @@
 //!   4×4 matrix decomposes back to a quaternion only up to rounding;
 //! - its shadermap's wrap modes (`"string wrap" ["periodic" "clamp"]`);
 //! - a surface of revolution, which RIB has no form for: `"float profile" [r z …]` and
-//!   `"string profilekind"`, followed by a stand-in `Cylinder` through the profile's extent.
+//!   `"string profilekind"`, followed by a stand-in `Cylinder` through the profile's extent;
+//! - Bézier patches tessellated together, crack-free, as a set (the teapot):
+//!   `"string patchset" ["teapot"]` on each member.
 //!
 //! Shaders are the SL twins of the native phases (`SL_STATIC_TWINS` / `SL_DYNAMIC_TWINS`,
 //! bit-identical to them), named by `Attribute "shadermap"`, with the natives' parameters.
 //! Numbers are written in Rust's shortest round-trip form and read as f32, so they read back
-//! bit for bit. A scene this cannot write exactly (a scene-provided mesh or tessellation, a
-//! mesh surface, a phase without an SL twin, an SL light) is an error naming the object.
+//! bit for bit. A scene this cannot write exactly (any other scene-provided mesh or
+//! tessellation, a mesh surface, a phase without an SL twin, an SL light) is an error naming
+//! the object.
 
 use std::io::Write;
 
@@ -28,7 +31,8 @@ use render::camera::CameraPose;
 use render::light::Light;
 use render::scene::{Binding, Object, Scene};
 use render::surface::{
-    BezierPatch, BilinearPatch, ProfileKind, Sphere, SurfaceOfRevolution, TessQuality,
+    tessellate_patch_set, BezierPatch, BilinearPatch, ProfileKind, Sphere, SurfaceOfRevolution,
+    TessQuality,
 };
 use render::transform::Transform;
 use shadermap::Wrap;
@@ -83,13 +87,40 @@ fn wrap(w: Wrap) -> &'static str {
     }
 }
 
+/// Whether `o`'s scene-provided mesh is its group's patch set tessellated together (as the
+/// teapot is), so the reader can make it again from the patches.
+fn is_patch_set_member(scene: &Scene, o: &Object) -> bool {
+    let Some(mesh) = &o.mesh else { return false };
+    let bezier = |x: &Object| {
+        x.surface
+            .as_any()
+            .and_then(|a| a.downcast_ref::<BezierPatch>())
+            .cloned()
+    };
+    let members: Vec<&Object> = scene
+        .objects
+        .iter()
+        .filter(|x| x.group == o.group)
+        .collect();
+    let patches: Option<Vec<BezierPatch>> = members.iter().map(|x| bezier(x)).collect();
+    let Some(patches) = patches else { return false };
+    let meshes = tessellate_patch_set(&patches, TessQuality::default());
+    members
+        .iter()
+        .zip(&meshes)
+        .any(|(x, m)| std::ptr::eq(*x, o) && **mesh == *m)
+}
+
 /// The primitive request of an object's surface (with the extension it needs).
-fn primitive(o: &Object) -> Result<(String, String), RibExportError> {
+fn primitive(scene: &Scene, o: &Object) -> Result<(String, String), RibExportError> {
     let unsupported = |what: &str| RibExportError::Unsupported {
         object: o.name.clone(),
         what: what.into(),
     };
-    if o.mesh.is_some() || o.tessellation != TessQuality::default() {
+    // A scene-provided mesh is written only as a patch set (whose members are Bézier patches).
+    if o.tessellation != TessQuality::default()
+        || (o.mesh.is_some() && !is_patch_set_member(scene, o))
+    {
         return Err(unsupported("a scene-provided tessellation"));
     }
     let any = o
@@ -116,8 +147,12 @@ fn primitive(o: &Object) -> Result<(String, String), RibExportError> {
             .iter()
             .flat_map(|row| row.iter().flat_map(|p| p.to_array()))
             .collect();
+        let patch_set = match o.mesh {
+            Some(_) => format!("\"string patchset\" [\"{}\"]", o.group.replace('"', "\\\"")),
+            None => String::new(),
+        };
         return Ok((
-            String::new(),
+            patch_set,
             format!(
                 "Basis \"bezier\" 3 \"bezier\" 3\n      Patch \"bicubic\" \"P\" {}",
                 nums(&p)
@@ -250,7 +285,7 @@ pub fn export_rib(scene: &Scene, out: &mut dyn Write) -> Result<(), RibExportErr
         .objects
         .iter()
         .map(|o| {
-            let (ext, prim) = primitive(o)?;
+            let (ext, prim) = primitive(scene, o)?;
             Ok((shader(o)?, ext, prim))
         })
         .collect::<Result<_, RibExportError>>()?;

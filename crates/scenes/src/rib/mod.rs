@@ -292,6 +292,16 @@ impl RibAnimation {
         renderer.set_lights(lights);
         let mut seen = vec![false; renderer.scene().objects.len()];
         let mut occurrences: HashMap<&str, u32> = HashMap::new();
+        // Patch sets (our extension): each member's position in its set, and the set's meshes
+        // tessellated together once a member is new.
+        let mut set_members: HashMap<&str, Vec<usize>> = HashMap::new();
+        for (k, prim) in frame.world.primitives.iter().enumerate() {
+            if let Some(set) = prim.attributes.extension.string("patchset") {
+                set_members.entry(set).or_default().push(k);
+            }
+        }
+        let mut set_meshes: HashMap<&str, Vec<std::sync::Arc<render::surface::TriMesh>>> =
+            HashMap::new();
         for (k, prim) in frame.world.primitives.iter().enumerate() {
             let id = match &prim.attributes.identifier {
                 Some(name) => {
@@ -365,6 +375,22 @@ impl RibAnimation {
                 g.world_from_object = t;
             }
             extension_geometry(ext, &prim.at, &mut g)?;
+            let mut mesh = None;
+            if let Some(set) = ext.string("patchset") {
+                let members = &set_members[set];
+                if !set_meshes.contains_key(set) {
+                    let patches = members
+                        .iter()
+                        .map(|&m| bezier_patch(&frame.world.primitives[m]))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    let meshes =
+                        render::surface::tessellate_patch_set(&patches, TessQuality::default());
+                    set_meshes.insert(set, meshes.into_iter().map(std::sync::Arc::new).collect());
+                }
+                let at = members.iter().position(|&m| m == k).unwrap_or(0);
+                g.surface = std::sync::Arc::new(bezier_patch(prim)?);
+                mesh = set_meshes[set].get(at).cloned();
+            }
             for message in lossy {
                 if self.warned.insert(message.clone()) {
                     self.warnings.push(Warning {
@@ -401,7 +427,7 @@ impl RibAnimation {
                     .unwrap_or_else(|| id.clone()),
                 surface: g.surface,
                 tessellation: TessQuality::default(),
-                mesh: None,
+                mesh,
                 world_from_object: Animated::Constant(g.world_from_object),
                 binding,
             };
@@ -544,4 +570,23 @@ fn extension_geometry(
         g.surface = std::sync::Arc::new(SurfaceOfRevolution::new(profile));
     }
     Ok(())
+}
+
+/// A patch-set member as the engine's Bézier patch: a `Patch "bicubic"` under the Bézier
+/// basis (`cp[i][j]`, u along j: RIB's points, u fastest).
+fn bezier_patch(prim: &Primitive) -> Result<render::surface::BezierPatch, RibSceneError> {
+    let bezier = prim.attributes.basis == (rib::BasisMatrix::BEZIER, rib::BasisMatrix::BEZIER);
+    match (&prim.geometry, prim.params.floats("P")) {
+        (rib::Geometry::Patch { bicubic: true }, Some(p)) if bezier && p.len() == 48 => {
+            let mut cp = [[Vec3::ZERO; 4]; 4];
+            for (k, c) in p.chunks_exact(3).enumerate() {
+                cp[k / 4][k % 4] = Vec3::new(c[0], c[1], c[2]);
+            }
+            Ok(render::surface::BezierPatch::new(cp))
+        }
+        _ => Err(RibSceneError::at(
+            &prim.at,
+            "a shadermaps patchset member must be a bicubic Bézier Patch",
+        )),
+    }
 }
