@@ -1,6 +1,7 @@
 //! The round trip: a built-in scene written as RIB (`rib::export`) and read back renders the
 //! same images bit for bit as the scene itself through the SL twins it names, in both modes
-//! (tiny sizes, a few frames).
+//! (tiny sizes, a few frames) — and so as the native scene wherever the twins equal the
+//! natives (every scene but rings, whose twin differs from the native rings).
 
 use render::image::Image;
 use render::renderer::{Mode, RenderSettings, Renderer};
@@ -149,4 +150,37 @@ fn what_rib_cannot_say_is_refused() {
     ));
     let e = export_rib(&scene, &mut Vec::new()).unwrap_err().to_string();
     assert!(e.contains("floor") && e.contains("tessellation"), "{e}");
+}
+
+#[test]
+fn the_paper_scenes_round_trip_bit_for_bit_against_their_native_shaders() {
+    // Their SL twins equal the native phases bit for bit (tests/sl_scenes.rs measures it for
+    // bowling, spinning and walking), so the RIB equals the native built-in scene itself.
+    for (name, frame) in [
+        ("bowling", 70),
+        ("bowling-approach", 20),
+        ("spinning", 30),
+        ("walking", 50),
+    ] {
+        for mode in [Mode::Shadermap, Mode::Direct] {
+            let s = RenderSettings::new(24, 14, 1, mode);
+            let scene = (scenes::find(name).unwrap().build)();
+            let native = Renderer::new(scene, s)
+                .unwrap()
+                .render_frame(frame)
+                .unwrap()
+                .image;
+            let rib = through_rib(name, &s, &[frame]);
+            let differ = native
+                .pixels()
+                .iter()
+                .zip(rib[0].pixels())
+                .filter(|(p, q)| p != q)
+                .count();
+            assert_eq!(
+                differ, 0,
+                "{name} {mode:?}: {differ} pixels differ from the native scene"
+            );
+        }
+    }
 }
