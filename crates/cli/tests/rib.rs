@@ -146,6 +146,7 @@ fn garbage_is_refused_early() {
     let words = "Garbage ".repeat((100 << 20) / 8);
     check_bad(&dir, words.as_bytes(), "bad.rib:1:", "not RIB");
     assert!(started.elapsed().as_secs() < 30);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -184,6 +185,7 @@ fn a_file_too_big_is_refused_before_reading() {
     let o = render(&dir, "big.rib");
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("more than"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The reader's file size limit (`rib::MAX_FILE_BYTES`).
