@@ -7,10 +7,12 @@
 
 mod compare;
 mod config;
+mod export_cmd;
 mod filtertest;
 mod paper;
 mod render_cmd;
 mod report;
+mod rib_cmd;
 mod sl_cmd;
 mod stdout;
 
@@ -37,6 +39,8 @@ enum Command {
     Filtertest(filtertest::FiltertestArgs),
     /// Shading-language tools: `sl check FILE.sl…`, `sl ir FILE.sl`.
     Sl(sl_cmd::SlArgs),
+    /// Write a built-in scene as a RenderMan RIB file (all frames).
+    Export(export_cmd::ExportArgs),
 }
 
 fn main() -> ExitCode {
@@ -57,10 +61,12 @@ fn main() -> ExitCode {
         Command::Scenes => scenes::builtin::SCENES.iter().try_for_each(|s| {
             out!("{:10} {}\n", s.name, s.description).map_err(anyhow::Error::from)
         }),
+        Command::Render(args) if rib_cmd::is_rib(&args.scene) => rib_cmd::run(args),
         Command::Render(args) => config::RenderConfig::from_args(args).and_then(render_cmd::run),
         Command::Compare(args) => config::CompareConfig::from_args(args).and_then(compare::run),
         Command::Filtertest(args) => filtertest::run(args),
         Command::Sl(args) => sl_cmd::run(args),
+        Command::Export(args) => export_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
