@@ -416,7 +416,16 @@ impl FrameReader {
                 f.options.projection = (name, fov);
             }
             Request::Clipping(near, far) => f.options.clipping = (near, far),
-            Request::Display { name, kind, mode } => f.options.display = Some((name, kind, mode)),
+            // RISpec: a name starting with `+` adds a display beside the first; we write one
+            // image, the first display's (or the added one's name, stripped, if it is alone).
+            Request::Display { name, kind, mode } => match name.strip_prefix('+') {
+                Some(added) => {
+                    if f.options.display.is_none() {
+                        f.options.display = Some((added.to_string(), kind, mode));
+                    }
+                }
+                None => f.options.display = Some((name, kind, mode)),
+            },
             Request::Option(name, params) => self.option(f, &name, &params, at),
             Request::AttributeBegin | Request::TransformBegin => {
                 if f.stack.len() >= MAX_NESTING {

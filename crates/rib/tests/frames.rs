@@ -257,3 +257,19 @@ fn warnings_and_declarations_are_bounded() {
         .collect();
     assert!(error(&declares).contains("names declared"));
 }
+
+#[test]
+fn an_added_display_keeps_the_first_and_names_the_image_when_alone() {
+    let text = |displays: &str| {
+        format!("{displays}\nFrameBegin 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n")
+    };
+    let name = |t: &str| {
+        let (f, _) = frames(t).unwrap();
+        f[0].options.display.clone().map(|(name, _, _)| name)
+    };
+    let both =
+        text("Display \"beauty.tif\" \"file\" \"rgb\"\nDisplay \"+normal.tif\" \"file\" \"N\"");
+    assert_eq!(name(&both).as_deref(), Some("beauty.tif"));
+    let alone = text("Display \"+detail.tif\" \"file\" \"rgb\"");
+    assert_eq!(name(&alone).as_deref(), Some("detail.tif"));
+}

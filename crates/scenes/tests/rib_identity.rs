@@ -122,7 +122,7 @@ fn unknown_shaders_and_parameters_are_located_errors() {
         (
             "WorldBegin\nSurface \"nosuch\"\nSphere 1 -1 1 360\nWorldEnd",
             "3:1",
-            "no factored pair",
+            "not found",
         ),
         (
             "WorldBegin\nSurface \"plastic\" \"Kz\" 1\nSphere 1 -1 1 360\nWorldEnd",

@@ -8,10 +8,13 @@
 //! 2. the RISpec standard surfaces `plastic`, `matte`, `metal`, `constant` are
 //!    `constant_static` (Cs from `Color`) with `NAME_dynamic`, and `paintedplastic` is
 //!    `paintedplastic_static` with `plastic_dynamic`;
-//! 3. otherwise `NAME_static.sl` with `NAME_dynamic.sl` when both are on the path.
+//! 3. otherwise `NAME_static.sl` with `NAME_dynamic.sl` when both are on the path;
+//! 4. otherwise the unfactored surface `NAME.sl`, split by the compiler (`sl::factor`, the
+//!    default static context: shader-space P, N, dPdu, dPdv, s, t, u, v and the parameters
+//!    static), its phases named `NAME_auto_static` / `NAME_auto_dynamic`.
 //!
-//! An unfactored surface with no pair is an error naming the request (this renderer does not
-//! factor shaders automatically). The `Surface` request's parameters go to whichever phase
+//! A surface with no static work (it reads only dynamic inputs) and no pair is an error naming
+//! the request. The `Surface` request's parameters go to whichever phase
 //! declares a parameter of that name (an unknown one is an error); `Color` fills a phase's
 //! `constantcolor` or `Cs` when the request does not set it. The shadermap attribute also
 //! takes `"resolution" [w h]` (powers of two), `"tilesize" n` and `"binding"
@@ -36,7 +39,10 @@ use sl::stdlib::{AmbientLight, DistantLight, PointLight, SpotLight, StandardLigh
 use sl::CompiledShader;
 
 use crate::error::{RibSceneError, SlError};
-use crate::sl_adapter::{ShaderPath, SlDynamicPhase, SlLight, SlStaticPhase, SlTextures};
+use crate::sl_adapter::{
+    factor_surface, ShaderPath, SlDynamicPhase, SlLight, SlStaticPhase, SlTextures,
+};
+use sl::factor::StaticContext;
 
 /// The RISpec standard surfaces as (static, dynamic) pairs.
 const STANDARD_SURFACES: &[(&str, &str, &str)] = &[
@@ -65,10 +71,14 @@ pub struct Shading {
     pub key: String,
 }
 
+/// A surface split by the compiler: its generated static and dynamic phases.
+type Split = (Arc<CompiledShader>, Arc<CompiledShader>);
+
 /// Compiles shaders by name, each file once per run.
 pub struct ShaderLibrary {
     extra: Vec<PathBuf>,
     compiled: HashMap<PathBuf, Arc<CompiledShader>>,
+    factored: HashMap<PathBuf, Option<Split>>,
     textures: HashMap<Vec<PathBuf>, Arc<SlTextures>>,
 }
 
@@ -78,6 +88,7 @@ impl ShaderLibrary {
         ShaderLibrary {
             extra,
             compiled: HashMap::new(),
+            factored: HashMap::new(),
             textures: HashMap::new(),
         }
     }
@@ -99,6 +110,19 @@ impl ShaderLibrary {
         let c = crate::sl_adapter::library::compile_file(&file, &path.dirs)?;
         self.compiled.insert(file, c.clone());
         Ok(c)
+    }
+
+    /// The unfactored surface `name` split by the compiler (`sl::factor`, default static
+    /// context), each once per run; `None` when it has no static work.
+    fn factored(&mut self, path: &ShaderPath, name: &str) -> Result<Option<Split>, SlError> {
+        let shader = self.compile(path, name)?;
+        let file = path.find(&format!("{name}.sl"))?;
+        if let Some(split) = self.factored.get(&file) {
+            return Ok(split.clone());
+        }
+        let split = factor_surface(&shader, &StaticContext::default())?;
+        self.factored.insert(file, split.clone());
+        Ok(split)
     }
 
     /// The textures of a frame's texture search path (shared by its static phases).
@@ -132,7 +156,7 @@ impl ShaderLibrary {
             }
         };
         let sm = &attributes.shadermap;
-        let (st, dy) = match (sm.string("static"), sm.string("dynamic")) {
+        let (mut st, mut dy) = match (sm.string("static"), sm.string("dynamic")) {
             (Some(s), Some(d)) => (s.to_string(), d.to_string()),
             (Some(s), None) => (s.to_string(), call.name.clone()),
             (None, Some(d)) => (call.name.clone(), d.to_string()),
@@ -149,20 +173,28 @@ impl ShaderLibrary {
             at: call.at.clone(),
             source,
         };
-        let (static_shader, dynamic_shader) = match (self.compile(&path, &st), self.compile(&path, &dy)) {
+        let (static_shader, dynamic_shader) = match (
+            self.compile(&path, &st),
+            self.compile(&path, &dy),
+        ) {
             (Ok(s), Ok(d)) => (s, d),
             (Err(SlError::NotFound { .. }), _) | (_, Err(SlError::NotFound { .. }))
-                if attributes.shadermap.0.is_empty()
+                if sm.string("static").is_none()
+                    && sm.string("dynamic").is_none()
                     && !STANDARD_SURFACES.iter().any(|(n, _, _)| *n == call.name) =>
             {
-                return Err(RibSceneError::at(
-                    &call.at,
-                    format!(
-                        "surface \"{}\" has no factored pair on the shader path ({st}.sl and {dy}.sl): \
-                         name one with Attribute \"shadermap\" \"string static\" [..] \"string dynamic\" [..]",
-                        call.name
-                    ),
-                ))
+                let (s, d) = self.factored(&path, &call.name).map_err(shader_err)?.ok_or_else(|| {
+                    RibSceneError::at(
+                        &call.at,
+                        format!(
+                            "surface \"{}\" has no static work for a shadermap (it reads only dynamic inputs) \
+                             and no factored pair ({st}.sl and {dy}.sl)",
+                            call.name
+                        ),
+                    )
+                })?;
+                (st, dy) = (s.ir.name.clone(), d.ir.name.clone());
+                (s, d)
             }
             (Err(e), _) | (_, Err(e)) => return Err(shader_err(e)),
         };

@@ -110,17 +110,29 @@ fn split(path: &ShaderPath, o: &AutoOriginal) -> Result<Option<Split>, SlError> 
         ..StaticContext::default()
     };
     ctx.static_globals.extend_from_slice(o.static_globals);
-    let f = factor(&shader, &ctx)?;
+    Ok(
+        factor_surface(&shader, &ctx)?.map(|(static_phase, dynamic_phase)| Split {
+            static_phase,
+            dynamic_phase,
+        }),
+    )
+}
+
+/// The unfactored surface `shader` split by the compiler in `ctx`: its generated
+/// `shadermap_shader` and `surface` phases, named `NAME_auto_static` / `NAME_auto_dynamic`, or
+/// `None` when it has no static work for a shadermap.
+pub fn factor_surface(
+    shader: &CompiledShader,
+    ctx: &StaticContext,
+) -> Result<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>, SlError> {
+    let f = factor(shader, ctx)?;
     let Some(mut static_phase) = f.static_phase else {
         return Ok(None);
     };
     let mut dynamic_phase = f.dynamic_phase;
-    static_phase.ir.name = format!("{}_auto_static", o.original);
-    dynamic_phase.ir.name = format!("{}_auto_dynamic", o.original);
-    Ok(Some(Split {
-        static_phase: Arc::new(static_phase),
-        dynamic_phase: Arc::new(dynamic_phase),
-    }))
+    static_phase.ir.name = format!("{}_auto_static", shader.ir.name);
+    dynamic_phase.ir.name = format!("{}_auto_dynamic", shader.ir.name);
+    Ok(Some((Arc::new(static_phase), Arc::new(dynamic_phase))))
 }
 
 /// The parameters `shader` declares among `given` (first of each name).
