@@ -40,7 +40,7 @@ use sl::CompiledShader;
 
 use crate::error::{RibSceneError, SlError};
 use crate::sl_adapter::{
-    factor_surface, ShaderPath, SlDynamicPhase, SlLight, SlStaticPhase, SlTextures,
+    factor_surface, AutoSplit, ShaderPath, SlDynamicPhase, SlLight, SlStaticPhase, SlTextures,
 };
 use sl::factor::StaticContext;
 
@@ -71,14 +71,11 @@ pub struct Shading {
     pub key: String,
 }
 
-/// A surface split by the compiler: its generated static and dynamic phases.
-type Split = (Arc<CompiledShader>, Arc<CompiledShader>);
-
 /// Compiles shaders by name, each file once per run.
 pub struct ShaderLibrary {
     extra: Vec<PathBuf>,
     compiled: HashMap<PathBuf, Arc<CompiledShader>>,
-    factored: HashMap<PathBuf, Option<Split>>,
+    factored: HashMap<PathBuf, Option<AutoSplit>>,
     textures: HashMap<Vec<PathBuf>, Arc<SlTextures>>,
 }
 
@@ -114,7 +111,7 @@ impl ShaderLibrary {
 
     /// The unfactored surface `name` split by the compiler (`sl::factor`, default static
     /// context), each once per run; `None` when it has no static work.
-    fn factored(&mut self, path: &ShaderPath, name: &str) -> Result<Option<Split>, SlError> {
+    fn factored(&mut self, path: &ShaderPath, name: &str) -> Result<Option<AutoSplit>, SlError> {
         let shader = self.compile(path, name)?;
         let file = path.find(&format!("{name}.sl"))?;
         if let Some(split) = self.factored.get(&file) {
@@ -183,7 +180,7 @@ impl ShaderLibrary {
                     && sm.string("dynamic").is_none()
                     && !STANDARD_SURFACES.iter().any(|(n, _, _)| *n == call.name) =>
             {
-                let (s, d) = self.factored(&path, &call.name).map_err(shader_err)?.ok_or_else(|| {
+                let split = self.factored(&path, &call.name).map_err(shader_err)?.ok_or_else(|| {
                     RibSceneError::at(
                         &call.at,
                         format!(
@@ -193,8 +190,9 @@ impl ShaderLibrary {
                         ),
                     )
                 })?;
-                (st, dy) = (s.ir.name.clone(), d.ir.name.clone());
-                (s, d)
+                st = split.static_phase.ir.name.clone();
+                dy = split.dynamic_phase.ir.name.clone();
+                (split.static_phase, split.dynamic_phase)
             }
             (Err(e), _) | (_, Err(e)) => return Err(shader_err(e)),
         };

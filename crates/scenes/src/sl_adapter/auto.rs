@@ -97,25 +97,23 @@ pub struct AutoFactored {
     pub twins: usize,
 }
 
-/// The generated phases of one original, compiled once.
-struct Split {
-    static_phase: Arc<CompiledShader>,
-    dynamic_phase: Arc<CompiledShader>,
+/// The generated phases of an unfactored surface, compiled once.
+#[derive(Debug, Clone)]
+pub struct AutoSplit {
+    /// The generated `shadermap_shader` (`NAME_auto_static`).
+    pub static_phase: Arc<CompiledShader>,
+    /// The generated `surface` reading it (`NAME_auto_dynamic`).
+    pub dynamic_phase: Arc<CompiledShader>,
 }
 
-fn split(path: &ShaderPath, o: &AutoOriginal) -> Result<Option<Split>, SlError> {
+fn split(path: &ShaderPath, o: &AutoOriginal) -> Result<Option<AutoSplit>, SlError> {
     let shader = path.compile(o.original)?;
     let mut ctx = StaticContext {
         recompute_flops: o.recompute_flops,
         ..StaticContext::default()
     };
     ctx.static_globals.extend_from_slice(o.static_globals);
-    Ok(
-        factor_surface(&shader, &ctx)?.map(|(static_phase, dynamic_phase)| Split {
-            static_phase,
-            dynamic_phase,
-        }),
-    )
+    factor_surface(&shader, &ctx)
 }
 
 /// The unfactored surface `shader` split by the compiler in `ctx`: its generated
@@ -124,7 +122,7 @@ fn split(path: &ShaderPath, o: &AutoOriginal) -> Result<Option<Split>, SlError> 
 pub fn factor_surface(
     shader: &CompiledShader,
     ctx: &StaticContext,
-) -> Result<Option<(Arc<CompiledShader>, Arc<CompiledShader>)>, SlError> {
+) -> Result<Option<AutoSplit>, SlError> {
     let f = factor(shader, ctx)?;
     let Some(mut static_phase) = f.static_phase else {
         return Ok(None);
@@ -132,7 +130,10 @@ pub fn factor_surface(
     let mut dynamic_phase = f.dynamic_phase;
     static_phase.ir.name = format!("{}_auto_static", shader.ir.name);
     dynamic_phase.ir.name = format!("{}_auto_dynamic", shader.ir.name);
-    Ok(Some((Arc::new(static_phase), Arc::new(dynamic_phase))))
+    Ok(Some(AutoSplit {
+        static_phase: Arc::new(static_phase),
+        dynamic_phase: Arc::new(dynamic_phase),
+    }))
 }
 
 /// The parameters `shader` declares among `given` (first of each name).
@@ -157,7 +158,7 @@ pub fn use_auto_factored_shaders(
     path: &ShaderPath,
 ) -> Result<AutoFactored, SlError> {
     let textures = Arc::new(SlTextures::new(scene.texture_path.clone()));
-    let mut splits: HashMap<&'static str, Option<Split>> = HashMap::new();
+    let mut splits: HashMap<&'static str, Option<AutoSplit>> = HashMap::new();
     let mut factored = 0;
     for o in &mut scene.objects {
         let shader = &mut o.binding.shader;

@@ -42,7 +42,9 @@ pub mod static_phase;
 pub mod texture;
 
 pub use crate::error::{SlError, TextureLookupError};
-pub use auto::{factor_surface, use_auto_factored_shaders, AutoFactored, SL_AUTO_ORIGINALS};
+pub use auto::{
+    factor_surface, use_auto_factored_shaders, AutoFactored, AutoSplit, SL_AUTO_ORIGINALS,
+};
 pub use dynamic_phase::SlDynamicPhase;
 pub use flops::{count_static_flops, sl_phase_flops, static_phase_flops};
 pub use library::{rings_from_sl, use_sl_shaders, ShaderPath, SL_DYNAMIC_TWINS, SL_STATIC_TWINS};
