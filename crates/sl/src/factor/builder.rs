@@ -162,30 +162,36 @@ impl<'a> Builder<'a> {
     }
 }
 
-pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
-    let block =
-        |bl: &mut Builder<'_>, b: &Block| -> Block { b.iter().map(|s| copy_into(bl, s)).collect() };
+/// `st` rebuilt with every expression it holds through `expr` and every nested block through
+/// `block`, visited in evaluation order: the walk shared by copying a statement into a phase
+/// ([`copy_into`]) and cutting one for the dynamic phase.
+pub(crate) fn rebuild<C>(
+    bl: &mut C,
+    st: &Statement,
+    expr: fn(&mut C, Handle<Expr>) -> Handle<Expr>,
+    block: fn(&mut C, &Block) -> Block,
+) -> Statement {
     let kind = match &st.kind {
         Stmt::Store {
             local,
             index,
             value,
         } => {
-            let index = index.map(|i| bl.copy(i));
+            let index = index.map(|i| expr(bl, i));
             Stmt::Store {
                 local: *local,
                 index,
-                value: bl.copy(*value),
+                value: expr(bl, *value),
             }
         }
-        Stmt::Eval(e) => Stmt::Eval(bl.copy(*e)),
+        Stmt::Eval(e) => Stmt::Eval(expr(bl, *e)),
         Stmt::CallOut {
             builtin,
             args,
             outputs,
         } => Stmt::CallOut {
             builtin: *builtin,
-            args: args.iter().map(|a| bl.copy(*a)).collect(),
+            args: args.iter().map(|a| expr(bl, *a)).collect(),
             outputs: outputs.clone(),
         },
         Stmt::If {
@@ -193,7 +199,7 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
             accept,
             reject,
         } => {
-            let cond = bl.copy(*cond);
+            let cond = expr(bl, *cond);
             Stmt::If {
                 cond,
                 accept: block(bl, accept),
@@ -207,7 +213,7 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
             step,
         } => {
             let header = block(bl, header);
-            let cond = bl.copy(*cond);
+            let cond = expr(bl, *cond);
             Stmt::Loop {
                 header,
                 cond,
@@ -222,9 +228,9 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
             cone,
             body,
         } => {
-            let category = category.map(|c| bl.copy(c));
-            let position = bl.copy(*position);
-            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            let category = category.map(|c| expr(bl, c));
+            let position = expr(bl, *position);
+            let cone = cone.map(|(a, b)| (expr(bl, a), expr(bl, b)));
             Stmt::Illuminance {
                 category,
                 position,
@@ -237,8 +243,8 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
             cone,
             body,
         } => {
-            let position = bl.copy(*position);
-            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            let position = expr(bl, *position);
+            let cone = cone.map(|(a, b)| (expr(bl, a), expr(bl, b)));
             Stmt::Illuminate {
                 position,
                 cone,
@@ -246,7 +252,7 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
             }
         }
         Stmt::Solar { cone, body } => {
-            let cone = cone.map(|(a, b)| (bl.copy(a), bl.copy(b)));
+            let cone = cone.map(|(a, b)| (expr(bl, a), expr(bl, b)));
             Stmt::Solar {
                 cone,
                 body: block(bl, body),
@@ -260,6 +266,16 @@ pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
         kind,
         span: st.span,
     }
+}
+
+/// A copy of `st` into `bl`'s phase.
+pub(crate) fn copy_into(bl: &mut Builder<'_>, st: &Statement) -> Statement {
+    rebuild(
+        bl,
+        st,
+        |bl, h| bl.copy(h),
+        |bl, b| b.iter().map(|s| copy_into(bl, s)).collect(),
+    )
 }
 
 /// `s` with only the expressions its body and parameter defaults reach (pruning leaves the

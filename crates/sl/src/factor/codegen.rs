@@ -21,7 +21,7 @@ use std::collections::HashSet;
 use crate::ir::{Block, Const, Expr, Handle, Local, Shader, ShaderKind, Statement, Stmt, Ty};
 use crate::source::Span;
 
-use super::builder::{compact, copy_into, Builder};
+use super::builder::{compact, copy_into, rebuild, Builder};
 use super::cut::{floats_read, materializable, recomputable, storable};
 use super::liveness::prune;
 use super::staticness::{Class, Note, Staticness};
@@ -281,85 +281,7 @@ impl<'a> Generator<'a> {
 
     /// A dynamic statement for the dynamic phase, its static subexpressions cut.
     fn dynamic_stmt(&mut self, st: &Statement) -> Statement {
-        let kind = match &st.kind {
-            Stmt::Store {
-                local,
-                index,
-                value,
-            } => {
-                let index = index.map(|i| self.cut(i));
-                Stmt::Store {
-                    local: *local,
-                    index,
-                    value: self.cut(*value),
-                }
-            }
-            Stmt::Eval(e) => Stmt::Eval(self.cut(*e)),
-            Stmt::CallOut {
-                builtin,
-                args,
-                outputs,
-            } => Stmt::CallOut {
-                builtin: *builtin,
-                args: args.iter().map(|a| self.cut(*a)).collect(),
-                outputs: outputs.clone(),
-            },
-            Stmt::If {
-                cond,
-                accept,
-                reject,
-            } => Stmt::If {
-                cond: self.cut(*cond),
-                accept: self.dynamic_block(accept),
-                reject: self.dynamic_block(reject),
-            },
-            Stmt::Loop {
-                header,
-                cond,
-                body,
-                step,
-            } => {
-                let header = self.dynamic_block(header);
-                Stmt::Loop {
-                    header,
-                    cond: self.cut(*cond),
-                    body: self.dynamic_block(body),
-                    step: self.dynamic_block(step),
-                }
-            }
-            Stmt::Scope(b) => Stmt::Scope(self.dynamic_block(b)),
-            Stmt::Illuminance {
-                category,
-                position,
-                cone,
-                body,
-            } => Stmt::Illuminance {
-                category: category.map(|c| self.cut(c)),
-                position: self.cut(*position),
-                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
-                body: self.dynamic_block(body),
-            },
-            Stmt::Illuminate {
-                position,
-                cone,
-                body,
-            } => Stmt::Illuminate {
-                position: self.cut(*position),
-                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
-                body: self.dynamic_block(body),
-            },
-            Stmt::Solar { cone, body } => Stmt::Solar {
-                cone: cone.map(|(a, b)| (self.cut(a), self.cut(b))),
-                body: self.dynamic_block(body),
-            },
-            Stmt::Break(n) => Stmt::Break(*n),
-            Stmt::Continue(n) => Stmt::Continue(*n),
-            Stmt::Return => Stmt::Return,
-        };
-        Statement {
-            kind,
-            span: st.span,
-        }
+        rebuild(self, st, |g, h| g.cut(h), |g, b| g.dynamic_block(b))
     }
 
     fn dynamic_block(&mut self, b: &Block) -> Block {
