@@ -63,17 +63,8 @@ impl Lowerer<'_> {
         hint: Option<Ty>,
         span: Span,
     ) -> Option<H> {
-        let Some(first) = args.first() else {
-            self.error("texture() needs a texture name", span);
-            return None;
-        };
-        let (tex, channel) = self.texture_name(first)?;
-        let opts = args
-            .iter()
-            .skip(1)
-            .position(|a| matches!(a.kind, ExprKind::Str(_)))
-            .map_or(args.len(), |k| k + 1);
-        let options = self.texture_options(&args[opts..], span)?;
+        let (tex, channel, opts, options) =
+            self.lookup_head(args, "texture() needs a texture name", span)?;
         let coords = args[1..opts]
             .iter()
             .map(|a| {
@@ -137,17 +128,8 @@ impl Lowerer<'_> {
         hint: Option<Ty>,
         span: Span,
     ) -> Option<H> {
-        let Some(first) = args.first() else {
-            self.error("environment() needs a map name", span);
-            return None;
-        };
-        let (map, channel) = self.texture_name(first)?;
-        let opts = args
-            .iter()
-            .skip(1)
-            .position(|a| matches!(a.kind, ExprKind::Str(_)))
-            .map_or(args.len(), |k| k + 1);
-        let options = self.texture_options(&args[opts..], span)?;
+        let (map, channel, opts, options) =
+            self.lookup_head(args, "environment() needs a map name", span)?;
         let width = match options.width {
             [None, None] => None,
             [Some(a), Some(b)] if a == b => Some(a),
@@ -190,6 +172,29 @@ impl Lowerer<'_> {
     }
 
     /// The texture name and channel of `texture()`'s first argument.
+    /// What every map lookup (`texture`, `environment`) begins with: the map name and channel
+    /// from the first argument, where the `"name", value` options start, and the options
+    /// (`missing`: the error when there are no arguments).
+    fn lookup_head(
+        &mut self,
+        args: &[ast::Expr],
+        missing: &str,
+        span: Span,
+    ) -> Option<(H, H, usize, TextureOptions)> {
+        let Some(first) = args.first() else {
+            self.error(missing, span);
+            return None;
+        };
+        let (map, channel) = self.texture_name(first)?;
+        let opts = args
+            .iter()
+            .skip(1)
+            .position(|a| matches!(a.kind, ExprKind::Str(_)))
+            .map_or(args.len(), |k| k + 1);
+        let options = self.texture_options(&args[opts..], span)?;
+        Some((map, channel, opts, options))
+    }
+
     fn texture_name(&mut self, e: &ast::Expr) -> Option<(H, H)> {
         let (tex, channel) = match &e.kind {
             ExprKind::Channel(s, c) => (Some(self.const_s(s, e.span)), Some(&**c)),
