@@ -1,25 +1,11 @@
 //! The `shadermaps` binary end to end: a tiny render's files and stats, and every bad input is
 //! one line on stderr with exit code 2 (never a panic).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
-fn shadermaps(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadermaps"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadermaps-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{scratch, shadermaps, stderr};
 
 #[test]
 fn scenes_lists_rings() {

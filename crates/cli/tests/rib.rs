@@ -2,26 +2,11 @@
 //! truncated, unbalanced, wrong counts, unknown shaders, huge numbers, 100 MB of garbage,
 //! archive recursion and cycles — is one located line on stderr with exit code 2.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn shadermaps(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadermaps"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("shadermaps-rib-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{scratch_dir as scratch, shadermaps, stderr};
 
 /// Renders `rib` (a file in `dir`) tiny; returns the output.
 fn render(dir: &Path, rib: &str) -> Output {

@@ -8,12 +8,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn shadermaps(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_shadermaps"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::shadermaps;
 
 fn sl_file(rel: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
