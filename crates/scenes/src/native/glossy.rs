@@ -9,10 +9,12 @@
 //! `spec` is a weight in [0, 1] (e.g. 0 in the grooves between planks and in tile grout); it is
 //! filtered linearly by the shadermap, which is exact because the expression is linear in it.
 
+use super::highlights;
 use glam::Vec3;
+use render::shading::ShadingError;
 use render::shading::{DynamicInputs, DynamicPhase};
 use sl::interp::Value;
-use sl::stdlib::{ambient, diffuse_specular, faceforward};
+use sl::stdlib::{ambient, diffuse_specular};
 
 /// Plastic with a per-point specular weight read from the static phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +43,17 @@ impl Default for GlossyDynamic {
     }
 }
 
+impl GlossyDynamic {
+    /// `Ci` from the channels and the lights' diffuse and specular sums.
+    #[inline]
+    fn lit(&self, x: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3 {
+        let cs = Vec3::new(s[0], s[1], s[2]);
+        let spec = s[3];
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
+            + spec * self.ks * self.specularcolor * specular
+    }
+}
+
 impl DynamicPhase for GlossyDynamic {
     fn name(&self) -> &str {
         "glossy"
@@ -52,13 +65,22 @@ impl DynamicPhase for GlossyDynamic {
 
     #[inline]
     fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
-        let cs = Vec3::new(s[0], s[1], s[2]);
-        let spec = s[3];
-        let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
-        let v = -x.i.normalize_or_zero();
+        let (nf, v) = highlights::facing(x);
         let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
-        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
-            + spec * self.ks * self.specularcolor * specular
+        self.lit(x, s, diffuse, specular)
+    }
+
+    /// Four samples at a time ([`highlights::shade_lit_batch`]), bit for bit [`Self::shade`].
+    fn try_shade_batch(
+        &self,
+        xs: &[DynamicInputs],
+        statics: &[f32],
+        out: &mut [Vec3],
+    ) -> Result<(), ShadingError> {
+        highlights::shade_lit_batch(xs, statics, out, self.roughness, |x, s, d, sp| {
+            self.lit(x, s, d, sp)
+        });
+        Ok(())
     }
 
     /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `glossy_dynamic.sl`.

@@ -7,6 +7,7 @@ pub mod checker;
 pub mod constant;
 pub mod domain;
 pub mod glossy;
+pub mod highlights;
 pub mod layers;
 pub mod marble;
 pub mod matte;

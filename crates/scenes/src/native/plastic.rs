@@ -4,10 +4,12 @@
 //! `crates/sl/shaders/plastic_dynamic.sl`, which shares its illumination with the standard
 //! `plastic.sl` (`plastic.h`).
 
+use super::highlights;
 use glam::Vec3;
+use render::shading::ShadingError;
 use render::shading::{DynamicInputs, DynamicPhase};
 use sl::interp::Value;
-use sl::stdlib::{ambient, diffuse_specular, faceforward};
+use sl::stdlib::{ambient, diffuse_specular};
 
 /// `plastic` reading `Cs` from a shadermap.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,6 +38,16 @@ impl Default for PlasticDynamic {
     }
 }
 
+impl PlasticDynamic {
+    /// `Ci` from the channels and the lights' diffuse and specular sums.
+    #[inline]
+    fn lit(&self, x: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3 {
+        let cs = Vec3::new(s[0], s[1], s[2]);
+        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
+            + self.specularcolor * self.ks * specular
+    }
+}
+
 impl DynamicPhase for PlasticDynamic {
     fn name(&self) -> &str {
         "plastic"
@@ -47,12 +59,22 @@ impl DynamicPhase for PlasticDynamic {
 
     #[inline]
     fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
-        let cs = Vec3::new(s[0], s[1], s[2]);
-        let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
-        let v = -x.i.normalize_or_zero();
+        let (nf, v) = highlights::facing(x);
         let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
-        cs * (self.ka * ambient(x.lights) + self.kd * diffuse)
-            + self.specularcolor * self.ks * specular
+        self.lit(x, s, diffuse, specular)
+    }
+
+    /// Four samples at a time ([`highlights::shade_lit_batch`]), bit for bit [`Self::shade`].
+    fn try_shade_batch(
+        &self,
+        xs: &[DynamicInputs],
+        statics: &[f32],
+        out: &mut [Vec3],
+    ) -> Result<(), ShadingError> {
+        highlights::shade_lit_batch(xs, statics, out, self.roughness, |x, s, d, sp| {
+            self.lit(x, s, d, sp)
+        });
+        Ok(())
     }
 
     /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `plastic_dynamic.sl`.

@@ -4,10 +4,12 @@
 //! `Ci *= Kd·diffuse(Nf)`, `Ci += dist·specularcolor·Ks·specular(Nf, −normalize(I), roughness)`.
 //! Like the paper's listing it does no antialiasing.
 
+use super::highlights;
 use glam::Vec3;
+use render::shading::ShadingError;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
-use sl::stdlib::{diffuse_specular, faceforward, mix_vec3};
+use sl::stdlib::{diffuse_specular, mix_vec3};
 
 /// `rings_static`: channels `dist, Ci.r, Ci.g, Ci.b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +82,16 @@ impl Default for RingsDynamic {
     }
 }
 
+impl RingsDynamic {
+    /// `Ci` from the channels and the lights' diffuse and specular sums.
+    #[inline]
+    fn lit(&self, _: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3 {
+        let dist = s[0];
+        let ci = Vec3::new(s[1], s[2], s[3]);
+        ci * self.kd * diffuse + dist * self.specularcolor * self.ks * specular
+    }
+}
+
 impl DynamicPhase for RingsDynamic {
     fn name(&self) -> &str {
         "rings_dynamic"
@@ -91,12 +103,22 @@ impl DynamicPhase for RingsDynamic {
 
     #[inline]
     fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
-        let dist = s[0];
-        let ci = Vec3::new(s[1], s[2], s[3]);
-        let nf = faceforward(x.n.normalize_or_zero(), x.i, x.ng);
-        let v = -x.i.normalize_or_zero();
+        let (nf, v) = highlights::facing(x);
         let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
-        ci * self.kd * diffuse + dist * self.specularcolor * self.ks * specular
+        self.lit(x, s, diffuse, specular)
+    }
+
+    /// Four samples at a time ([`highlights::shade_lit_batch`]), bit for bit [`Self::shade`].
+    fn try_shade_batch(
+        &self,
+        xs: &[DynamicInputs],
+        statics: &[f32],
+        out: &mut [Vec3],
+    ) -> Result<(), ShadingError> {
+        highlights::shade_lit_batch(xs, statics, out, self.roughness, |x, s, d, sp| {
+            self.lit(x, s, d, sp)
+        });
+        Ok(())
     }
 
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {

@@ -220,7 +220,8 @@ pub fn diffuse_specular(lights: &[LightSample], n: Vec3, v: Vec3, roughness: f32
         for (j, s) in four.iter().enumerate() {
             (l[0][j], l[1][j], l[2][j]) = (s.l.x, s.l.y, s.l.z);
         }
-        let [kd, ks] = lanes::diffuse_specular4(l.map(f32x4::from), n, v, e);
+        let [kd, ks] =
+            lanes::diffuse_specular4(l.map(f32x4::from), lanes::splat3(n), lanes::splat3(v), e);
         let (kd, ks) = (kd.to_array(), ks.to_array());
         for (j, s) in four.iter().enumerate().filter(|(_, s)| !s.ambient) {
             d += s.cl * kd[j];
@@ -228,6 +229,49 @@ pub fn diffuse_specular(lights: &[LightSample], n: Vec3, v: Vec3, roughness: f32
         }
     }
     (d, sp)
+}
+
+/// [`diffuse_specular`] of four samples at once, lanes being samples: `lights[k]`, `n[k]`,
+/// `v[k]` are sample k's (every sample sees the same lights, in the same order). Each result
+/// is bit for bit sample k's `diffuse_specular` (property-tested); a batch of samples with few
+/// lights fills the lanes this way where four lights at a time would leave them empty.
+pub fn diffuse_specular_samples(
+    lights: [&[LightSample]; 4],
+    n_in: [Vec3; 4],
+    v_in: [Vec3; 4],
+    roughness: f32,
+) -> [(Vec3, Vec3); 4] {
+    let lanes3 = |w: [Vec3; 4]| {
+        [
+            f32x4::from(w.map(|w| w.x)),
+            f32x4::from(w.map(|w| w.y)),
+            f32x4::from(w.map(|w| w.z)),
+        ]
+    };
+    let (n, v) = (
+        lanes3(n_in.map(Vec3::normalize_or_zero)),
+        lanes3(v_in.map(Vec3::normalize_or_zero)),
+    );
+    let count = lights[0].len();
+    if lights.iter().any(|l| l.len() != count) {
+        // Not the same lights: sample by sample.
+        return std::array::from_fn(|k| diffuse_specular(lights[k], n_in[k], v_in[k], roughness));
+    }
+    let e = specular_exponent(roughness);
+    let mut out = [(Vec3::ZERO, Vec3::ZERO); 4];
+    for j in 0..count {
+        let here = lights.map(|l| l[j]);
+        if here.iter().all(|s| s.ambient) {
+            continue;
+        }
+        let [kd, ks] = lanes::diffuse_specular4(lanes3(here.map(|s| s.l)), n, v, e);
+        let (kd, ks) = (kd.to_array(), ks.to_array());
+        for (k, s) in here.iter().enumerate().filter(|(_, s)| !s.ambient) {
+            out[k].0 += s.cl * kd[k];
+            out[k].1 += s.cl * ks[k];
+        }
+    }
+    out
 }
 
 /// RSL `phong(N, V, size)` over the given light samples.
@@ -389,6 +433,13 @@ mod tests {
             let (d, s) = diffuse_specular(&lights, n, v, r);
             prop_assert_eq!(d, diffuse(&lights, n));
             prop_assert_eq!(s, specular(&lights, n, v, r));
+            // The same lights at four samples (other normals and views on the other lanes).
+            let ns = [n, Vec3::Z, Vec3::new(0.2, -1.0, 0.5), -n];
+            let vs = [v, Vec3::new(0.0, 0.6, 1.0), Vec3::X, Vec3::new(vx, 1.0, 0.1)];
+            let four = diffuse_specular_samples([&lights[..]; 4], ns, vs, r);
+            for k in 0..4 {
+                prop_assert_eq!(four[k], diffuse_specular(&lights, ns[k], vs[k], r));
+            }
         }
     }
 }

@@ -39,9 +39,9 @@ pub use filter::{
     sincbox, turbulence, Octave, OctaveSchedule,
 };
 pub use lighting::{
-    ambient, diffuse, diffuse_specular, diffuse_term, faceforward, fresnel, phong, phong_term,
-    reflect, refract, specular, specular_exponent, specular_term, unit_pow, Fresnel, LightSample,
-    SPECULAR_ROUGHNESS_SCALE,
+    ambient, diffuse, diffuse_specular, diffuse_specular_samples, diffuse_term, faceforward,
+    fresnel, phong, phong_term, reflect, refract, specular, specular_exponent, specular_term,
+    unit_pow, Fresnel, LightSample, SPECULAR_ROUGHNESS_SCALE,
 };
 pub use lights::{AmbientLight, DistantLight, PointLight, SpotLight, StandardLight};
 pub use math::{

@@ -24,15 +24,25 @@ fn normalize4(x: f32x4, y: f32x4, z: f32x4) -> (f32x4, f32x4, f32x4) {
     )
 }
 
-/// Four lights' `(diffuse_term, specular_term)` at normal `n` and view `v` (both normalized),
-/// the lights' unnormalized directions `l` by component.
+/// Three vectors by component, one per lane.
+pub(super) type Lanes3 = [f32x4; 3];
+
+/// `v` on every lane.
 #[inline(always)]
-pub(super) fn diffuse_specular4(l: [f32x4; 3], n: Vec3, v: Vec3, exponent: f32) -> [f32x4; 2] {
+pub(super) fn splat3(v: Vec3) -> Lanes3 {
+    [f32x4::splat(v.x), f32x4::splat(v.y), f32x4::splat(v.z)]
+}
+
+/// Four `(diffuse_term, specular_term)` pairs: lane k is light direction `l[k]` (unnormalized)
+/// at normal `n[k]` and view `v[k]` (both normalized) — four lights at one sample, or one
+/// light at four samples.
+#[inline(always)]
+pub(super) fn diffuse_specular4(l: Lanes3, n: Lanes3, v: Lanes3, exponent: f32) -> [f32x4; 2] {
     let (lx, ly, lz) = normalize4(l[0], l[1], l[2]);
-    let c = lx * n.x + ly * n.y + lz * n.z;
+    let c = lx * n[0] + ly * n[1] + lz * n[2];
     let lit = c.cmp_gt(f32x4::ZERO);
-    let (hx, hy, hz) = normalize4(lx + v.x, ly + v.y, lz + v.z);
-    let nh = n.x * hx + n.y * hy + n.z * hz;
+    let (hx, hy, hz) = normalize4(lx + v[0], ly + v[1], lz + v[2]);
+    let nh = n[0] * hx + n[1] * hy + n[2] * hz;
     let nh = nh.cmp_gt(f32x4::ZERO).blend(nh, f32x4::ZERO);
     let ks = unit_pow4(nh, f32x4::splat(exponent));
     [lit.blend(c, f32x4::ZERO), lit.blend(ks, f32x4::ZERO)]
