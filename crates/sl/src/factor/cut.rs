@@ -31,10 +31,8 @@
 use crate::interp::semantics::binary_flops;
 use crate::ir::{Builtin, Expr, Global, Handle, LocalOrigin, Shader, Ty};
 
+pub use super::staticness::RECOMPUTE_FLOPS;
 use super::staticness::{builtin_staticness, BuiltinStaticness};
-
-/// At most this many FLOPs per lane are recomputed by the dynamic phase instead of stored.
-pub const RECOMPUTE_FLOPS: u64 = 8;
 
 /// The globals that mean the same in the static and the dynamic phase.
 const PHASE_INVARIANT_GLOBALS: [Global; 4] = [Global::S, Global::T, Global::U, Global::V];

@@ -51,6 +51,10 @@ pub struct StaticContext {
     pub static_lights: bool,
 }
 
+/// The cut's default budget ([`StaticContext::recompute_flops`]): at most this many FLOPs per
+/// lane are recomputed by the dynamic phase instead of stored.
+pub const RECOMPUTE_FLOPS: u64 = 8;
+
 impl Default for StaticContext {
     fn default() -> Self {
         StaticContext {
@@ -63,7 +67,7 @@ impl Default for StaticContext {
                 Global::Dv,
             ],
             dynamic_params: Vec::new(),
-            recompute_flops: super::cut::RECOMPUTE_FLOPS,
+            recompute_flops: RECOMPUTE_FLOPS,
             static_lights: false,
         }
     }
