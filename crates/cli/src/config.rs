@@ -43,6 +43,8 @@ pub enum SpacingArg {
     Texel,
     /// `M/m` probes, two texels apart: about half the probes.
     Minor,
+    /// `texel` where the probe budget holds its probes, `minor` where it would blur.
+    Adaptive,
 }
 
 impl SpacingArg {
@@ -56,6 +58,7 @@ impl SpacingArg {
         match self {
             SpacingArg::Texel => ProbeSpacing::Texel,
             SpacingArg::Minor => ProbeSpacing::Minor,
+            SpacingArg::Adaptive => ProbeSpacing::Adaptive,
         }
     }
 }

@@ -465,7 +465,7 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
         h += "<p class=\"note\">No object in this scene has a complexity knob; no complexity study.</p>";
     }
     if !c.probes.is_empty() {
-        h += "<h2>Probe-budget study — FELINE's most probes per lookup</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference; reconstruction time per lookup summed over threads. Spacing <i>texel</i>: FELINE's 2M/m − 1 probes one texel apart; <i>minor</i>: one probe per M/m, two texels apart.</p><table><tr><th>spacing</th><th>max probes</th><th>mean probes A</th><th>ns per lookup</th><th>PSNR dB</th><th>FLIP</th></tr>";
+        h += "<h2>Probe-budget study — FELINE's most probes per lookup</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference; reconstruction time per lookup summed over threads. Spacing <i>texel</i>: FELINE's 2M/m − 1 probes one texel apart; <i>minor</i>: one probe per M/m, two texels apart; <i>adaptive</i>: texel where the budget holds its probes, minor where texel would lengthen the minor axis.</p><table><tr><th>spacing</th><th>max probes</th><th>mean probes A</th><th>ns per lookup</th><th>PSNR dB</th><th>FLIP</th></tr>";
         for p in &c.probes {
             let _ = write!(
                 h,

@@ -114,7 +114,7 @@ pub struct ComplexityStudy {
 /// One probe budget of the probe-budget study (FELINE's `max_probes` and probe spacing).
 #[derive(Debug, Serialize)]
 pub struct ProbeStudy {
-    /// Probe spacing rule: `texel` (2M/m − 1 probes) or `minor` (M/m).
+    /// Probe spacing rule: `texel` (2M/m − 1 probes), `minor` (M/m) or `adaptive`.
     pub spacing: &'static str,
     /// Most probes per lookup.
     pub max_probes: u32,
@@ -449,7 +449,8 @@ fn complexity_study(
 
 /// Quality and reconstruction cost as FELINE's probe budget grows: the reference frames
 /// rendered in shadermap mode (every object through its shadermap) at max probes 1 to 16, with
-/// FELINE's `2M/m − 1` probes and with one probe per `M/m` (at one probe the two agree).
+/// FELINE's `2M/m − 1` probes, with one probe per `M/m` (at one probe the two agree), and with
+/// the adaptive rule (the first where the budget holds it, the second beyond) at 4 and 8.
 fn probe_study(
     pool: &rayon::ThreadPool,
     scene: &Scene,
@@ -460,7 +461,8 @@ fn probe_study(
     let mut out = Vec::new();
     let budgets = [1, 2, 4, 8, 16].map(|n| (SpacingArg::Texel, n));
     let sparse = [2, 4, 8, 16].map(|n| (SpacingArg::Minor, n));
-    for (spacing, max_probes) in budgets.into_iter().chain(sparse) {
+    let adaptive = [4, 8].map(|n| (SpacingArg::Adaptive, n));
+    for (spacing, max_probes) in budgets.into_iter().chain(sparse).chain(adaptive) {
         eprintln!(
             "  probe-budget study: {max_probes} probes, {} spacing…",
             spacing.name()

@@ -34,6 +34,9 @@ pub enum ProbeSpacing {
     /// `M/m` probes, one minor diameter (two texels at the level) apart: about half the probes;
     /// neighbouring probes' supports only touch, so texels between probes weigh less.
     Minor,
+    /// `Texel` where the budget holds its `2M/m − 1` probes, `Minor` where `Texel` would have
+    /// to lengthen the minor axis (grazing footprints), which keeps a finer level there.
+    Adaptive,
 }
 
 impl ProbeSpacing {
@@ -42,6 +45,7 @@ impl ProbeSpacing {
         match self {
             ProbeSpacing::Texel => "texel",
             ProbeSpacing::Minor => "minor",
+            ProbeSpacing::Adaptive => "adaptive",
         }
     }
 }
@@ -229,19 +233,23 @@ impl ProbeLine {
         let mut m = e.minor.max(1.0);
         let major = e.major.max(m);
         // 4. Probe count, lengthening the minor axis when clamped.
-        let f = match params.spacing {
-            ProbeSpacing::Texel => 2.0 * major / m - 1.0,
-            ProbeSpacing::Minor => major / m,
+        let texel = 2.0 * major / m - 1.0;
+        let minor = match params.spacing {
+            ProbeSpacing::Texel => false,
+            ProbeSpacing::Minor => true,
+            ProbeSpacing::Adaptive => texel > params.max_probes as f32,
         };
+        let f = if minor { major / m } else { texel };
         // round(min(f, max)) without a libm call: f ≥ 1 (M ≥ m) and at most 64 after the min,
         // where f + 0.5 truncates exactly to round-half-up (the only rounding of the sum is
         // across a power of two, which it cannot carry past an integer). NaN (infinite M)
         // takes max_probes, and step 5 sends it to the coarsest level.
         let n = (((f.min(params.max_probes as f32)) + 0.5) as u32).max(1) as f32;
         if n < f {
-            m = match params.spacing {
-                ProbeSpacing::Texel => 2.0 * major / (n + 1.0),
-                ProbeSpacing::Minor => major / n,
+            m = if minor {
+                major / n
+            } else {
+                2.0 * major / (n + 1.0)
             };
         }
         // 5. Level: log2(m) < coarsest exactly when m < 2^coarsest.
@@ -361,6 +369,20 @@ mod tests {
             // 1.4e-5 relative of 2^log2(m).
             prop_assert!((plan.spacing - expect).abs() < 1e-3 * texel, "{} vs {}", plan.spacing, expect);
             prop_assert!(plan.spacing <= texel * (1.0 + 3e-5) && plan.spacing >= 0.5 * texel);
+        }
+
+        #[test]
+        fn adaptive_spacing_is_texel_within_the_budget_and_minor_beyond(j in jacobian(), budget in 1u32..=16) {
+            let fp = Footprint::new(0.5, 0.5, j[0], j[1], j[2], j[3]);
+            let p = FelineParams::new(budget, 2.0).unwrap();
+            let plan = |s| FelinePlan::new(&pyr(), &fp, &p.with_spacing(s));
+            let (texel, minor, adaptive) =
+                (plan(ProbeSpacing::Texel), plan(ProbeSpacing::Minor), plan(ProbeSpacing::Adaptive));
+            let e = Ellipse::from_jacobian(fp.texel_jacobian(1024.0, 512.0)).unwrap();
+            let m = e.minor.max(1.0);
+            let wanted = 2.0 * e.major.max(m) / m - 1.0;
+            let expect = if wanted > budget as f32 { &minor } else { &texel };
+            prop_assert_eq!((adaptive.probes, adaptive.lod.to_bits()), (expect.probes, expect.lod.to_bits()));
         }
 
         #[test]
