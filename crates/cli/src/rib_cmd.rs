@@ -6,7 +6,8 @@
 //! `PixelSamples` and `ShadingRate`, with a warning when they differ). Frames are named from
 //! `Display`: a name set inside the frame block is the frame's file name (extension from
 //! `--format`), a name set for the whole file gets `_NNNN` (the `FrameBegin` number) added, and
-//! without `Display` frames are `frame_NNNN`. `--frames A..B` selects `FrameBegin` numbers.
+//! without `Display` frames are `frame_NNNN`. `--frames A..B` selects `FrameBegin` numbers (a
+//! world outside any `FrameBegin` block by its place in the file, from 0).
 //! Shaders are SL, by name (`--shader-path` directories are searched after the RIB's own
 //! search path). Warnings (unsupported requests, once per name) go to stderr with their
 //! location; errors are one located line and exit code 2; Ctrl-C keeps the frames done (exit
@@ -229,10 +230,13 @@ pub fn render_rib(
     };
     let mut rendered = 0u32;
     let mut next_index = 0u32;
+    // A frame block's place in the file (0, 1, …): what `--frames` selects in a file whose
+    // worlds have no FrameBegin number.
+    let mut position = 0i64;
     loop {
+        let selected = info.number.map_or(position, i64::from);
         let wanted = range.is_none_or(|(first, end)| {
-            info.number
-                .is_some_and(|n| n >= 0 && (first..end).contains(&(n as u32)))
+            selected >= 0 && (i64::from(first)..i64::from(end)).contains(&selected)
         });
         if wanted && stop() {
             run.interrupted = true;
@@ -274,6 +278,7 @@ pub fn render_rib(
             rendered += 1;
             bar.inc(1);
         }
+        position += 1;
         let next = pool.install(|| anim.advance(&mut renderer));
         flush_warnings(&mut anim, warn);
         match next? {

@@ -252,3 +252,29 @@ fn an_exporter_style_rib_renders_and_says_what_it_ignores() {
         "{e}"
     );
 }
+
+#[test]
+fn frames_select_a_world_without_frame_begin_by_its_place_in_the_file() {
+    let dir = scratch("noframebegin");
+    let text = "Projection \"perspective\" \"fov\" [40]\nTranslate 0 0 4\nWorldBegin\n  Surface \"plastic\"\n  Sphere 1 -1 1 360\nWorldEnd\n";
+    std::fs::write(dir.join("single.rib"), text).unwrap();
+    let frames = |range: &str| {
+        let out = dir.join(format!("out-{range}"));
+        let o = shadermaps(&[
+            "render",
+            dir.join("single.rib").to_str().unwrap(),
+            "--frames",
+            range,
+            "--size",
+            "16x12",
+            "--spp",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        out.join("frame_0000.png").is_file()
+    };
+    assert!(frames("0..1"), "the file's first world is frame 0");
+    assert!(!frames("1..3"));
+}
