@@ -120,13 +120,7 @@ impl ShadersArg {
                 dir.display()
             );
         }
-        for dir in shader_path {
-            match std::fs::metadata(dir) {
-                Ok(m) if m.is_dir() => {}
-                Ok(_) => bail!("bad --shader-path `{}`: not a directory", dir.display()),
-                Err(e) => bail!("bad --shader-path `{}`: {e}", dir.display()),
-            }
-        }
+        check_shader_dirs(shader_path)?;
         let mut path = ShaderPath::default();
         path.dirs.splice(0..0, shader_path.iter().cloned());
         match self {
@@ -163,17 +157,54 @@ pub enum BindingArg {
 }
 
 impl BindingArg {
-    /// The renderer's binding, with each static phase's FLOPs counted for `auto`.
-    pub fn apply(self, scene: &mut Scene) -> Result<Binding> {
-        Ok(match self {
-            BindingArg::Auto => {
-                count_static_flops(scene, &ShaderPath::default())?;
-                Binding::Auto
-            }
+    /// The renderer's binding.
+    pub fn binding(self) -> Binding {
+        match self {
+            BindingArg::Auto => Binding::Auto,
             BindingArg::Shadermap => Binding::Shadermap,
             BindingArg::Direct => Binding::Direct,
-        })
+        }
     }
+
+    /// The renderer's binding, with each static phase's FLOPs counted for `auto`.
+    pub fn apply(self, scene: &mut Scene) -> Result<Binding> {
+        if self == BindingArg::Auto {
+            count_static_flops(scene, &ShaderPath::default())?;
+        }
+        Ok(self.binding())
+    }
+}
+
+impl ModeArg {
+    /// The renderer's mode.
+    pub fn mode(self) -> Mode {
+        match self {
+            ModeArg::Shadermap => Mode::Shadermap,
+            ModeArg::Direct => Mode::Direct,
+        }
+    }
+}
+
+/// `--tile-size`: 8, 16, 32 or 64 when given.
+pub(crate) fn check_tile_size(tile_size: Option<u32>) -> Result<()> {
+    match tile_size {
+        Some(t) if !matches!(t, 8 | 16 | 32 | 64) => {
+            bail!("bad --tile-size {t}: must be 8, 16, 32 or 64")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Every `--shader-path` is a directory.
+pub(crate) fn check_shader_dirs(dirs: &[PathBuf]) -> Result<()> {
+    for dir in dirs {
+        match std::fs::metadata(dir) {
+            Ok(m) if m.is_dir() => {}
+            Ok(_) => bail!("bad --shader-path `{}`: not a directory", dir.display()),
+            Err(e) => bail!("bad --shader-path `{}`: {e}", dir.display()),
+        }
+    }
+    Ok(())
 }
 
 /// The flags `render` and `compare` share on how the static phase is filtered and bound.
@@ -419,11 +450,7 @@ impl RenderConfig {
             None => (0, scene.frames),
         };
         check_spp("--spp", a.spp)?;
-        if let Some(t) = a.tile_size {
-            if !matches!(t, 8 | 16 | 32 | 64) {
-                bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
-            }
-        }
+        check_tile_size(a.tile_size)?;
         let threads = thread_count(a.threads)?;
         let cache_budget_bytes = cache_budget(a.cache_mb, &scene, a.tile_size, threads)?;
         let out = a
@@ -436,10 +463,7 @@ impl RenderConfig {
                 height,
                 spp: a.spp,
                 shading_rate,
-                mode: match a.mode {
-                    ModeArg::Shadermap => Mode::Shadermap,
-                    ModeArg::Direct => Mode::Direct,
-                },
+                mode: a.mode.mode(),
                 filter: a.filter.with_probes(a.max_probes, a.probe_spacing)?,
                 tile_size: a.tile_size,
                 cache_budget_bytes,

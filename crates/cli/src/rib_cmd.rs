@@ -15,8 +15,8 @@
 //! kept and replaced.
 
 use crate::config::{
-    check_shading_rate, check_spp, parse_frames, parse_size, thread_count, writable_dir, FormatArg,
-    RenderArgs,
+    check_shader_dirs, check_shading_rate, check_spp, check_tile_size, parse_frames, parse_size,
+    thread_count, writable_dir, FormatArg, RenderArgs,
 };
 use crate::render_cmd::Interrupted;
 use crate::report::Stats;
@@ -25,8 +25,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use render::film::PixelFilter;
 use render::image::GrayImage;
 use render::image_io;
-use render::renderer::{Mode, RenderSettings, Renderer};
-use render::scene::Binding;
+use render::renderer::{RenderSettings, Renderer};
 use render::shading::MAX_STATIC_CHANNELS;
 use scenes::rib::{IdentityStats, RibAnimation, RibFrameInfo};
 use std::io::Write;
@@ -151,11 +150,7 @@ pub fn render_rib(
     };
     check_spp("--spp", a.spp)?;
     let shading_rate = check_shading_rate(a.shading.shading_rate)?;
-    if let Some(t) = a.tile_size {
-        if !matches!(t, 8 | 16 | 32 | 64) {
-            bail!("bad --tile-size {t}: must be 8, 16, 32 or 64");
-        }
-    }
+    check_tile_size(a.tile_size)?;
     let threads = thread_count(a.threads)?;
     let cache_budget_bytes = match a.cache_mb {
         None => None,
@@ -169,16 +164,8 @@ pub fn render_rib(
             Some((mb * 1048576.0) as usize)
         }
     };
-    for dir in &a.shader_path {
-        if !dir.is_dir() {
-            bail!("bad --shader-path `{}`: not a directory", dir.display());
-        }
-    }
-    let binding = match a.shading.binding {
-        crate::config::BindingArg::Auto => Binding::Auto,
-        crate::config::BindingArg::Shadermap => Binding::Shadermap,
-        crate::config::BindingArg::Direct => Binding::Direct,
-    };
+    check_shader_dirs(&a.shader_path)?;
+    let binding = a.shading.binding.binding();
     let mut anim = RibAnimation::open(&path, a.shader_path.clone())?;
     let out = a
         .out
@@ -190,10 +177,7 @@ pub fn render_rib(
         height,
         spp: a.spp,
         shading_rate,
-        mode: match a.mode {
-            crate::config::ModeArg::Shadermap => Mode::Shadermap,
-            crate::config::ModeArg::Direct => Mode::Direct,
-        },
+        mode: a.mode.mode(),
         filter: a.filter.with_probes(a.max_probes, a.probe_spacing)?,
         tile_size: a.tile_size,
         cache_budget_bytes,

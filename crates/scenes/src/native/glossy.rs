@@ -11,10 +11,9 @@
 
 use super::highlights;
 use glam::Vec3;
-use render::shading::ShadingError;
 use render::shading::{DynamicInputs, DynamicPhase};
 use sl::interp::Value;
-use sl::stdlib::{ambient, diffuse_specular};
+use sl::stdlib::ambient;
 
 /// Plastic with a per-point specular weight read from the static phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,8 +42,11 @@ impl Default for GlossyDynamic {
     }
 }
 
-impl GlossyDynamic {
-    /// `Ci` from the channels and the lights' diffuse and specular sums.
+impl highlights::Lit for GlossyDynamic {
+    fn roughness(&self) -> f32 {
+        self.roughness
+    }
+
     #[inline]
     fn lit(&self, x: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3 {
         let cs = Vec3::new(s[0], s[1], s[2]);
@@ -63,25 +65,7 @@ impl DynamicPhase for GlossyDynamic {
         Some(super::CS_SPEC)
     }
 
-    #[inline]
-    fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
-        let (nf, v) = highlights::facing(x);
-        let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
-        self.lit(x, s, diffuse, specular)
-    }
-
-    /// Four samples at a time ([`highlights::shade_lit_batch`]), bit for bit [`Self::shade`].
-    fn try_shade_batch(
-        &self,
-        xs: &[DynamicInputs],
-        statics: &[f32],
-        out: &mut [Vec3],
-    ) -> Result<(), ShadingError> {
-        highlights::shade_lit_batch(xs, statics, out, self.roughness, |x, s, d, sp| {
-            self.lit(x, s, d, sp)
-        });
-        Ok(())
-    }
+    highlights::lit_shading!();
 
     /// `Ka`, `Kd`, `Ks`, `roughness`, `specularcolor` of `glossy_dynamic.sl`.
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {

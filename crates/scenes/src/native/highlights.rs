@@ -1,6 +1,8 @@
-//! The lighting of the plastic family (`plastic`, `glossy`, `rings`, the bowling ball) over a
-//! batch of samples: `diffuse(Nf)` and `specular(Nf, V, roughness)` four samples at a time
-//! (`sl::stdlib::diffuse_specular_samples`, lanes being samples), the rest one by one.
+//! The lighting of the plastic family (`plastic`, `glossy`, `rings`): a [`Lit`] dynamic
+//! phase turns its channels and the lights' `diffuse(Nf)` and `specular(Nf, V, roughness)` sums
+//! into `Ci`; [`shade_one`] lights one sample, [`shade_batch`] a batch four samples at a time
+//! (`sl::stdlib::diffuse_specular_samples`, lanes being samples), the rest one by one, and
+//! [`lit_shading!`] writes both into a phase's `impl DynamicPhase`.
 //!
 //! Each sample gets exactly the bits `diffuse_specular` gives it alone, so a phase's batch and
 //! its per-sample `shade` agree to the bit whatever the batch (tested below), and the native
@@ -10,24 +12,60 @@ use glam::Vec3;
 use render::shading::DynamicInputs;
 use sl::stdlib::{diffuse_specular, diffuse_specular_samples, faceforward};
 
+/// A dynamic phase of the plastic family.
+pub trait Lit {
+    /// The specular roughness.
+    fn roughness(&self) -> f32;
+    /// `Ci` at sample `x` from its channels `s` and the lights' diffuse and specular sums.
+    fn lit(&self, x: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3;
+}
+
+/// The `shade` and `try_shade_batch` of a [`Lit`] phase, for its `impl DynamicPhase`.
+macro_rules! lit_shading {
+    () => {
+        #[inline]
+        fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
+            super::highlights::shade_one(self, x, s)
+        }
+
+        /// Four samples at a time ([`super::highlights::shade_batch`]), bit for bit `shade`.
+        fn try_shade_batch(
+            &self,
+            xs: &[DynamicInputs],
+            statics: &[f32],
+            out: &mut [Vec3],
+        ) -> Result<(), render::shading::ShadingError> {
+            super::highlights::shade_batch(self, xs, statics, out);
+            Ok(())
+        }
+    };
+}
+pub(crate) use lit_shading;
+
 /// The forward-facing normal `Nf = faceforward(normalize(N), I)` and view `V = −normalize(I)`
 /// of a sample: what the plastic family lights with.
 #[inline]
-pub fn facing(x: &DynamicInputs) -> (Vec3, Vec3) {
+fn facing(x: &DynamicInputs) -> (Vec3, Vec3) {
     (
         faceforward(x.n.normalize_or_zero(), x.i, x.ng),
         -x.i.normalize_or_zero(),
     )
 }
 
-/// `out[k] = shade(xs[k], row k of statics, diffuse, specular)` for every sample of a batch,
-/// the diffuse and specular sums at its `facing` normal and view with `roughness`.
-pub fn shade_lit_batch(
+/// `Ci` of one sample.
+#[inline]
+pub fn shade_one(phase: &(impl Lit + ?Sized), x: &DynamicInputs, s: &[f32]) -> Vec3 {
+    let (nf, v) = facing(x);
+    let (d, sp) = diffuse_specular(x.lights, nf, v, phase.roughness());
+    phase.lit(x, s, d, sp)
+}
+
+/// `Ci` of every sample of a batch into `out`, row k of `statics` being sample k's channels.
+pub fn shade_batch(
+    phase: &(impl Lit + ?Sized),
     xs: &[DynamicInputs],
     statics: &[f32],
     out: &mut [Vec3],
-    roughness: f32,
-    shade: impl Fn(&DynamicInputs, &[f32], Vec3, Vec3) -> Vec3,
 ) {
     let row = statics.len().checked_div(xs.len()).unwrap_or(0);
     let rows = |k: usize| &statics[k * row..(k + 1) * row];
@@ -38,17 +76,15 @@ pub fn shade_lit_batch(
             std::array::from_fn(|k| chunk[k].lights),
             faced.map(|f| f.0),
             faced.map(|f| f.1),
-            roughness,
+            phase.roughness(),
         );
         for (k, (d, s)) in lit.into_iter().enumerate() {
             let i = 4 * c + k;
-            out[i] = shade(&xs[i], rows(i), d, s);
+            out[i] = phase.lit(&xs[i], rows(i), d, s);
         }
     }
     for i in four..xs.len() {
-        let (nf, v) = facing(&xs[i]);
-        let (d, s) = diffuse_specular(xs[i].lights, nf, v, roughness);
-        out[i] = shade(&xs[i], rows(i), d, s);
+        out[i] = shade_one(phase, &xs[i], rows(i));
     }
 }
 

@@ -6,10 +6,9 @@
 
 use super::highlights;
 use glam::Vec3;
-use render::shading::ShadingError;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
-use sl::stdlib::{diffuse_specular, mix_vec3};
+use sl::stdlib::mix_vec3;
 
 /// `rings_static`: channels `dist, Ci.r, Ci.g, Ci.b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,8 +81,11 @@ impl Default for RingsDynamic {
     }
 }
 
-impl RingsDynamic {
-    /// `Ci` from the channels and the lights' diffuse and specular sums.
+impl highlights::Lit for RingsDynamic {
+    fn roughness(&self) -> f32 {
+        self.roughness
+    }
+
     #[inline]
     fn lit(&self, _: &DynamicInputs, s: &[f32], diffuse: Vec3, specular: Vec3) -> Vec3 {
         let dist = s[0];
@@ -101,25 +103,7 @@ impl DynamicPhase for RingsDynamic {
         Some(RINGS_CHANNELS)
     }
 
-    #[inline]
-    fn shade(&self, x: &DynamicInputs, s: &[f32]) -> Vec3 {
-        let (nf, v) = highlights::facing(x);
-        let (diffuse, specular) = diffuse_specular(x.lights, nf, v, self.roughness);
-        self.lit(x, s, diffuse, specular)
-    }
-
-    /// Four samples at a time ([`highlights::shade_lit_batch`]), bit for bit [`Self::shade`].
-    fn try_shade_batch(
-        &self,
-        xs: &[DynamicInputs],
-        statics: &[f32],
-        out: &mut [Vec3],
-    ) -> Result<(), ShadingError> {
-        highlights::shade_lit_batch(xs, statics, out, self.roughness, |x, s, d, sp| {
-            self.lit(x, s, d, sp)
-        });
-        Ok(())
-    }
+    highlights::lit_shading!();
 
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {
         vec![
