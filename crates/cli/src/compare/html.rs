@@ -95,6 +95,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         })
         .collect();
     let q = |f: fn(&super::FrameQuality) -> f64| mean(c.quality.iter().map(f));
+    let ceiling = ceiling(&c.direct);
     json!({
         "scene": c.scene,
         "frames": c.frames.len(),
@@ -117,8 +118,8 @@ pub fn summary_json(c: &Comparison) -> Value {
             "shadermap_s": sm_s,
             "warm_s": warm_s,
             "speedup": direct_s / sm_s,
-            "ceiling": ceiling(&c.direct),
-            "share_of_ceiling": direct_s / sm_s / ceiling(&c.direct),
+            "ceiling": ceiling,
+            "share_of_ceiling": direct_s / sm_s / ceiling,
             "cold_over_warm": sm_s / warm_s,
             "direct_per_frame_s": c.direct.frame_s,
             "shadermap_per_frame_s": c.shadermap.frame_s,
@@ -173,10 +174,11 @@ pub fn text_summary(c: &Comparison) -> String {
         sum(&c.shadermap.frame_s),
         sum(&c.warm_frame_s),
     );
+    let top = ceiling(&c.direct);
     let mut o = format!(
         "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x of a ceiling {:.2}x: {:.0}%), warm {:.2} s (cold/warm {:.2})\n",
         c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s,
-        ceiling(&c.direct), 100.0 * d / s / ceiling(&c.direct), w, s / w
+        top, 100.0 * d / s / top, w, s / w
     );
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
@@ -214,6 +216,7 @@ pub fn report(c: &Comparison) -> String {
         sum(&c.shadermap.frame_s),
         sum(&c.warm_frame_s),
     );
+    let top = ceiling(&c.direct);
     let _ = write!(
         h,
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>shadermaps — {0}</title><style>\
@@ -225,7 +228,7 @@ img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;marg
 warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over its raster + dynamic phase, which shadermaps \
 cannot remove): {12:.0}% of it reached.</p>",
         esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
-        ceiling(&c.direct), 100.0 * d / s / ceiling(&c.direct)
+        top, 100.0 * d / s / top
     );
 
     // Table 1.

@@ -112,12 +112,11 @@ impl ShaderLibrary {
     /// The unfactored surface `name` split by the compiler (`sl::factor`, default static
     /// context), each once per run; `None` when it has no static work.
     fn factored(&mut self, path: &ShaderPath, name: &str) -> Result<Option<AutoSplit>, SlError> {
-        let shader = self.compile(path, name)?;
         let file = path.find(&format!("{name}.sl"))?;
         if let Some(split) = self.factored.get(&file) {
             return Ok(split.clone());
         }
-        let split = factor_surface(&shader, &StaticContext::default())?;
+        let split = factor_surface(&self.compile(path, name)?, &StaticContext::default())?;
         self.factored.insert(file, split.clone());
         Ok(split)
     }
