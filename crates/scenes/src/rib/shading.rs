@@ -116,7 +116,8 @@ impl ShaderLibrary {
         if let Some(split) = self.factored.get(&file) {
             return Ok(split.clone());
         }
-        let split = factor_surface(&self.compile(path, name)?, &StaticContext::default())?;
+        let shader = self.compile(path, name)?;
+        let split = factor_surface(&shader, &StaticContext::default())?;
         self.factored.insert(file, split.clone());
         Ok(split)
     }
