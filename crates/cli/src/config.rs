@@ -392,6 +392,32 @@ pub(crate) fn thread_count(threads: Option<usize>) -> Result<usize> {
     })
 }
 
+impl RenderArgs {
+    /// The renderer's settings from these flags and the values validated from them.
+    pub(crate) fn settings(
+        &self,
+        (width, height): (u32, u32),
+        shading_rate: f32,
+        cache_budget_bytes: Option<usize>,
+        binding: Binding,
+    ) -> Result<RenderSettings> {
+        Ok(RenderSettings {
+            width,
+            height,
+            spp: self.spp,
+            shading_rate,
+            mode: self.mode.mode(),
+            filter: self
+                .filter
+                .with_probes(self.max_probes, self.probe_spacing)?,
+            tile_size: self.tile_size,
+            cache_budget_bytes,
+            pixel_filter: PixelFilter::GAUSSIAN,
+            binding: Some(binding),
+        })
+    }
+}
+
 /// `--cache-mb`: a positive number of MiB holding at least one tile of the scene's largest per
 /// worker thread (each thread keeps the tiles it is reading resident), or unlimited.
 fn cache_budget(
@@ -453,23 +479,13 @@ impl RenderConfig {
         check_tile_size(a.tile_size)?;
         let threads = thread_count(a.threads)?;
         let cache_budget_bytes = cache_budget(a.cache_mb, &scene, a.tile_size, threads)?;
+        let settings = a.settings((width, height), shading_rate, cache_budget_bytes, binding)?;
         let out = a
             .out
             .unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
         writable_dir(&out)?;
         Ok(RenderConfig {
-            settings: RenderSettings {
-                width,
-                height,
-                spp: a.spp,
-                shading_rate,
-                mode: a.mode.mode(),
-                filter: a.filter.with_probes(a.max_probes, a.probe_spacing)?,
-                tile_size: a.tile_size,
-                cache_budget_bytes,
-                pixel_filter: PixelFilter::GAUSSIAN,
-                binding: Some(binding),
-            },
+            settings,
             scene,
             first,
             end,

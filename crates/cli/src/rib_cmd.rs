@@ -22,10 +22,9 @@ use crate::render_cmd::Interrupted;
 use crate::report::Stats;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use render::film::PixelFilter;
 use render::image::GrayImage;
 use render::image_io;
-use render::renderer::{RenderSettings, Renderer};
+use render::renderer::Renderer;
 use render::shading::MAX_STATIC_CHANNELS;
 use scenes::rib::{IdentityStats, RibAnimation, RibFrameInfo};
 use std::io::Write;
@@ -172,18 +171,7 @@ pub fn render_rib(
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(anim.name()));
     writable_dir(&out)?;
-    let settings = RenderSettings {
-        width,
-        height,
-        spp: a.spp,
-        shading_rate,
-        mode: a.mode.mode(),
-        filter: a.filter.with_probes(a.max_probes, a.probe_spacing)?,
-        tile_size: a.tile_size,
-        cache_budget_bytes,
-        pixel_filter: PixelFilter::GAUSSIAN,
-        binding: Some(binding),
-    };
+    let settings = a.settings((width, height), shading_rate, cache_budget_bytes, binding)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
