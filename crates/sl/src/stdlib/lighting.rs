@@ -216,12 +216,10 @@ pub fn diffuse_specular(lights: &[LightSample], n: Vec3, v: Vec3, roughness: f32
     let e = specular_exponent(roughness);
     let (mut d, mut sp) = (Vec3::ZERO, Vec3::ZERO);
     for four in lights.chunks(4) {
-        let mut l = [[0.0f32; 4]; 3];
-        for (j, s) in four.iter().enumerate() {
-            (l[0][j], l[1][j], l[2][j]) = (s.l.x, s.l.y, s.l.z);
-        }
-        let [kd, ks] =
-            lanes::diffuse_specular4(l.map(f32x4::from), lanes::splat3(n), lanes::splat3(v), e);
+        let l = lanes::lanes3(std::array::from_fn(|j| {
+            four.get(j).map_or(Vec3::ZERO, |s| s.l)
+        }));
+        let [kd, ks] = lanes::diffuse_specular4(l, lanes::splat3(n), lanes::splat3(v), e);
         let (kd, ks) = (kd.to_array(), ks.to_array());
         for (j, s) in four.iter().enumerate().filter(|(_, s)| !s.ambient) {
             d += s.cl * kd[j];
@@ -241,22 +239,15 @@ pub fn diffuse_specular_samples(
     v_in: [Vec3; 4],
     roughness: f32,
 ) -> [(Vec3, Vec3); 4] {
-    let lanes3 = |w: [Vec3; 4]| {
-        [
-            f32x4::from(w.map(|w| w.x)),
-            f32x4::from(w.map(|w| w.y)),
-            f32x4::from(w.map(|w| w.z)),
-        ]
-    };
-    let (n, v) = (
-        lanes3(n_in.map(Vec3::normalize_or_zero)),
-        lanes3(v_in.map(Vec3::normalize_or_zero)),
-    );
     let count = lights[0].len();
     if lights.iter().any(|l| l.len() != count) {
         // Not the same lights: sample by sample.
         return std::array::from_fn(|k| diffuse_specular(lights[k], n_in[k], v_in[k], roughness));
     }
+    let (n, v) = (
+        lanes::lanes3(n_in.map(Vec3::normalize_or_zero)),
+        lanes::lanes3(v_in.map(Vec3::normalize_or_zero)),
+    );
     let e = specular_exponent(roughness);
     let mut out = [(Vec3::ZERO, Vec3::ZERO); 4];
     for j in 0..count {
@@ -264,7 +255,7 @@ pub fn diffuse_specular_samples(
         if here.iter().all(|s| s.ambient) {
             continue;
         }
-        let [kd, ks] = lanes::diffuse_specular4(lanes3(here.map(|s| s.l)), n, v, e);
+        let [kd, ks] = lanes::diffuse_specular4(lanes::lanes3(here.map(|s| s.l)), n, v, e);
         let (kd, ks) = (kd.to_array(), ks.to_array());
         for (k, s) in here.iter().enumerate().filter(|(_, s)| !s.ambient) {
             out[k].0 += s.cl * kd[k];

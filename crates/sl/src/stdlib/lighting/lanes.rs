@@ -27,6 +27,16 @@ fn normalize4(x: f32x4, y: f32x4, z: f32x4) -> (f32x4, f32x4, f32x4) {
 /// Three vectors by component, one per lane.
 pub(super) type Lanes3 = [f32x4; 3];
 
+/// Four vectors, one per lane.
+#[inline(always)]
+pub(super) fn lanes3(w: [Vec3; 4]) -> Lanes3 {
+    [
+        f32x4::from(w.map(|w| w.x)),
+        f32x4::from(w.map(|w| w.y)),
+        f32x4::from(w.map(|w| w.z)),
+    ]
+}
+
 /// `v` on every lane.
 #[inline(always)]
 pub(super) fn splat3(v: Vec3) -> Lanes3 {
