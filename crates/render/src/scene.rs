@@ -43,6 +43,47 @@ impl Default for ShadermapSettings {
     }
 }
 
+impl ShadermapSettings {
+    /// Settings whose level-0 texels are about `texel` world units square on `surface`: each
+    /// side is a power of two covering the surface's mean extent along its parameter
+    /// (`|∂P/∂u|`, `|∂P/∂v|` averaged over a grid) in texels of at most `texel`, with the two
+    /// sides' ratio the power of two nearest the surface's own (within √2). Square texels keep
+    /// an isotropic screen footprint isotropic in texels, so FELINE spends one probe where a
+    /// square map on a long, thin patch would spend up to its budget (DESIGN.md §5).
+    pub fn fitted(surface: &dyn Surface, texel: f32, tile_size: u32, wrap: (Wrap, Wrap)) -> Self {
+        const GRID: u32 = 16;
+        let (mut lu, mut lv) = (0.0f64, 0.0f64);
+        for j in 0..GRID {
+            for i in 0..GRID {
+                let (u, v) = (
+                    (i as f32 + 0.5) / GRID as f32,
+                    (j as f32 + 0.5) / GRID as f32,
+                );
+                let sp = surface.eval(u, v);
+                lu += f64::from(sp.dpdu.length());
+                lv += f64::from(sp.dpdv.length());
+            }
+        }
+        let n = f64::from(GRID * GRID);
+        let (lu, lv) = (lu / n / f64::from(texel), lv / n / f64::from(texel));
+        let exponent = |x: f64| x.max(1.0).log2().round() as i32;
+        let (mut eu, mut ev) = (exponent(lu), exponent(lv));
+        // Both sides at least as fine as `texel`, keeping the ratio.
+        while f64::from(1u32 << eu.clamp(0, 20)) < lu || f64::from(1u32 << ev.clamp(0, 20)) < lv {
+            (eu, ev) = (eu + 1, ev + 1);
+        }
+        let min = tile_size.max(1).ilog2() as i32;
+        let side = |e: i32| 1u32 << e.clamp(min, 20);
+        ShadermapSettings {
+            width: side(eu),
+            height: side(ev),
+            tile_size,
+            wrap_u: wrap.0,
+            wrap_v: wrap.1,
+        }
+    }
+}
+
 /// How an object's static phase reaches its dynamic phase when rendering with shadermaps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Binding {
@@ -188,5 +229,57 @@ impl Scene {
             }
         }
         groups
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::BilinearPatch;
+
+    fn fitted(along_u: f32, along_v: f32, texel: f32) -> ShadermapSettings {
+        let patch = BilinearPatch::parallelogram(
+            Vec3::ZERO,
+            Vec3::new(along_u, 0.0, 0.0),
+            Vec3::new(0.0, along_v, 0.0),
+        );
+        ShadermapSettings::fitted(&patch, texel, 16, (Wrap::Clamp, Wrap::Periodic))
+    }
+
+    #[test]
+    fn fitted_maps_have_square_texels_at_least_as_fine_as_asked() {
+        for (lu, lv, texel) in [
+            (4.0, 1.0, 1.0 / 256.0),
+            (0.15, 2.14, 1e-3),
+            (3.0, 3.0, 0.01),
+        ] {
+            let s = fitted(lu, lv, texel);
+            assert!(s.width.is_power_of_two() && s.height.is_power_of_two());
+            // At least as fine as `texel` on both sides…
+            let (tu, tv) = (lu / s.width as f32, lv / s.height as f32);
+            assert!(tu <= texel && tv <= texel, "{s:?}");
+            // …square within √2…
+            let aspect = (tu / tv).max(tv / tu);
+            assert!(
+                aspect <= std::f32::consts::SQRT_2 * 1.0001,
+                "{s:?}: {aspect}"
+            );
+            // …and no finer than needed (one step of two on the finer side at most).
+            assert!(tu.min(tv) > 0.25 * texel, "{s:?}");
+            assert_eq!(
+                (s.tile_size, s.wrap_u, s.wrap_v),
+                (16, Wrap::Clamp, Wrap::Periodic)
+            );
+        }
+        assert_eq!(
+            (
+                fitted(4.0, 1.0, 1.0 / 256.0).width,
+                fitted(4.0, 1.0, 1.0 / 256.0).height
+            ),
+            (1024, 256)
+        );
+        // Tiny surfaces still get one tile.
+        let tiny = fitted(1e-6, 1e-6, 1.0);
+        assert_eq!((tiny.width, tiny.height), (16, 16));
     }
 }

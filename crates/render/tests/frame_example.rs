@@ -149,6 +149,7 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
 
     let (mut samples, mut covered, mut object_mismatch, mut triangle_mismatch) = (0, 0, 0, 0);
     let mut sphere_hits = 0;
+    let mut first_on_triangle = std::collections::HashMap::new();
     for tile in &tiles {
         for s in &tile.samples {
             samples += 1;
@@ -195,8 +196,12 @@ fn sphere_and_teapot_frame_matches_ray_casting() {
                 "uv {uv} vs {} ({per_pixel}/px)",
                 hit.uv
             );
+            // Taken at the pixel's first sample on the triangle (the pixel's footprint).
+            let at = *first_on_triangle
+                .entry((s.x, s.y, hit.object, hit.triangle))
+                .or_insert(s.film);
             let h = 0.01;
-            let f = |dx: Vec2| uv_on_triangle(&scene, &cam, s.film + dx, obj, rtri);
+            let f = |dx: Vec2| uv_on_triangle(&scene, &cam, at + dx, obj, rtri);
             let fx = (f(Vec2::X * h) - f(-Vec2::X * h)) / (2.0 * h);
             let fy = (f(Vec2::Y * h) - f(-Vec2::Y * h)) / (2.0 * h);
             let tol = 1e-2 * fx.length().max(fy.length()) + 1e-6;

@@ -21,7 +21,7 @@ use crate::cache::{MapId, TileCache};
 use crate::error::Error;
 use crate::filter::ewa::EwaEllipse;
 use crate::filter::feline::{ProbeLine, HALF_PROBES};
-use crate::filter::{EwaParams, Filter, Footprint};
+use crate::filter::{EwaParams, FelineParams, Filter, Footprint, ProbeSpacing};
 use crate::level::{LevelGeom, MapLevels, ProbeLevels, Taps};
 use crate::map::MAX_CHANNELS;
 use crate::pyramid::Pyramid;
@@ -221,6 +221,26 @@ struct MapGeom<'c> {
     levels: &'c MapLevels,
 }
 
+/// A FELINE plan and what it is a pure function of: the map (its pyramid), the parameters and
+/// the derivatives' bits. Everything in a [`ProbeLine`] but its centre depends on those alone,
+/// so a plan reused for an equal key is the plan that would be computed, to the bit.
+#[derive(Clone, Copy)]
+struct PlanMemo {
+    key: PlanKey,
+    line: ProbeLine,
+}
+
+/// (map, max probes, α bits, spacing, derivative bits).
+type PlanKey = (u32, u32, u32, ProbeSpacing, [u32; 4]);
+
+impl PlanMemo {
+    #[inline(always)]
+    fn key(map: u32, fp: &Footprint, p: &FelineParams) -> PlanKey {
+        let d = [fp.dudx, fp.dvdx, fp.dudy, fp.dvdy].map(f32::to_bits);
+        (map, p.max_probes(), p.alpha().to_bits(), p.spacing(), d)
+    }
+}
+
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
 /// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
 /// found it there (added to `micro_hits` at the end of the run).
@@ -252,6 +272,9 @@ pub struct Sampler<'c> {
     last: usize,
     /// The current lookup's distinct probe weights ([`ProbeLine`]), written in place.
     half: [f32; HALF_PROBES],
+    /// The last FELINE plan, for the next lookup of the same map and filter with the same
+    /// derivatives ([`PlanMemo`]); its weights are those in `half`.
+    memo: Option<PlanMemo>,
     /// Slot of the fast path's last read of a coarser level: where the next lookup's coarser
     /// reads look first (checked by key, like every hint).
     coarse_slot: usize,
@@ -281,6 +304,7 @@ impl<'c> Sampler<'c> {
             victim: 0,
             last: 0,
             half: [0.0; HALF_PROBES],
+            memo: None,
             coarse_slot: 0,
             stats: vec![Stats::default(); cache.map_count()],
             error: None,
@@ -409,17 +433,37 @@ impl<'c> Sampler<'c> {
         let probes = match filter {
             Filter::Point => self.point(g, fp, &mut acc),
             Filter::Trilinear => {
+                self.memo = None;
                 let line = ProbeLine::trilinear(&g.pyr, fp, &mut self.half);
                 self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
             }
             Filter::Feline(p) => {
-                let line = ProbeLine::feline(&g.pyr, fp, p, &mut self.half);
+                let line = self.feline_plan(g, fp, p);
                 self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
             }
             Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
         };
         acc.sum.write(out);
         (probes, acc.age)
+    }
+
+    /// FELINE's plan of `fp` on map `g`: the last plan moved to `fp`'s centre when the map,
+    /// the parameters and the derivatives are the last lookup's (the samples of one pixel on
+    /// one triangle share the pixel's derivatives), else planned afresh.
+    #[inline(always)]
+    fn feline_plan(&mut self, g: &MapGeom, fp: &Footprint, p: &FelineParams) -> ProbeLine {
+        let key = PlanMemo::key(g.map, fp, p);
+        if let Some(m) = &self.memo {
+            if m.key == key {
+                return ProbeLine {
+                    centre: fp.finite_uv(),
+                    ..m.line
+                };
+            }
+        }
+        let line = ProbeLine::feline(&g.pyr, fp, p, &mut self.half);
+        self.memo = Some(PlanMemo { key, line });
+        line
     }
 
     /// The tile `id`, from the micro-cache or the shared cache.
@@ -697,6 +741,7 @@ impl<'c> Sampler<'c> {
         let (w0, h0) = (g.pyr.width0() as f32, g.pyr.height0() as f32);
         let coarsest = g.pyr.coarsest();
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
+            self.memo = None;
             let line = ProbeLine::single(fp, coarsest as f32, &mut self.half);
             return self.probe_line::<S, AGE, false>(g, &line, acc);
         };

@@ -101,3 +101,39 @@ proptest! {
         );
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A sampler reuses the last FELINE plan for a lookup with the same map, parameters and
+    /// derivatives (the samples of one pixel on one triangle): the reuse must return what a
+    /// fresh plan returns, to the bit, whatever came in between.
+    #[test]
+    fn reused_plans_equal_fresh_ones(
+        wrap in (wrap(), wrap()),
+        filters in prop::collection::vec(filter(), 1..4),
+        fps in prop::collection::vec(footprint(), 1..6),
+        centres in prop::collection::vec((-0.3f32..1.3, -0.3f32..1.3), 1..5),
+    ) {
+        let res = (64, 128);
+        let (cache, map) = hashed_cache(4, res, 16, wrap);
+        let mut reusing = cache.sampler();
+        let (w0, h0) = (res.0 as f32, res.1 as f32);
+        for (k, (_, _, minor, aniso, angle)) in fps.into_iter().enumerate() {
+            let filter = &filters[k % filters.len()];
+            let (c, s) = (angle.cos(), angle.sin());
+            let major = minor * aniso;
+            let d = [major * c / w0, major * s / h0, -minor * s / w0, minor * c / h0];
+            for &(u, v) in &centres {
+                let fp = Footprint::new(u, v, d[0], d[1], d[2], d[3]);
+                let (mut a, mut b) = ([0.0f32; 4], [0.0f32; 4]);
+                let age_a = reusing.lookup_with_age(map, filter, &fp, &mut a);
+                // A sampler of its own for every lookup plans every lookup afresh.
+                let mut fresh = cache.sampler();
+                let age_b = fresh.lookup_with_age(map, filter, &fp, &mut b);
+                prop_assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{:?} {:?}", filter, fp);
+                prop_assert_eq!(age_a.to_bits(), age_b.to_bits());
+            }
+        }
+    }
+}

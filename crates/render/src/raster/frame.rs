@@ -12,17 +12,21 @@
 //! 3. `rasterize_tile` tests each sample of each binned triangle (coverage with the top-left
 //!    rule, z-test on inverse depth keeping the nearest; equal depth keeps the earlier triangle),
 //!    storing only (triangle, q) per sample — a visibility buffer. Then it resolves the winning
-//!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives.
+//!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives, taken at
+//!    the pixel's first sample on that triangle: the samples of one pixel on one triangle share
+//!    the pixel's footprint (DESIGN.md §4), bit for bit, so their lookups share a filter plan.
 //!
 //! Invariant: the samples of a tile are a pure function of (scene, camera, config, tile): they
 //! never depend on which other tiles were rasterized, in what order, or on how many threads.
 
-use glam::{DVec2, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 
 use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
 use super::sampling::{sample_position, stratum_count};
-use super::setup::{setup_triangle, ScreenTriangle, SetupOutcome, SetupVertex};
+use super::setup::{
+    setup_triangle, Derivatives, Interpolated, ScreenTriangle, SetupOutcome, SetupVertex,
+};
 use crate::camera::CameraFrame;
 use crate::error::RasterError;
 use crate::surface::{Sidedness, TriMesh};
@@ -296,17 +300,23 @@ impl FrameRaster {
             }
         }
 
-        // Resolve: attributes of the visible triangle at each covered sample.
+        // Resolve: attributes of the visible triangle at each covered sample, derivatives at
+        // the pixel's first sample on that triangle (the pixel's footprint).
         let scale = self.config.footprint_scale();
         let eye = self.camera.eye();
         let mut slot = 0;
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
+                out.pixel_derivatives.clear();
                 for k in 0..spp {
                     let pos = out.positions[slot];
                     let ti = out.best_tri[slot];
-                    let hit = (ti != NO_TRIANGLE)
-                        .then(|| resolve(&self.triangles[ti as usize], pos, scale, eye));
+                    let hit = (ti != NO_TRIANGLE).then(|| {
+                        let t = &self.triangles[ti as usize];
+                        let a = t.interpolate(pos);
+                        let d = pixel_derivatives(&mut out.pixel_derivatives, ti, a.d);
+                        resolve(t, &a, d, scale, eye)
+                    });
                     out.samples.push(VisSample {
                         x,
                         y,
@@ -333,19 +343,39 @@ impl FrameRaster {
     }
 }
 
-/// Builds the hit record of triangle `t` at raster position `pos`.
-fn resolve(t: &ScreenTriangle, pos: DVec2, scale: f32, eye: Vec3) -> SurfaceHit {
-    let a = t.interpolate(pos);
+/// Triangle `ti`'s derivatives for the current pixel, whose triangles so far are in `seen`:
+/// those of the pixel's first sample on it, or `d` (the current sample's) if this is that
+/// sample. Every sample of a pixel on one triangle so gets the same footprint, the pixel's
+/// (DESIGN.md §4), and lookups can share their filter plan.
+fn pixel_derivatives(seen: &mut Vec<(u32, Derivatives)>, ti: u32, d: Derivatives) -> Derivatives {
+    match seen.iter().find(|(k, _)| *k == ti) {
+        Some(&(_, first)) => first,
+        None => {
+            seen.push((ti, d));
+            d
+        }
+    }
+}
+
+/// Builds the hit record of triangle `t` from its attributes `a` at a sample, with the pixel's
+/// derivatives `d`.
+fn resolve(
+    t: &ScreenTriangle,
+    a: &Interpolated,
+    d: Derivatives,
+    scale: f32,
+    eye: Vec3,
+) -> SurfaceHit {
     let flip = if t.back_facing { -1.0 } else { 1.0 };
     SurfaceHit {
         object: t.object,
         triangle: t.triangle,
         uv: a.uv,
-        duv_dx: a.duv_dx * scale,
-        duv_dy: a.duv_dy * scale,
+        duv_dx: d.duv_dx * scale,
+        duv_dy: d.duv_dy * scale,
         p: a.p,
-        dpdx: a.dpdx * scale,
-        dpdy: a.dpdy * scale,
+        dpdx: d.dpdx * scale,
+        dpdy: d.dpdy * scale,
         n: a.n * flip,
         ng: t.ng * flip,
         i: a.p - eye,

@@ -105,6 +105,8 @@ pub struct TileSamples {
     pub(crate) best_q: Vec<f64>,
     pub(crate) best_tri: Vec<u32>,
     pub(crate) positions: Vec<glam::DVec2>,
+    /// The current pixel's triangles and their derivatives (see `FrameRaster::rasterize_tile`).
+    pub(crate) pixel_derivatives: Vec<(u32, super::setup::Derivatives)>,
 }
 
 impl TileSamples {

@@ -71,17 +71,23 @@ pub struct ScreenTriangle {
     pub(crate) ng: Vec3,
 }
 
-/// Attributes of a triangle at one raster position (unscaled per-pixel derivatives).
+/// Attributes of a triangle at one raster position, and their raster derivatives there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Interpolated {
     pub uv: Vec2,
-    pub duv_dx: Vec2,
-    pub duv_dy: Vec2,
     pub p: Vec3,
-    pub dpdx: Vec3,
-    pub dpdy: Vec3,
     pub n: Vec3,
     pub depth: f64,
+    pub d: Derivatives,
+}
+
+/// Unscaled per-pixel raster derivatives of uv and P.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Derivatives {
+    pub duv_dx: Vec2,
+    pub duv_dy: Vec2,
+    pub dpdx: Vec3,
+    pub dpdy: Vec3,
 }
 
 impl ScreenTriangle {
@@ -137,13 +143,15 @@ impl ScreenTriangle {
         };
         Interpolated {
             uv: mix2(&b, &self.uv).as_vec2(),
-            duv_dx: mix2(&bx, &self.uv).as_vec2(),
-            duv_dy: mix2(&by, &self.uv).as_vec2(),
             p: mix3(&b, &self.p).as_vec3(),
-            dpdx: mix3(&bx, &self.p).as_vec3(),
-            dpdy: mix3(&by, &self.p).as_vec3(),
             n,
             depth: inv_q,
+            d: Derivatives {
+                duv_dx: mix2(&bx, &self.uv).as_vec2(),
+                duv_dy: mix2(&by, &self.uv).as_vec2(),
+                dpdx: mix3(&bx, &self.p).as_vec3(),
+                dpdy: mix3(&by, &self.p).as_vec3(),
+            },
         }
     }
 }

@@ -78,16 +78,21 @@ fn tilted_plane_derivatives_match_ray_cast_differences() {
         let s = 1.0 / f32::sqrt(rate);
         let samples = all_samples(&frame);
         let mut checked = 0;
+        // Derivatives are taken at the pixel's first sample on each triangle.
+        let mut first = std::collections::HashMap::new();
         for smp in samples.iter() {
             let Some(hit) = smp.hit else { continue };
             let uv = plane_uv(&cam, smp.film, origin, eu, ev);
             assert!((uv - hit.uv).length() < 2e-5, "uv {uv} vs {}", hit.uv);
+            let at = *first
+                .entry((smp.x, smp.y, hit.triangle))
+                .or_insert(smp.film);
             let h = 0.01;
-            let fx = (plane_uv(&cam, smp.film + Vec2::X * h, origin, eu, ev)
-                - plane_uv(&cam, smp.film - Vec2::X * h, origin, eu, ev))
+            let fx = (plane_uv(&cam, at + Vec2::X * h, origin, eu, ev)
+                - plane_uv(&cam, at - Vec2::X * h, origin, eu, ev))
                 / (2.0 * h);
-            let fy = (plane_uv(&cam, smp.film + Vec2::Y * h, origin, eu, ev)
-                - plane_uv(&cam, smp.film - Vec2::Y * h, origin, eu, ev))
+            let fy = (plane_uv(&cam, at + Vec2::Y * h, origin, eu, ev)
+                - plane_uv(&cam, at - Vec2::Y * h, origin, eu, ev))
                 / (2.0 * h);
             let tol = 2e-3 * fx.length().max(fy.length()) + 1e-6;
             assert!(
@@ -110,6 +115,47 @@ fn tilted_plane_derivatives_match_ray_cast_differences() {
             "only {checked} samples covered"
         );
     }
+}
+
+#[test]
+fn samples_of_a_pixel_on_one_triangle_share_its_footprint() {
+    let cam = camera(Vec3::new(0.3, -3.0, 1.6), Vec3::new(0.0, 0.5, 0.0), 32, 24);
+    let patch = BilinearPatch::parallelogram(
+        Vec3::new(-1.5, -1.0, 0.0),
+        Vec3::new(3.0, 0.4, 0.0),
+        Vec3::new(-0.2, 3.0, 0.3),
+    );
+    let mesh = patch.tessellate(TessQuality::default());
+    let objects = [RasterObject {
+        mesh: &mesh,
+        world_from_object: Transform::IDENTITY,
+        sidedness: Sidedness::TwoSided,
+    }];
+    let frame = FrameRaster::new(&cam, &objects, config(16, 8)).unwrap();
+    let mut seen = std::collections::HashMap::new();
+    let (mut shared, mut distinct_positions) = (0, 0);
+    for smp in all_samples(&frame) {
+        let Some(hit) = smp.hit else { continue };
+        let d = [hit.duv_dx, hit.duv_dy].map(|v| v.to_array().map(f32::to_bits));
+        let p = [hit.dpdx, hit.dpdy].map(|v| v.to_array().map(f32::to_bits));
+        match seen.entry((smp.x, smp.y, hit.triangle)) {
+            std::collections::hash_map::Entry::Occupied(e) => {
+                let (d0, p0, uv0): (_, _, Vec2) = *e.get();
+                assert_eq!((d0, p0), (d, p), "pixel ({}, {})", smp.x, smp.y);
+                distinct_positions += usize::from(uv0 != hit.uv);
+                shared += 1;
+            }
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert((d, p, hit.uv));
+            }
+        }
+    }
+    // Most samples share a pixel and triangle with an earlier one, at their own position.
+    assert!(shared > 2000, "{shared}");
+    assert!(
+        distinct_positions > shared * 9 / 10,
+        "{distinct_positions} of {shared}"
+    );
 }
 
 #[test]

@@ -45,6 +45,13 @@ fn map(size: u32) -> ShadermapSettings {
     }
 }
 
+/// A teapot patch's shadermap: texels about 1.2·10⁻³ units square (the largest body patch's
+/// extent over 2048), so that the long, thin rim and handle patches do not read an isotropic
+/// footprint as an anisotropic one.
+fn teapot_map(patch: &dyn render::surface::Surface) -> ShadermapSettings {
+    ShadermapSettings::fitted(patch, 2.5 / 2048.0, 16, (Wrap::Clamp, Wrap::Clamp))
+}
+
 /// The `spinning` scene at 1280×720.
 pub fn scene() -> Scene {
     let china = FactoredShader {
@@ -73,7 +80,7 @@ pub fn scene() -> Scene {
             world_from_object: Animated::from_fn(|t| {
                 Transform::from_axis_angle(Vec3::Z, SPIN_RATE * t)
             }),
-            binding: ShaderBinding::new(china.clone(), Transform::IDENTITY, map(2048)),
+            binding: ShaderBinding::new(china.clone(), Transform::IDENTITY, teapot_map(&patch)),
         })
         .collect();
     objects.push(Object {
