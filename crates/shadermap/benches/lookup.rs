@@ -37,13 +37,16 @@ fn cache_with(tile: u32, producer: ProducerFn) -> (TileCache, MapId) {
     (cache, map)
 }
 
-/// 1024 footprints along a scanline-like path, minor radius 2.5 texels, anisotropy `aniso`.
+/// 1024 footprints along a scanline-like path, minor radius 2.5 texels, anisotropy `aniso`,
+/// each turned a little (1e-4 rad) from the last, so that no two share derivatives and every
+/// lookup plans afresh (the sampler reuses the plan of equal derivatives).
 fn footprints(aniso: f32) -> Vec<Footprint> {
     (0..1024)
         .map(|k| {
             let u = 0.25 + (k as f32) * 0.7 / RES as f32;
             let v = 0.5 + ((k / 32) as f32) * 2.0 / RES as f32;
-            let (m, major, a) = (2.5 / RES as f32, 2.5 * aniso / RES as f32, 0.4f32);
+            let a = 0.4 + k as f32 * 1e-4;
+            let (m, major) = (2.5 / RES as f32, 2.5 * aniso / RES as f32);
             Footprint::new(
                 u,
                 v,

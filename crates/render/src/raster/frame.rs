@@ -19,7 +19,7 @@
 //! Invariant: the samples of a tile are a pure function of (scene, camera, config, tile): they
 //! never depend on which other tiles were rasterized, in what order, or on how many threads.
 
-use glam::Vec3;
+use glam::{DVec2, Vec3};
 use rayon::prelude::*;
 
 use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
@@ -313,8 +313,7 @@ impl FrameRaster {
                     let ti = out.best_tri[slot];
                     let hit = (ti != NO_TRIANGLE).then(|| {
                         let t = &self.triangles[ti as usize];
-                        let a = t.interpolate(pos);
-                        let d = pixel_derivatives(&mut out.pixel_derivatives, ti, a.d);
+                        let (a, d) = pixel_sample(&mut out.pixel_derivatives, ti, t, pos);
                         resolve(t, &a, d, scale, eye)
                     });
                     out.samples.push(VisSample {
@@ -343,16 +342,22 @@ impl FrameRaster {
     }
 }
 
-/// Triangle `ti`'s derivatives for the current pixel, whose triangles so far are in `seen`:
-/// those of the pixel's first sample on it, or `d` (the current sample's) if this is that
-/// sample. Every sample of a pixel on one triangle so gets the same footprint, the pixel's
+/// Triangle `ti`'s attributes at `pos` and its derivatives for the current pixel, whose
+/// triangles so far are in `seen`: those of the pixel's first sample on it (computed only
+/// there). Every sample of a pixel on one triangle so gets the same footprint, the pixel's
 /// (DESIGN.md §4), and lookups can share their filter plan.
-fn pixel_derivatives(seen: &mut Vec<(u32, Derivatives)>, ti: u32, d: Derivatives) -> Derivatives {
+fn pixel_sample(
+    seen: &mut Vec<(u32, Derivatives)>,
+    ti: u32,
+    t: &ScreenTriangle,
+    pos: DVec2,
+) -> (Interpolated, Derivatives) {
     match seen.iter().find(|(k, _)| *k == ti) {
-        Some(&(_, first)) => first,
+        Some(&(_, first)) => (t.interpolate_with::<false>(pos), first),
         None => {
-            seen.push((ti, d));
-            d
+            let a = t.interpolate(pos);
+            seen.push((ti, a.d));
+            (a, a.d)
         }
     }
 }

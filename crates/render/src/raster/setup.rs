@@ -112,6 +112,12 @@ impl ScreenTriangle {
 
     /// Perspective-correct attributes and their exact raster derivatives at `pos`.
     pub(crate) fn interpolate(&self, pos: DVec2) -> Interpolated {
+        self.interpolate_with::<true>(pos)
+    }
+
+    /// [`ScreenTriangle::interpolate`], leaving the derivatives zero unless `DERIVATIVES`.
+    #[inline]
+    pub(crate) fn interpolate_with<const DERIVATIVES: bool>(&self, pos: DVec2) -> Interpolated {
         let l = self.lambdas(pos);
         let q = l[0] * self.q[0] + l[1] * self.q[1] + l[2] * self.q[2];
         let qx = self.lambda[0].x * self.q[0]
@@ -146,11 +152,15 @@ impl ScreenTriangle {
             p: mix3(&b, &self.p).as_vec3(),
             n,
             depth: inv_q,
-            d: Derivatives {
-                duv_dx: mix2(&bx, &self.uv).as_vec2(),
-                duv_dy: mix2(&by, &self.uv).as_vec2(),
-                dpdx: mix3(&bx, &self.p).as_vec3(),
-                dpdy: mix3(&by, &self.p).as_vec3(),
+            d: if DERIVATIVES {
+                Derivatives {
+                    duv_dx: mix2(&bx, &self.uv).as_vec2(),
+                    duv_dy: mix2(&by, &self.uv).as_vec2(),
+                    dpdx: mix3(&bx, &self.p).as_vec3(),
+                    dpdy: mix3(&by, &self.p).as_vec3(),
+                }
+            } else {
+                Derivatives::default()
             },
         }
     }
