@@ -132,7 +132,7 @@ impl Producer for TextureMap {
         for y in 0..g.ny {
             for x in 0..g.nx {
                 let k = (y * g.nx + x) as usize * g.channels;
-                let texel = self.texel(g.level as usize, g.x0 + x, g.y0 + y);
+                let texel = self.texel(g.level as usize, g.i(x), g.j(y));
                 if let (Some(t), Some(o)) = (texel, out.get_mut(k..k + c)) {
                     o.copy_from_slice(&t[..c]);
                 }

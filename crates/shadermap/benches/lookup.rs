@@ -118,18 +118,20 @@ fn production(c: &mut Criterion) {
         ("gradient", gradient_producer),
     ];
     for (name, producer) in producers {
+        // A 16² tile and its apron, as the cache asks for it.
         let grid = TileGrid {
             level: 0,
             x0: 0,
             y0: 0,
-            nx: 16,
-            ny: 16,
+            nx: 17,
+            ny: 17,
+            apron: (16, 16),
             du: 1.0 / RES as f32,
             dv: 1.0 / RES as f32,
             channels: 4,
         };
-        let mut buf = vec![0.0f32; 16 * 16 * 4];
-        group.throughput(Throughput::Elements(16 * 16));
+        let mut buf = vec![0.0f32; 17 * 17 * 4];
+        group.throughput(Throughput::Elements(17 * 17));
         group.bench_function(format!("{name}/producer_alone"), |b| {
             b.iter(|| {
                 producer(black_box(&grid), &mut buf).unwrap();
@@ -148,7 +150,7 @@ fn production(c: &mut Criterion) {
                 Footprint::new(u, v, 0.0, 0.0, 0.0, 0.0)
             })
             .collect();
-        group.throughput(Throughput::Elements(1024 * 16 * 16));
+        group.throughput(Throughput::Elements(1024 * 17 * 17));
         group.bench_function(format!("{name}/through_cache"), |b| {
             b.iter_batched(
                 || cache_with(16, producer),

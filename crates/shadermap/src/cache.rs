@@ -310,14 +310,21 @@ impl TileCache {
         let channels = entry.desc.channels.len();
         let (nx, ny) = pyr.tile_extent(id.level);
         let t = pyr.tile_size();
+        let (x0, y0) = (id.tx * t, id.ty * t);
+        let (w, h) = (pyr.width(id.level), pyr.height(id.level));
+        // The tile and its apron, the texels after its last column and row.
         let grid = TileGrid {
             level: id.level,
-            x0: id.tx * t,
-            y0: id.ty * t,
-            nx,
-            ny,
-            du: 1.0 / pyr.width(id.level) as f32,
-            dv: 1.0 / pyr.height(id.level) as f32,
+            x0,
+            y0,
+            nx: nx + 1,
+            ny: ny + 1,
+            apron: (
+                pyr.wrap_u.apply((x0 + nx) as i32, w),
+                pyr.wrap_v.apply((y0 + ny) as i32, h),
+            ),
+            du: 1.0 / w as f32,
+            dv: 1.0 / h as f32,
             channels,
         };
         let bytes = pyr.tile_bytes(id.level, channels);
@@ -352,14 +359,14 @@ impl TileCache {
             });
         }
         stats.tiles_produced[id.level as usize] += 1;
-        stats.texels_produced[id.level as usize] += grid.texels() as u64;
+        stats.texels_produced[id.level as usize] += (len / channels) as u64;
         // Without a budget nothing is evicted, so nothing can be produced twice: skip the set.
         if self.budget.is_some() && !lock(&self.ever_produced).insert(id) {
             stats.reproductions += 1;
         }
         Ok(Arc::new(Tile {
             id,
-            nx,
+            stride: nx + 1,
             channels,
             frame,
             used: Default::default(),

@@ -2,14 +2,15 @@
 //! step 8): what a bilinear read of one level needs (sizes, wrap, tile shift and key), and the
 //! pairs of adjacent levels a trilinear probe reads, as 4-wide vectors.
 //!
-//! A bilinear read is *interior* when its 2×2 texels are (i, j), (i+1, j), (i, j+1),
-//! (i+1, j+1) of one tile after wrapping: no wrap or clamp touches them and no tile edge splits
-//! them. Interior reads (nearly all) take one tile, one row stride and a lerp; the others take
-//! the four wrapped taps one by one.
+//! A bilinear read at continuous texel coordinates (x, y) takes its first texel (i, j): on a
+//! clamped axis `x` is first clamped to `[0, W − 1]` (beyond the edge the read is the edge
+//! texel, exactly as clamping both taps), on a periodic one `i = ⌊x⌋ mod W`. Its 2×2 texels are
+//! then (i, j), (i+1, j), (i, j+1), (i+1, j+1) of the tile holding (i, j), the next ones coming
+//! from the tile's apron ([`crate::Tile`]): every read is one tile, one row stride and a lerp.
 
 use crate::pyramid::{Pyramid, Wrap};
 use crate::tile_id::TileId;
-use wide::{f32x4, i32x4, CmpEq, CmpGt};
+use wide::{f32x4, i32x4, CmpGt};
 
 /// One level's geometry.
 #[derive(Clone, Copy, Debug)]
@@ -26,38 +27,19 @@ pub(crate) struct LevelGeom {
     pub(crate) periodic_v: bool,
     pub(crate) log2_tile: u32,
     pub(crate) tile_mask: u32,
-    /// Texels in one row of a tile of this level.
-    pub(crate) tile_nx: u32,
+    /// Texels in one stored row of a tile of this level (its width plus the apron).
+    pub(crate) stride: u32,
     /// `TileId::packed` of tile (0, 0) of this level; a tile's key adds `tx << 21 | ty`.
     key_base: u64,
 }
 
-/// The four texels of a bilinear read (wrapped level indices) and their weights, in the order
-/// (i0, j0), (i1, j0), (i0, j1), (i1, j1), and the fractional position (fx, fy).
+/// A bilinear read's first texel (wrapped level indices) and fractional position.
 #[derive(Clone, Copy)]
-pub(crate) struct Taps {
-    pub(crate) i: (u32, u32),
-    pub(crate) j: (u32, u32),
-    pub(crate) w: [f32; 4],
-    pub(crate) f: (f32, f32),
-}
-
-impl Taps {
-    /// Bilinear weights, times `w`, of the four taps at fractional position (`fx`, `fy`).
-    #[inline(always)]
-    pub(crate) fn new(i: (u32, u32), j: (u32, u32), w: f32, (fx, fy): (f32, f32)) -> Self {
-        Taps {
-            i,
-            j,
-            w: [
-                w * (1.0 - fx) * (1.0 - fy),
-                w * fx * (1.0 - fy),
-                w * (1.0 - fx) * fy,
-                w * fx * fy,
-            ],
-            f: (fx, fy),
-        }
-    }
+pub(crate) struct Read {
+    pub(crate) i: u32,
+    pub(crate) j: u32,
+    pub(crate) fx: f32,
+    pub(crate) fy: f32,
 }
 
 /// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
@@ -82,7 +64,7 @@ impl LevelGeom {
             periodic_v: pyr.wrap_v == Wrap::Periodic,
             log2_tile: t.trailing_zeros(),
             tile_mask: t - 1,
-            tile_nx: pyr.tile_extent(level).0,
+            stride: pyr.tile_extent(level).0 + 1,
             key_base: TileId {
                 map,
                 level,
@@ -90,15 +72,6 @@ impl LevelGeom {
                 ty: 0,
             }
             .packed(),
-        }
-    }
-
-    #[inline(always)]
-    fn wrap(i: i32, max: i32, periodic: bool) -> u32 {
-        if periodic {
-            (i & max) as u32
-        } else {
-            i.clamp(0, max) as u32
         }
     }
 
@@ -117,43 +90,22 @@ impl LevelGeom {
         ]
     }
 
-    /// The taps of a bilinear read at continuous texel coordinates (x, y) with weight `w`.
+    /// The read at continuous texel coordinates (x, y) (see the module note).
     #[inline(always)]
-    pub(crate) fn taps(&self, x: f32, y: f32, w: f32) -> Taps {
-        // Kept in a range where i32 arithmetic is exact.
-        let x = x.clamp(-1.0e7, 1.0e7);
-        let y = y.clamp(-1.0e7, 1.0e7);
-        let (i0, j0) = (floor_i32(x), floor_i32(y));
-        let f = (x - i0 as f32, y - j0 as f32);
-        let (wu, wv) = (self.periodic_u, self.periodic_v);
-        Taps::new(
-            (
-                Self::wrap(i0, self.wmax, wu),
-                Self::wrap(i0 + 1, self.wmax, wu),
-            ),
-            (
-                Self::wrap(j0, self.hmax, wv),
-                Self::wrap(j0 + 1, self.hmax, wv),
-            ),
-            w,
-            f,
-        )
-    }
-
-    /// The tile (tx, ty) holding all four taps, if one does.
-    #[inline(always)]
-    pub(crate) fn one_tile(&self, t: &Taps) -> Option<(u32, u32)> {
-        let s = self.log2_tile;
-        let (a, b) = ((t.i.0 >> s, t.j.0 >> s), (t.i.1 >> s, t.j.1 >> s));
-        (a == b).then_some(a)
-    }
-
-    /// Whether the read is interior (see the module note).
-    #[inline(always)]
-    pub(crate) fn interior(&self, t: &Taps) -> bool {
-        t.i.1 == t.i.0.wrapping_add(1)
-            && t.j.1 == t.j.0.wrapping_add(1)
-            && self.one_tile(t).is_some()
+    pub(crate) fn read(&self, x: f32, y: f32) -> Read {
+        let axis = |x: f32, max: i32, periodic: bool| {
+            let x = if periodic {
+                // Kept in a range where i32 arithmetic is exact.
+                x.clamp(-1.0e7, 1.0e7)
+            } else {
+                x.clamp(0.0, max as f32)
+            };
+            let i = floor_i32(x);
+            ((i & max) as u32, x - i as f32)
+        };
+        let (i, fx) = axis(x, self.wmax, self.periodic_u);
+        let (j, fy) = axis(y, self.hmax, self.periodic_v);
+        Read { i, j, fx, fy }
     }
 
     /// `TileId::packed` of tile (`tx`, `ty`) of this level.
@@ -178,61 +130,59 @@ impl LevelGeom {
         // In u32 (a tile holds at most 64² texels of 64 channels), so that offset sums provably
         // do not overflow and their bounds checks fold.
         let m = self.tile_mask;
-        (((j & m) * self.tile_nx + (i & m)) * channels as u32) as usize
+        (((j & m) * self.stride + (i & m)) * channels as u32) as usize
     }
 
     /// Distance in a tile's data from a texel to the one below it.
     #[inline(always)]
     pub(crate) fn row(&self, channels: usize) -> usize {
-        (self.tile_nx * channels as u32) as usize
+        (self.stride * channels as u32) as usize
     }
 }
 
 /// The two levels of a trilinear probe as one vector of lanes (x, y) of the finer level, then
-/// (x, y) of the coarser, so one pass of vector instructions does [`LevelGeom::taps`] and
-/// [`LevelGeom::interior`] of both.
+/// (x, y) of the coarser, so one pass of vector instructions does [`LevelGeom::read`] of both.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LevelPair {
     /// Texels across and down.
     scale: f32x4,
     /// Texels across and down, minus one.
     max: i32x4,
-    /// Per lane, the index (in its tile) of a tile's last texel: `min(T, W_L) − 1`.
-    last: i32x4,
-    /// Per lane, `!max` on a clamped axis, 0 on a periodic one.
-    outside: i32x4,
+    /// Per lane, the range a position is clamped to: `[0, W − 1]` on a clamped axis,
+    /// `±10⁷` on a periodic one.
+    lo: f32x4,
+    hi: f32x4,
 }
 
-/// Both levels' bilinear reads of one probe, as far as an interior read needs them.
-pub(crate) struct PairTaps {
-    /// Fractional positions (fx, fy) of the finer level, then of the coarser.
+/// Both levels' reads of one probe: lanes (x, y) of the finer level, then of the coarser.
+pub(crate) struct PairReads {
+    /// Fractional positions.
     pub(crate) frac: [f32; 4],
-    /// (i0, j0) wrapped as if periodic, in the same lanes: the read's first texel when the
-    /// read is interior.
+    /// First texels, wrapped.
     pub(crate) first: [u32; 4],
-    /// Bit 0: the finer read is interior; bit 1: the coarser read is.
-    pub(crate) interior: u32,
 }
 
 impl LevelPair {
     fn new(fine: &LevelGeom, coarse: &LevelGeom) -> Self {
-        let lanes = |f: fn(&LevelGeom) -> (i32, i32)| {
+        let lanes = |f: &dyn Fn(&LevelGeom) -> (f32, f32)| {
             let (a, b) = (f(fine), f(coarse));
-            i32x4::from([a.0, a.1, b.0, b.1])
+            f32x4::from([a.0, a.1, b.0, b.1])
         };
+        // The clamp range of one axis: the level on a clamped axis, ±10⁷ on a periodic one.
+        let range = |max: i32, periodic: bool| {
+            if periodic {
+                (-1.0e7, 1.0e7)
+            } else {
+                (0.0, max as f32)
+            }
+        };
+        let lo = |l: &LevelGeom| (range(l.wmax, l.periodic_u).0, range(l.hmax, l.periodic_v).0);
+        let hi = |l: &LevelGeom| (range(l.wmax, l.periodic_u).1, range(l.hmax, l.periodic_v).1);
         LevelPair {
-            scale: f32x4::from([fine.wf, fine.hf, coarse.wf, coarse.hf]),
-            max: lanes(|l| (l.wmax, l.hmax)),
-            // The last texel of a tile, or of the level if it is smaller than a tile.
-            last: lanes(|l| {
-                let t = l.tile_mask as i32;
-                (t.min(l.wmax), t.min(l.hmax))
-            }),
-            // Bits that put a clamped axis's index outside the level.
-            outside: lanes(|l| {
-                let out = |max: i32, periodic: bool| if periodic { 0 } else { !max };
-                (out(l.wmax, l.periodic_u), out(l.hmax, l.periodic_v))
-            }),
+            scale: lanes(&|l| (l.wf, l.hf)),
+            max: i32x4::from([fine.wmax, fine.hmax, coarse.wmax, coarse.hmax]),
+            lo: lanes(&lo),
+            hi: lanes(&hi),
         }
     }
 
@@ -247,29 +197,20 @@ impl LevelPair {
     }
 
     /// Both levels' reads at continuous texel coordinates `x` (lanes as [`LevelPair::start`]):
-    /// the same taps as [`LevelGeom::taps`] and the same verdict as [`LevelGeom::interior`],
-    /// four lanes at a time. A read is interior exactly when, per axis, a clamped index lies
-    /// in the level (`i0 & outside == 0`) and the periodically wrapped `a = i0 & max` is not
-    /// the last texel of its tile or level (so the next texel is `a + 1`, in the same tile).
+    /// the same first texels and fractions as [`LevelGeom::read`], four lanes at a time.
     #[inline(always)]
-    pub(crate) fn taps(&self, x: f32x4) -> PairTaps {
-        // Clamped where i32 arithmetic is exact (the positions the filters plan are never
-        // NaN, so max/min clamp exactly as f32::clamp).
-        let x = x
-            .fast_max(f32x4::splat(-1.0e7))
-            .fast_min(f32x4::splat(1.0e7));
+    pub(crate) fn reads(&self, x: f32x4) -> PairReads {
+        // The positions the filters plan are never NaN, so max/min clamp exactly as
+        // f32::clamp.
+        let x = x.fast_max(self.lo).fast_min(self.hi);
         // floor: truncate, then step down where truncation rounded up (negative x).
         let t = x.fast_trunc_int().round_float();
         let floor = t - (t.cmp_gt(x) & f32x4::ONE);
-        let i0 = floor.fast_trunc_int();
-        let a = i0 & self.max;
-        let edge = (a & self.last).cmp_eq(self.last);
-        let inside = (i0 & self.outside).cmp_eq(i32x4::ZERO);
-        let m = (inside & !edge).move_mask() as u32;
-        PairTaps {
+        PairReads {
             frac: (x - floor).to_array(),
-            first: a.to_array().map(|i| i as u32),
-            interior: (m & 0b11 == 0b11) as u32 | ((m & 0b1100 == 0b1100) as u32) << 1,
+            first: (floor.fast_trunc_int() & self.max)
+                .to_array()
+                .map(|i| i as u32),
         }
     }
 }

@@ -78,7 +78,11 @@ pub struct ShadermapDesc {
     pub pyramid: Pyramid,
 }
 
-/// The texel grid of one tile, handed to the producer.
+/// The texel grid of one tile, handed to the producer: the tile's texels and, as its last
+/// column and row, its apron (the texels that follow it across its right and bottom edges,
+/// wrapped or clamped as the level is; see [`crate::Tile`]). Producers place texels by
+/// [`TileGrid::i`] and [`TileGrid::j`] (or [`TileGrid::u`], [`TileGrid::v`],
+/// [`TileGrid::centres`]), never by `x0 + x`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TileGrid {
     /// Pyramid level.
@@ -87,10 +91,12 @@ pub struct TileGrid {
     pub x0: u32,
     /// Level texel index of the tile's first row.
     pub y0: u32,
-    /// Texels across.
+    /// Texels across, the apron column included.
     pub nx: u32,
-    /// Texels down.
+    /// Texels down, the apron row included.
     pub ny: u32,
+    /// Level texel indices of the apron column and row.
+    pub apron: (u32, u32),
     /// Texel spacing in u at this level, `1/W_L`.
     pub du: f32,
     /// Texel spacing in v at this level, `1/H_L`.
@@ -100,19 +106,39 @@ pub struct TileGrid {
 }
 
 impl TileGrid {
+    /// Level texel index of tile column `x` (the last column is the apron's).
+    #[inline(always)]
+    pub fn i(&self, x: u32) -> u32 {
+        if x + 1 == self.nx {
+            self.apron.0
+        } else {
+            self.x0 + x
+        }
+    }
+
+    /// Level texel index of tile row `y` (the last row is the apron's).
+    #[inline(always)]
+    pub fn j(&self, y: u32) -> u32 {
+        if y + 1 == self.ny {
+            self.apron.1
+        } else {
+            self.y0 + y
+        }
+    }
+
     /// u of the centre of tile column `x`.
     #[inline(always)]
     pub fn u(&self, x: u32) -> f32 {
-        (self.x0 + x) as f32 * self.du + 0.5 * self.du
+        self.i(x) as f32 * self.du + 0.5 * self.du
     }
 
     /// v of the centre of tile row `y`.
     #[inline(always)]
     pub fn v(&self, y: u32) -> f32 {
-        (self.y0 + y) as f32 * self.dv + 0.5 * self.dv
+        self.j(y) as f32 * self.dv + 0.5 * self.dv
     }
 
-    /// Number of texels in the tile.
+    /// Number of texels in the grid (the apron's included).
     pub fn texels(&self) -> usize {
         self.nx as usize * self.ny as usize
     }
@@ -155,20 +181,26 @@ mod tests {
     }
 
     #[test]
-    fn grid_centres_are_texel_centres() {
+    fn grid_centres_are_texel_centres_and_the_apron_is_wrapped() {
+        // The last tile of a 64-wide periodic level (apron column: texel 0) that is not the
+        // last in v (apron row: the next texel down).
         let g = TileGrid {
             level: 2,
-            x0: 16,
+            x0: 62,
             y0: 8,
-            nx: 2,
-            ny: 2,
+            nx: 3,
+            ny: 3,
+            apron: (0, 10),
             du: 1.0 / 64.0,
             dv: 1.0 / 32.0,
             channels: 1,
         };
         let c: Vec<_> = g.centres().collect();
-        assert_eq!(c.len(), 4);
-        assert_eq!(c[0], (16.5 / 64.0, 8.5 / 32.0));
-        assert_eq!(c[3], (17.5 / 64.0, 9.5 / 32.0));
+        assert_eq!(c.len(), 9);
+        assert_eq!(c[0], (62.5 / 64.0, 8.5 / 32.0));
+        assert_eq!(c[1], (63.5 / 64.0, 8.5 / 32.0));
+        assert_eq!(c[2], (0.5 / 64.0, 8.5 / 32.0));
+        assert_eq!(c[8], (0.5 / 64.0, 10.5 / 32.0));
+        assert_eq!((g.i(1), g.i(2), g.j(2)), (63, 0, 10));
     }
 }

@@ -142,10 +142,11 @@ impl Pyramid {
         (self.width(level).min(t), self.height(level).min(t))
     }
 
-    /// Bytes of one full tile of `channels` f32 channels at `level`.
+    /// Bytes of one full tile of `channels` f32 channels at `level`, its apron included (one
+    /// more column and row: see [`crate::Tile`]).
     pub fn tile_bytes(&self, level: u32, channels: usize) -> usize {
         let (nx, ny) = self.tile_extent(level);
-        nx as usize * ny as usize * channels * std::mem::size_of::<f32>()
+        (nx as usize + 1) * (ny as usize + 1) * channels * std::mem::size_of::<f32>()
     }
 
     /// The texel of `level` whose cell contains `(u, v)`, after wrapping.

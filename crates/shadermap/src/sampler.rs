@@ -22,7 +22,7 @@ use crate::error::Error;
 use crate::filter::ewa::EwaEllipse;
 use crate::filter::feline::{ProbeLine, HALF_PROBES};
 use crate::filter::{EwaParams, FelineParams, Filter, Footprint, ProbeSpacing};
-use crate::level::{LevelGeom, MapLevels, ProbeLevels, Taps};
+use crate::level::{LevelGeom, MapLevels, ProbeLevels};
 use crate::map::MAX_CHANNELS;
 use crate::pyramid::Pyramid;
 use crate::stats::Stats;
@@ -47,8 +47,6 @@ trait Sum: Copy {
     fn cleared(&self) -> Self;
     /// Add the texel starting at `at` in `data`, weighted `w`.
     fn add_at(&mut self, data: &[f32], at: usize, w: f32);
-    /// Add the four texels of a bilinear footprint starting at `at` in `data`, weighted `w`.
-    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]);
     /// Add, weighted `w`, the bilinear lerp at (`fx`, `fy`) of the texels at `at`, `at + ch`
     /// (the next one across), `at + row` and `at + row + ch` of `data` (`ch` channels each):
     /// per channel `top = a + fx·(b − a)`, `bottom = c + fx·(d − c)`,
@@ -75,14 +73,6 @@ impl<const N: usize> Sum for Fixed<N> {
     fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
         for (s, &t) in self.0.iter_mut().zip(&data[at..at + N]) {
             *s += w * t;
-        }
-    }
-    #[inline(always)]
-    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
-        let (a, b) = (&data[at[0]..at[0] + N], &data[at[1]..at[1] + N]);
-        let (c, d) = (&data[at[2]..at[2] + N], &data[at[3]..at[3] + N]);
-        for k in 0..N {
-            self.0[k] += w[0] * a[k] + w[1] * b[k] + w[2] * c[k] + w[3] * d[k];
         }
     }
     #[inline(always)]
@@ -125,14 +115,6 @@ impl Sum for Dynamic {
         let texel = &data[at..at + self.channels];
         for (s, &t) in self.sum[..self.channels].iter_mut().zip(texel) {
             *s += w * t;
-        }
-    }
-    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
-        let ch = self.channels;
-        let (a, b) = (&data[at[0]..at[0] + ch], &data[at[1]..at[1] + ch]);
-        let (c, d) = (&data[at[2]..at[2] + ch], &data[at[3]..at[3] + ch]);
-        for (k, s) in self.sum[..ch].iter_mut().enumerate() {
-            *s += w[0] * a[k] + w[1] * b[k] + w[2] * c[k] + w[3] * d[k];
         }
     }
     fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
@@ -545,8 +527,8 @@ impl<'c> Sampler<'c> {
         }
     }
 
-    /// Bilinear read of level `lg` at continuous texel coordinates (x, y) with weight `w`,
-    /// across tile edges.
+    /// Bilinear read of level `lg` at continuous texel coordinates (x, y) with weight `w`: one
+    /// tile, whose apron holds the texels past its edges.
     #[inline(always)]
     fn bilinear<S: Sum, const AGE: bool>(
         &mut self,
@@ -556,93 +538,21 @@ impl<'c> Sampler<'c> {
         w: f32,
         acc: &mut Accum<S, AGE>,
     ) {
-        let taps = lg.taps(x, y, w);
-        if lg.interior(&taps) {
-            let s = lg.log2_tile;
-            let (tx, ty) = (taps.i.0 >> s, taps.j.0 >> s);
-            if let Some(tile) = self.tile_keyed(lg.tile_id(tx, ty), lg.key(tx, ty)) {
-                let at = lg.offset(taps.i.0, taps.j.0, g.channels);
-                let row = lg.tile_nx as usize * g.channels;
-                acc.sum
-                    .bilerp(&tile.data, at, row, g.channels, taps.f.0, taps.f.1, w);
-                acc.add_age(tile, w);
-            }
-        } else {
-            let mut hint = Hint::new(self.last);
-            self.bilinear_general(lg, &taps, &mut hint, acc);
-            self.stats[g.map as usize].micro_hits += hint.hits;
-        }
-    }
-
-    /// A bilinear read that is not interior (wrapped, clamped or across tile edges): one tile
-    /// read if all four taps lie in one tile, else one per row when the row stays in one tile.
-    #[inline(always)]
-    fn bilinear_general<S: Sum, const AGE: bool>(
-        &mut self,
-        lg: &LevelGeom,
-        t: &Taps,
-        hint: &mut Hint,
-        acc: &mut Accum<S, AGE>,
-    ) {
-        if let Some(xy) = lg.one_tile(t) {
-            if let Some(tile) = self.tile_hinted(lg, xy, hint) {
-                let m = lg.tile_mask;
-                let at = |x: u32, y: u32| tile.offset(x & m, y & m);
-                let offsets = [
-                    at(t.i.0, t.j.0),
-                    at(t.i.1, t.j.0),
-                    at(t.i.0, t.j.1),
-                    at(t.i.1, t.j.1),
-                ];
-                acc.sum.add4(&tile.data, offsets, t.w);
-                acc.add_age(tile, t.w.iter().sum());
-            }
-        } else {
-            self.bilinear_edge(lg, t, hint, acc);
-        }
-    }
-
-    /// A bilinear read whose texels lie in more than one tile: one tile read per row when the
-    /// row stays in one tile.
-    #[inline(always)]
-    fn bilinear_edge<S: Sum, const AGE: bool>(
-        &mut self,
-        lg: &LevelGeom,
-        t: &Taps,
-        hint: &mut Hint,
-        acc: &mut Accum<S, AGE>,
-    ) {
-        self.bilinear_row(lg, t.i, t.j.0, (t.w[0], t.w[1]), hint, acc);
-        self.bilinear_row(lg, t.i, t.j.1, (t.w[2], t.w[3]), hint, acc);
-    }
-
-    /// Texels (`ia`, `j`) and (`ib`, `j`) of level `lg` with weights `w`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn bilinear_row<S: Sum, const AGE: bool>(
-        &mut self,
-        lg: &LevelGeom,
-        (ia, ib): (u32, u32),
-        j: u32,
-        (wa, wb): (f32, f32),
-        hint: &mut Hint,
-        acc: &mut Accum<S, AGE>,
-    ) {
-        let (ta, tb, ty) = (ia >> lg.log2_tile, ib >> lg.log2_tile, j >> lg.log2_tile);
-        let m = lg.tile_mask;
-        if ta == tb {
-            if let Some(tile) = self.tile_hinted(lg, (ta, ty), hint) {
-                acc.add(tile, ia & m, j & m, wa);
-                acc.add(tile, ib & m, j & m, wb);
-                acc.add_age(tile, wa + wb);
-            }
-        } else {
-            for (i, t, w) in [(ia, ta, wa), (ib, tb, wb)] {
-                if let Some(tile) = self.tile_hinted(lg, (t, ty), hint) {
-                    acc.add(tile, i & m, j & m, w);
-                    acc.add_age(tile, w);
-                }
-            }
+        let r = lg.read(x, y);
+        let s = lg.log2_tile;
+        let (tx, ty) = (r.i >> s, r.j >> s);
+        if let Some(tile) = self.tile_keyed(lg.tile_id(tx, ty), lg.key(tx, ty)) {
+            let at = lg.offset(r.i, r.j, g.channels);
+            acc.sum.bilerp(
+                &tile.data,
+                at,
+                lg.row(g.channels),
+                g.channels,
+                r.fx,
+                r.fy,
+                w,
+            );
+            acc.add_age(tile, w);
         }
     }
 

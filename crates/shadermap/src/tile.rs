@@ -1,9 +1,15 @@
 //! One produced tile: its texels, the frame it was produced in, and its clock "used" bit.
 //!
-//! Texels are stored texel-major with channels interleaved, so one texel's channels are
-//! contiguous for the filters: `data[(y * nx + x) * channels + c]`. The data ends with
-//! [`lane_padding`] zeros, so the fast path can load any texel's channels as whole 4-wide vectors
-//! (the lanes past the texel's channels read its neighbour or the padding, and are discarded).
+//! A tile of `nx × ny` texels stores `(nx + 1) × (ny + 1)`: its own, then an *apron* of one
+//! column and one row holding the texels that follow it across its right and bottom edges,
+//! wrapped or clamped as the level is (the next tile's first column and row, or at a level's
+//! clamped edge its last texel again). So every bilinear read finds its 2×2 texels in the tile
+//! of its first texel, at `at`, `at + channels`, `at + row` and `at + row + channels`, with no
+//! edge or wrap to test (DESIGN.md §5). Texels are stored texel-major with channels
+//! interleaved, so one texel's channels are contiguous for the filters:
+//! `data[(y * (nx + 1) + x) * channels + c]`. The data ends with [`lane_padding`] zeros, so the
+//! fast path can load any texel's channels as whole 4-wide vectors (the lanes past the texel's
+//! channels read its neighbour or the padding, and are discarded).
 
 use crate::tile_id::TileId;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -19,7 +25,8 @@ pub(crate) const fn lane_padding(channels: usize) -> usize {
 #[derive(Debug)]
 pub struct Tile {
     pub(crate) id: TileId,
-    pub(crate) nx: u32,
+    /// Texels per stored row: the tile's width plus its apron column.
+    pub(crate) stride: u32,
     pub(crate) channels: usize,
     pub(crate) frame: u32,
     pub(crate) used: AtomicBool,
@@ -37,12 +44,12 @@ impl Tile {
         self.frame
     }
 
-    /// Bytes of texel data (the lane padding is not counted).
+    /// Bytes of texel data, the apron included (the lane padding is not counted).
     pub fn bytes(&self) -> usize {
         (self.data.len() - lane_padding(self.channels)) * std::mem::size_of::<f32>()
     }
 
-    /// The channels of texel (`x`, `y`) of the tile.
+    /// The channels of texel (`x`, `y`) of the tile (`x == nx` or `y == ny`: the apron's).
     #[inline(always)]
     pub fn texel(&self, x: u32, y: u32) -> &[f32] {
         let at = self.offset(x, y);
@@ -54,7 +61,7 @@ impl Tile {
     pub(crate) fn offset(&self, x: u32, y: u32) -> usize {
         // In u32 (a tile holds at most 64² texels of 64 channels), so that offset sums provably
         // do not overflow and their bounds checks fold.
-        ((y * self.nx + x) * self.channels as u32) as usize
+        ((y * self.stride + x) * self.channels as u32) as usize
     }
 
     /// Mark the tile recently used (clock second chance).

@@ -60,7 +60,8 @@ fn render(
 fn results_are_bit_identical_for_any_thread_count_and_budget() {
     let waves = Waves::new(3, 6, RES as f64);
     let fps = footprints();
-    let tile_bytes = 16 * 16 * 4;
+    // A 16² tile of one channel and its apron.
+    let tile_bytes = 17 * 17 * 4;
     for filter in [
         Filter::Feline(FelineParams::default()),
         Filter::Ewa(EwaParams::default()),
@@ -148,7 +149,8 @@ fn no_tile_is_produced_twice_while_resident_under_contention() {
 #[test]
 fn budget_is_respected_within_one_tile() {
     let waves = Waves::new(5, 4, RES as f64);
-    let tile_bytes = 16 * 16 * 4;
+    // A 16² tile of one channel and its apron.
+    let tile_bytes = 17 * 17 * 4;
     let budget = 10 * tile_bytes;
     let (cache, map) = waves_cache(&waves, RES, 16, Some(budget));
     let mut s = cache.sampler();

@@ -27,7 +27,7 @@ fn hashed_cache(
     let map = cache
         .register(desc, move |g: &TileGrid, out: &mut [f32]| {
             for (k, texel) in out.chunks_exact_mut(g.channels).enumerate() {
-                let (x, y) = (g.x0 + k as u32 % g.nx, g.y0 + k as u32 / g.nx);
+                let (x, y) = (g.i(k as u32 % g.nx), g.j(k as u32 / g.nx));
                 for (c, o) in texel.iter_mut().enumerate() {
                     let mut h = (g.level as u64) << 48 ^ (x as u64) << 32 ^ (y as u64) << 8;
                     h = (h ^ c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);

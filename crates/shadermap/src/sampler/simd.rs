@@ -11,8 +11,8 @@
 //! reference's too: the same tiles are asked for in the same order, and hits on a level's slot
 //! are added to `micro_hits` once per lookup.
 
-use super::{Accum, Hint, LevelGeom, MapGeom, ProbeLevels, ProbeLine, Sampler, Sum, Taps};
-use crate::level::PairTaps;
+use super::{Accum, Hint, LevelGeom, MapGeom, ProbeLevels, ProbeLine, Sampler, Sum};
+use crate::level::PairReads;
 use wide::f32x4;
 
 /// A running weighted sum of up to `4 * G` channels, in `G` vectors. The lanes past the map's
@@ -44,14 +44,6 @@ impl<const G: usize> Sum for Lanes<G> {
         let w = f32x4::splat(w);
         for (g, s) in self.0.iter_mut().enumerate() {
             *s += w * Self::load(data, at + 4 * g);
-        }
-    }
-    #[inline(always)]
-    fn add4(&mut self, data: &[f32], at: [usize; 4], w: [f32; 4]) {
-        let [w0, w1, w2, w3] = w.map(f32x4::splat);
-        for (g, s) in self.0.iter_mut().enumerate() {
-            let ld = |k: usize| Self::load(data, at[k] + 4 * g);
-            *s += w0 * ld(0) + w1 * ld(1) + w2 * ld(2) + w3 * ld(3);
         }
     }
     #[inline(always)]
@@ -114,11 +106,11 @@ impl Sampler<'_> {
                 x += dx;
             }
             let w = line.weight(&self.half, k);
-            let taps = levels.pair.taps(x);
+            let reads = levels.pair.reads(x);
             let [hf, hc] = &mut hints;
-            fine = self.read_fast(g, levels.fine, x, &taps, 0, w, hf, fine);
+            fine = self.read_fast(g, levels.fine, &reads, 0, w, hf, fine);
             if let Some(c) = levels.coarse {
-                coarse = self.read_fast(g, c, x, &taps, 1, w, hc, coarse);
+                coarse = self.read_fast(g, c, &reads, 1, w, hc, coarse);
             }
         }
         self.stats[g.map as usize].micro_hits += hints[0].hits + hints[1].hits;
@@ -126,9 +118,7 @@ impl Sampler<'_> {
         (fine, coarse)
     }
 
-    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of the probe at texel coordinates `x`
-    /// (lanes as [`crate::level::LevelPair::start`]) with `taps` and weight `w` (a read that
-    /// is not interior redoes the reference's scalar taps),
+    /// Level `lg`'s read (`l`: 0 finer, 1 coarser) of the probe with `reads` and weight `w`,
     /// trying the level's `hint`ed micro-cache slot first. Takes and returns the sum by value,
     /// so that it stays in registers.
     #[inline(always)]
@@ -137,20 +127,14 @@ impl Sampler<'_> {
         &mut self,
         g: &MapGeom,
         lg: &LevelGeom,
-        x: f32x4,
-        taps: &PairTaps,
+        reads: &PairReads,
         l: usize,
         w: f32,
         hint: &mut Hint,
         mut acc: Accum<S, AGE>,
     ) -> Accum<S, AGE> {
-        if taps.interior >> l & 1 == 0 {
-            let x = x.to_array();
-            let t = lg.taps(x[2 * l], x[2 * l + 1], w);
-            return self.general_by_value(lg, &t, hint, acc);
-        }
-        let (i, j) = (taps.first[2 * l], taps.first[2 * l + 1]);
-        let (fx, fy) = (taps.frac[2 * l], taps.frac[2 * l + 1]);
+        let (i, j) = (reads.first[2 * l], reads.first[2 * l + 1]);
+        let (fx, fy) = (reads.frac[2 * l], reads.frac[2 * l + 1]);
         let s = lg.log2_tile;
         if let Some(tile) = self.tile_hinted(lg, (i >> s, j >> s), hint) {
             let ch = g.channels;
@@ -158,20 +142,6 @@ impl Sampler<'_> {
                 .bilerp(&tile.data, lg.offset(i, j, ch), lg.row(ch), ch, fx, fy, w);
             acc.add_age(tile, w);
         }
-        acc
-    }
-
-    /// [`Sampler::bilinear_general`] taking and returning the sum, so that the hot path's sum
-    /// never has its address taken.
-    #[inline(never)]
-    fn general_by_value<S: Sum, const AGE: bool>(
-        &mut self,
-        lg: &LevelGeom,
-        taps: &Taps,
-        hint: &mut Hint,
-        mut acc: Accum<S, AGE>,
-    ) -> Accum<S, AGE> {
-        self.bilinear_general(lg, taps, hint, &mut acc);
         acc
     }
 }
