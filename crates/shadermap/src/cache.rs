@@ -359,7 +359,7 @@ impl TileCache {
             });
         }
         stats.tiles_produced[id.level as usize] += 1;
-        stats.texels_produced[id.level as usize] += (len / channels) as u64;
+        stats.texels_produced[id.level as usize] += grid.texels() as u64;
         // Without a budget nothing is evicted, so nothing can be produced twice: skip the set.
         if self.budget.is_some() && !lock(&self.ever_produced).insert(id) {
             stats.reproductions += 1;

@@ -23,8 +23,10 @@ pub(crate) struct LevelGeom {
     /// Texels across and down, minus one (masks for periodic wrap, bounds for clamp).
     pub(crate) wmax: i32,
     pub(crate) hmax: i32,
-    pub(crate) periodic_u: bool,
-    pub(crate) periodic_v: bool,
+    /// The range a read's position is clamped to, per axis (u, v): `[0, W − 1]` on a clamped
+    /// axis, `±10⁷` (where i32 arithmetic is exact) on a periodic one.
+    lo: (f32, f32),
+    hi: (f32, f32),
     pub(crate) log2_tile: u32,
     pub(crate) tile_mask: u32,
     /// Texels in one stored row of a tile of this level (its width plus the apron).
@@ -40,6 +42,15 @@ pub(crate) struct Read {
     pub(crate) j: u32,
     pub(crate) fx: f32,
     pub(crate) fy: f32,
+}
+
+/// The clamp range of a read's position on an axis of `n` texels with `wrap` (see
+/// [`LevelGeom`]'s `lo`, `hi`).
+fn clamp_range(wrap: Wrap, n: u32) -> (f32, f32) {
+    match wrap {
+        Wrap::Clamp => (0.0, (n - 1) as f32),
+        Wrap::Periodic => (-1.0e7, 1.0e7),
+    }
 }
 
 /// `floor(x)` as an integer without a libm call; `x` is within ±1e7.
@@ -60,8 +71,8 @@ impl LevelGeom {
             hf: h as f32,
             wmax: w as i32 - 1,
             hmax: h as i32 - 1,
-            periodic_u: pyr.wrap_u == Wrap::Periodic,
-            periodic_v: pyr.wrap_v == Wrap::Periodic,
+            lo: (clamp_range(pyr.wrap_u, w).0, clamp_range(pyr.wrap_v, h).0),
+            hi: (clamp_range(pyr.wrap_u, w).1, clamp_range(pyr.wrap_v, h).1),
             log2_tile: t.trailing_zeros(),
             tile_mask: t - 1,
             stride: pyr.tile_extent(level).0 + 1,
@@ -93,18 +104,13 @@ impl LevelGeom {
     /// The read at continuous texel coordinates (x, y) (see the module note).
     #[inline(always)]
     pub(crate) fn read(&self, x: f32, y: f32) -> Read {
-        let axis = |x: f32, max: i32, periodic: bool| {
-            let x = if periodic {
-                // Kept in a range where i32 arithmetic is exact.
-                x.clamp(-1.0e7, 1.0e7)
-            } else {
-                x.clamp(0.0, max as f32)
-            };
+        let axis = |x: f32, lo: f32, hi: f32, max: i32| {
+            let x = x.clamp(lo, hi);
             let i = floor_i32(x);
             ((i & max) as u32, x - i as f32)
         };
-        let (i, fx) = axis(x, self.wmax, self.periodic_u);
-        let (j, fy) = axis(y, self.hmax, self.periodic_v);
+        let (i, fx) = axis(x, self.lo.0, self.hi.0, self.wmax);
+        let (j, fy) = axis(y, self.lo.1, self.hi.1, self.hmax);
         Read { i, j, fx, fy }
     }
 
@@ -164,25 +170,15 @@ pub(crate) struct PairReads {
 
 impl LevelPair {
     fn new(fine: &LevelGeom, coarse: &LevelGeom) -> Self {
-        let lanes = |f: &dyn Fn(&LevelGeom) -> (f32, f32)| {
+        let lanes = |f: fn(&LevelGeom) -> (f32, f32)| {
             let (a, b) = (f(fine), f(coarse));
             f32x4::from([a.0, a.1, b.0, b.1])
         };
-        // The clamp range of one axis: the level on a clamped axis, ±10⁷ on a periodic one.
-        let range = |max: i32, periodic: bool| {
-            if periodic {
-                (-1.0e7, 1.0e7)
-            } else {
-                (0.0, max as f32)
-            }
-        };
-        let lo = |l: &LevelGeom| (range(l.wmax, l.periodic_u).0, range(l.hmax, l.periodic_v).0);
-        let hi = |l: &LevelGeom| (range(l.wmax, l.periodic_u).1, range(l.hmax, l.periodic_v).1);
         LevelPair {
-            scale: lanes(&|l| (l.wf, l.hf)),
+            scale: lanes(|l| (l.wf, l.hf)),
             max: i32x4::from([fine.wmax, fine.hmax, coarse.wmax, coarse.hmax]),
-            lo: lanes(&lo),
-            hi: lanes(&hi),
+            lo: lanes(|l| l.lo),
+            hi: lanes(|l| l.hi),
         }
     }
 

@@ -2,8 +2,8 @@
 //! vectors ([`Lanes`]), and a probe loop for FELINE and trilinear that computes both levels'
 //! texel positions in one pass of vector instructions ([`crate::level::LevelPair`], geometry
 //! precomputed per map), keeps one micro-cache slot per level, and sums each level into its own
-//! accumulator held in registers. An *interior* read (its 2×2 texels in one tile, no wrap:
-//! nearly all) costs a key compare, two row slices and a vector bilinear lerp per level.
+//! accumulator held in registers. Every read (its 2×2 texels in one tile, thanks to the tile's
+//! apron) costs a key compare, two row slices and a vector bilinear lerp per level.
 //!
 //! The arithmetic is the reference's, lane for lane and in the same order (each vector lane is an
 //! IEEE single, no fused multiply-add), so for 1 to 8 channels the fast path returns the same
@@ -79,8 +79,7 @@ impl<const G: usize> Sum for Lanes<G> {
 
 impl Sampler<'_> {
     /// The probes of `line` at `levels`: per probe, both levels' positions in one vector pass,
-    /// then each level's read (interior: hinted tile and lerp; else the reference's
-    /// [`Sampler::bilinear_general`]); returns both levels' sums.
+    /// then each level's read (hinted tile and lerp); returns both levels' sums.
     #[inline(always)]
     pub(super) fn probes_fast<S: Sum, const AGE: bool>(
         &mut self,
