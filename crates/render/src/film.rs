@@ -13,11 +13,17 @@
 //! - [`PixelFilter::Gaussian`]: separable, truncated and shifted to reach 0 at the radius:
 //!   `w(d) = g(dx)·g(dy)`, `g(t) = max(0, exp(−t²/2σ²) − exp(−r²/2σ²))` (pbrt's form);
 //!   default r = 1.5 px, σ = 0.5 px. Every pixel's own samples lie within ½ px < r, so Σ w > 0.
-//!   `g` is tabulated (1024 intervals over [0, r], linear interpolation, error ≈ 10⁻⁶).
+//!   A sample belongs to the square of its pixel: its taps are a function of its offset in
+//!   `[0, 1]²` there (a position outside is clamped into it), tabulated at 1024 offsets per
+//!   axis with every tap's `g` in one row and linearly interpolated (error ≈ 10⁻⁶). The gather
+//!   takes a pixel's samples four at a time into four partial sums.
 //!
 //! Non-finite sample colours are replaced by black and counted ([`Film::nonfinite_samples`]).
+//!
+//! A film is meant to be kept across frames ([`Film::clear`] between them): it keeps its slots
+//! and the Gaussian's weight scratch, so a frame allocates (and page-faults) nothing.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::error::FilmError;
@@ -60,7 +66,12 @@ pub struct Film {
     filter: PixelFilter,
     background: Vec3,
     positions: Vec<Vec2>,
-    colors: Vec<Vec3>,
+    /// Every slot's stratum centre, where [`Film::clear`] puts it back.
+    centres: Vec<Vec2>,
+    /// Colours as `(r, g, b, 1)`: a weighted sum of them carries its weight sum in `w`.
+    colors: Vec<Vec4>,
+    /// The Gaussian's per-slot weights, kept between resolves.
+    weights: Vec<f32>,
     nonfinite: usize,
 }
 
@@ -84,14 +95,15 @@ impl Film {
     }
 
     /// Bytes a film of these settings holds at its peak (while [`resolve`](Self::resolve)
-    /// runs): per sample slot its position, colour and filter weights, per pixel the image.
+    /// runs): per sample slot its position, stratum centre, colour and filter weights, per
+    /// pixel the image.
     pub fn peak_bytes(width: u32, height: u32, spp: u32, filter: PixelFilter) -> u64 {
         let pixels = width as u64 * height as u64;
         let weights = match filter {
             PixelFilter::Box => 0,
             PixelFilter::Gaussian { radius, .. } => 2 * gaussian_taps(radius) as u64 * 4,
         };
-        let slot = (std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec3>()) as u64 + weights;
+        let slot = (2 * std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec4>()) as u64 + weights;
         pixels * (spp as u64 * slot + std::mem::size_of::<Vec3>() as u64)
     }
 
@@ -125,8 +137,10 @@ impl Film {
             spp,
             filter,
             background,
+            centres: positions.clone(),
             positions,
-            colors: vec![background; slots],
+            colors: vec![background.extend(1.0); slots],
+            weights: Vec::new(),
             nonfinite: 0,
         })
     }
@@ -158,8 +172,9 @@ impl Film {
 
     /// Resets every slot to background at its stratum centre.
     pub fn clear(&mut self) {
-        let bg = self.background;
+        let bg = self.background.extend(1.0);
         self.colors.iter_mut().for_each(|c| *c = bg);
+        self.positions.copy_from_slice(&self.centres);
         self.nonfinite = 0;
     }
 
@@ -177,10 +192,10 @@ impl Film {
             self.positions[slot]
         };
         self.colors[slot] = if color.is_finite() {
-            color
+            color.extend(1.0)
         } else {
             self.nonfinite += 1;
-            Vec3::ZERO
+            Vec4::W
         };
         true
     }
@@ -208,7 +223,7 @@ impl Film {
     }
 
     /// Reconstructs the image with the pixel filter (deterministic gather, parallel over rows).
-    pub fn resolve(&self) -> Image {
+    pub fn resolve(&mut self) -> Image {
         let (w, h) = (self.width as usize, self.height as usize);
         let spp = self.spp as usize;
         let mut pixels = vec![Vec3::ZERO; w * h];
@@ -217,75 +232,108 @@ impl Film {
                 pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
                     for (x, out) in row.iter_mut().enumerate() {
                         let base = (y * w + x) * spp;
-                        let sum: Vec3 = self.colors[base..base + spp].iter().copied().sum();
-                        *out = sum / spp as f32;
+                        let sum: Vec4 = self.colors[base..base + spp].iter().copied().sum();
+                        *out = sum.truncate() / spp as f32;
                     }
                 });
             }
             PixelFilter::Gaussian { radius, sigma } => {
                 // Pass 1: each sample's separable weights towards the pixel columns and rows it
-                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp(). g(|t|) comes
-                // from a table of 1024 intervals over [0, r], linearly interpolated (error ~1e-6).
+                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp(). A sample lies
+                // in its own pixel, so its taps are a function of its offset f ∈ [0, 1] there:
+                // `rows[j]` holds every tap's g at f = j/TABLE, and one index and lerp per axis
+                // gives them all (error ~1e-6).
                 const TABLE: usize = 1024;
-                let inv = -0.5 / (sigma * sigma);
-                let floor = (radius * radius * inv).exp();
-                let table: Vec<f32> = (0..=TABLE + 1)
-                    .map(|i| {
-                        let t = radius * i as f32 / TABLE as f32;
-                        ((t * t * inv).exp() - floor).max(0.0)
-                    })
-                    .collect();
-                let to_index = TABLE as f32 / radius;
-                let g = |t: f32| {
-                    let x = t.abs() * to_index;
-                    if x.is_nan() || x >= TABLE as f32 {
-                        return 0.0;
-                    }
-                    let i = x as usize;
-                    let f = x - i as f32;
-                    table[i] + (table[i + 1] - table[i]) * f
-                };
                 let taps = gaussian_taps(radius);
                 let reach = taps / 2;
-                let mut weights = vec![0.0f32; self.positions.len() * 2 * taps];
+                let stride = 2 * taps;
+                let inv = -0.5 / (sigma * sigma);
+                let floor = (radius * radius * inv).exp();
+                let g = |t: f32| {
+                    if t.abs() < radius {
+                        ((t * t * inv).exp() - floor).max(0.0)
+                    } else {
+                        0.0
+                    }
+                };
+                let rows: Vec<f32> = (0..=TABLE)
+                    .flat_map(|j| {
+                        let f = j as f32 / TABLE as f32;
+                        (0..taps).map(move |t| g(f - (t as f32 - reach as f32 + 0.5)))
+                    })
+                    .collect();
+                // Writes sample k's taps at offset `offset` into `out[t·spp + k]`.
+                let lerp_taps = |offset: f32, out: &mut [f32], k: usize| {
+                    let x = offset.clamp(0.0, 1.0) * TABLE as f32;
+                    let i = (x as usize).min(TABLE - 1);
+                    let f = x - i as f32;
+                    let (a, b) = (&rows[i * taps..][..taps], &rows[(i + 1) * taps..][..taps]);
+                    for ((o, a), b) in out.iter_mut().skip(k).step_by(spp).zip(a).zip(b) {
+                        *o = a + (b - a) * f;
+                    }
+                };
+                let mut weights = std::mem::take(&mut self.weights);
+                weights.resize(self.positions.len() * stride, 0.0);
                 weights
-                    .par_chunks_mut(2 * taps)
+                    .par_chunks_mut(w * spp * stride)
+                    .zip(self.positions.par_chunks(w * spp))
                     .enumerate()
-                    .for_each(|(slot, wts)| {
-                        let pixel = slot / spp;
-                        let (px, py) = ((pixel % w) as f32, (pixel / w) as f32);
-                        let p = self.positions[slot];
-                        for t in 0..taps {
-                            let offset = t as f32 - reach as f32 + 0.5;
-                            wts[t] = g(p.x - (px + offset));
-                            wts[taps + t] = g(p.y - (py + offset));
+                    .for_each(|(y, (row, positions))| {
+                        let py = y as f32;
+                        let pixels = row
+                            .chunks_exact_mut(spp * stride)
+                            .zip(positions.chunks_exact(spp));
+                        for (x, (block, positions)) in pixels.enumerate() {
+                            let px = x as f32;
+                            let (wx, wy) = block.split_at_mut(taps * spp);
+                            for (k, p) in positions.iter().enumerate() {
+                                lerp_taps(p.x - px, wx, k);
+                                lerp_taps(p.y - py, wy, k);
+                            }
                         }
                     });
-                // Pass 2: gather, neighbours and samples in a fixed order.
+                // Pass 2: gather, neighbours and samples in a fixed order. The neighbours of one
+                // row are contiguous slots; a sample's weight towards this pixel is its tap
+                // `tx` across times its tap `ty` down, four samples at a time into four partial
+                // sums (the sum's `w` is the weight sum).
                 pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
                     for (x, out) in row.iter_mut().enumerate() {
-                        let mut sum = Vec3::ZERO;
-                        let mut weight = 0.0f32;
+                        let (x0, x1) = (x.saturating_sub(reach), (x + reach).min(w - 1));
+                        let mut part = [Vec4::ZERO; 4];
                         for ny in y.saturating_sub(reach)..=(y + reach).min(h - 1) {
-                            for nx in x.saturating_sub(reach)..=(x + reach).min(w - 1) {
-                                // Tap of pixel (x, y) as seen from a sample of pixel (nx, ny).
-                                let (tx, ty) = (x + reach - nx, y + reach - ny);
-                                let base = (ny * w + nx) * spp;
-                                for slot in base..base + spp {
-                                    let wts = &weights[slot * 2 * taps..(slot + 1) * 2 * taps];
-                                    let wgt = wts[tx] * wts[taps + ty];
-                                    sum += self.colors[slot] * wgt;
-                                    weight += wgt;
+                            let ty = taps + y + reach - ny;
+                            let (s0, s1) = ((ny * w + x0) * spp, (ny * w + x1 + 1) * spp);
+                            let blocks =
+                                weights[s0 * stride..s1 * stride].chunks_exact(spp * stride);
+                            let colors = self.colors[s0..s1].chunks_exact(spp);
+                            for (nx, (block, colors)) in (x0..).zip(blocks.zip(colors)) {
+                                // Taps of pixel (x, y) as seen from the samples of (nx, ny).
+                                let tx = x + reach - nx;
+                                let wx = block[tx * spp..][..spp].chunks_exact(4);
+                                let wy = block[ty * spp..][..spp].chunks_exact(4);
+                                let c4 = colors.chunks_exact(4);
+                                let rest = wx.remainder().iter().zip(wy.remainder());
+                                for (c, (a, b)) in c4.remainder().iter().zip(rest) {
+                                    part[0] += *c * (a * b);
+                                }
+                                for (c, (a, b)) in c4.zip(wx.zip(wy)) {
+                                    let wgt = Vec4::from_slice(a) * Vec4::from_slice(b);
+                                    part[0] += c[0] * wgt.x;
+                                    part[1] += c[1] * wgt.y;
+                                    part[2] += c[2] * wgt.z;
+                                    part[3] += c[3] * wgt.w;
                                 }
                             }
                         }
-                        *out = if weight > 0.0 {
-                            sum / weight
+                        let sum = (part[0] + part[1]) + (part[2] + part[3]);
+                        *out = if sum.w > 0.0 {
+                            sum.truncate() / sum.w
                         } else {
                             self.background
                         };
                     }
                 });
+                self.weights = weights;
             }
         }
         // Length is width·height by construction.
@@ -372,6 +420,31 @@ mod tests {
         assert_eq!(film.nonfinite_samples(), 0);
     }
 
+    #[test]
+    fn a_cleared_film_resolves_like_a_new_one() {
+        // The renderer keeps one film across frames: a frame must not see the one before.
+        let filter = PixelFilter::GAUSSIAN;
+        let bg = Vec3::new(0.1, 0.2, 0.3);
+        let mut kept = Film::new(13, 6, 4, filter, bg).unwrap();
+        let shade = |film: &mut Film, seed: u64, every: u32| {
+            for y in 0..6 {
+                for x in 0..13 {
+                    for k in (0..4).filter(|k| (x + y + k) % every == 0) {
+                        let p = sample_position(x, y, k, 2, seed, true);
+                        film.set_sample(x, y, k, p, Vec3::new(p.x * 0.1, p.y * 0.2, k as f32));
+                    }
+                }
+            }
+        };
+        shade(&mut kept, 1, 1);
+        let _ = kept.resolve();
+        kept.clear();
+        shade(&mut kept, 2, 3);
+        let mut fresh = Film::new(13, 6, 4, filter, bg).unwrap();
+        shade(&mut fresh, 2, 3);
+        assert_eq!(kept.resolve(), fresh.resolve());
+    }
+
     /// Direct evaluation of the filter formula for one pixel (the reference for `resolve`).
     fn reference_pixel(film: &Film, x: u32, y: u32, radius: f32, sigma: f32) -> Vec3 {
         let g = |t: f32| {
@@ -384,7 +457,7 @@ mod tests {
             let d = *p - centre;
             if d.x.abs() < radius && d.y.abs() < radius {
                 let w = g(d.x) * g(d.y);
-                sum += *c * w;
+                sum += c.truncate() * w;
                 weight += w;
             }
         }

@@ -111,6 +111,8 @@ pub struct Renderer {
     /// Per object: its counts at the end of the first frame it was looked up in (the cold
     /// start, which the decisions leave out); `None` before that frame.
     cold_start: Vec<Option<ObjectCounts>>,
+    /// The film, kept across frames (cleared at each) so that a frame allocates none of it.
+    film: Film,
     timing: Timing,
     frames_rendered: u32,
 }
@@ -137,6 +139,13 @@ impl Renderer {
                 limit: MAX_FRAME_BYTES,
             });
         }
+        let film = Film::new(
+            settings.width,
+            settings.height,
+            settings.spp,
+            settings.pixel_filter,
+            scene.background,
+        )?;
         let mut cache = TileCache::new(CacheConfig {
             budget_bytes: settings.cache_budget_bytes,
         });
@@ -172,6 +181,7 @@ impl Renderer {
             cache,
             maps,
             clocks,
+            film,
             timing: Timing::default(),
             frames_rendered: 0,
         })
@@ -395,13 +405,8 @@ impl Renderer {
             .collect();
 
         let s = &self.settings;
-        let mut film = Film::new(
-            s.width,
-            s.height,
-            s.spp,
-            s.pixel_filter,
-            self.scene.background,
-        )?;
+        let film = &mut self.film;
+        film.clear();
         let pixels = (s.width * s.height) as usize;
         let mut age_sum = vec![0.0f32; pixels];
         let mut age_count = vec![0u32; pixels];
