@@ -129,58 +129,21 @@ impl FrameRaster {
         if !(4..=256).contains(&config.tile_size) {
             return Err(RasterError::BadTileSize(config.tile_size));
         }
+        // Objects in parallel, merged in object order: the triangle list is the serial loop's,
+        // whatever the thread count.
+        let per_object: Vec<(Vec<ScreenTriangle>, FrameStats)> = objects
+            .par_iter()
+            .enumerate()
+            .map(|(index, obj)| setup_object(camera, index, obj))
+            .collect::<Result<_, _>>()?;
         let mut stats = FrameStats::default();
-        let mut triangles = Vec::new();
-        for (index, obj) in objects.iter().enumerate() {
-            obj.mesh
-                .validate()
-                .map_err(|message| RasterError::BadMesh {
-                    object: index,
-                    message,
-                })?;
-            let world: Vec<Vec3> = obj
-                .mesh
-                .positions
-                .iter()
-                .map(|&p| obj.world_from_object.transform_point(p))
-                .collect();
-            let cam: Vec<_> = world
-                .iter()
-                .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
-                .collect();
-            let cull = obj.sidedness == Sidedness::Closed;
-            for (t, tri) in obj.mesh.triangles.iter().enumerate() {
-                stats.triangles_in += 1;
-                let idx = tri.map(|i| i as usize);
-                let verts = idx.map(|i| SetupVertex {
-                    cam: cam[i],
-                    uv: obj.mesh.uvs[i],
-                    p: world[i],
-                    n: obj.world_from_object.transform_normal(obj.mesh.normals[i]),
-                });
-                // Geometric normal; a sliver too thin for f32 falls back to the vertex normals
-                // so that every hit carries unit normals.
-                let ng = (world[idx[1]] - world[idx[0]])
-                    .cross(world[idx[2]] - world[idx[0]])
-                    .try_normalize()
-                    .or_else(|| (verts[0].n + verts[1].n + verts[2].n).try_normalize())
-                    .unwrap_or(Vec3::Z);
-                match setup_triangle(
-                    camera,
-                    index as u32,
-                    t as u32,
-                    verts,
-                    ng,
-                    cull,
-                    &mut triangles,
-                ) {
-                    SetupOutcome::Emitted { clipped, .. } => {
-                        stats.clipped_near += usize::from(clipped)
-                    }
-                    SetupOutcome::Culled => stats.culled_back += 1,
-                    SetupOutcome::Rejected => stats.rejected += 1,
-                }
-            }
+        let mut triangles = Vec::with_capacity(per_object.iter().map(|(t, _)| t.len()).sum());
+        for (out, s) in per_object {
+            triangles.extend(out);
+            stats.triangles_in += s.triangles_in;
+            stats.clipped_near += s.clipped_near;
+            stats.culled_back += s.culled_back;
+            stats.rejected += s.rejected;
         }
         stats.screen_triangles = triangles.len();
 
@@ -340,6 +303,56 @@ impl FrameRaster {
             })
             .collect()
     }
+}
+
+/// Object `index`'s screen triangles (transformed, clipped, set up) and its setup counts.
+fn setup_object(
+    camera: &CameraFrame,
+    index: usize,
+    obj: &RasterObject<'_>,
+) -> Result<(Vec<ScreenTriangle>, FrameStats), RasterError> {
+    obj.mesh
+        .validate()
+        .map_err(|message| RasterError::BadMesh {
+            object: index,
+            message,
+        })?;
+    let world: Vec<Vec3> = obj
+        .mesh
+        .positions
+        .iter()
+        .map(|&p| obj.world_from_object.transform_point(p))
+        .collect();
+    let cam: Vec<_> = world
+        .iter()
+        .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
+        .collect();
+    let cull = obj.sidedness == Sidedness::Closed;
+    let mut out = Vec::with_capacity(obj.mesh.triangles.len());
+    let mut stats = FrameStats::default();
+    for (t, tri) in obj.mesh.triangles.iter().enumerate() {
+        stats.triangles_in += 1;
+        let idx = tri.map(|i| i as usize);
+        let verts = idx.map(|i| SetupVertex {
+            cam: cam[i],
+            uv: obj.mesh.uvs[i],
+            p: world[i],
+            n: obj.world_from_object.transform_normal(obj.mesh.normals[i]),
+        });
+        // Geometric normal; a sliver too thin for f32 falls back to the vertex normals so that
+        // every hit carries unit normals.
+        let ng = (world[idx[1]] - world[idx[0]])
+            .cross(world[idx[2]] - world[idx[0]])
+            .try_normalize()
+            .or_else(|| (verts[0].n + verts[1].n + verts[2].n).try_normalize())
+            .unwrap_or(Vec3::Z);
+        match setup_triangle(camera, index as u32, t as u32, verts, ng, cull, &mut out) {
+            SetupOutcome::Emitted { clipped, .. } => stats.clipped_near += usize::from(clipped),
+            SetupOutcome::Culled => stats.culled_back += 1,
+            SetupOutcome::Rejected => stats.rejected += 1,
+        }
+    }
+    Ok((out, stats))
 }
 
 /// Triangle `ti`'s attributes at `pos` and its derivatives for the current pixel, whose
