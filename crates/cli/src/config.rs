@@ -66,17 +66,26 @@ impl SpacingArg {
 impl FilterArg {
     /// The library filter with default parameters.
     pub fn filter(self) -> Filter {
-        self.with_probes(FelineParams::default().max_probes(), SpacingArg::default())
+        let p = FelineParams::default();
+        self.with_probes(p.max_probes(), SpacingArg::default(), p.level_blend())
             .expect("the default probe count is valid")
     }
 
-    /// The library filter, FELINE limited to `max_probes` probes (1 to 64) spaced by `spacing`.
-    pub fn with_probes(self, max_probes: u32, spacing: SpacingArg) -> Result<Filter> {
+    /// The library filter, FELINE limited to `max_probes` probes (1 to 64) spaced by `spacing`,
+    /// blending levels over the fraction `level_blend` of each level interval (0 to 1).
+    pub fn with_probes(
+        self,
+        max_probes: u32,
+        spacing: SpacingArg,
+        level_blend: f32,
+    ) -> Result<Filter> {
         Ok(match self {
             FilterArg::Feline => Filter::Feline(
                 FelineParams::new(max_probes, FelineParams::default().alpha())
                     .map_err(|e| anyhow::anyhow!("bad --max-probes {max_probes}: {e}"))?
-                    .with_spacing(spacing.spacing()),
+                    .with_spacing(spacing.spacing())
+                    .with_level_blend(level_blend)
+                    .map_err(|e| anyhow::anyhow!("bad --level-blend {level_blend}: {e}"))?,
             ),
             FilterArg::Trilinear => Filter::Trilinear,
             FilterArg::Ewa => Filter::Ewa(EwaParams::default()),
@@ -279,6 +288,11 @@ pub struct RenderArgs {
     /// FELINE probe spacing along the footprint's major axis.
     #[arg(long, value_enum, default_value_t = SpacingArg::default())]
     pub probe_spacing: SpacingArg,
+    /// The fraction (0 to 1) of each mip-level interval over which a FELINE probe blends two
+    /// levels: 1 is the paper's trilinear probe, smaller reads one level alone near each level
+    /// (GPUs' "brilinear"), reading fewer texels and producing fewer tiles.
+    #[arg(long, default_value_t = FelineParams::default().level_blend())]
+    pub level_blend: f32,
     /// Output directory (default: out/SCENE).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -407,9 +421,11 @@ impl RenderArgs {
             spp: self.spp,
             shading_rate,
             mode: self.mode.mode(),
-            filter: self
-                .filter
-                .with_probes(self.max_probes, self.probe_spacing)?,
+            filter: self.filter.with_probes(
+                self.max_probes,
+                self.probe_spacing,
+                self.level_blend,
+            )?,
             tile_size: self.tile_size,
             cache_budget_bytes,
             pixel_filter: PixelFilter::GAUSSIAN,
@@ -536,6 +552,11 @@ pub struct CompareArgs {
     /// FELINE probe spacing along the footprint's major axis.
     #[arg(long, value_enum, default_value_t = SpacingArg::default())]
     pub probe_spacing: SpacingArg,
+    /// The fraction (0 to 1) of each mip-level interval over which a FELINE probe blends two
+    /// levels: 1 is the paper's trilinear probe, smaller reads one level alone near each level
+    /// (GPUs' "brilinear"), reading fewer texels and producing fewer tiles.
+    #[arg(long, default_value_t = FelineParams::default().level_blend())]
+    pub level_blend: f32,
     /// Skip the tile-size, probe-budget, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
@@ -602,7 +623,7 @@ impl CompareConfig {
             .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
         writable_dir(&out)?;
         Ok(CompareConfig {
-            filter: FilterArg::Feline.with_probes(a.max_probes, a.probe_spacing)?,
+            filter: FilterArg::Feline.with_probes(a.max_probes, a.probe_spacing, a.level_blend)?,
             scene,
             width,
             height,

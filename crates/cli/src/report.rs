@@ -114,6 +114,8 @@ pub struct Stats {
     pub max_probes: Option<u32>,
     /// FELINE's probe spacing, `texel` or `minor` (FELINE only).
     pub probe_spacing: Option<&'static str>,
+    /// FELINE's level blend, 1 trilinear (FELINE only).
+    pub level_blend: Option<f32>,
     /// Frames rendered.
     pub frames: u32,
     /// First frame.
@@ -173,6 +175,7 @@ impl Stats {
             filter: filter.into(),
             max_probes: feline.map(|p| p.max_probes()),
             probe_spacing: feline.map(|p| p.spacing().name()),
+            level_blend: feline.map(|p| p.level_blend()),
             frames: report.frames,
             first_frame,
             width: report.width,

@@ -123,6 +123,10 @@ fn bad_input_is_one_line_and_exit_code_2() {
         "--threads",
     );
     fails_cleanly(&["render", "rings", "--mode", "fast", "--out", d], "fast");
+    fails_cleanly(
+        &["render", "rings", "--level-blend", "1.5", "--out", d],
+        "--level-blend",
+    );
     // An output "directory" that is a file.
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("a-file");

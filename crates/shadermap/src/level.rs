@@ -241,13 +241,28 @@ impl MapLevels {
         MapLevels { levels, pairs }
     }
 
-    /// The levels a trilinear probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or the coarsest alone).
+    /// The levels a probe at `lod` reads (⌊lod⌋ and ⌊lod⌋+1, or one of them alone), blending
+    /// them over the fraction `blend` of the interval ([`crate::FelineParams::level_blend`];
+    /// 1: trilinear).
     #[inline(always)]
-    pub(crate) fn probe(&self, lod: f32) -> ProbeLevels<'_> {
+    pub(crate) fn probe(&self, lod: f32, blend: f32) -> ProbeLevels<'_> {
         let last = self.levels.len() - 1;
         // lod ≥ 0 from the plans; the max also maps NaN to 0. Below 2^20, so exact in u32.
-        let level = (lod.max(0.0) as u32 as usize).min(last);
-        let f = lod.max(0.0) - level as f32;
+        let mut level = (lod.max(0.0) as u32 as usize).min(last);
+        let mut f = lod.max(0.0) - level as f32;
+        if blend < 1.0 {
+            let start = 0.5 * (1.0 - blend);
+            f = if blend > 0.0 {
+                ((f - start) / blend).clamp(0.0, 1.0)
+            } else if f >= 0.5 {
+                1.0
+            } else {
+                0.0
+            };
+            if f >= 1.0 && level < last {
+                (level, f) = (level + 1, 0.0);
+            }
+        }
         let (fine, pair) = (&self.levels[level], &self.pairs[level]);
         match self.levels.get(level + 1) {
             Some(coarse) if f > 0.0 => ProbeLevels {

@@ -417,11 +417,11 @@ impl<'c> Sampler<'c> {
             Filter::Trilinear => {
                 self.memo = None;
                 let line = ProbeLine::trilinear(&g.pyr, fp, &mut self.half);
-                self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
+                self.probe_line::<S, AGE, FAST>(g, &line, 1.0, &mut acc)
             }
             Filter::Feline(p) => {
                 let line = self.feline_plan(g, fp, p);
-                self.probe_line::<S, AGE, FAST>(g, &line, &mut acc)
+                self.probe_line::<S, AGE, FAST>(g, &line, p.level_blend(), &mut acc)
             }
             Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
         };
@@ -580,17 +580,19 @@ impl<'c> Sampler<'c> {
         self.micro[hint.slot].as_deref()
     }
 
-    /// Run the probes of `line` (on the fast path if `FAST`) into `acc`; returns the probes.
-    /// Each level's reads sum into their own accumulator with the probes' unnormalized
-    /// weights; the trilinear lerp and the normalization are applied once, at the end.
+    /// Run the probes of `line` (on the fast path if `FAST`) into `acc`, blending levels over
+    /// the fraction `blend` of the level interval; returns the probes. Each level's reads sum
+    /// into their own accumulator with the probes' unnormalized weights; the level lerp and
+    /// the normalization are applied once, at the end.
     #[inline(always)]
     fn probe_line<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom,
         line: &ProbeLine,
+        blend: f32,
         acc: &mut Accum<S, AGE>,
     ) -> u32 {
-        let levels = g.levels.probe(line.lod);
+        let levels = g.levels.probe(line.lod, blend);
         let (fine, coarse) = if FAST {
             self.probes_fast(g, &levels, line, acc.cleared())
         } else {
@@ -653,7 +655,7 @@ impl<'c> Sampler<'c> {
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
             self.memo = None;
             let line = ProbeLine::single(fp, coarsest as f32, &mut self.half);
-            return self.probe_line::<S, AGE, false>(g, &line, acc);
+            return self.probe_line::<S, AGE, false>(g, &line, 1.0, acc);
         };
         let l0 = ellipse.lod.floor();
         if l0 >= coarsest as f32 {

@@ -48,6 +48,8 @@ fn wrap() -> impl Strategy<Value = Wrap> {
 fn filter() -> impl Strategy<Value = Filter> {
     prop_oneof![
         4 => (1u32..=32, 0.0f32..4.0).prop_map(|(n, a)| Filter::Feline(FelineParams::new(n, a).unwrap())),
+        2 => (1u32..=16, 0.0f32..=1.0).prop_map(|(n, b)| Filter::Feline(
+            FelineParams::new(n, 2.0).unwrap().with_level_blend(b).unwrap())),
         2 => Just(Filter::Feline(FelineParams::default())),
         2 => Just(Filter::Trilinear),
         1 => Just(Filter::Point),

@@ -152,3 +152,55 @@ fn feline_is_close_to_ewa_and_far_better_than_point() {
         );
     }
 }
+
+/// A map whose texels of level L all hold L: a lookup returns the mix of its levels' weights.
+fn level_cache(res: u32) -> (TileCache, MapId) {
+    let mut cache = TileCache::new(CacheConfig::default());
+    let desc = ShadermapDesc {
+        name: "levels".into(),
+        channels: ChannelLayout::new(["level"]).unwrap(),
+        pyramid: Pyramid::new(res, res, 16, Wrap::Clamp, Wrap::Clamp).unwrap(),
+    };
+    let map = cache
+        .register(desc, |g: &TileGrid, out: &mut [f32]| {
+            out.fill(g.level as f32);
+            Ok(())
+        })
+        .unwrap();
+    (cache, map)
+}
+
+#[test]
+fn level_blend_reads_one_level_near_each_level() {
+    let (cache, map) = level_cache(256);
+    let mut s = cache.sampler();
+    let trilinear = Filter::Feline(FelineParams::default().with_level_blend(1.0).unwrap());
+    for blend in [0.0f32, 0.25, 0.5, 0.8, 1.0] {
+        let filter = Filter::Feline(FelineParams::default().with_level_blend(blend).unwrap());
+        for k in 0..60 {
+            let d = 0.001 * 1.1f32.powi(k);
+            let fp = Footprint::new(0.5, 0.5, d, 0.0, 0.0, d);
+            // The trilinear probe returns its level of detail: level + fraction.
+            let mut t = [0.0];
+            s.lookup(map, &trilinear, &fp, &mut t);
+            let (level, f) = (t[0].floor(), t[0].fract());
+            let start = 0.5 * (1.0 - blend);
+            let coarser = match blend {
+                0.0 if f >= 0.5 => 1.0,
+                0.0 => 0.0,
+                b => ((f - start) / b).clamp(0.0, 1.0),
+            };
+            let mut v = [0.0];
+            s.lookup(map, &filter, &fp, &mut v);
+            assert!(
+                (v[0] - (level + coarser)).abs() < 1e-3,
+                "blend {blend}, lod {}: {} instead of {}",
+                t[0],
+                v[0],
+                level + coarser
+            );
+        }
+    }
+    assert!(FelineParams::default().with_level_blend(1.5).is_err());
+    assert!(FelineParams::default().with_level_blend(f32::NAN).is_err());
+}

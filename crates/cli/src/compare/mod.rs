@@ -18,6 +18,7 @@ use render::renderer::{Mode, RenderSettings, Renderer, RunReport};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
+use shadermap::{FelineParams, Filter};
 use std::io::Write;
 
 /// One run of the animation.
@@ -458,6 +459,10 @@ fn probe_study(
     references: &[KeptFrame],
 ) -> Result<Vec<ProbeStudy>> {
     let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
+    let blend = match &base.filter {
+        Filter::Feline(p) => p.level_blend(),
+        _ => FelineParams::default().level_blend(),
+    };
     let mut out = Vec::new();
     let budgets = [1, 2, 4, 8, 16].map(|n| (SpacingArg::Texel, n));
     let sparse = [2, 4, 8, 16].map(|n| (SpacingArg::Minor, n));
@@ -468,7 +473,7 @@ fn probe_study(
             spacing.name()
         );
         let s = RenderSettings {
-            filter: FilterArg::Feline.with_probes(max_probes, spacing)?,
+            filter: FilterArg::Feline.with_probes(max_probes, spacing, blend)?,
             binding: Some(Binding::Shadermap),
             ..settings(base, Mode::Shadermap, base.spp, None)
         };

@@ -50,30 +50,37 @@ impl ProbeSpacing {
     }
 }
 
+/// The default [`FelineParams::level_blend`].
+const DEFAULT_LEVEL_BLEND: f32 = 0.5;
+
 /// FELINE's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FelineParams {
     max_probes: u32,
     alpha: f32,
     spacing: ProbeSpacing,
+    level_blend: f32,
 }
 
 impl Default for FelineParams {
     /// 8 probes at most (the knee of the probe-budget study: on the paper's Bowling shot 8
     /// probes are 0.04 dB below 16, 4 probes 0.35 dB; see the renderer's ARCHITECTURE.md),
-    /// Gaussian falloff α = 2.
+    /// Gaussian falloff α = 2, levels blended over the middle half of each level interval
+    /// (within 0.21 dB of trilinear probes on the paper's shots for 19–22% fewer static
+    /// evaluations; ARCHITECTURE.md).
     fn default() -> Self {
         FelineParams {
             max_probes: 8,
             alpha: 2.0,
             spacing: ProbeSpacing::Texel,
+            level_blend: DEFAULT_LEVEL_BLEND,
         }
     }
 }
 
 impl FelineParams {
     /// Parameters with at most `max_probes` probes (1 to [`MAX_PROBES`]) and Gaussian falloff
-    /// `alpha` (finite, ≥ 0).
+    /// `alpha` (finite, ≥ 0), the default spacing and level blend.
     pub fn new(max_probes: u32, alpha: f32) -> Result<Self, Error> {
         if max_probes == 0 || max_probes as usize > MAX_PROBES {
             return Err(Error::InvalidFilter(format!(
@@ -87,6 +94,22 @@ impl FelineParams {
             max_probes,
             alpha,
             spacing: ProbeSpacing::default(),
+            level_blend: DEFAULT_LEVEL_BLEND,
+        })
+    }
+
+    /// The same parameters with probes blending two levels over the fraction `blend` of each
+    /// level-of-detail interval (see [`FelineParams::level_blend`]): 1 is the paper's
+    /// trilinear probe, 0 reads the nearest level alone. In [0, 1].
+    pub fn with_level_blend(self, blend: f32) -> Result<Self, Error> {
+        if !(0.0..=1.0).contains(&blend) {
+            return Err(Error::InvalidFilter(format!(
+                "FELINE level blend {blend} outside 0..=1"
+            )));
+        }
+        Ok(FelineParams {
+            level_blend: blend,
+            ..self
         })
     }
 
@@ -108,6 +131,16 @@ impl FelineParams {
     /// Gaussian falloff α.
     pub fn alpha(&self) -> f32 {
         self.alpha
+    }
+
+    /// The fraction of each level-of-detail interval over which a probe blends its two levels
+    /// (GPUs' "brilinear" filtering): at fractional level `f`, the coarser level's weight is
+    /// `clamp((f − (1 − b)/2) / b, 0, 1)`, so near either level a probe reads that level alone.
+    /// 1 is the paper's trilinear probe; smaller reads fewer texels and produces fewer tiles of
+    /// the level it skips, a little sharper below the band and a little blurrier above it.
+    /// Default 0.5.
+    pub fn level_blend(&self) -> f32 {
+        self.level_blend
     }
 }
 
