@@ -268,8 +268,8 @@ impl Film {
                     let i = (x as usize).min(TABLE - 1);
                     let f = x - i as f32;
                     let (a, b) = (&rows[i * taps..][..taps], &rows[(i + 1) * taps..][..taps]);
-                    for ((o, a), b) in out.iter_mut().skip(k).step_by(spp).zip(a).zip(b) {
-                        *o = a + (b - a) * f;
+                    for t in 0..taps {
+                        out[t * spp + k] = a[t] + (b[t] - a[t]) * f;
                     }
                 };
                 let mut weights = std::mem::take(&mut self.weights);
