@@ -5,6 +5,9 @@
 //! sets a flag the frame loop reads before each frame: the frame in flight is finished and
 //! written, `stats.json` is written for the frames done, and the command ends with
 //! [`Interrupted`] (exit code 130). A second Ctrl-C exits at once (130).
+//!
+//! Frames are written by a writer thread while the next frame renders (one frame in flight
+//! between them), so PNG encoding is off the frame loop's serial path.
 
 use crate::config::{FormatArg, RenderConfig};
 use crate::report::Stats;
@@ -12,7 +15,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use render::image::GrayImage;
 use render::image_io;
-use render::renderer::{Mode, Renderer};
+use render::renderer::{FrameOutput, Mode, Renderer};
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -86,11 +89,10 @@ pub fn render_frames(cfg: RenderConfig, stop: &dyn Fn(u32) -> bool) -> Result<Re
         )
         .expect("the progress template is valid"),
     );
-    for frame in cfg.first..cfg.end {
-        if stop(frame) {
-            break;
-        }
-        let out = pool.install(|| renderer.render_frame(frame))?;
+    // Frames are written by a second thread while the next one renders (PNG encoding is
+    // serial): the writer drains every frame sent before any error, so a failed render
+    // loses none of the frames before it, and a failed write stops the render.
+    let write = |frame: u32, out: FrameOutput| -> Result<()> {
         let name = |stem: &str, ext: &str| cfg.out.join(format!("{stem}_{frame:04}.{ext}"));
         match cfg.format {
             FormatArg::Png => image_io::write_png(name("frame", "png"), &out.image)?,
@@ -101,8 +103,40 @@ pub fn render_frames(cfg: RenderConfig, stop: &dyn Fn(u32) -> bool) -> Result<Re
             let img = GrayImage::from_ages(out.image.width(), out.image.height(), ages, max_age)?;
             image_io::write_png_gray(name("age", "png"), &img)?;
         }
-        bar.inc(1);
-    }
+        Ok(())
+    };
+    std::thread::scope(|scope| -> Result<()> {
+        let (frames, received) = std::sync::mpsc::sync_channel::<(u32, FrameOutput)>(1);
+        let writer = scope.spawn(move || -> Result<()> {
+            for (frame, out) in received {
+                write(frame, out)?;
+            }
+            Ok(())
+        });
+        let mut rendered = Ok(());
+        for frame in cfg.first..cfg.end {
+            if stop(frame) {
+                break;
+            }
+            let out = match pool.install(|| renderer.render_frame(frame)) {
+                Ok(out) => out,
+                Err(e) => {
+                    rendered = Err(e.into());
+                    break;
+                }
+            };
+            // A send fails only when the writer has stopped on an error (reported below).
+            if frames.send((frame, out)).is_err() {
+                break;
+            }
+            bar.inc(1);
+        }
+        drop(frames);
+        let written = writer
+            .join()
+            .unwrap_or_else(|_| Err(anyhow::anyhow!("the image writer stopped unexpectedly")));
+        rendered.and(written)
+    })?;
     bar.finish_and_clear();
     let stats = Stats::collect(&renderer, cfg.first, cfg.threads, cfg.filter.name());
     let json = serde_json::to_string_pretty(&stats)? + "\n";
@@ -164,6 +198,43 @@ mod tests {
             serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap())
                 .unwrap();
         assert_eq!(stats["frames"], 2);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_failed_write_stops_the_render_and_keeps_the_frames_before_it() {
+        let dir = std::env::temp_dir().join(format!("shadermaps-wfail-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // A directory where frame 4's image goes: its write (a rename onto it) fails.
+        std::fs::create_dir_all(dir.join("frame_0004.png")).unwrap();
+        let flags = Flags::parse_from([
+            "t",
+            "rings",
+            "--frames",
+            "3..9",
+            "--size",
+            "16x9",
+            "--spp",
+            "1",
+            "--threads",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        let cfg = RenderConfig::from_args(flags.render).unwrap();
+        let rendered = std::sync::atomic::AtomicU32::new(0);
+        let err = render_frames(cfg, &|frame| {
+            rendered.store(frame, Ordering::SeqCst);
+            false
+        });
+        assert!(err.is_err(), "the failed write is the command's error");
+        assert!(
+            dir.join("frame_0003.png").is_file(),
+            "the frame before it is kept"
+        );
+        assert!(!dir.join("frame_0006.png").exists());
+        // The writer lags the renderer by at most one frame in the channel and one in hand.
+        assert!(rendered.load(Ordering::SeqCst) <= 7);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

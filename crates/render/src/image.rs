@@ -24,6 +24,35 @@ pub fn srgb_encode(c: f32) -> f32 {
     }
 }
 
+/// [`srgb_encode`] rounded to 8 bits, `round(255·encode(c))`, without a `powf` per channel: the
+/// smallest linear value of each of the 255 steps is found once (bisection over the f32 bit
+/// patterns of [0, 1], where both functions are monotonic) and a value's code is the number of
+/// steps at or below it. Equal to the formula for every f32 (tested at and around every step).
+#[inline]
+pub fn srgb_encode_u8(c: f32) -> u8 {
+    static STEPS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    let steps = STEPS.get_or_init(|| {
+        let code = |c: f32| (srgb_encode(c) * 255.0 + 0.5) as u8;
+        std::array::from_fn(|k| {
+            // The first f32 in [0, 1] whose code exceeds k (non-negative floats order as bits).
+            let (mut lo, mut hi) = (0u32, 1f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if code(f32::from_bits(mid)) > k as u8 {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            f32::from_bits(lo)
+        })
+    });
+    if c.is_nan() {
+        return 0;
+    }
+    steps.partition_point(|&s| s <= c) as u8
+}
+
 /// Decodes an sRGB-encoded value in [0, 1] to linear.
 #[inline]
 pub fn srgb_decode(e: f32) -> f32 {
@@ -199,6 +228,29 @@ impl GrayImage {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_8_bit_encoder_equals_the_formula_everywhere() {
+        let formula = |c: f32| (srgb_encode(c) * 255.0 + 0.5) as u8;
+        let mut probes: Vec<f32> = (0..=200_000).map(|i| i as f32 / 200_000.0).collect();
+        // 4096 floats either side of every step's analytic edge, and values outside [0, 1].
+        for k in 0..255 {
+            let edge = srgb_decode((k as f32 + 0.5) / 255.0);
+            for d in -4096i64..=4096 {
+                let bits = (edge.to_bits() as i64 + d).clamp(0, 1f32.to_bits() as i64);
+                probes.push(f32::from_bits(bits as u32));
+            }
+        }
+        probes.extend([-1.0, -0.0, 1.5, f32::INFINITY, f32::NEG_INFINITY, f32::NAN]);
+        for c in probes {
+            assert_eq!(
+                srgb_encode_u8(c),
+                formula(c),
+                "at {c:e} ({:#x})",
+                c.to_bits()
+            );
+        }
+    }
 
     #[test]
     fn srgb_round_trips_and_hits_reference_values() {

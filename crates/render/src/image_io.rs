@@ -24,7 +24,7 @@ use std::path::Path;
 use glam::Vec3;
 
 use crate::error::ImageError;
-use crate::image::{srgb_decode, srgb_encode, GrayImage, Image};
+use crate::image::{srgb_decode, srgb_encode_u8, GrayImage, Image};
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ImageError + '_ {
     move |source| ImageError::Io {
@@ -112,9 +112,9 @@ pub fn write_png(path: impl AsRef<Path>, image: &Image) -> Result<(), ImageError
     let mut data = Vec::with_capacity(image.pixels().len() * 3);
     for c in image.pixels() {
         data.extend_from_slice(&[
-            to_u8(srgb_encode(c.x)),
-            to_u8(srgb_encode(c.y)),
-            to_u8(srgb_encode(c.z)),
+            srgb_encode_u8(c.x),
+            srgb_encode_u8(c.y),
+            srgb_encode_u8(c.z),
         ]);
     }
     write_png_bytes(
@@ -289,7 +289,7 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
             let data: Vec<u8> = f
                 .pixels()
                 .iter()
-                .flat_map(|c| c.to_array().map(|v| to_u8(srgb_encode(v))))
+                .flat_map(|c| c.to_array().map(srgb_encode_u8))
                 .collect();
             writer.write_image_data(&data).map_err(&enc_err)?;
         }
@@ -300,6 +300,7 @@ pub fn write_apng(path: impl AsRef<Path>, frames: &[Image], fps: u16) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::image::srgb_encode;
 
     fn temp(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("render-image-io-{}", std::process::id()));
