@@ -66,31 +66,17 @@ impl SpacingArg {
 impl FilterArg {
     /// The library filter with default parameters.
     pub fn filter(self) -> Filter {
-        let p = FelineParams::default();
-        self.with_probes(p.max_probes(), SpacingArg::default(), p.level_blend())
-            .expect("the default probe count is valid")
+        self.with_feline(FelineParams::default())
     }
 
-    /// The library filter, FELINE limited to `max_probes` probes (1 to 64) spaced by `spacing`,
-    /// blending levels over the fraction `level_blend` of each level interval (0 to 1).
-    pub fn with_probes(
-        self,
-        max_probes: u32,
-        spacing: SpacingArg,
-        level_blend: f32,
-    ) -> Result<Filter> {
-        Ok(match self {
-            FilterArg::Feline => Filter::Feline(
-                FelineParams::new(max_probes, FelineParams::default().alpha())
-                    .map_err(|e| anyhow::anyhow!("bad --max-probes {max_probes}: {e}"))?
-                    .with_spacing(spacing.spacing())
-                    .with_level_blend(level_blend)
-                    .map_err(|e| anyhow::anyhow!("bad --level-blend {level_blend}: {e}"))?,
-            ),
+    /// The library filter, FELINE with parameters `p`.
+    pub fn with_feline(self, p: FelineParams) -> Filter {
+        match self {
+            FilterArg::Feline => Filter::Feline(p),
             FilterArg::Trilinear => Filter::Trilinear,
             FilterArg::Ewa => Filter::Ewa(EwaParams::default()),
             FilterArg::Point => Filter::Point,
-        })
+        }
     }
 
     /// Lower-case name.
@@ -239,6 +225,35 @@ impl ShadingArgs {
     }
 }
 
+/// The FELINE flags `render` and `compare` share.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct FelineArgs {
+    /// Most FELINE probes per lookup (1 to 64); fewer probes blur along the minor axis at
+    /// grazing angles but select coarser levels (fewer static evaluations).
+    #[arg(long, default_value_t = FelineParams::default().max_probes())]
+    pub max_probes: u32,
+    /// FELINE probe spacing along the footprint's major axis.
+    #[arg(long, value_enum, default_value_t = SpacingArg::default())]
+    pub probe_spacing: SpacingArg,
+    /// The fraction (0 to 1) of each mip-level interval over which a FELINE probe blends two
+    /// levels: 1 is the paper's trilinear probe, smaller reads one level alone near each level
+    /// (GPUs' "brilinear"), reading fewer texels and producing fewer tiles.
+    #[arg(long, default_value_t = FelineParams::default().level_blend())]
+    pub level_blend: f32,
+}
+
+impl FelineArgs {
+    /// The validated FELINE parameters (the library's α).
+    pub fn params(self) -> Result<FelineParams> {
+        let (n, blend) = (self.max_probes, self.level_blend);
+        FelineParams::new(n, FelineParams::default().alpha())
+            .map_err(|e| anyhow::anyhow!("bad --max-probes {n}: {e}"))?
+            .with_spacing(self.probe_spacing.spacing())
+            .with_level_blend(blend)
+            .map_err(|e| anyhow::anyhow!("bad --level-blend {blend}: {e}"))
+    }
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum FormatArg {
@@ -281,18 +296,9 @@ pub struct RenderArgs {
     /// Shadermap reconstruction filter.
     #[arg(long, value_enum, default_value_t = FilterArg::Feline)]
     pub filter: FilterArg,
-    /// Most FELINE probes per lookup (1 to 64); fewer probes blur along the minor axis at
-    /// grazing angles but select coarser levels (fewer static evaluations).
-    #[arg(long, default_value_t = FelineParams::default().max_probes())]
-    pub max_probes: u32,
-    /// FELINE probe spacing along the footprint's major axis.
-    #[arg(long, value_enum, default_value_t = SpacingArg::default())]
-    pub probe_spacing: SpacingArg,
-    /// The fraction (0 to 1) of each mip-level interval over which a FELINE probe blends two
-    /// levels: 1 is the paper's trilinear probe, smaller reads one level alone near each level
-    /// (GPUs' "brilinear"), reading fewer texels and producing fewer tiles.
-    #[arg(long, default_value_t = FelineParams::default().level_blend())]
-    pub level_blend: f32,
+    /// FELINE's probes.
+    #[command(flatten)]
+    pub feline: FelineArgs,
     /// Output directory (default: out/SCENE).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -421,11 +427,7 @@ impl RenderArgs {
             spp: self.spp,
             shading_rate,
             mode: self.mode.mode(),
-            filter: self.filter.with_probes(
-                self.max_probes,
-                self.probe_spacing,
-                self.level_blend,
-            )?,
+            filter: self.filter.with_feline(self.feline.params()?),
             tile_size: self.tile_size,
             cache_budget_bytes,
             pixel_filter: PixelFilter::GAUSSIAN,
@@ -546,17 +548,9 @@ pub struct CompareArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Most FELINE probes per lookup (1 to 64).
-    #[arg(long, default_value_t = FelineParams::default().max_probes())]
-    pub max_probes: u32,
-    /// FELINE probe spacing along the footprint's major axis.
-    #[arg(long, value_enum, default_value_t = SpacingArg::default())]
-    pub probe_spacing: SpacingArg,
-    /// The fraction (0 to 1) of each mip-level interval over which a FELINE probe blends two
-    /// levels: 1 is the paper's trilinear probe, smaller reads one level alone near each level
-    /// (GPUs' "brilinear"), reading fewer texels and producing fewer tiles.
-    #[arg(long, default_value_t = FelineParams::default().level_blend())]
-    pub level_blend: f32,
+    /// FELINE's probes.
+    #[command(flatten)]
+    pub feline: FelineArgs,
     /// Skip the tile-size, probe-budget, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
@@ -623,7 +617,7 @@ impl CompareConfig {
             .unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scene.name)));
         writable_dir(&out)?;
         Ok(CompareConfig {
-            filter: FilterArg::Feline.with_probes(a.max_probes, a.probe_spacing, a.level_blend)?,
+            filter: Filter::Feline(a.feline.params()?),
             scene,
             width,
             height,

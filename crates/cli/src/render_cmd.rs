@@ -157,15 +157,13 @@ mod tests {
         render: crate::config::RenderArgs,
     }
 
-    #[test]
-    fn a_stop_before_frame_k_leaves_the_frames_before_it_and_their_stats() {
-        let dir = std::env::temp_dir().join(format!("shadermaps-stop-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+    /// A tiny one-thread render of `rings`, frames `frames`, into `dir`.
+    fn tiny_render(frames: &str, dir: &std::path::Path) -> RenderConfig {
         let flags = Flags::parse_from([
             "t",
             "rings",
             "--frames",
-            "3..7",
+            frames,
             "--size",
             "16x9",
             "--spp",
@@ -175,8 +173,14 @@ mod tests {
             "--out",
             dir.to_str().unwrap(),
         ]);
-        let cfg = RenderConfig::from_args(flags.render).unwrap();
-        let done = render_frames(cfg, &|frame| frame >= 5).unwrap();
+        RenderConfig::from_args(flags.render).unwrap()
+    }
+
+    #[test]
+    fn a_stop_before_frame_k_leaves_the_frames_before_it_and_their_stats() {
+        let dir = std::env::temp_dir().join(format!("shadermaps-stop-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let done = render_frames(tiny_render("3..7", &dir), &|frame| frame >= 5).unwrap();
         assert_eq!(done.stats.frames, 2);
         let mut files: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
@@ -207,23 +211,8 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         // A directory where frame 4's image goes: its write (a rename onto it) fails.
         std::fs::create_dir_all(dir.join("frame_0004.png")).unwrap();
-        let flags = Flags::parse_from([
-            "t",
-            "rings",
-            "--frames",
-            "3..9",
-            "--size",
-            "16x9",
-            "--spp",
-            "1",
-            "--threads",
-            "1",
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
-        let cfg = RenderConfig::from_args(flags.render).unwrap();
         let rendered = std::sync::atomic::AtomicU32::new(0);
-        let err = render_frames(cfg, &|frame| {
+        let err = render_frames(tiny_render("3..9", &dir), &|frame| {
             rendered.store(frame, Ordering::SeqCst);
             false
         });

@@ -64,6 +64,7 @@ impl LevelGeom {
     fn new(map: u32, pyr: &Pyramid, level: u32) -> Self {
         let (w, h) = (pyr.width(level), pyr.height(level));
         let t = pyr.tile_size();
+        let ((lu, hu), (lv, hv)) = (clamp_range(pyr.wrap_u, w), clamp_range(pyr.wrap_v, h));
         LevelGeom {
             map,
             level,
@@ -71,8 +72,8 @@ impl LevelGeom {
             hf: h as f32,
             wmax: w as i32 - 1,
             hmax: h as i32 - 1,
-            lo: (clamp_range(pyr.wrap_u, w).0, clamp_range(pyr.wrap_v, h).0),
-            hi: (clamp_range(pyr.wrap_u, w).1, clamp_range(pyr.wrap_v, h).1),
+            lo: (lu, lv),
+            hi: (hu, hv),
             log2_tile: t.trailing_zeros(),
             tile_mask: t - 1,
             stride: pyr.tile_extent(level).0 + 1,
@@ -211,6 +212,22 @@ impl LevelPair {
     }
 }
 
+/// The coarser level's weight at fractional level `f` when levels blend over the fraction
+/// `blend` of the interval: `clamp((f − (1 − blend)/2) / blend, 0, 1)`, a step at ½ for
+/// `blend` 0, `f` itself for 1 (exactly: no arithmetic then).
+#[inline(always)]
+fn blended(f: f32, blend: f32) -> f32 {
+    if blend >= 1.0 {
+        f
+    } else if blend > 0.0 {
+        ((f - 0.5 * (1.0 - blend)) / blend).clamp(0.0, 1.0)
+    } else if f >= 0.5 {
+        1.0
+    } else {
+        0.0
+    }
+}
+
 /// The read geometry of every level of one map.
 pub(crate) struct MapLevels {
     levels: Box<[LevelGeom]>,
@@ -249,19 +266,9 @@ impl MapLevels {
         let last = self.levels.len() - 1;
         // lod ≥ 0 from the plans; the max also maps NaN to 0. Below 2^20, so exact in u32.
         let mut level = (lod.max(0.0) as u32 as usize).min(last);
-        let mut f = lod.max(0.0) - level as f32;
-        if blend < 1.0 {
-            let start = 0.5 * (1.0 - blend);
-            f = if blend > 0.0 {
-                ((f - start) / blend).clamp(0.0, 1.0)
-            } else if f >= 0.5 {
-                1.0
-            } else {
-                0.0
-            };
-            if f >= 1.0 && level < last {
-                (level, f) = (level + 1, 0.0);
-            }
+        let mut f = blended(lod.max(0.0) - level as f32, blend);
+        if f >= 1.0 && level < last {
+            (level, f) = (level + 1, 0.0);
         }
         let (fine, pair) = (&self.levels[level], &self.pairs[level]);
         match self.levels.get(level + 1) {

@@ -9,7 +9,7 @@
 mod html;
 mod svg;
 
-use crate::config::{CompareConfig, FilterArg, SpacingArg};
+use crate::config::{CompareConfig, FelineArgs, SpacingArg};
 use anyhow::{Context, Result};
 use render::image::{GrayImage, Image};
 use render::image_io;
@@ -459,7 +459,7 @@ fn probe_study(
     references: &[KeptFrame],
 ) -> Result<Vec<ProbeStudy>> {
     let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
-    let blend = match &base.filter {
+    let level_blend = match &base.filter {
         Filter::Feline(p) => p.level_blend(),
         _ => FelineParams::default().level_blend(),
     };
@@ -473,7 +473,14 @@ fn probe_study(
             spacing.name()
         );
         let s = RenderSettings {
-            filter: FilterArg::Feline.with_probes(max_probes, spacing, blend)?,
+            filter: Filter::Feline(
+                FelineArgs {
+                    max_probes,
+                    probe_spacing: spacing,
+                    level_blend,
+                }
+                .params()?,
+            ),
             binding: Some(Binding::Shadermap),
             ..settings(base, Mode::Shadermap, base.spp, None)
         };

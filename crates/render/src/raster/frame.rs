@@ -96,6 +96,17 @@ pub struct FrameStats {
     pub bin_entries: usize,
 }
 
+impl std::ops::AddAssign for FrameStats {
+    fn add_assign(&mut self, o: Self) {
+        self.triangles_in += o.triangles_in;
+        self.culled_back += o.culled_back;
+        self.clipped_near += o.clipped_near;
+        self.rejected += o.rejected;
+        self.screen_triangles += o.screen_triangles;
+        self.bin_entries += o.bin_entries;
+    }
+}
+
 /// A frame prepared for tile-parallel rasterization.
 #[derive(Debug, Clone)]
 pub struct FrameRaster {
@@ -140,10 +151,7 @@ impl FrameRaster {
         let mut triangles = Vec::with_capacity(per_object.iter().map(|(t, _)| t.len()).sum());
         for (out, s) in per_object {
             triangles.extend(out);
-            stats.triangles_in += s.triangles_in;
-            stats.clipped_near += s.clipped_near;
-            stats.culled_back += s.culled_back;
-            stats.rejected += s.rejected;
+            stats += s;
         }
         stats.screen_triangles = triangles.len();
 
