@@ -13,16 +13,27 @@
 //! paper's pins). The (G + O)/U term is not judged from the counts so far: early U (shader
 //! evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
 //! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
-//! 12 over the animation), and would send expensive shaders to direct shading for good. The decision is first taken after the second
-//! frame a group is seen in (the first is the cold start) and revised after every frame while
-//! it is read from its shadermap; once it is shaded directly there is nothing left to
-//! measure, so that decision stays. Everything it reads is an exact count, so decisions — and
-//! images — never depend on thread count, cache budget or timing.
+//! 12 over the animation), and would send expensive shaders to direct shading for good.
+//!
+//! Before shading a FELINE-read group directly, `auto` tries [`ProbeSpacing::Minor`]: probes
+//! one minor diameter apart, about half as many on the anisotropic footprints that made A
+//! large (grazing floors). Its images lie between the two others: below FELINE's own spacing
+//! (0.8 dB on the spinning teapot's floor), far above direct shading's band-limited static
+//! phase (3–4 dB on every shot measured; MEASUREMENTS.md). So the order of preference is
+//! texel spacing, then minor spacing, then direct, each taken only where the one before does
+//! not pay. The trial is judged like the first decision, from the counts since the switch.
+//!
+//! The decision is first taken after the second frame a group is seen in (the first is the
+//! cold start) and revised after every frame while it is read from its shadermap; once it is
+//! shaded directly there is nothing left to measure, so that decision stays. Everything it
+//! reads is an exact count, so decisions — and images — never depend on thread count, cache
+//! budget or timing.
 //!
 //! [`ShaderBinding::static_flops`]: crate::scene::ShaderBinding::static_flops
 
 use super::{Mode, ObjectCounts};
 use crate::scene::Binding;
+use shadermap::{Filter, ProbeSpacing};
 
 /// The cost of one trilinear probe per channel, in FLOP-equivalents of the static phases'
 /// counted FLOPs. The paper estimates ≈ 20 FLOPs (§4.1); ours is measured: Table 2's R (ns per
@@ -38,6 +49,9 @@ pub const PROBE_FLOPS_PER_CHANNEL: f64 = 30.0;
 pub struct BindingDecision {
     /// Shaded directly (static phase at every sample) rather than through its shadermap.
     pub direct: bool,
+    /// The FELINE probe spacing its lookups use instead of the settings' (`auto`'s step
+    /// before direct shading); `None`: the settings'.
+    pub spacing: Option<ProbeSpacing>,
     /// One line for the report.
     pub reason: String,
 }
@@ -53,43 +67,72 @@ impl BindingDecision {
         };
         BindingDecision {
             direct,
+            spacing: None,
             reason: reason.into(),
         }
     }
 
-    /// The decision of an `Auto` group read from its shadermaps with `counts` (since its
-    /// cold start), for a static phase of `static_flops` FLOPs per evaluation (`None`:
-    /// unknown) writing `channels` channels.
+    /// The filter this object's lookups use, given the settings' `filter`.
+    pub fn filter(&self, filter: &Filter) -> Filter {
+        match (filter, self.spacing) {
+            (Filter::Feline(p), Some(spacing)) => Filter::Feline(p.with_spacing(spacing)),
+            (f, _) => *f,
+        }
+    }
+
+    /// The decision of an `Auto` group read from its shadermaps through `filter` with
+    /// `counts` (since its cold start, or since the last change of spacing), for a static
+    /// phase of `static_flops` FLOPs per evaluation (`None`: unknown) writing `channels`
+    /// channels.
     pub(super) fn revise(
+        &self,
         static_flops: Option<f64>,
         channels: usize,
         counts: &ObjectCounts,
+        filter: &Filter,
     ) -> Self {
         let Some(g) = static_flops else {
             return BindingDecision {
                 direct: false,
+                spacing: self.spacing,
                 reason: "auto: static cost unknown, kept in its shadermap".into(),
             };
         };
         let a = counts.mean_probes();
         let reconstruction = PROBE_FLOPS_PER_CHANNEL * channels as f64 * a;
-        let direct = reconstruction >= g;
+        // The spacing A was measured at (FELINE's), if any.
+        let measured_at = match self.filter(filter) {
+            Filter::Feline(p) => Some(p.spacing()),
+            _ => None,
+        };
+        let pays = reconstruction < g;
+        let (direct, spacing, outcome) = match measured_at {
+            _ if pays => (false, self.spacing, "through its shadermap".to_string()),
+            Some(s) if s != ProbeSpacing::Minor => (
+                false,
+                Some(ProbeSpacing::Minor),
+                "trying minor probe spacing before shading it directly".to_string(),
+            ),
+            _ => (true, self.spacing, "shaded directly".to_string()),
+        };
+        let at = measured_at.map_or(String::new(), |s| format!(", {} spacing", s.name()));
         let reason = format!(
-            "auto: R·A = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}): {}",
-            if direct { "≥" } else { "<" },
-            if direct {
-                "shaded directly"
-            } else {
-                "through its shadermap"
-            }
+            "auto: R·A = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}): \
+             {outcome}",
+            if pays { "<" } else { "≥" },
         );
-        BindingDecision { direct, reason }
+        BindingDecision {
+            direct,
+            spacing,
+            reason,
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shadermap::FelineParams;
 
     fn frame(dynamic_evals: u64, static_evals: u64, probes_per_lookup: u64) -> ObjectCounts {
         ObjectCounts {
@@ -102,20 +145,55 @@ mod tests {
         }
     }
 
+    /// `revise` of an `auto` group still at the settings' spacing.
+    fn revise(flops: Option<f64>, channels: usize, counts: &ObjectCounts, f: &Filter) -> bool {
+        BindingDecision::initial(Binding::Auto, Mode::Shadermap)
+            .revise(flops, channels, counts, f)
+            .direct
+    }
+
     #[test]
     fn cheap_static_phases_are_shaded_directly_and_expensive_ones_keep_their_shadermap() {
+        let t = Filter::Trilinear;
         // A constant (G ≈ 1 FLOP) never pays for 3 channels × 30 FLOPs × A.
-        assert!(BindingDecision::revise(Some(1.0), 3, &frame(1000, 10, 2)).direct);
+        assert!(revise(Some(1.0), 3, &frame(1000, 10, 2), &t));
         // The floor's oakplank (~1700 FLOPs) pays, whatever one frame's reuse.
-        assert!(!BindingDecision::revise(Some(1700.0), 4, &frame(1000, 1000, 5)).direct);
+        assert!(!revise(Some(1700.0), 4, &frame(1000, 1000, 5), &t));
         // The paper's pin (~200 FLOPs, 3 channels) does not at A = 5.
-        assert!(BindingDecision::revise(Some(195.0), 3, &frame(1000, 10, 5)).direct);
+        assert!(revise(Some(195.0), 3, &frame(1000, 10, 5), &t));
         // The boundary is R·A = G exactly.
         let g = PROBE_FLOPS_PER_CHANNEL * 4.0 * 2.0;
-        assert!(BindingDecision::revise(Some(g), 4, &frame(1000, 10, 2)).direct);
-        assert!(!BindingDecision::revise(Some(g + 1.0), 4, &frame(1000, 10, 2)).direct);
+        assert!(revise(Some(g), 4, &frame(1000, 10, 2), &t));
+        assert!(!revise(Some(g + 1.0), 4, &frame(1000, 10, 2), &t));
         // Unknown cost: stays.
-        assert!(!BindingDecision::revise(None, 4, &frame(1000, 1000, 5)).direct);
+        assert!(!revise(None, 4, &frame(1000, 1000, 5), &t));
+    }
+
+    #[test]
+    fn feline_groups_try_minor_spacing_before_direct_shading() {
+        let texel = Filter::Feline(FelineParams::default());
+        let g = Some(400.0);
+        let auto = BindingDecision::initial(Binding::Auto, Mode::Shadermap);
+        // R·A = 30 · 4 · 6 = 720 ≥ 400 at texel spacing: minor spacing next, not direct.
+        let trial = auto.revise(g, 4, &frame(1000, 10, 6), &texel);
+        assert!(!trial.direct);
+        assert_eq!(trial.spacing, Some(ProbeSpacing::Minor));
+        match trial.filter(&texel) {
+            Filter::Feline(p) => assert_eq!(p.spacing(), ProbeSpacing::Minor),
+            f => panic!("{f:?}"),
+        }
+        // At minor spacing, A 3 pays (360 < 400) and keeps it; A 4 does not (480): direct.
+        let kept = trial.revise(g, 4, &frame(1000, 10, 3), &texel);
+        assert_eq!(
+            (kept.direct, kept.spacing),
+            (false, Some(ProbeSpacing::Minor))
+        );
+        assert!(trial.revise(g, 4, &frame(1000, 10, 4), &texel).direct);
+        // A map already read at minor spacing by the settings goes straight to direct.
+        let minor = Filter::Feline(FelineParams::default().with_spacing(ProbeSpacing::Minor));
+        assert!(auto.revise(g, 4, &frame(1000, 10, 6), &minor).direct);
+        // Other filters change nothing but the decision.
+        assert_eq!(trial.filter(&Filter::Trilinear), Filter::Trilinear);
     }
 
     #[test]

@@ -108,8 +108,9 @@ pub struct Renderer {
     tallies: Vec<ObjectTileTally>,
     /// Per object: shaded directly or through its shadermap, and why.
     decisions: Vec<BindingDecision>,
-    /// Per object: its counts at the end of the first frame it was looked up in (the cold
-    /// start, which the decisions leave out); `None` before that frame.
+    /// Per object: the counts its `auto` decision is judged since — those at the end of the
+    /// first frame it was looked up in (the cold start, which the decisions leave out), or at
+    /// the frame its probe spacing changed; `None` before its first frame.
     cold_start: Vec<Option<ObjectCounts>>,
     /// The film, kept across frames (cleared at each) so that a frame allocates none of it.
     film: Film,
@@ -303,7 +304,8 @@ impl Renderer {
     /// After a frame: revise the decisions of the `Auto` objects still read from their
     /// shadermaps, one decision per report group (the paper's objects: the 32 teapot patches
     /// are one teapot), from the group's counts since each object's cold start (the first frame
-    /// it was seen in, every tile new, which any animation pays once).
+    /// it was seen in, every tile new, which any animation pays once) or since `auto` changed
+    /// its probe spacing.
     fn revise_bindings(&mut self) {
         let stats = self.cache.stats();
         let n = self.scene.objects.len();
@@ -337,12 +339,18 @@ impl Renderer {
                 continue;
             }
             let b = &self.scene.objects[first].binding;
-            let decision = BindingDecision::revise(
+            let decision = self.decisions[first].revise(
                 b.static_flops,
                 b.shader.static_phase.channels().len(),
                 &counts,
+                &self.settings.filter,
             );
+            // A new spacing is judged from the counts read with it.
+            let respaced = decision.spacing != self.decisions[first].spacing;
             for &k in &members {
+                if respaced {
+                    self.cold_start[k] = Some(now[k]);
+                }
                 self.decisions[k] = decision.clone();
             }
         }

@@ -190,6 +190,7 @@ impl ShadeFrame<'_> {
             .static_phase
             .channels()
             .len();
+        let filter = r.decisions[o].filter(&r.settings.filter);
         let start = Instant::now();
         let produced_before = produce_ns(sampler, map);
         for (k, (slot, h)) in work.hits[run.clone()].iter().enumerate() {
@@ -198,7 +199,7 @@ impl ShadeFrame<'_> {
                 h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
             );
             let dst = &mut work.statics[k * MAX_STATIC_CHANNELS..][..n];
-            let age = sampler.lookup_with_age(map, &r.settings.filter, &fp, dst);
+            let age = sampler.lookup_with_age(map, &filter, &fp, dst);
             let s = &work.samples.samples[*slot as usize];
             out.ages.push((s.y * width + s.x, age));
             if age.is_finite() {
