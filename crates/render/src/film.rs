@@ -483,7 +483,7 @@ mod tests {
             }
         }
         let img = film.resolve();
-        for (x, y) in [(0, 0), (5, 4), (10, 8), (3, 7)] {
+        for (x, y) in (0..9).flat_map(|y| (0..11).map(move |x| (x, y))) {
             let r = reference_pixel(&film, x, y, radius, sigma);
             assert!(
                 (img.get(x, y) - r).length() < 1e-5,
