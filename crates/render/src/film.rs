@@ -1,6 +1,6 @@
 //! The film: shaded sample colours → filtered pixels.
 //!
-//! Owns [`Film`] and [`PixelFilter`]. The film keeps every sample slot of the frame (position and
+//! Owns [`Film`], [`FilmBand`] and [`PixelFilter`]. The film keeps every sample slot of the frame (position and
 //! colour, `width·height·spp` slots, slot `(y·width + x)·spp + k`), initialized to the
 //! background colour at stratum centres, so a slot nobody shades shows background.
 //!
@@ -19,6 +19,10 @@
 //!   takes a pixel's samples four at a time into four partial sums.
 //!
 //! Non-finite sample colours are replaced by black and counted ([`Film::nonfinite_samples`]).
+//!
+//! Samples are stored one by one ([`Film::set_sample`]) or, from many threads, in bands of
+//! pixel rows ([`Film::write_bands`], [`FilmBand`]: the renderer writes each row of screen tiles
+//! from one thread); every slot belongs to one band, so the film is the same either way.
 //!
 //! A film is meant to be kept across frames ([`Film::clear`] between them): it keeps its slots
 //! and the Gaussian's weight scratch, so a frame allocates (and page-faults) nothing.
@@ -73,6 +77,39 @@ pub struct Film {
     /// The Gaussian's per-slot weights, kept between resolves.
     weights: Vec<f32>,
     nonfinite: usize,
+}
+
+/// Pixel rows `y0..y0 + rows` of a [`Film`], written by one thread ([`Film::write_bands`]).
+pub struct FilmBand<'a> {
+    width: u32,
+    spp: u32,
+    y0: u32,
+    rows: u32,
+    positions: &'a mut [Vec2],
+    colors: &'a mut [Vec4],
+    nonfinite: usize,
+}
+
+impl FilmBand<'_> {
+    /// [`Film::set_sample`] within this band: `false` (and nothing stored) for a slot
+    /// outside it.
+    #[inline]
+    pub fn set_sample(&mut self, x: u32, y: u32, k: u32, film: Vec2, color: Vec3) -> bool {
+        if x >= self.width || !(self.y0..self.y0 + self.rows).contains(&y) || k >= self.spp {
+            return false;
+        }
+        let slot = (((y - self.y0) * self.width + x) * self.spp + k) as usize;
+        if film.is_finite() {
+            self.positions[slot] = film;
+        }
+        self.colors[slot] = if color.is_finite() {
+            color.extend(1.0)
+        } else {
+            self.nonfinite += 1;
+            Vec4::W
+        };
+        true
+    }
 }
 
 impl Film {
@@ -182,22 +219,48 @@ impl Film {
     /// Returns `false` (and stores nothing) if the slot does not exist.
     #[inline]
     pub fn set_sample(&mut self, x: u32, y: u32, k: u32, film: Vec2, color: Vec3) -> bool {
-        if x >= self.width || y >= self.height || k >= self.spp {
-            return false;
-        }
-        let slot = ((y * self.width + x) * self.spp + k) as usize;
-        self.positions[slot] = if film.is_finite() {
-            film
-        } else {
-            self.positions[slot]
+        let (width, spp) = (self.width, self.spp);
+        let mut band = FilmBand {
+            width,
+            spp,
+            y0: 0,
+            rows: self.height,
+            positions: &mut self.positions,
+            colors: &mut self.colors,
+            nonfinite: 0,
         };
-        self.colors[slot] = if color.is_finite() {
-            color.extend(1.0)
-        } else {
-            self.nonfinite += 1;
-            Vec4::W
-        };
-        true
+        let stored = band.set_sample(x, y, k, film, color);
+        self.nonfinite += band.nonfinite;
+        stored
+    }
+
+    /// Writes the film in parallel, in bands of `rows` pixel rows (the last may be shorter):
+    /// `write(b, band)` is called once for band `b` (rows `b·rows..`), each band from one
+    /// thread. Slots are disjoint between bands, so the result does not depend on the order.
+    pub fn write_bands(&mut self, rows: u32, write: impl Fn(usize, &mut FilmBand<'_>) + Sync) {
+        let (width, height, spp) = (self.width, self.height, self.spp);
+        let rows = rows.max(1);
+        let slots = (width * rows * spp) as usize;
+        self.nonfinite += self
+            .positions
+            .par_chunks_mut(slots)
+            .zip(self.colors.par_chunks_mut(slots))
+            .enumerate()
+            .map(|(b, (positions, colors))| {
+                let y0 = b as u32 * rows;
+                let mut band = FilmBand {
+                    width,
+                    spp,
+                    y0,
+                    rows: rows.min(height - y0),
+                    positions,
+                    colors,
+                    nonfinite: 0,
+                };
+                write(b, &mut band);
+                band.nonfinite
+            })
+            .sum::<usize>();
     }
 
     /// Stores a whole tile: `colors[i]` is the colour of `tile.samples[i]`. Uncovered samples
@@ -418,6 +481,39 @@ mod tests {
         assert_eq!(film.resolve().get(0, 0), Vec3::ZERO);
         film.clear();
         assert_eq!(film.nonfinite_samples(), 0);
+    }
+
+    #[test]
+    fn bands_write_what_set_sample_writes() {
+        // 7 rows in bands of 3 (the last short), one sample non-finite, one out of its band.
+        let (w, h, spp) = (5u32, 7u32, 4u32);
+        let sample = |x: u32, y: u32, k: u32| {
+            let c = Vec3::new(x as f32, y as f32, k as f32);
+            let c = if (x, y, k) == (2, 4, 1) { Vec3::NAN } else { c };
+            (sample_position(x, y, k, 2, 3, true), c)
+        };
+        let mut one = Film::new(w, h, spp, PixelFilter::GAUSSIAN, Vec3::ONE).unwrap();
+        let mut banded = one.clone();
+        for (y, x, k) in
+            (0..h).flat_map(|y| (0..w).flat_map(move |x| (0..spp).map(move |k| (y, x, k))))
+        {
+            let (p, c) = sample(x, y, k);
+            assert!(one.set_sample(x, y, k, p, c));
+        }
+        banded.write_bands(3, |b, band| {
+            let rows = b as u32 * 3..(b as u32 * 3 + 3).min(h);
+            for (y, x, k) in
+                rows.flat_map(|y| (0..w).flat_map(move |x| (0..spp).map(move |k| (y, x, k))))
+            {
+                let (p, c) = sample(x, y, k);
+                assert!(band.set_sample(x, y, k, p, c));
+            }
+            // A row of another band is refused.
+            assert!(!band.set_sample(0, (b as u32 * 3 + 3) % h, 0, Vec2::ZERO, Vec3::ZERO));
+        });
+        assert_eq!(banded.nonfinite_samples(), 1);
+        assert_eq!(one.nonfinite_samples(), 1);
+        assert_eq!(banded.resolve(), one.resolve());
     }
 
     #[test]

@@ -404,7 +404,7 @@ impl Renderer {
             camera: &camera,
             failed: AtomicBool::new(false),
         };
-        let results: Vec<TileShading> = (0..raster.tiles().len())
+        let mut results: Vec<TileShading> = (0..raster.tiles().len())
             .into_par_iter()
             .map_init(
                 || (self.cache.sampler(), TileWork::default()),
@@ -412,29 +412,47 @@ impl Renderer {
             )
             .collect();
 
-        let s = &self.settings;
-        let film = &mut self.film;
-        film.clear();
-        let pixels = (s.width * s.height) as usize;
-        let mut age_sum = vec![0.0f32; pixels];
-        let mut age_count = vec![0u32; pixels];
+        // Counts first, tile by tile (the first failed tile fails the frame); then samples and
+        // data ages in parallel by rows of screen tiles: a pixel belongs to one tile, so each
+        // slot and age sum is written by one band, in its tile's order.
         self.timing.raster_s += setup_s;
-        for r in results {
-            if let Some(e) = r.error {
+        for r in &mut results {
+            if let Some(e) = r.error.take() {
                 return Err(e);
-            }
-            for x in r.samples {
-                film.set_sample(x.x, x.y, x.index, x.film, x.color);
-            }
-            for (pixel, age) in r.ages {
-                age_sum[pixel as usize] += age;
-                age_count[pixel as usize] += 1;
             }
             for (sum, t) in self.tallies.iter_mut().zip(&r.per_object) {
                 sum.merge(t);
             }
             self.timing.raster_s += r.raster_ns as f64 * 1e-9;
         }
+        let s = &self.settings;
+        let tiles_x = raster.tiles_x() as usize;
+        let film = &mut self.film;
+        film.clear();
+        film.write_bands(SCREEN_TILE, |b, band| {
+            for r in results.chunks(tiles_x).nth(b).unwrap_or_default() {
+                for x in &r.samples {
+                    band.set_sample(x.x, x.y, x.index, x.film, x.color);
+                }
+            }
+        });
+        let pixels = (s.width * s.height) as usize;
+        let band_pixels = (s.width * SCREEN_TILE) as usize;
+        let mut age_sum = vec![0.0f32; pixels];
+        let mut age_count = vec![0u32; pixels];
+        age_sum
+            .par_chunks_mut(band_pixels)
+            .zip(age_count.par_chunks_mut(band_pixels))
+            .zip(results.par_chunks(tiles_x))
+            .enumerate()
+            .for_each(|(b, ((sums, counts), row))| {
+                let first = b * band_pixels;
+                for (pixel, age) in row.iter().flat_map(|r| &r.ages) {
+                    let i = *pixel as usize - first;
+                    sums[i] += age;
+                    counts[i] += 1;
+                }
+            });
         let ages = (s.mode == Mode::Shadermap).then(|| {
             age_sum
                 .iter()
