@@ -15,20 +15,13 @@
 //! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
 //! 12 over the animation), and would send expensive shaders to direct shading for good.
 //!
-//! The probe spacing is part of the decision. FELINE's own spacing (probes one texel apart,
-//! [`ProbeSpacing::Texel`]) is kept on moderately anisotropic footprints, where it resolves
-//! detail that [`ProbeSpacing::Minor`] (probes one minor diameter apart, about half as many)
-//! would blur or alias: the Bowling lane (A 2.75) and the spinning teapot (A 3) are 0.8 dB
-//! sharper with it. On grazing footprints — a group's mean A over half the probe budget —
-//! texel spacing mostly runs out of probes and lengthens the minor axis, while minor spacing
-//! covers the same major axis from a level no coarser: the approach's lane and floors (A 4.7
-//! and 7.1) and the spinning floor (A 6.1) are as sharp or sharper (+0.1 to +0.3 dB) at 55–70 %
-//! of the probes (MEASUREMENTS.md, fifth round). So `auto` moves grazing groups to minor
-//! spacing, and also tries minor spacing on any FELINE-read group that does not pay at its
-//! spacing before it shades it directly: minor spacing's images lie below texel spacing's but
-//! 3–4 dB above direct shading's band-limited static phase on every shot measured. A group at
-//! minor spacing is judged from the counts since the switch, and shaded directly if it still
-//! does not pay.
+//! Before shading a FELINE-read group directly, `auto` tries [`ProbeSpacing::Minor`]: probes
+//! one minor diameter apart, about half as many on the anisotropic footprints that made A
+//! large (grazing floors). Its images lie between the two others: below FELINE's own spacing
+//! (0.8 dB on the spinning teapot's floor), far above direct shading's band-limited static
+//! phase (3–4 dB on every shot measured; MEASUREMENTS.md). So the order of preference is
+//! texel spacing, then minor spacing, then direct, each taken only where the one before does
+//! not pay. The trial is judged like the first decision, from the counts since the switch.
 //!
 //! The decision is first taken after the second frame a group is seen in (the first is the
 //! cold start) and revised after every frame while it is read from its shadermap; once it is
@@ -107,28 +100,22 @@ impl BindingDecision {
         };
         let a = counts.mean_probes();
         let reconstruction = PROBE_FLOPS_PER_CHANNEL * channels as f64 * a;
-        // FELINE's spacing and budget A was measured at, if FELINE.
-        let feline = match self.filter(filter) {
-            Filter::Feline(p) => Some((p.spacing(), p.max_probes())),
+        // The spacing A was measured at (FELINE's), if any.
+        let measured_at = match self.filter(filter) {
+            Filter::Feline(p) => Some(p.spacing()),
             _ => None,
         };
         let pays = reconstruction < g;
-        let grazing = |budget: u32| a > 0.5 * budget as f64;
-        let (direct, spacing, outcome) = match feline {
-            Some((s, _)) if s != ProbeSpacing::Minor && !pays => (
+        let (direct, spacing, outcome) = match measured_at {
+            _ if pays => (false, self.spacing, "through its shadermap".to_string()),
+            Some(s) if s != ProbeSpacing::Minor => (
                 false,
                 Some(ProbeSpacing::Minor),
-                "trying minor probe spacing before shading it directly",
+                "trying minor probe spacing before shading it directly".to_string(),
             ),
-            Some((s, budget)) if s != ProbeSpacing::Minor && grazing(budget) => (
-                false,
-                Some(ProbeSpacing::Minor),
-                "grazing (A over half the probe budget): minor probe spacing",
-            ),
-            _ if pays => (false, self.spacing, "through its shadermap"),
-            _ => (true, self.spacing, "shaded directly"),
+            _ => (true, self.spacing, "shaded directly".to_string()),
         };
-        let at = feline.map_or(String::new(), |(s, _)| format!(", {} spacing", s.name()));
+        let at = measured_at.map_or(String::new(), |s| format!(", {} spacing", s.name()));
         let reason = format!(
             "auto: R·A = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}): \
              {outcome}",
@@ -183,7 +170,7 @@ mod tests {
     }
 
     #[test]
-    fn feline_groups_try_minor_spacing_when_grazing_or_before_direct_shading() {
+    fn feline_groups_try_minor_spacing_before_direct_shading() {
         let texel = Filter::Feline(FelineParams::default());
         let g = Some(400.0);
         let auto = BindingDecision::initial(Binding::Auto, Mode::Shadermap);
@@ -202,17 +189,6 @@ mod tests {
             (false, Some(ProbeSpacing::Minor))
         );
         assert!(trial.revise(g, 4, &frame(1000, 10, 4), &texel).direct);
-        // Paying, but grazing (A 5 over half the budget of 8): minor spacing too.
-        let grazing = auto.revise(Some(1e4), 4, &frame(1000, 10, 5), &texel);
-        assert_eq!(
-            (grazing.direct, grazing.spacing),
-            (false, Some(ProbeSpacing::Minor))
-        );
-        assert_eq!(
-            auto.revise(Some(1e4), 4, &frame(1000, 10, 4), &texel)
-                .spacing,
-            None
-        );
         // A map already read at minor spacing by the settings goes straight to direct.
         let minor = Filter::Feline(FelineParams::default().with_spacing(ProbeSpacing::Minor));
         assert!(auto.revise(g, 4, &frame(1000, 10, 6), &minor).direct);
