@@ -18,10 +18,12 @@
 //! Before shading a FELINE-read group directly, `auto` tries [`ProbeSpacing::Minor`]: probes
 //! one minor diameter apart, about half as many on the anisotropic footprints that made A
 //! large (grazing floors). Its images lie between the two others: below FELINE's own spacing
-//! (0.8 dB on the Bowling lane and the teapot read at minor spacing), far above direct
-//! shading's band-limited static phase (3–4 dB on every shot measured; MEASUREMENTS.md). So the order of preference is
-//! texel spacing, then minor spacing, then direct, each taken only where the one before does
-//! not pay. The trial is judged like the first decision, from the counts since the switch.
+//! (0.8 dB on the Bowling lane and the teapot read at minor spacing), above direct shading's
+//! band-limited static phase on every shot measured (by 0.4 dB on the Bowling shot, 2–3 dB on
+//! the approach, 3.3 dB on the spinning teapot; MEASUREMENTS.md). So the order of preference
+//! is texel spacing, then minor spacing, then direct, each taken only where the one before
+//! does not pay. The trial is judged like the first decision, from the counts since the
+//! switch.
 //!
 //! The decision is first taken after the second frame a group is seen in (the first is the
 //! cold start) and revised after every frame while it is read from its shadermap; once it is
