@@ -1,6 +1,7 @@
 //! Shadermap only where it pays (issue "Shadermaps must accelerate", part 4): an object bound
 //! `Auto` whose static phase costs less than its reconstruction is shaded directly after its
-//! first frames, one that costs more keeps its shadermap, and the decisions — and so the
+//! first frames (and a trial frame at minor probe spacing), one that costs more keeps its
+//! shadermap, and the decisions — and so the
 //! images — do not depend on the thread count.
 
 use render::image::Image;
@@ -43,11 +44,18 @@ fn cheap_static_phases_go_direct_dear_ones_keep_their_shadermaps() {
             o.decision.reason
         );
     }
-    // The floor was read from its shadermap for its first two frames, then shaded directly:
-    // it has both texels and direct evaluations.
+    // The floor was read from its shadermap for its first two frames, then for one more at
+    // minor probe spacing (auto's trial before direct shading), then shaded directly: it has
+    // both texels and direct evaluations, and its decision was taken at minor spacing.
     let floor = report.objects.iter().find(|o| o.name == "floor").unwrap();
     let c = floor.tally.counts;
     assert!(c.tiles_produced > 0 && c.static_evals > c.tiles_produced);
+    assert_eq!(floor.decision.spacing, Some(shadermap::ProbeSpacing::Minor));
+    assert!(
+        floor.decision.reason.contains("minor spacing"),
+        "{}",
+        floor.decision.reason
+    );
 }
 
 #[test]
