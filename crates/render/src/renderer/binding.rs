@@ -109,13 +109,13 @@ impl BindingDecision {
         };
         let pays = reconstruction < g;
         let (direct, spacing, outcome) = match measured_at {
-            _ if pays => (false, self.spacing, "through its shadermap".to_string()),
+            _ if pays => (false, self.spacing, "through its shadermap"),
             Some(s) if s != ProbeSpacing::Minor => (
                 false,
                 Some(ProbeSpacing::Minor),
-                "trying minor probe spacing before shading it directly".to_string(),
+                "trying minor probe spacing before shading it directly",
             ),
-            _ => (true, self.spacing, "shaded directly".to_string()),
+            _ => (true, self.spacing, "shaded directly"),
         };
         let at = measured_at.map_or(String::new(), |s| format!(", {} spacing", s.name()));
         let reason = format!(

@@ -111,7 +111,7 @@ pub struct Renderer {
     /// Per object: the counts its `auto` decision is judged since — those at the end of the
     /// first frame it was looked up in (the cold start, which the decisions leave out), or at
     /// the frame its probe spacing changed; `None` before its first frame.
-    cold_start: Vec<Option<ObjectCounts>>,
+    judged_since: Vec<Option<ObjectCounts>>,
     /// The film, kept across frames (cleared at each) so that a frame allocates none of it.
     film: Film,
     timing: Timing,
@@ -172,7 +172,7 @@ impl Renderer {
                 .iter()
                 .map(|o| BindingDecision::initial(policy(&settings, o), settings.mode))
                 .collect(),
-            cold_start: vec![None; scene.objects.len()],
+            judged_since: vec![None; scene.objects.len()],
             hidden: vec![false; scene.objects.len()],
             scene,
             settings,
@@ -318,10 +318,10 @@ impl Renderer {
             if !auto || self.decisions[k].direct {
                 continue;
             }
-            match self.cold_start[k] {
-                None if now[k].lookups > 0 => self.cold_start[k] = Some(now[k]),
+            match self.judged_since[k] {
+                None if now[k].lookups > 0 => self.judged_since[k] = Some(now[k]),
                 None => {}
-                Some(cold) => judged[k] = Some(now[k].since(&cold)),
+                Some(since) => judged[k] = Some(now[k].since(&since)),
             }
         }
         for group in self.scene.groups() {
@@ -349,7 +349,7 @@ impl Renderer {
             let respaced = decision.spacing != self.decisions[first].spacing;
             for &k in &members {
                 if respaced {
-                    self.cold_start[k] = Some(now[k]);
+                    self.judged_since[k] = Some(now[k]);
                 }
                 self.decisions[k] = decision.clone();
             }

@@ -59,7 +59,7 @@ impl Renderer {
             super::policy(&self.settings, &object),
             self.settings.mode,
         ));
-        self.cold_start.push(None);
+        self.judged_since.push(None);
         self.scene.objects.push(object);
         Ok(self.scene.objects.len() - 1)
     }
