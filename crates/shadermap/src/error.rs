@@ -38,6 +38,18 @@ pub enum Error {
         /// The caller's buffer length.
         got: usize,
     },
+    /// A batch of lookups whose output buffers do not hold one output per footprint.
+    #[error("a batch of {footprints} lookups at stride {stride} needs {need} outputs and {footprints} ages, got {out} and {ages}", need = footprints * stride)]
+    BatchLayout {
+        /// Footprints in the batch.
+        footprints: usize,
+        /// Floats from one lookup's output to the next.
+        stride: usize,
+        /// Length of the output buffer.
+        out: usize,
+        /// Length of the age buffer.
+        ages: usize,
+    },
     /// A map name that was never registered.
     #[error("unknown shadermap `{0}`")]
     UnknownMap(String),

@@ -194,7 +194,7 @@ fn bilerp(a: f32, b: f32, c: f32, d: f32, fx: f32, fy: f32) -> f32 {
     top + fy * (bottom - top)
 }
 
-/// The map being read, from the cache, once per lookup.
+/// The map being read, from the cache, once per lookup or batch.
 #[derive(Clone, Copy)]
 struct MapGeom<'c> {
     map: u32,
@@ -203,28 +203,32 @@ struct MapGeom<'c> {
     levels: &'c MapLevels,
 }
 
-/// A FELINE plan and what it is a pure function of: the map (its pyramid), the parameters and
-/// the derivatives' bits. Everything in a [`ProbeLine`] but its centre depends on those alone,
-/// so a plan reused for an equal key is the plan that would be computed, to the bit.
+/// A FELINE plan, the levels its probes read, and what both are a pure function of: the map
+/// (its pyramid and levels), the parameters and the derivatives' bits. Everything in a
+/// [`ProbeLine`] but its centre depends on those alone, and the levels on its level of detail
+/// and the level blend, so a plan reused for an equal key is the plan that would be computed,
+/// to the bit.
 #[derive(Clone, Copy)]
-struct PlanMemo {
+struct PlanMemo<'c> {
     key: PlanKey,
     line: ProbeLine,
+    levels: ProbeLevels<'c>,
 }
 
-/// (map, max probes, α bits, spacing, derivative bits).
-type PlanKey = (u32, u32, u32, ProbeSpacing, [u32; 4]);
+/// (map, max probes, α bits, spacing, level blend bits, derivative bits).
+type PlanKey = (u32, u32, u32, ProbeSpacing, u32, [u32; 4]);
 
-impl PlanMemo {
+impl PlanMemo<'_> {
     #[inline(always)]
     fn key(map: u32, fp: &Footprint, p: &FelineParams) -> PlanKey {
         let d = [fp.dudx, fp.dvdx, fp.dudy, fp.dvdy].map(f32::to_bits);
-        (map, p.max_probes(), p.alpha().to_bits(), p.spacing(), d)
+        let (alpha, blend) = (p.alpha().to_bits(), p.level_blend().to_bits());
+        (map, p.max_probes(), alpha, p.spacing(), blend, d)
     }
 }
 
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
-/// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
+/// last two distinct tiles: reads across a tile edge alternate between two), how many reads
 /// found it there (added to `micro_hits` at the end of the run).
 struct Hint {
     slot: usize,
@@ -256,7 +260,7 @@ pub struct Sampler<'c> {
     half: [f32; HALF_PROBES],
     /// The last FELINE plan, for the next lookup of the same map and filter with the same
     /// derivatives ([`PlanMemo`]); its weights are those in `half`.
-    memo: Option<PlanMemo>,
+    memo: Option<PlanMemo<'c>>,
     /// Slot of the fast path's last read of a coarser level: where the next lookup's coarser
     /// reads look first (checked by key, like every hint).
     coarse_slot: usize,
@@ -354,6 +358,37 @@ impl<'c> Sampler<'c> {
         self.lookup_impl::<true, false>(map, filter, fp, out)
     }
 
+    /// [`Sampler::lookup_with_age`] at every footprint of `fps`, in order: lookup `k` writes
+    /// its channels to `out[k·stride..][..channels]` and its data age to `ages[k]`. Values,
+    /// ages and counters are those of the lookups one by one; the map, the buffers and the
+    /// channel count are checked once, for the batch (a renderer's run of samples on one
+    /// object). A lookup that fails (a tile that cannot be produced) ends the batch: the error
+    /// is kept as for one lookup, and the lookups after it write zeros.
+    pub fn lookup_batch_with_age(
+        &mut self,
+        map: MapId,
+        filter: &Filter,
+        fps: &[Footprint],
+        out: &mut [f32],
+        stride: usize,
+        ages: &mut [f32],
+    ) {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        ages.iter_mut().for_each(|a| *a = 0.0);
+        if out.len() < fps.len() * stride || ages.len() < fps.len() {
+            self.fail(Error::BatchLayout {
+                footprints: fps.len(),
+                stride,
+                out: out.len(),
+                ages: ages.len(),
+            });
+            return;
+        }
+        if let Some(g) = self.geom(map, stride, |ch, stride| stride >= ch) {
+            self.dispatch::<true, true>(&g, filter, fps, out, stride, ages);
+        }
+    }
+
     /// A lookup on the fast path if `FAST` and the fast path serves the filter and channel count,
     /// else on the reference path.
     #[inline]
@@ -365,39 +400,94 @@ impl<'c> Sampler<'c> {
         out: &mut [f32],
     ) -> f32 {
         out.iter_mut().for_each(|o| *o = 0.0);
-        let Some(entry) = self.cache.maps.get(map.index()) else {
+        let mut age = 0.0;
+        if let Some(g) = self.geom(map, out.len(), |ch, len| len == ch) {
+            let (fps, ages) = (std::slice::from_ref(fp), std::slice::from_mut(&mut age));
+            self.dispatch::<AGE, FAST>(&g, filter, fps, out, out.len(), ages);
+        }
+        age
+    }
+
+    /// The geometry of `map`, for outputs of `width` floats per lookup that `fits` its channel
+    /// count (`fits(channels, width)`); `None`, with the error recorded, if there is no such
+    /// map or the outputs do not fit.
+    #[inline(always)]
+    fn geom(
+        &mut self,
+        map: MapId,
+        width: usize,
+        fits: impl Fn(usize, usize) -> bool,
+    ) -> Option<MapGeom<'c>> {
+        let cache = self.cache;
+        let Some(entry) = cache.maps.get(map.index()) else {
             self.fail(Error::InvalidMapId(map.0));
-            return 0.0;
+            return None;
         };
         let channels = entry.desc.channels.len();
-        if out.len() != channels {
+        if !fits(channels, width) {
             self.fail(Error::ChannelMismatch {
                 map: entry.desc.name.clone(),
                 expected: channels,
-                got: out.len(),
+                got: width,
             });
-            return 0.0;
+            return None;
         }
-        let g = MapGeom {
+        Some(MapGeom {
             map: map.0,
             pyr: entry.desc.pyramid,
             channels,
             levels: &entry.levels,
-        };
+        })
+    }
+
+    /// The lookups of `fps` on map `g` with the accumulator its channel count takes (see
+    /// [`Sampler::lookup_batch_with_age`] for the layout of `out` and `ages`).
+    #[inline(always)]
+    fn dispatch<const AGE: bool, const FAST: bool>(
+        &mut self,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+        fps: &[Footprint],
+        out: &mut [f32],
+        stride: usize,
+        ages: &mut [f32],
+    ) {
+        match g.channels {
+            1..=4 if FAST => self.batch::<Lanes<1>, AGE, true>(g, filter, fps, out, stride, ages),
+            5..=8 if FAST => self.batch::<Lanes<2>, AGE, true>(g, filter, fps, out, stride, ages),
+            1 => self.batch::<Fixed<1>, AGE, false>(g, filter, fps, out, stride, ages),
+            2 => self.batch::<Fixed<2>, AGE, false>(g, filter, fps, out, stride, ages),
+            3 => self.batch::<Fixed<3>, AGE, false>(g, filter, fps, out, stride, ages),
+            4 => self.batch::<Fixed<4>, AGE, false>(g, filter, fps, out, stride, ages),
+            _ => self.batch::<Dynamic, AGE, false>(g, filter, fps, out, stride, ages),
+        }
+    }
+
+    /// The lookups of `fps` with accumulator `S`, in order, until one fails; counted once.
+    #[inline(always)]
+    fn batch<S: Sum, const AGE: bool, const FAST: bool>(
+        &mut self,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+        fps: &[Footprint],
+        out: &mut [f32],
+        stride: usize,
+        ages: &mut [f32],
+    ) {
         let now = self.cache.frame();
-        let (probes, age) = match channels {
-            1..=4 if FAST => self.run::<Lanes<1>, AGE, true>(&g, filter, fp, now, out),
-            5..=8 if FAST => self.run::<Lanes<2>, AGE, true>(&g, filter, fp, now, out),
-            1 => self.run::<Fixed<1>, AGE, false>(&g, filter, fp, now, out),
-            2 => self.run::<Fixed<2>, AGE, false>(&g, filter, fp, now, out),
-            3 => self.run::<Fixed<3>, AGE, false>(&g, filter, fp, now, out),
-            4 => self.run::<Fixed<4>, AGE, false>(&g, filter, fp, now, out),
-            _ => self.run::<Dynamic, AGE, false>(&g, filter, fp, now, out),
-        };
-        let s = &mut self.stats[map.index()];
-        s.lookups += 1;
-        s.probes += probes as u64;
-        age
+        let failed_before = self.error.is_some();
+        let mut probes = 0u64;
+        for ((fp, out), age) in fps.iter().zip(out.chunks_mut(stride)).zip(ages.iter_mut()) {
+            let (p, a) = self.run::<S, AGE, FAST>(g, filter, fp, now, &mut out[..g.channels]);
+            probes += u64::from(p);
+            *age = a;
+            if !failed_before && self.error.is_some() {
+                break;
+            }
+        }
+        let s = &mut self.stats[g.map as usize];
+        s.lookups += fps.len() as u64;
+        s.probes += probes;
     }
 
     /// Run `filter` with accumulator `S`, probing FELINE and trilinear on the fast path if
@@ -405,7 +495,7 @@ impl<'c> Sampler<'c> {
     #[inline(always)]
     fn run<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
-        g: &MapGeom,
+        g: &MapGeom<'c>,
         filter: &Filter,
         fp: &Footprint,
         now: u32,
@@ -417,11 +507,12 @@ impl<'c> Sampler<'c> {
             Filter::Trilinear => {
                 self.memo = None;
                 let line = ProbeLine::trilinear(&g.pyr, fp, &mut self.half);
-                self.probe_line::<S, AGE, FAST>(g, &line, 1.0, &mut acc)
+                let levels = g.levels.probe(line.lod, 1.0);
+                self.probe_line::<S, AGE, FAST>(g, &line, &levels, &mut acc)
             }
             Filter::Feline(p) => {
-                let line = self.feline_plan(g, fp, p);
-                self.probe_line::<S, AGE, FAST>(g, &line, p.level_blend(), &mut acc)
+                let (line, levels) = self.feline_plan(g, fp, p);
+                self.probe_line::<S, AGE, FAST>(g, &line, &levels, &mut acc)
             }
             Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
         };
@@ -429,23 +520,31 @@ impl<'c> Sampler<'c> {
         (probes, acc.age)
     }
 
-    /// FELINE's plan of `fp` on map `g`: the last plan moved to `fp`'s centre when the map,
-    /// the parameters and the derivatives are the last lookup's (the samples of one pixel on
-    /// one triangle share the pixel's derivatives), else planned afresh.
+    /// FELINE's plan of `fp` on map `g` and the levels its probes read: the last plan moved
+    /// to `fp`'s centre when the map, the parameters and the derivatives are the last
+    /// lookup's (the samples of one pixel on one triangle share the pixel's derivatives), else
+    /// planned afresh.
     #[inline(always)]
-    fn feline_plan(&mut self, g: &MapGeom, fp: &Footprint, p: &FelineParams) -> ProbeLine {
+    fn feline_plan(
+        &mut self,
+        g: &MapGeom<'c>,
+        fp: &Footprint,
+        p: &FelineParams,
+    ) -> (ProbeLine, ProbeLevels<'c>) {
         let key = PlanMemo::key(g.map, fp, p);
         if let Some(m) = &self.memo {
             if m.key == key {
-                return ProbeLine {
+                let line = ProbeLine {
                     centre: fp.finite_uv(),
                     ..m.line
                 };
+                return (line, m.levels);
             }
         }
         let line = ProbeLine::feline(&g.pyr, fp, p, &mut self.half);
-        self.memo = Some(PlanMemo { key, line });
-        line
+        let levels = g.levels.probe(line.lod, p.level_blend());
+        self.memo = Some(PlanMemo { key, line, levels });
+        (line, levels)
     }
 
     /// The tile `id`, from the micro-cache or the shared cache.
@@ -580,23 +679,21 @@ impl<'c> Sampler<'c> {
         self.micro[hint.slot].as_deref()
     }
 
-    /// Run the probes of `line` (on the fast path if `FAST`) into `acc`, blending levels over
-    /// the fraction `blend` of the level interval; returns the probes. Each level's reads sum
-    /// into their own accumulator with the probes' unnormalized weights; the level lerp and
-    /// the normalization are applied once, at the end.
+    /// Run the probes of `line` at `levels` (on the fast path if `FAST`) into `acc`; returns
+    /// the probes. Each level's reads sum into their own accumulator with the probes'
+    /// unnormalized weights; the level lerp and the normalization are applied once, at the end.
     #[inline(always)]
     fn probe_line<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom,
         line: &ProbeLine,
-        blend: f32,
+        levels: &ProbeLevels,
         acc: &mut Accum<S, AGE>,
     ) -> u32 {
-        let levels = g.levels.probe(line.lod, blend);
         let (fine, coarse) = if FAST {
-            self.probes_fast(g, &levels, line, acc.cleared())
+            self.probes_fast(g, levels, line, acc.cleared())
         } else {
-            self.probes_reference(g, &levels, line, acc.cleared())
+            self.probes_reference(g, levels, line, acc.cleared())
         };
         acc.add_scaled(&fine, levels.wf * line.inv_sum);
         acc.add_scaled(&coarse, (1.0 - levels.wf) * line.inv_sum);
@@ -655,7 +752,8 @@ impl<'c> Sampler<'c> {
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
             self.memo = None;
             let line = ProbeLine::single(fp, coarsest as f32, &mut self.half);
-            return self.probe_line::<S, AGE, false>(g, &line, 1.0, acc);
+            let levels = g.levels.probe(line.lod, 1.0);
+            return self.probe_line::<S, AGE, false>(g, &line, &levels, acc);
         };
         let l0 = ellipse.lod.floor();
         if l0 >= coarsest as f32 {

@@ -139,3 +139,86 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A batch of lookups (`Sampler::lookup_batch_with_age`, a renderer's run of samples)
+    /// returns what the same lookups one by one return, to the bit, with the same counters;
+    /// the floats between one output and the next are left zero.
+    #[test]
+    fn a_batch_equals_its_lookups_one_by_one(
+        channels in 1usize..=8,
+        extra in 0usize..3,
+        wrap in (wrap(), wrap()),
+        filter in filter(),
+        fps in prop::collection::vec(footprint(), 1..12),
+        repeats in 1usize..4,
+    ) {
+        let res = (128, 64);
+        let (cache, map) = hashed_cache(channels, res, 16, wrap);
+        let (w0, h0) = (res.0 as f32, res.1 as f32);
+        // Each footprint `repeats` times at nearby centres: the samples of one pixel.
+        let fps: Vec<Footprint> = fps
+            .iter()
+            .flat_map(|&(u, v, minor, aniso, angle)| {
+                let (c, s, major) = (angle.cos(), angle.sin(), minor * aniso);
+                (0..repeats).map(move |k| {
+                    let du = k as f32 * 0.1 / w0;
+                    Footprint::new(u + du, v, major * c / w0, major * s / h0, -minor * s / w0, minor * c / h0)
+                })
+            })
+            .collect();
+        let stride = channels + extra;
+        let (mut batched, mut single) = (cache.sampler(), cache.sampler());
+        let mut out = vec![f32::NAN; fps.len() * stride];
+        let mut ages = vec![f32::NAN; fps.len()];
+        batched.lookup_batch_with_age(map, &filter, &fps, &mut out, stride, &mut ages);
+        for (k, fp) in fps.iter().enumerate() {
+            let mut b = [0.0f32; 8];
+            let age = single.lookup_with_age(map, &filter, fp, &mut b[..channels]);
+            let a = &out[k * stride..(k + 1) * stride];
+            prop_assert_eq!(
+                a[..channels].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                b[..channels].iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
+            prop_assert!(a[channels..].iter().all(|&x| x == 0.0));
+            prop_assert_eq!(ages[k].to_bits(), age.to_bits());
+        }
+        prop_assert!(batched.take_error().is_none() && single.take_error().is_none());
+        let (sa, sb) = (batched.stats(map).unwrap(), single.stats(map).unwrap());
+        prop_assert_eq!(
+            (sa.lookups, sa.probes, sa.micro_hits, sa.cache_hits + sa.misses + sa.waits),
+            (sb.lookups, sb.probes, sb.micro_hits, sb.cache_hits + sb.misses + sb.waits)
+        );
+    }
+}
+
+/// A batch whose buffers do not hold its lookups, or whose stride is narrower than the map's
+/// channels, is refused with a typed error and writes nothing but zeros.
+#[test]
+fn a_batch_that_does_not_fit_its_buffers_is_refused() {
+    let (cache, map) = hashed_cache(3, (64, 64), 16, (Wrap::Periodic, Wrap::Periodic));
+    let mut s = cache.sampler();
+    let fps = [Footprint::new(0.5, 0.5, 0.01, 0.0, 0.0, 0.01); 2];
+    let filter = Filter::default();
+    let (mut out, mut ages) = (vec![1.0f32; 5], vec![1.0f32; 2]);
+    s.lookup_batch_with_age(map, &filter, &fps, &mut out, 3, &mut ages);
+    assert!(matches!(
+        s.take_error(),
+        Some(Error::BatchLayout { footprints: 2, .. })
+    ));
+    assert!(out.iter().chain(&ages).all(|&x| x == 0.0));
+    let mut out = vec![1.0f32; 4];
+    s.lookup_batch_with_age(map, &filter, &fps, &mut out, 2, &mut ages);
+    assert!(matches!(
+        s.take_error(),
+        Some(Error::ChannelMismatch {
+            expected: 3,
+            got: 2,
+            ..
+        })
+    ));
+    assert!(out.iter().all(|&x| x == 0.0));
+    assert_eq!(s.stats(map).unwrap().lookups, 0);
+}

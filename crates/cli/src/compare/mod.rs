@@ -400,21 +400,16 @@ pub fn run(a: CompareConfig) -> Result<()> {
     Ok(())
 }
 
-/// Frames the complexity study times: enough that the cold start (the first frame produces
-/// most tiles) does not stand for the whole animation — over 6 frames the hallway's shadermap
-/// time grew 1.94× at ×8 work, because those frames were mostly tile production.
-const COMPLEXITY_FRAMES: usize = 24;
-
 /// Direct and shadermap seconds per frame as the static phases' work grows (independent noise
-/// layers, 1 to 8), on objects whose shader has a complexity knob (the first
-/// [`COMPLEXITY_FRAMES`] frames).
+/// layers, 1 to 8), on objects whose shader has a complexity knob, over all of the comparison's
+/// `frames` (the paper's claim is about an animation: over its first 24 frames, mostly the cold
+/// start where every tile is new, the hallway's shadermap time grew 1.59× at ×8 work).
 fn complexity_study(
     pool: &rayon::ThreadPool,
     scene: &Scene,
     base: &RenderSettings,
     frames: &[u32],
 ) -> Result<Vec<ComplexityStudy>> {
-    let sample: Vec<u32> = frames.iter().copied().take(COMPLEXITY_FRAMES).collect();
     let mut out = Vec::new();
     for layers in [1, 2, 4, 8] {
         let mut s = scene.clone();
@@ -434,10 +429,10 @@ fn complexity_study(
                 pool,
                 &s,
                 settings(base, mode, base.spp, None),
-                &sample,
+                frames,
                 &|_| false,
             )?;
-            Ok(sum(&run.frame_s) / sample.len() as f64)
+            Ok(sum(&run.frame_s) / frames.len() as f64)
         };
         out.push(ComplexityStudy {
             layers,

@@ -40,6 +40,9 @@ pub(super) struct TileWork {
     hits: Vec<(u32, SurfaceHit)>,
     /// Their runs of one object (both passes' batches).
     runs: Vec<(usize, Range<usize>)>,
+    /// A lookup run's footprints and the data age each lookup read.
+    footprints: Vec<Footprint>,
+    lookup_ages: Vec<f32>,
 }
 
 /// One shaded sample, on its way to the film.
@@ -184,30 +187,37 @@ impl ShadeFrame<'_> {
         let r = self.renderer;
         let width = r.settings.width;
         let map = r.maps[o];
-        let n = r.scene.objects[o]
-            .binding
-            .shader
-            .static_phase
-            .channels()
-            .len();
         let filter = r.decisions[o].filter(&r.settings.filter);
         let start = Instant::now();
         let produced_before = produce_ns(sampler, map);
-        for (k, (slot, h)) in work.hits[run.clone()].iter().enumerate() {
-            let k = run.start + k;
-            let fp = Footprint::new(
+        let hits = &work.hits[run.clone()];
+        work.footprints.clear();
+        work.footprints.extend(hits.iter().map(|(_, h)| {
+            Footprint::new(
                 h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
-            );
-            let dst = &mut work.statics[k * MAX_STATIC_CHANNELS..][..n];
-            let age = sampler.lookup_with_age(map, &filter, &fp, dst);
+            )
+        }));
+        work.lookup_ages.clear();
+        work.lookup_ages.resize(hits.len(), 0.0);
+        let statics =
+            &mut work.statics[run.start * MAX_STATIC_CHANNELS..run.end * MAX_STATIC_CHANNELS];
+        sampler.lookup_batch_with_age(
+            map,
+            &filter,
+            &work.footprints,
+            statics,
+            MAX_STATIC_CHANNELS,
+            &mut work.lookup_ages,
+        );
+        // A failed tile fails the frame.
+        if let Some(e) = sampler.take_error() {
+            return Err(e.into());
+        }
+        for ((slot, _), &age) in hits.iter().zip(&work.lookup_ages) {
             let s = &work.samples.samples[*slot as usize];
             out.ages.push((s.y * width + s.x, age));
             if age.is_finite() {
                 out.per_object[o].age_sum += f64::from(age);
-            }
-            // A failed tile fails the frame: stop at the first lookup that met one.
-            if let Some(e) = sampler.take_error() {
-                return Err(e.into());
             }
         }
         let produced = produce_ns(sampler, map) - produced_before;
