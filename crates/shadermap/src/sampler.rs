@@ -228,7 +228,7 @@ impl PlanMemo<'_> {
 }
 
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
-/// last two distinct tiles: reads across a tile edge alternate between two), how many reads
+/// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
 /// found it there (added to `micro_hits` at the end of the run).
 struct Hint {
     slot: usize,
@@ -375,7 +375,8 @@ impl<'c> Sampler<'c> {
     ) {
         out.iter_mut().for_each(|o| *o = 0.0);
         ages.iter_mut().for_each(|a| *a = 0.0);
-        if out.len() < fps.len() * stride || ages.len() < fps.len() {
+        let needed = fps.len().checked_mul(stride);
+        if needed.is_none_or(|n| out.len() < n) || ages.len() < fps.len() {
             self.fail(Error::BatchLayout {
                 footprints: fps.len(),
                 stride,
