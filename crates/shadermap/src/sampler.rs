@@ -227,6 +227,15 @@ impl PlanMemo<'_> {
     }
 }
 
+/// A batch of lookups: footprints, and where lookup `k` writes its channels
+/// (`out[k·stride..]`) and its data age (`ages[k]`); the buffers are checked to fit.
+struct Batch<'b> {
+    fps: &'b [Footprint],
+    out: &'b mut [f32],
+    stride: usize,
+    ages: &'b mut [f32],
+}
+
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
 /// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
 /// found it there (added to `micro_hits` at the end of the run).
@@ -386,7 +395,13 @@ impl<'c> Sampler<'c> {
             return;
         }
         if let Some(g) = self.geom(map, stride, |ch, stride| stride >= ch) {
-            self.dispatch::<true, true>(&g, filter, fps, out, stride, ages);
+            let b = Batch {
+                fps,
+                out,
+                stride,
+                ages,
+            };
+            self.dispatch::<true, true>(&g, filter, b);
         }
     }
 
@@ -403,8 +418,13 @@ impl<'c> Sampler<'c> {
         out.iter_mut().for_each(|o| *o = 0.0);
         let mut age = 0.0;
         if let Some(g) = self.geom(map, out.len(), |ch, len| len == ch) {
-            let (fps, ages) = (std::slice::from_ref(fp), std::slice::from_mut(&mut age));
-            self.dispatch::<AGE, FAST>(&g, filter, fps, out, out.len(), ages);
+            let b = Batch {
+                fps: std::slice::from_ref(fp),
+                stride: out.len(),
+                out,
+                ages: std::slice::from_mut(&mut age),
+            };
+            self.dispatch::<AGE, FAST>(&g, filter, b);
         }
         age
     }
@@ -441,44 +461,38 @@ impl<'c> Sampler<'c> {
         })
     }
 
-    /// The lookups of `fps` on map `g` with the accumulator its channel count takes (see
-    /// [`Sampler::lookup_batch_with_age`] for the layout of `out` and `ages`).
+    /// The lookups of batch `b` on map `g` with the accumulator its channel count takes.
     #[inline(always)]
     fn dispatch<const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom<'c>,
         filter: &Filter,
-        fps: &[Footprint],
-        out: &mut [f32],
-        stride: usize,
-        ages: &mut [f32],
+        b: Batch<'_>,
     ) {
         match g.channels {
-            1..=4 if FAST => self.batch::<Lanes<1>, AGE, true>(g, filter, fps, out, stride, ages),
-            5..=8 if FAST => self.batch::<Lanes<2>, AGE, true>(g, filter, fps, out, stride, ages),
-            1 => self.batch::<Fixed<1>, AGE, false>(g, filter, fps, out, stride, ages),
-            2 => self.batch::<Fixed<2>, AGE, false>(g, filter, fps, out, stride, ages),
-            3 => self.batch::<Fixed<3>, AGE, false>(g, filter, fps, out, stride, ages),
-            4 => self.batch::<Fixed<4>, AGE, false>(g, filter, fps, out, stride, ages),
-            _ => self.batch::<Dynamic, AGE, false>(g, filter, fps, out, stride, ages),
+            1..=4 if FAST => self.batch::<Lanes<1>, AGE, true>(g, filter, b),
+            5..=8 if FAST => self.batch::<Lanes<2>, AGE, true>(g, filter, b),
+            1 => self.batch::<Fixed<1>, AGE, false>(g, filter, b),
+            2 => self.batch::<Fixed<2>, AGE, false>(g, filter, b),
+            3 => self.batch::<Fixed<3>, AGE, false>(g, filter, b),
+            4 => self.batch::<Fixed<4>, AGE, false>(g, filter, b),
+            _ => self.batch::<Dynamic, AGE, false>(g, filter, b),
         }
     }
 
-    /// The lookups of `fps` with accumulator `S`, in order, until one fails; counted once.
+    /// The lookups of batch `b` with accumulator `S`, in order, until one fails; counted once.
     #[inline(always)]
     fn batch<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,
         g: &MapGeom<'c>,
         filter: &Filter,
-        fps: &[Footprint],
-        out: &mut [f32],
-        stride: usize,
-        ages: &mut [f32],
+        b: Batch<'_>,
     ) {
         let now = self.cache.frame();
         let failed_before = self.error.is_some();
         let mut probes = 0u64;
-        for ((fp, out), age) in fps.iter().zip(out.chunks_mut(stride)).zip(ages.iter_mut()) {
+        let outs = b.out.chunks_mut(b.stride).zip(b.ages.iter_mut());
+        for (fp, (out, age)) in b.fps.iter().zip(outs) {
             let (p, a) = self.run::<S, AGE, FAST>(g, filter, fp, now, &mut out[..g.channels]);
             probes += u64::from(p);
             *age = a;
@@ -487,7 +501,7 @@ impl<'c> Sampler<'c> {
             }
         }
         let s = &mut self.stats[g.map as usize];
-        s.lookups += fps.len() as u64;
+        s.lookups += b.fps.len() as u64;
         s.probes += probes;
     }
 
