@@ -39,7 +39,7 @@ pub enum Error {
         got: usize,
     },
     /// A batch of lookups whose output buffers do not hold one output per footprint.
-    #[error("a batch of {footprints} lookups at stride {stride} needs {need} outputs and {footprints} ages, got {out} and {ages}", need = footprints * stride)]
+    #[error("a batch of {footprints} lookups at stride {stride} needs {need} outputs and {footprints} ages, got {out} and {ages}", need = footprints.saturating_mul(*stride))]
     BatchLayout {
         /// Footprints in the batch.
         footprints: usize,

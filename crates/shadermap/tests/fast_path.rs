@@ -220,5 +220,9 @@ fn a_batch_that_does_not_fit_its_buffers_is_refused() {
         })
     ));
     assert!(out.iter().all(|&x| x == 0.0));
+    // A stride whose product with the footprints overflows is refused too, and reported.
+    s.lookup_batch_with_age(map, &filter, &fps, &mut out, usize::MAX, &mut ages);
+    let e = s.take_error().expect("refused");
+    assert!(matches!(e, Error::BatchLayout { .. }) && e.to_string().contains("lookups"));
     assert_eq!(s.stats(map).unwrap().lookups, 0);
 }
