@@ -236,6 +236,53 @@ struct Batch<'b> {
     ages: &'b mut [f32],
 }
 
+/// One lookup: its footprint, where its channels go and where its data age goes.
+struct Single<'b> {
+    fp: &'b Footprint,
+    out: &'b mut [f32],
+    age: &'b mut f32,
+}
+
+/// Lookups that [`Sampler::dispatch`] runs with the accumulator their map's channel count
+/// takes: one ([`Single`], with no batch loop around it) or a [`Batch`].
+trait Lookups {
+    fn run<'c, S: Sum, const AGE: bool, const FAST: bool>(
+        self,
+        sampler: &mut Sampler<'c>,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+    );
+}
+
+impl Lookups for Single<'_> {
+    #[inline(always)]
+    fn run<'c, S: Sum, const AGE: bool, const FAST: bool>(
+        self,
+        sampler: &mut Sampler<'c>,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+    ) {
+        let now = sampler.cache.frame();
+        let (probes, age) = sampler.run::<S, AGE, FAST>(g, filter, self.fp, now, self.out);
+        *self.age = age;
+        let s = &mut sampler.stats[g.map as usize];
+        s.lookups += 1;
+        s.probes += u64::from(probes);
+    }
+}
+
+impl Lookups for Batch<'_> {
+    #[inline(always)]
+    fn run<'c, S: Sum, const AGE: bool, const FAST: bool>(
+        self,
+        sampler: &mut Sampler<'c>,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+    ) {
+        sampler.batch::<S, AGE, FAST>(g, filter, self);
+    }
+}
+
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
 /// last two distinct tiles: reads across a tile edge alternate between two), and how many reads
 /// found it there (added to `micro_hits` at the end of the run).
@@ -401,7 +448,7 @@ impl<'c> Sampler<'c> {
                 stride,
                 ages,
             };
-            self.dispatch::<true, true>(&g, filter, b);
+            self.dispatch::<true, true, _>(&g, filter, b);
         }
     }
 
@@ -418,13 +465,12 @@ impl<'c> Sampler<'c> {
         out.iter_mut().for_each(|o| *o = 0.0);
         let mut age = 0.0;
         if let Some(g) = self.geom(map, out.len(), |ch, len| len == ch) {
-            let b = Batch {
-                fps: std::slice::from_ref(fp),
-                stride: out.len(),
+            let one = Single {
+                fp,
                 out,
-                ages: std::slice::from_mut(&mut age),
+                age: &mut age,
             };
-            self.dispatch::<AGE, FAST>(&g, filter, b);
+            self.dispatch::<AGE, FAST, _>(&g, filter, one);
         }
         age
     }
@@ -461,22 +507,22 @@ impl<'c> Sampler<'c> {
         })
     }
 
-    /// The lookups of batch `b` on map `g` with the accumulator its channel count takes.
+    /// The lookups `l` on map `g` with the accumulator its channel count takes.
     #[inline(always)]
-    fn dispatch<const AGE: bool, const FAST: bool>(
+    fn dispatch<const AGE: bool, const FAST: bool, L: Lookups>(
         &mut self,
         g: &MapGeom<'c>,
         filter: &Filter,
-        b: Batch<'_>,
+        l: L,
     ) {
         match g.channels {
-            1..=4 if FAST => self.batch::<Lanes<1>, AGE, true>(g, filter, b),
-            5..=8 if FAST => self.batch::<Lanes<2>, AGE, true>(g, filter, b),
-            1 => self.batch::<Fixed<1>, AGE, false>(g, filter, b),
-            2 => self.batch::<Fixed<2>, AGE, false>(g, filter, b),
-            3 => self.batch::<Fixed<3>, AGE, false>(g, filter, b),
-            4 => self.batch::<Fixed<4>, AGE, false>(g, filter, b),
-            _ => self.batch::<Dynamic, AGE, false>(g, filter, b),
+            1..=4 if FAST => l.run::<Lanes<1>, AGE, true>(self, g, filter),
+            5..=8 if FAST => l.run::<Lanes<2>, AGE, true>(self, g, filter),
+            1 => l.run::<Fixed<1>, AGE, false>(self, g, filter),
+            2 => l.run::<Fixed<2>, AGE, false>(self, g, filter),
+            3 => l.run::<Fixed<3>, AGE, false>(self, g, filter),
+            4 => l.run::<Fixed<4>, AGE, false>(self, g, filter),
+            _ => l.run::<Dynamic, AGE, false>(self, g, filter),
         }
     }
 
