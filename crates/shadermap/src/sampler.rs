@@ -272,6 +272,7 @@ impl Lookups for Single<'_> {
 }
 
 impl Lookups for Batch<'_> {
+    /// In order, until one fails; counted once.
     #[inline(always)]
     fn run<'c, S: Sum, const AGE: bool, const FAST: bool>(
         self,
@@ -279,7 +280,22 @@ impl Lookups for Batch<'_> {
         g: &MapGeom<'c>,
         filter: &Filter,
     ) {
-        sampler.batch::<S, AGE, FAST>(g, filter, self);
+        let now = sampler.cache.frame();
+        let failed_before = sampler.error.is_some();
+        let mut probes = 0u64;
+        let outs = self.out.chunks_mut(self.stride).zip(self.ages.iter_mut());
+        for (fp, (out, age)) in self.fps.iter().zip(outs) {
+            let out = &mut out[..g.channels];
+            let (p, a) = sampler.run::<S, AGE, FAST>(g, filter, fp, now, out);
+            probes += u64::from(p);
+            *age = a;
+            if !failed_before && sampler.error.is_some() {
+                break;
+            }
+        }
+        let s = &mut sampler.stats[g.map as usize];
+        s.lookups += self.fps.len() as u64;
+        s.probes += probes;
     }
 }
 
@@ -524,31 +540,6 @@ impl<'c> Sampler<'c> {
             4 => l.run::<Fixed<4>, AGE, false>(self, g, filter),
             _ => l.run::<Dynamic, AGE, false>(self, g, filter),
         }
-    }
-
-    /// The lookups of batch `b` with accumulator `S`, in order, until one fails; counted once.
-    #[inline(always)]
-    fn batch<S: Sum, const AGE: bool, const FAST: bool>(
-        &mut self,
-        g: &MapGeom<'c>,
-        filter: &Filter,
-        b: Batch<'_>,
-    ) {
-        let now = self.cache.frame();
-        let failed_before = self.error.is_some();
-        let mut probes = 0u64;
-        let outs = b.out.chunks_mut(b.stride).zip(b.ages.iter_mut());
-        for (fp, (out, age)) in b.fps.iter().zip(outs) {
-            let (p, a) = self.run::<S, AGE, FAST>(g, filter, fp, now, &mut out[..g.channels]);
-            probes += u64::from(p);
-            *age = a;
-            if !failed_before && self.error.is_some() {
-                break;
-            }
-        }
-        let s = &mut self.stats[g.map as usize];
-        s.lookups += b.fps.len() as u64;
-        s.probes += probes;
     }
 
     /// Run `filter` with accumulator `S`, probing FELINE and trilinear on the fast path if
