@@ -2,7 +2,9 @@
 //!
 //! Owns [`Film`], [`FilmBand`] and [`PixelFilter`]. The film keeps every sample slot of the frame (position and
 //! colour, `width·height·spp` slots, slot `(y·width + x)·spp + k`), initialized to the
-//! background colour at stratum centres, so a slot nobody shades shows background.
+//! background colour at stratum centres, so a slot nobody shades shows background. Colours are
+//! planar per pixel (the pixel's reds, then its greens, then its blues), so the gather weighs
+//! four samples of a channel with one vector operation.
 //!
 //! Reconstruction ([`Film::resolve`]) is a *gather*: pixel (x, y) with centre `c = (x+½, y+½)`
 //! sums the samples of itself and of its neighbours within the filter radius,
@@ -16,7 +18,8 @@
 //!   A sample belongs to the square of its pixel: its taps are a function of its offset in
 //!   `[0, 1]²` there (a position outside is clamped into it), tabulated at 1024 offsets per
 //!   axis with every tap's `g` in one row and linearly interpolated (error ≈ 10⁻⁶). The gather
-//!   takes a pixel's samples four at a time into four partial sums.
+//!   takes a pixel's samples four at a time into four partial sums per channel and of the
+//!   weights (sample `k` into sum `k mod 4`; the samples past the last four into sum 0 first).
 //!
 //! Non-finite sample colours are replaced by black and counted ([`Film::nonfinite_samples`]).
 //!
@@ -25,7 +28,7 @@
 //! from one thread); every slot belongs to one band, so the film is the same either way.
 //!
 //! A film is meant to be kept across frames ([`Film::clear`] between them): it keeps its slots
-//! and the Gaussian's weight scratch, so a frame allocates (and page-faults) nothing.
+//! and the Gaussian's records, so a frame allocates (and page-faults) nothing.
 
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
@@ -37,6 +40,39 @@ use crate::raster::{sample_position, stratum_count, TileSamples, VisSample};
 /// Pixel columns (and rows) a sample of a Gaussian of `radius` reaches: 2·reach + 1.
 fn gaussian_taps(radius: f32) -> usize {
     2 * (radius - 0.5).ceil().max(0.0) as usize + 1
+}
+
+/// One pixel's planar colours (`spp` reds, greens, blues) all `background`.
+fn background_pixel(background: Vec3, spp: u32) -> Vec<f32> {
+    let spp = spp as usize;
+    [background.x, background.y, background.z]
+        .iter()
+        .flat_map(|&c| std::iter::repeat_n(c, spp))
+        .collect()
+}
+
+/// The samples per pixel of a film: a constant for the default ([`Four`]), so the Gaussian's
+/// loops over a pixel's samples unroll, or any count.
+trait SampleCount: Copy + Send + Sync {
+    fn get(self) -> usize;
+}
+
+/// Four samples per pixel, the default.
+#[derive(Clone, Copy)]
+struct Four;
+
+impl SampleCount for Four {
+    #[inline(always)]
+    fn get(self) -> usize {
+        4
+    }
+}
+
+impl SampleCount for usize {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self
+    }
 }
 
 /// The pixel reconstruction filter.
@@ -72,10 +108,12 @@ pub struct Film {
     positions: Vec<Vec2>,
     /// Every slot's stratum centre, where [`Film::clear`] puts it back.
     centres: Vec<Vec2>,
-    /// Colours as `(r, g, b, 1)`: a weighted sum of them carries its weight sum in `w`.
-    colors: Vec<Vec4>,
-    /// The Gaussian's per-slot weights, kept between resolves.
-    weights: Vec<f32>,
+    /// Colours, planar per pixel: pixel `p`'s reds at `colors[3·spp·p..][..spp]`, then its
+    /// greens, then its blues.
+    colors: Vec<f32>,
+    /// The Gaussian's per-pixel records (its samples' tap weights and colours), kept between
+    /// resolves.
+    records: Vec<f32>,
     nonfinite: usize,
 }
 
@@ -86,7 +124,7 @@ pub struct FilmBand<'a> {
     y0: u32,
     rows: u32,
     positions: &'a mut [Vec2],
-    colors: &'a mut [Vec4],
+    colors: &'a mut [f32],
     nonfinite: usize,
 }
 
@@ -98,16 +136,20 @@ impl FilmBand<'_> {
         if x >= self.width || !(self.y0..self.y0 + self.rows).contains(&y) || k >= self.spp {
             return false;
         }
-        let slot = (((y - self.y0) * self.width + x) * self.spp + k) as usize;
+        let (pixel, spp) = (((y - self.y0) * self.width + x) as usize, self.spp as usize);
         if film.is_finite() {
-            self.positions[slot] = film;
+            self.positions[pixel * spp + k as usize] = film;
         }
-        self.colors[slot] = if color.is_finite() {
-            color.extend(1.0)
+        let color = if color.is_finite() {
+            color
         } else {
             self.nonfinite += 1;
-            Vec4::W
+            Vec3::ZERO
         };
+        let at = 3 * spp * pixel + k as usize;
+        self.colors[at] = color.x;
+        self.colors[at + spp] = color.y;
+        self.colors[at + 2 * spp] = color.z;
         true
     }
 }
@@ -132,15 +174,15 @@ impl Film {
     }
 
     /// Bytes a film of these settings holds at its peak (while [`resolve`](Self::resolve)
-    /// runs): per sample slot its position, stratum centre, colour and filter weights, per
-    /// pixel the image.
+    /// runs): per sample slot its position, stratum centre and colour, and for the Gaussian
+    /// its record (filter weights and a copy of the colour), per pixel the image.
     pub fn peak_bytes(width: u32, height: u32, spp: u32, filter: PixelFilter) -> u64 {
         let pixels = width as u64 * height as u64;
         let weights = match filter {
             PixelFilter::Box => 0,
-            PixelFilter::Gaussian { radius, .. } => 2 * gaussian_taps(radius) as u64 * 4,
+            PixelFilter::Gaussian { radius, .. } => (2 * gaussian_taps(radius) as u64 + 3) * 4,
         };
-        let slot = (2 * std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec4>()) as u64 + weights;
+        let slot = (2 * std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec3>()) as u64 + weights;
         pixels * (spp as u64 * slot + std::mem::size_of::<Vec3>() as u64)
     }
 
@@ -176,8 +218,8 @@ impl Film {
             background,
             centres: positions.clone(),
             positions,
-            colors: vec![background.extend(1.0); slots],
-            weights: Vec::new(),
+            colors: background_pixel(background, spp).repeat((width * height) as usize),
+            records: Vec::new(),
             nonfinite: 0,
         })
     }
@@ -209,8 +251,10 @@ impl Film {
 
     /// Resets every slot to background at its stratum centre.
     pub fn clear(&mut self) {
-        let bg = self.background.extend(1.0);
-        self.colors.iter_mut().for_each(|c| *c = bg);
+        let bg = background_pixel(self.background, self.spp);
+        self.colors
+            .chunks_exact_mut(bg.len())
+            .for_each(|c| c.copy_from_slice(&bg));
         self.positions.copy_from_slice(&self.centres);
         self.nonfinite = 0;
     }
@@ -244,7 +288,7 @@ impl Film {
         self.nonfinite += self
             .positions
             .par_chunks_mut(slots)
-            .zip(self.colors.par_chunks_mut(slots))
+            .zip(self.colors.par_chunks_mut(3 * slots))
             .enumerate()
             .map(|(b, (positions, colors))| {
                 let y0 = b as u32 * rows;
@@ -292,116 +336,154 @@ impl Film {
         let mut pixels = vec![Vec3::ZERO; w * h];
         match self.filter {
             PixelFilter::Box => {
+                let sum = |c: &[f32]| c.iter().fold(0.0, |s, &v| s + v);
                 pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-                    for (x, out) in row.iter_mut().enumerate() {
-                        let base = (y * w + x) * spp;
-                        let sum: Vec4 = self.colors[base..base + spp].iter().copied().sum();
-                        *out = sum.truncate() / spp as f32;
+                    let colors = self.colors[3 * spp * y * w..].chunks_exact(3 * spp);
+                    for (out, c) in row.iter_mut().zip(colors) {
+                        let (r, g, b) = (&c[..spp], &c[spp..2 * spp], &c[2 * spp..]);
+                        *out = Vec3::new(sum(r), sum(g), sum(b)) / spp as f32;
                     }
                 });
             }
-            PixelFilter::Gaussian { radius, sigma } => {
-                // Pass 1: each sample's separable weights towards the pixel columns and rows it
-                // reaches (2·reach + 1 taps per axis), so pass 2 needs no exp(). A sample lies
-                // in its own pixel, so its taps are a function of its offset f ∈ [0, 1] there:
-                // `rows[j]` holds every tap's g at f = j/TABLE, and one index and lerp per axis
-                // gives them all (error ~1e-6).
-                const TABLE: usize = 1024;
-                let taps = gaussian_taps(radius);
-                let reach = taps / 2;
-                let stride = 2 * taps;
-                let inv = -0.5 / (sigma * sigma);
-                let floor = (radius * radius * inv).exp();
-                let g = |t: f32| {
-                    if t.abs() < radius {
-                        ((t * t * inv).exp() - floor).max(0.0)
-                    } else {
-                        0.0
-                    }
-                };
-                let rows: Vec<f32> = (0..=TABLE)
-                    .flat_map(|j| {
-                        let f = j as f32 / TABLE as f32;
-                        (0..taps).map(move |t| g(f - (t as f32 - reach as f32 + 0.5)))
-                    })
-                    .collect();
-                // Writes sample k's taps at offset `offset` into `out[t·spp + k]`.
-                let lerp_taps = |offset: f32, out: &mut [f32], k: usize| {
-                    let x = offset.clamp(0.0, 1.0) * TABLE as f32;
-                    let i = (x as usize).min(TABLE - 1);
-                    let f = x - i as f32;
-                    let (a, b) = (&rows[i * taps..][..taps], &rows[(i + 1) * taps..][..taps]);
-                    for t in 0..taps {
-                        out[t * spp + k] = a[t] + (b[t] - a[t]) * f;
-                    }
-                };
-                let mut weights = std::mem::take(&mut self.weights);
-                weights.resize(self.positions.len() * stride, 0.0);
-                weights
-                    .par_chunks_mut(w * spp * stride)
-                    .zip(self.positions.par_chunks(w * spp))
-                    .enumerate()
-                    .for_each(|(y, (row, positions))| {
-                        let py = y as f32;
-                        let pixels = row
-                            .chunks_exact_mut(spp * stride)
-                            .zip(positions.chunks_exact(spp));
-                        for (x, (block, positions)) in pixels.enumerate() {
-                            let px = x as f32;
-                            let (wx, wy) = block.split_at_mut(taps * spp);
-                            for (k, p) in positions.iter().enumerate() {
-                                lerp_taps(p.x - px, wx, k);
-                                lerp_taps(p.y - py, wy, k);
-                            }
-                        }
-                    });
-                // Pass 2: gather, neighbours and samples in a fixed order. The neighbours of one
-                // row are contiguous slots; a sample's weight towards this pixel is its tap
-                // `tx` across times its tap `ty` down, four samples at a time into four partial
-                // sums (the sum's `w` is the weight sum).
-                pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-                    for (x, out) in row.iter_mut().enumerate() {
-                        let (x0, x1) = (x.saturating_sub(reach), (x + reach).min(w - 1));
-                        let mut part = [Vec4::ZERO; 4];
-                        for ny in y.saturating_sub(reach)..=(y + reach).min(h - 1) {
-                            let ty = taps + y + reach - ny;
-                            let (s0, s1) = ((ny * w + x0) * spp, (ny * w + x1 + 1) * spp);
-                            let blocks =
-                                weights[s0 * stride..s1 * stride].chunks_exact(spp * stride);
-                            let colors = self.colors[s0..s1].chunks_exact(spp);
-                            for (nx, (block, colors)) in (x0..).zip(blocks.zip(colors)) {
-                                // Taps of pixel (x, y) as seen from the samples of (nx, ny).
-                                let tx = x + reach - nx;
-                                let wx = block[tx * spp..][..spp].chunks_exact(4);
-                                let wy = block[ty * spp..][..spp].chunks_exact(4);
-                                let c4 = colors.chunks_exact(4);
-                                let rest = wx.remainder().iter().zip(wy.remainder());
-                                for (c, (a, b)) in c4.remainder().iter().zip(rest) {
-                                    part[0] += *c * (a * b);
-                                }
-                                for (c, (a, b)) in c4.zip(wx.zip(wy)) {
-                                    let wgt = Vec4::from_slice(a) * Vec4::from_slice(b);
-                                    part[0] += c[0] * wgt.x;
-                                    part[1] += c[1] * wgt.y;
-                                    part[2] += c[2] * wgt.z;
-                                    part[3] += c[3] * wgt.w;
-                                }
-                            }
-                        }
-                        let sum = (part[0] + part[1]) + (part[2] + part[3]);
-                        *out = if sum.w > 0.0 {
-                            sum.truncate() / sum.w
-                        } else {
-                            self.background
-                        };
-                    }
-                });
-                self.weights = weights;
-            }
+            // The default sampling's count as a constant, so its loops unroll.
+            PixelFilter::Gaussian { radius, sigma } => match spp {
+                4 => self.resolve_gaussian(Four, radius, sigma, &mut pixels),
+                _ => self.resolve_gaussian(spp, radius, sigma, &mut pixels),
+            },
         }
         // Length is width·height by construction.
         Image::from_pixels(self.width, self.height, pixels)
             .unwrap_or_else(|_| Image::filled(1, 1, self.background))
+    }
+    /// [`Film::resolve`] with the Gaussian, `spp` samples per pixel (see the module doc).
+    fn resolve_gaussian(
+        &mut self,
+        count: impl SampleCount,
+        radius: f32,
+        sigma: f32,
+        pixels: &mut [Vec3],
+    ) {
+        let (w, h) = (self.width as usize, self.height as usize);
+        // Each closure takes the count from `count` itself, where a constant stays one.
+        let spp = count.get();
+        // Pass 1: each pixel's record: its samples' separable weights towards the pixel
+        // columns and rows they reach (2·reach + 1 taps per axis), so pass 2 needs no
+        // exp(), then its planar colours. A sample lies in its own pixel, so its taps
+        // are a function of its offset f ∈ [0, 1] there: `rows[j]` holds every tap's g
+        // at f = j/TABLE, and one index and lerp per axis gives them all (error ~1e-6).
+        const TABLE: usize = 1024;
+        let taps = gaussian_taps(radius);
+        let reach = taps / 2;
+        let record = (2 * taps + 3) * spp;
+        let inv = -0.5 / (sigma * sigma);
+        let floor = (radius * radius * inv).exp();
+        let g = |t: f32| {
+            if t.abs() < radius {
+                ((t * t * inv).exp() - floor).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        let table: Vec<f32> = (0..=TABLE)
+            .flat_map(|j| {
+                let f = j as f32 / TABLE as f32;
+                (0..taps).map(move |t| g(f - (t as f32 - reach as f32 + 0.5)))
+            })
+            .collect();
+        // The two table rows about offset `offset` and the lerp between them.
+        let table = table.as_slice();
+        let rows = move |offset: f32| {
+            let x = offset.clamp(0.0, 1.0) * TABLE as f32;
+            let i = (x as u32).min(TABLE as u32 - 1) as usize;
+            let (a, b) = table[i * taps..(i + 2) * taps].split_at(taps);
+            (a, b, x - i as f32)
+        };
+        let mut records = std::mem::take(&mut self.records);
+        records.resize(w * h * record, 0.0);
+        records
+            .par_chunks_mut(w * record)
+            .zip(self.positions.par_chunks(w * spp))
+            .zip(self.colors.par_chunks(w * 3 * spp))
+            .enumerate()
+            .for_each(|(y, ((row, positions), colors))| {
+                let spp = count.get();
+                let py = y as f32;
+                let pixels = row.chunks_exact_mut(record).zip(
+                    positions
+                        .chunks_exact(spp)
+                        .zip(colors.chunks_exact(3 * spp)),
+                );
+                for (x, (rec, (positions, colors))) in pixels.enumerate() {
+                    let px = x as f32;
+                    let (wx, rest) = rec.split_at_mut(taps * spp);
+                    let (wy, c) = rest.split_at_mut(taps * spp);
+                    for (k, p) in positions.iter().enumerate() {
+                        let ((ax, bx, fx), (ay, by, fy)) = (rows(p.x - px), rows(p.y - py));
+                        for t in 0..taps {
+                            wx[t * spp + k] = ax[t] + (bx[t] - ax[t]) * fx;
+                            wy[t * spp + k] = ay[t] + (by[t] - ay[t]) * fy;
+                        }
+                    }
+                    c.copy_from_slice(colors);
+                }
+            });
+        // Pass 2: gather, neighbours and samples in a fixed order. The neighbours of one
+        // row are contiguous records; a sample's weight towards this pixel is its tap
+        // `tx` across times its tap `ty` down, four samples at a time into four partial
+        // sums per channel (`part[c]`, lane `k mod 4`) and of the weights (`part[3]`).
+        let hsum = |v: Vec4| (v.x + v.y) + (v.z + v.w);
+        let gather = |part: &mut [Vec4; 4], rec: &[f32], tx: usize, ty: usize| {
+            let spp = count.get();
+            let (wx, wy) = (&rec[tx * spp..][..spp], &rec[ty * spp..][..spp]);
+            let c = &rec[2 * taps * spp..][..3 * spp];
+            let (r, g, b) = (&c[..spp], &c[spp..2 * spp], &c[2 * spp..]);
+            fn q(s: &[f32]) -> std::slice::ChunksExact<'_, f32> {
+                s.chunks_exact(4)
+            }
+            let quads = q(wx).zip(q(wy)).zip(q(r).zip(q(g)).zip(q(b)));
+            let rest = q(wx).remainder().iter().zip(q(wy).remainder());
+            let rest_c = q(r)
+                .remainder()
+                .iter()
+                .zip(q(g).remainder())
+                .zip(q(b).remainder());
+            for ((a, b), ((r, g), bl)) in rest.zip(rest_c) {
+                let wgt = a * b;
+                part[0].x += r * wgt;
+                part[1].x += g * wgt;
+                part[2].x += bl * wgt;
+                part[3].x += wgt;
+            }
+            for ((a, b), ((r, g), bl)) in quads {
+                let wgt = Vec4::from_slice(a) * Vec4::from_slice(b);
+                part[0] += Vec4::from_slice(r) * wgt;
+                part[1] += Vec4::from_slice(g) * wgt;
+                part[2] += Vec4::from_slice(bl) * wgt;
+                part[3] += wgt;
+            }
+        };
+        pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+            for (x, out) in row.iter_mut().enumerate() {
+                let (x0, x1) = (x.saturating_sub(reach), (x + reach).min(w - 1));
+                let mut part = [Vec4::ZERO; 4];
+                for ny in y.saturating_sub(reach)..=(y + reach).min(h - 1) {
+                    let ty = taps + y + reach - ny;
+                    let (p0, p1) = (ny * w + x0, ny * w + x1 + 1);
+                    let recs = records[p0 * record..p1 * record].chunks_exact(record);
+                    for (nx, rec) in (x0..).zip(recs) {
+                        // Taps of pixel (x, y) as seen from the samples of (nx, ny).
+                        gather(&mut part, rec, x + reach - nx, ty);
+                    }
+                }
+                let weight = hsum(part[3]);
+                *out = if weight > 0.0 {
+                    Vec3::new(hsum(part[0]), hsum(part[1]), hsum(part[2])) / weight
+                } else {
+                    self.background
+                };
+            }
+        });
+        self.records = records;
     }
 }
 
@@ -549,26 +631,37 @@ mod tests {
         };
         let centre = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
         let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
-        for (p, c) in film.positions.iter().zip(&film.colors) {
+        let spp = film.spp as usize;
+        for (slot, p) in film.positions.iter().enumerate() {
             let d = *p - centre;
             if d.x.abs() < radius && d.y.abs() < radius {
                 let w = g(d.x) * g(d.y);
-                sum += c.truncate() * w;
+                let c = &film.colors[3 * (slot - slot % spp) + slot % spp..];
+                sum += Vec3::new(c[0], c[spp], c[2 * spp]) * w;
                 weight += w;
             }
         }
         sum / weight
     }
 
+    /// For every sample count: 4 (a constant in the gather) and others, with and without samples
+    /// past the last four of a pixel.
     #[test]
     fn gaussian_resolve_matches_the_direct_formula_and_ignores_threads() {
+        for spp in [1, 4, 9, 16] {
+            gaussian_resolve_matches_the_direct_formula(spp);
+        }
+    }
+
+    fn gaussian_resolve_matches_the_direct_formula(spp: u32) {
         let (radius, sigma) = (2.2, 0.8);
         let filter = PixelFilter::Gaussian { radius, sigma };
-        let mut film = Film::new(11, 9, 4, filter, Vec3::ZERO).unwrap();
+        let mut film = Film::new(11, 9, spp, filter, Vec3::ZERO).unwrap();
+        let strata = stratum_count(spp).unwrap();
         for y in 0..9 {
             for x in 0..11 {
-                for k in 0..4 {
-                    let p = sample_position(x, y, k, 2, 9, true);
+                for k in 0..spp {
+                    let p = sample_position(x, y, k, strata, 9, true);
                     let c = Vec3::new(
                         p.x.sin().abs(),
                         (p.y * 0.7).cos().abs(),
@@ -583,7 +676,7 @@ mod tests {
             let r = reference_pixel(&film, x, y, radius, sigma);
             assert!(
                 (img.get(x, y) - r).length() < 1e-5,
-                "({x},{y}): {} vs {r}",
+                "spp {spp} ({x},{y}): {} vs {r}",
                 img.get(x, y)
             );
         }

@@ -283,20 +283,33 @@ impl Lookups for Batch<'_> {
         let now = sampler.cache.frame();
         let failed_before = sampler.error.is_some();
         let mut probes = 0u64;
+        let mut done = 0;
         let outs = self.out.chunks_mut(self.stride).zip(self.ages.iter_mut());
         for (fp, (out, age)) in self.fps.iter().zip(outs) {
             let out = &mut out[..g.channels];
             let (p, a) = sampler.run::<S, AGE, FAST>(g, filter, fp, now, out);
             probes += u64::from(p);
             *age = a;
+            done += 1;
             if !failed_before && sampler.error.is_some() {
                 break;
             }
         }
+        let n = self.fps.len();
+        let rest = (done * self.stride).min(self.out.len());
+        zero(
+            &mut self.out[rest..n * self.stride],
+            &mut self.ages[done..n],
+        );
         let s = &mut sampler.stats[g.map as usize];
-        s.lookups += self.fps.len() as u64;
+        s.lookups += n as u64;
         s.probes += probes;
     }
+}
+
+/// Zero a batch's outputs and ages (what lookups that did not run write).
+fn zero(out: &mut [f32], ages: &mut [f32]) {
+    out.iter_mut().chain(ages).for_each(|x| *x = 0.0);
 }
 
 /// Where a run of reads of one level expects its next tile in the micro-cache (the slots of its
@@ -431,11 +444,13 @@ impl<'c> Sampler<'c> {
     }
 
     /// [`Sampler::lookup_with_age`] at every footprint of `fps`, in order: lookup `k` writes
-    /// its channels to `out[k·stride..][..channels]` and its data age to `ages[k]`. Values,
-    /// ages and counters are those of the lookups one by one; the map, the buffers and the
-    /// channel count are checked once, for the batch (a renderer's run of samples on one
-    /// object). A lookup that fails (a tile that cannot be produced) ends the batch: the error
-    /// is kept as for one lookup, and the lookups after it write zeros.
+    /// its channels to `out[k·stride..][..channels]` and its data age to `ages[k]`; the floats
+    /// of a stride past the channels are left as they are. Values, ages and counters are those
+    /// of the lookups one by one; the map, the buffers and the channel count are checked once,
+    /// for the batch (a renderer's run of samples on one object). A lookup that fails (a tile
+    /// that cannot be produced) ends the batch: the error is kept as for one lookup, and the
+    /// lookups after it write zeros. A batch refused as a whole (no such map, buffers that do
+    /// not fit) writes zeros everywhere.
     pub fn lookup_batch_with_age(
         &mut self,
         map: MapId,
@@ -445,8 +460,6 @@ impl<'c> Sampler<'c> {
         stride: usize,
         ages: &mut [f32],
     ) {
-        out.iter_mut().for_each(|o| *o = 0.0);
-        ages.iter_mut().for_each(|a| *a = 0.0);
         let needed = fps.len().checked_mul(stride);
         if needed.is_none_or(|n| out.len() < n) || ages.len() < fps.len() {
             self.fail(Error::BatchLayout {
@@ -455,17 +468,20 @@ impl<'c> Sampler<'c> {
                 out: out.len(),
                 ages: ages.len(),
             });
+            zero(out, ages);
             return;
         }
-        if let Some(g) = self.geom(map, stride, |ch, stride| stride >= ch) {
-            let b = Batch {
-                fps,
-                out,
-                stride,
-                ages,
-            };
-            self.dispatch::<true, true, _>(&g, filter, b);
-        }
+        let Some(g) = self.geom(map, stride, |ch, stride| stride >= ch) else {
+            zero(out, ages);
+            return;
+        };
+        let b = Batch {
+            fps,
+            out,
+            stride,
+            ages,
+        };
+        self.dispatch::<true, true, _>(&g, filter, b);
     }
 
     /// A lookup on the fast path if `FAST` and the fast path serves the filter and channel count,

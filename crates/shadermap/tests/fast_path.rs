@@ -145,7 +145,7 @@ proptest! {
 
     /// A batch of lookups (`Sampler::lookup_batch_with_age`, a renderer's run of samples)
     /// returns what the same lookups one by one return, to the bit, with the same counters;
-    /// the floats between one output and the next are left zero.
+    /// the floats between one output and the next are left as they were.
     #[test]
     fn a_batch_equals_its_lookups_one_by_one(
         channels in 1usize..=8,
@@ -182,7 +182,7 @@ proptest! {
                 a[..channels].iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
                 b[..channels].iter().map(|x| x.to_bits()).collect::<Vec<_>>()
             );
-            prop_assert!(a[channels..].iter().all(|&x| x == 0.0));
+            prop_assert!(a[channels..].iter().all(|x| x.is_nan()));
             prop_assert_eq!(ages[k].to_bits(), age.to_bits());
         }
         prop_assert!(batched.take_error().is_none() && single.take_error().is_none());
@@ -225,4 +225,42 @@ fn a_batch_that_does_not_fit_its_buffers_is_refused() {
     let e = s.take_error().expect("refused");
     assert!(matches!(e, Error::BatchLayout { .. }) && e.to_string().contains("lookups"));
     assert_eq!(s.stats(map).unwrap().lookups, 0);
+}
+
+/// A lookup that fails ends its batch: the lookups before it are written as one by one, the
+/// lookups after it write zeros in their channels and ages (not whatever the buffers held),
+/// and the floats past each output's channels are left as they were.
+#[test]
+fn a_failed_lookup_ends_its_batch_with_zeros() {
+    let mut cache = TileCache::new(CacheConfig::default());
+    let desc = ShadermapDesc {
+        name: "half fails".into(),
+        channels: ChannelLayout::new(["a", "b"]).unwrap(),
+        pyramid: Pyramid::new(64, 64, 16, Wrap::Clamp, Wrap::Clamp).unwrap(),
+    };
+    // Tiles on the left half of level 0 produce 0.25; every other tile fails.
+    let map = cache
+        .register(desc, |g: &TileGrid, out: &mut [f32]| {
+            if g.level == 0 && g.x0 < 32 {
+                out.fill(0.25);
+                Ok(())
+            } else {
+                Err("no such tile".into())
+            }
+        })
+        .unwrap();
+    let good = Footprint::new(0.25, 0.5, 1.0 / 64.0, 0.0, 0.0, 1.0 / 64.0);
+    let bad = Footprint::new(0.75, 0.5, 1.0 / 64.0, 0.0, 0.0, 1.0 / 64.0);
+    let (stride, filter) = (3, Filter::Feline(FelineParams::new(1, 2.0).unwrap()));
+    let fps = [good, bad, good, good];
+    let mut out = vec![f32::NAN; fps.len() * stride];
+    let mut ages = vec![f32::NAN; fps.len()];
+    let mut s = cache.sampler();
+    s.lookup_batch_with_age(map, &filter, &fps, &mut out, stride, &mut ages);
+    assert!(matches!(s.take_error(), Some(Error::ProducerFailed { .. })));
+    assert_eq!(&out[..2], &[0.25, 0.25]);
+    assert_eq!(ages[0], 0.0);
+    assert!(out[2].is_nan() && out[5].is_nan());
+    assert!(out[6..].iter().chain(&ages[2..]).all(|&x| x == 0.0));
+    assert_eq!(s.stats(map).unwrap().lookups, 4);
 }

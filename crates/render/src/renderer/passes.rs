@@ -5,7 +5,9 @@
 //!
 //! Both passes call shaders once per run of consecutive samples on one object
 //! ([`object_runs`]): a shader with per-batch setup (an interpreter run, a texture sampler) pays
-//! it once per run, and each run is timed once for the per-object report. Pass 2 samples every
+//! it once per run, and each run is timed once for the per-object report. A run's static
+//! channels are one row of its object's channel count per sample ([`Run::statics`]), written
+//! by pass 1 before pass 2 reads them, so the buffer is never cleared. Pass 2 samples every
 //! light over the run into one flat buffer first. Each batch's results are scanned once for
 //! non-finite values (counted per object, never per sample inside a shader call).
 
@@ -15,7 +17,7 @@ use crate::error::RenderError;
 use crate::light::sample_lights;
 use crate::raster::{FrameRaster, SurfaceHit, TileSamples};
 use crate::scene::Object;
-use crate::shading::{nonfinite_rows, DynamicInputs, StaticInputs, MAX_STATIC_CHANNELS};
+use crate::shading::{nonfinite_rows, DynamicInputs, StaticInputs};
 use glam::{Vec2, Vec3};
 use shadermap::{Footprint, MapId, Sampler};
 use sl::stdlib::LightSample;
@@ -29,7 +31,6 @@ pub(super) struct TileWork {
     samples: TileSamples,
     statics: Vec<f32>,
     inputs: Vec<StaticInputs>,
-    batch_out: Vec<f32>,
     /// The positions of a dynamic batch's samples.
     points: Vec<Vec3>,
     /// Every light's sample at each of `points` (point-major).
@@ -39,10 +40,21 @@ pub(super) struct TileWork {
     /// The covered samples: (slot in `samples`, hit).
     hits: Vec<(u32, SurfaceHit)>,
     /// Their runs of one object (both passes' batches).
-    runs: Vec<(usize, Range<usize>)>,
+    runs: Vec<Run>,
     /// A lookup run's footprints and the data age each lookup read.
     footprints: Vec<Footprint>,
     lookup_ages: Vec<f32>,
+}
+
+/// A run of consecutive covered samples on one object: a batch of both passes.
+#[derive(Debug, Clone, PartialEq)]
+struct Run {
+    object: usize,
+    /// Its samples in `TileWork::hits`.
+    hits: Range<usize>,
+    /// Its static channels in `TileWork::statics`: a row of the object's channel count per
+    /// sample.
+    statics: Range<usize>,
 }
 
 /// One shaded sample, on its way to the film.
@@ -139,13 +151,28 @@ impl ShadeFrame<'_> {
         );
         out.raster_ns = t0.elapsed().as_nanos() as u64;
 
-        work.statics.clear();
-        work.statics
-            .resize(work.hits.len() * MAX_STATIC_CHANNELS, 0.0);
-        // The runs of one object, found once for both passes.
+        // The runs of one object, found once for both passes, and where their channels go.
         let mut runs = std::mem::take(&mut work.runs);
         runs.clear();
-        runs.extend(object_runs(&work.hits));
+        let mut end = 0;
+        runs.extend(object_runs(&work.hits).map(|(object, hits)| {
+            let channels = objects[object]
+                .binding
+                .shader
+                .dynamic_phase
+                .static_channels();
+            let start = end;
+            end += hits.len() * channels;
+            Run {
+                object,
+                hits,
+                statics: start..end,
+            }
+        }));
+        // Every float of the runs' rows is written in pass 1 before pass 2 reads it.
+        if work.statics.len() < end {
+            work.statics.resize(end, 0.0);
+        }
         let pass1 = self.static_channels(&runs, sampler, work, &mut out);
         let pass2 = pass1.and_then(|()| self.dynamic_phases(&runs, work, &mut out));
         work.runs = runs;
@@ -160,16 +187,16 @@ impl ShadeFrame<'_> {
     /// object's shadermap, or the static phase itself for objects shaded directly.
     fn static_channels(
         &self,
-        runs: &[(usize, Range<usize>)],
+        runs: &[Run],
         sampler: &mut Sampler<'_>,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
-        runs.iter().try_for_each(|(o, run)| {
-            if self.renderer.decisions[*o].direct {
-                self.direct_run(*o, run.clone(), work, out)
+        runs.iter().try_for_each(|run| {
+            if self.renderer.decisions[run.object].direct {
+                self.direct_run(run, work, out)
             } else {
-                self.lookup_run(*o, run.clone(), sampler, work, out)
+                self.lookup_run(run, sampler, work, out)
             }
         })
     }
@@ -178,19 +205,18 @@ impl ShadeFrame<'_> {
     /// on demand; production time is the producer's, not ours).
     fn lookup_run(
         &self,
-        o: usize,
-        run: Range<usize>,
+        run: &Run,
         sampler: &mut Sampler<'_>,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
-        let r = self.renderer;
+        let (o, r) = (run.object, self.renderer);
         let width = r.settings.width;
         let map = r.maps[o];
         let filter = r.decisions[o].filter(&r.settings.filter);
         let start = Instant::now();
         let produced_before = produce_ns(sampler, map);
-        let hits = &work.hits[run.clone()];
+        let hits = &work.hits[run.hits.clone()];
         work.footprints.clear();
         work.footprints.extend(hits.iter().map(|(_, h)| {
             Footprint::new(
@@ -199,14 +225,14 @@ impl ShadeFrame<'_> {
         }));
         work.lookup_ages.clear();
         work.lookup_ages.resize(hits.len(), 0.0);
-        let statics =
-            &mut work.statics[run.start * MAX_STATIC_CHANNELS..run.end * MAX_STATIC_CHANNELS];
+        let statics = &mut work.statics[run.statics.clone()];
+        let stride = statics.len().checked_div(hits.len()).unwrap_or(0);
         sampler.lookup_batch_with_age(
             map,
             &filter,
             &work.footprints,
             statics,
-            MAX_STATIC_CHANNELS,
+            stride,
             &mut work.lookup_ages,
         );
         // A failed tile fails the frame.
@@ -228,35 +254,33 @@ impl ShadeFrame<'_> {
     /// The static channels of a run from the static phase itself at every sample (one batch).
     fn direct_run(
         &self,
-        o: usize,
-        run: Range<usize>,
+        run: &Run,
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
         let start = Instant::now();
-        let obj = &self.renderer.scene.objects[o];
+        let obj = &self.renderer.scene.objects[run.object];
         let st = &obj.binding.shader.static_phase;
         let n = st.channels().len();
         work.inputs.clear();
         work.inputs.extend(
-            work.hits[run.clone()]
+            work.hits[run.hits.clone()]
                 .iter()
                 .map(|(_, h)| direct_static_inputs(obj, h)),
         );
-        work.batch_out.clear();
-        work.batch_out.resize(work.inputs.len() * n, 0.0);
-        st.try_eval_batch(&work.inputs, &mut work.batch_out)
+        // The run's rows have the static phase's channel count (checked at registration);
+        // cleared, so a phase that leaves a channel unwritten leaves it zero.
+        let statics = &mut work.statics[run.statics.clone()];
+        statics.fill(0.0);
+        st.try_eval_batch(&work.inputs, statics)
             .map_err(|source| RenderError::Shading {
                 object: obj.name.clone(),
                 shader: st.name().into(),
                 source,
             })?;
-        let evals = run.len() as u64;
-        for (k, values) in run.zip(work.batch_out.chunks_exact(n)) {
-            work.statics[k * MAX_STATIC_CHANNELS..][..n].copy_from_slice(values);
-        }
-        let tally = &mut out.per_object[o];
-        tally.static_nonfinite += nonfinite_rows(&work.batch_out, n);
+        let evals = run.hits.len() as u64;
+        let tally = &mut out.per_object[run.object];
+        tally.static_nonfinite += nonfinite_rows(statics, n);
         tally.direct_static_evals += evals;
         tally.static_ns += start.elapsed().as_nanos() as u64;
         Ok(())
@@ -265,7 +289,7 @@ impl ShadeFrame<'_> {
     /// Pass 2: the dynamic phase, one batch per run, with every light sampled over the batch.
     fn dynamic_phases(
         &self,
-        runs: &[(usize, Range<usize>)],
+        runs: &[Run],
         work: &mut TileWork,
         out: &mut TileShading,
     ) -> Result<(), RenderError> {
@@ -273,9 +297,9 @@ impl ShadeFrame<'_> {
         let eye = self.camera.eye();
         let lights = &self.renderer.scene.lights;
         let nl = lights.len();
-        for (o, run) in runs.iter().cloned() {
-            let start = Instant::now();
-            let hits = &work.hits[run.clone()];
+        for run in runs {
+            let (o, start) = (run.object, Instant::now());
+            let hits = &work.hits[run.hits.clone()];
             work.points.clear();
             work.points.extend(hits.iter().map(|(_, h)| h.p));
             sample_lights(lights, &work.points, &mut work.lights)?;
@@ -295,8 +319,7 @@ impl ShadeFrame<'_> {
             work.colors.clear();
             work.colors.resize(hits.len(), Vec3::ZERO);
             let dy = &objects[o].binding.shader.dynamic_phase;
-            let statics =
-                &work.statics[run.start * MAX_STATIC_CHANNELS..run.end * MAX_STATIC_CHANNELS];
+            let statics = &work.statics[run.statics.clone()];
             dy.try_shade_batch(&xs, statics, &mut work.colors)
                 .map_err(|source| RenderError::Shading {
                     object: objects[o].name.clone(),
