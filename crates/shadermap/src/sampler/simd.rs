@@ -48,11 +48,9 @@ impl<const G: usize> Sum for Lanes<G> {
     }
     #[inline(always)]
     fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
-        // One bounds check per row; the loads inside are within the row slices.
-        let (r0, r1) = (
-            &data[at..at + ch + 4 * G],
-            &data[at + row..at + row + ch + 4 * G],
-        );
+        // One bounds check for both rows; the rows and the loads inside are within it.
+        let both = &data[at..at + row + ch + 4 * G];
+        let (r0, r1) = (&both[..ch + 4 * G], &both[row..]);
         let (fx, fy, w) = (f32x4::splat(fx), f32x4::splat(fy), f32x4::splat(w));
         for (g, s) in self.0.iter_mut().enumerate() {
             let (a, b) = (Self::load(r0, 4 * g), Self::load(r0, ch + 4 * g));
