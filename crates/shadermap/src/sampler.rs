@@ -179,10 +179,22 @@ impl<S: Sum, const AGE: bool> Accum<S, AGE> {
     /// Add weight `w` of data from `tile` to the age (once per tile read, not per texel).
     #[inline(always)]
     fn add_age(&mut self, tile: &Tile, w: f32) {
+        self.add_age_frames(age_frames(self.now, tile), w);
+    }
+
+    /// Add weight `w` of data `age` frames old ([`age_frames`]) to the age.
+    #[inline(always)]
+    fn add_age_frames(&mut self, age: f32, w: f32) {
         if AGE {
-            self.age += w * self.now.saturating_sub(tile.frame) as f32;
+            self.age += w * age;
         }
     }
+}
+
+/// The age in frames, at frame `now`, of `tile`'s data.
+#[inline(always)]
+fn age_frames(now: u32, tile: &Tile) -> f32 {
+    now.saturating_sub(tile.frame) as f32
 }
 
 /// One texel's bilinear lerp at (`fx`, `fy`) of `a` (i, j), `b` (i+1, j), `c` (i, j+1), `d`
@@ -262,7 +274,7 @@ impl Lookups for Single<'_> {
         g: &MapGeom<'c>,
         filter: &Filter,
     ) {
-        let now = sampler.cache.frame();
+        let now = sampler.at_frame();
         let (probes, age) = sampler.run::<S, AGE, FAST>(g, filter, self.fp, now, self.out);
         *self.age = age;
         let s = &mut sampler.stats[g.map as usize];
@@ -280,7 +292,7 @@ impl Lookups for Batch<'_> {
         g: &MapGeom<'c>,
         filter: &Filter,
     ) {
-        let now = sampler.cache.frame();
+        let now = sampler.at_frame();
         let failed_before = sampler.error.is_some();
         let mut probes = 0u64;
         let mut done = 0;
@@ -337,6 +349,10 @@ pub struct Sampler<'c> {
     cache: &'c TileCache,
     micro: [Option<Arc<Tile>>; MICRO_CACHE_TILES],
     micro_keys: [u64; MICRO_CACHE_TILES],
+    /// The age of each micro-cache tile's data at frame `ages_at` ([`age_frames`]): what the
+    /// fast path adds per read instead of reading the tile's frame.
+    micro_ages: [f32; MICRO_CACHE_TILES],
+    ages_at: u32,
     /// Next micro-cache slot to replace (round robin).
     victim: usize,
     /// Slot of the last tile read (checked first).
@@ -372,6 +388,8 @@ impl<'c> Sampler<'c> {
             cache,
             micro: Default::default(),
             micro_keys: [EMPTY; MICRO_CACHE_TILES],
+            micro_ages: [0.0; MICRO_CACHE_TILES],
+            ages_at: 0,
             victim: 0,
             last: 0,
             half: [0.0; HALF_PROBES],
@@ -411,6 +429,20 @@ impl<'c> Sampler<'c> {
 
     fn fail(&mut self, e: Error) {
         self.error.get_or_insert(e);
+    }
+
+    /// The cache's frame, for the lookups about to run: the micro-cache tiles' ages are
+    /// brought to it first.
+    #[inline(always)]
+    fn at_frame(&mut self) -> u32 {
+        let now = self.cache.frame();
+        if now != self.ages_at {
+            self.ages_at = now;
+            for (age, tile) in self.micro_ages.iter_mut().zip(&self.micro) {
+                *age = tile.as_deref().map_or(0.0, |t| age_frames(now, t));
+            }
+        }
+        now
     }
 
     /// Filter `map` over footprint `fp` into `out` (one value per channel).
@@ -657,6 +689,7 @@ impl<'c> Sampler<'c> {
             Ok(t) => {
                 let slot = self.victim;
                 self.victim = (slot + 1) % MICRO_CACHE_TILES;
+                self.micro_ages[slot] = age_frames(self.ages_at, &t);
                 self.micro[slot] = Some(t);
                 self.micro_keys[slot] = id.packed();
                 Some(slot)

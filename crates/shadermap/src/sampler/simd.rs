@@ -137,7 +137,8 @@ impl Sampler<'_> {
             let ch = g.channels;
             acc.sum
                 .bilerp(&tile.data, lg.offset(i, j, ch), lg.row(ch), ch, fx, fy, w);
-            acc.add_age(tile, w);
+            // The slot's age is its tile's (`Sampler::micro_ages`), without reading the tile.
+            acc.add_age_frames(self.micro_ages[hint.slot], w);
         }
         acc
     }
