@@ -51,27 +51,45 @@ fn background_pixel(background: Vec3, spp: u32) -> Vec<f32> {
         .collect()
 }
 
-/// The samples per pixel of a film: a constant for the default ([`Four`]), so the Gaussian's
-/// loops over a pixel's samples unroll, or any count.
-trait SampleCount: Copy + Send + Sync {
-    fn get(self) -> usize;
+/// The shape of a Gaussian resolve: samples per pixel and taps per axis, constants for the
+/// default (4 spp, radius 1.5: [`Default4x3`]), so the loops over a pixel's samples and taps
+/// unroll, or any ([`AnyShape`]). Each pass's closure asks the shape itself: a count captured
+/// as a variable would be a load there, not a constant.
+trait GaussianShape: Copy + Send + Sync {
+    fn spp(self) -> usize;
+    fn taps(self) -> usize;
 }
 
-/// Four samples per pixel, the default.
+/// 4 samples per pixel and 3 taps per axis: the default film.
 #[derive(Clone, Copy)]
-struct Four;
+struct Default4x3;
 
-impl SampleCount for Four {
+impl GaussianShape for Default4x3 {
     #[inline(always)]
-    fn get(self) -> usize {
+    fn spp(self) -> usize {
         4
+    }
+    #[inline(always)]
+    fn taps(self) -> usize {
+        3
     }
 }
 
-impl SampleCount for usize {
+/// Any sample count and tap count.
+#[derive(Clone, Copy)]
+struct AnyShape {
+    spp: usize,
+    taps: usize,
+}
+
+impl GaussianShape for AnyShape {
     #[inline(always)]
-    fn get(self) -> usize {
-        self
+    fn spp(self) -> usize {
+        self.spp
+    }
+    #[inline(always)]
+    fn taps(self) -> usize {
+        self.taps
     }
 }
 
@@ -345,10 +363,13 @@ impl Film {
                     }
                 });
             }
-            // The default sampling's count as a constant, so its loops unroll.
-            PixelFilter::Gaussian { radius, sigma } => match spp {
-                4 => self.resolve_gaussian(Four, radius, sigma, &mut pixels),
-                _ => self.resolve_gaussian(spp, radius, sigma, &mut pixels),
+            // The default shape as constants, so its loops unroll.
+            PixelFilter::Gaussian { radius, sigma } => match (spp, gaussian_taps(radius)) {
+                (4, 3) => self.resolve_gaussian(Default4x3, radius, sigma, &mut pixels),
+                (spp, taps) => {
+                    let shape = AnyShape { spp, taps };
+                    self.resolve_gaussian(shape, radius, sigma, &mut pixels)
+                }
             },
         }
         // Length is width·height by construction.
@@ -358,21 +379,19 @@ impl Film {
     /// [`Film::resolve`] with the Gaussian, `spp` samples per pixel (see the module doc).
     fn resolve_gaussian(
         &mut self,
-        count: impl SampleCount,
+        shape: impl GaussianShape,
         radius: f32,
         sigma: f32,
         pixels: &mut [Vec3],
     ) {
         let (w, h) = (self.width as usize, self.height as usize);
-        // Each closure takes the count from `count` itself, where a constant stays one.
-        let spp = count.get();
+        let (spp, taps) = (shape.spp(), shape.taps());
         // Pass 1: each pixel's record: its samples' separable weights towards the pixel
         // columns and rows they reach (2·reach + 1 taps per axis), so pass 2 needs no
         // exp(), then its planar colours. A sample lies in its own pixel, so its taps
         // are a function of its offset f ∈ [0, 1] there: `rows[j]` holds every tap's g
         // at f = j/TABLE, and one index and lerp per axis gives them all (error ~1e-6).
         const TABLE: usize = 1024;
-        let taps = gaussian_taps(radius);
         let reach = taps / 2;
         let record = (2 * taps + 3) * spp;
         let inv = -0.5 / (sigma * sigma);
@@ -393,6 +412,7 @@ impl Film {
         // The two table rows about offset `offset` and the lerp between them.
         let table = table.as_slice();
         let rows = move |offset: f32| {
+            let taps = shape.taps();
             let x = offset.clamp(0.0, 1.0) * TABLE as f32;
             let i = (x as u32).min(TABLE as u32 - 1) as usize;
             let (a, b) = table[i * taps..(i + 2) * taps].split_at(taps);
@@ -406,7 +426,8 @@ impl Film {
             .zip(self.colors.par_chunks(w * 3 * spp))
             .enumerate()
             .for_each(|(y, ((row, positions), colors))| {
-                let spp = count.get();
+                let (spp, taps) = (shape.spp(), shape.taps());
+                let record = (2 * taps + 3) * spp;
                 let py = y as f32;
                 let pixels = row.chunks_exact_mut(record).zip(
                     positions
@@ -433,7 +454,7 @@ impl Film {
         // sums per channel (`part[c]`, lane `k mod 4`) and of the weights (`part[3]`).
         let hsum = |v: Vec4| (v.x + v.y) + (v.z + v.w);
         let gather = |part: &mut [Vec4; 4], rec: &[f32], tx: usize, ty: usize| {
-            let spp = count.get();
+            let (spp, taps) = (shape.spp(), shape.taps());
             let (wx, wy) = (&rec[tx * spp..][..spp], &rec[ty * spp..][..spp]);
             let c = &rec[2 * taps * spp..][..3 * spp];
             let (r, g, b) = (&c[..spp], &c[spp..2 * spp], &c[2 * spp..]);
@@ -463,6 +484,8 @@ impl Film {
             }
         };
         pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+            let (spp, taps) = (shape.spp(), shape.taps());
+            let (reach, record) = (taps / 2, (2 * taps + 3) * spp);
             for (x, out) in row.iter_mut().enumerate() {
                 let (x0, x1) = (x.saturating_sub(reach), (x + reach).min(w - 1));
                 let mut part = [Vec4::ZERO; 4];
@@ -644,17 +667,18 @@ mod tests {
         sum / weight
     }
 
-    /// For every sample count: 4 (a constant in the gather) and others, with and without samples
-    /// past the last four of a pixel.
+    /// For every sample count, with and without samples past the last four of a pixel, and
+    /// both shapes: the default (4 spp, radius 1.5: constants in the passes) and any other.
     #[test]
     fn gaussian_resolve_matches_the_direct_formula_and_ignores_threads() {
         for spp in [1, 4, 9, 16] {
-            gaussian_resolve_matches_the_direct_formula(spp);
+            for (radius, sigma) in [(1.5, 0.5), (2.2, 0.8)] {
+                gaussian_resolve_matches_the_direct_formula(spp, radius, sigma);
+            }
         }
     }
 
-    fn gaussian_resolve_matches_the_direct_formula(spp: u32) {
-        let (radius, sigma) = (2.2, 0.8);
+    fn gaussian_resolve_matches_the_direct_formula(spp: u32, radius: f32, sigma: f32) {
         let filter = PixelFilter::Gaussian { radius, sigma };
         let mut film = Film::new(11, 9, spp, filter, Vec3::ZERO).unwrap();
         let strata = stratum_count(spp).unwrap();
@@ -676,7 +700,7 @@ mod tests {
             let r = reference_pixel(&film, x, y, radius, sigma);
             assert!(
                 (img.get(x, y) - r).length() < 1e-5,
-                "spp {spp} ({x},{y}): {} vs {r}",
+                "spp {spp} radius {radius} ({x},{y}): {} vs {r}",
                 img.get(x, y)
             );
         }
