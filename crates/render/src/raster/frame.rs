@@ -260,11 +260,15 @@ impl FrameRaster {
                 let row = ((y - rect.y0) * width) as usize;
                 let first = (row + (x0 - rect.x0) as usize) * spp as usize;
                 let last = (row + (x1 - rect.x0) as usize) * spp as usize;
-                for slot in first..last {
-                    if let Some(q) = t.cover(out.positions[slot]) {
-                        if q > out.best_q[slot] {
-                            out.best_q[slot] = q;
-                            out.best_tri[slot] = ti;
+                let slots = out.positions[first..last]
+                    .iter()
+                    .zip(&mut out.best_q[first..last])
+                    .zip(&mut out.best_tri[first..last]);
+                for ((&pos, best_q), best_tri) in slots {
+                    if let Some(q) = t.cover(pos) {
+                        if q > *best_q {
+                            *best_q = q;
+                            *best_tri = ti;
                         }
                     }
                 }
