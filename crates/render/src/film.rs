@@ -58,6 +58,12 @@ fn background_pixel(background: Vec3, spp: u32) -> Vec<f32> {
 trait GaussianShape: Copy + Send + Sync {
     fn spp(self) -> usize;
     fn taps(self) -> usize;
+
+    /// Floats in a pixel's record: its samples' taps across and down, then its colours.
+    #[inline(always)]
+    fn record(self) -> usize {
+        (2 * self.taps() + 3) * self.spp()
+    }
 }
 
 /// 4 samples per pixel and 3 taps per axis: the default film.
@@ -196,11 +202,11 @@ impl Film {
     /// its record (filter weights and a copy of the colour), per pixel the image.
     pub fn peak_bytes(width: u32, height: u32, spp: u32, filter: PixelFilter) -> u64 {
         let pixels = width as u64 * height as u64;
-        let weights = match filter {
+        let record = match filter {
             PixelFilter::Box => 0,
             PixelFilter::Gaussian { radius, .. } => (2 * gaussian_taps(radius) as u64 + 3) * 4,
         };
-        let slot = (2 * std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec3>()) as u64 + weights;
+        let slot = (2 * std::mem::size_of::<Vec2>() + std::mem::size_of::<Vec3>()) as u64 + record;
         pixels * (spp as u64 * slot + std::mem::size_of::<Vec3>() as u64)
     }
 
@@ -376,7 +382,8 @@ impl Film {
         Image::from_pixels(self.width, self.height, pixels)
             .unwrap_or_else(|_| Image::filled(1, 1, self.background))
     }
-    /// [`Film::resolve`] with the Gaussian, `spp` samples per pixel (see the module doc).
+
+    /// [`Film::resolve`] with the Gaussian, for a film of this `shape` (see the module doc).
     fn resolve_gaussian(
         &mut self,
         shape: impl GaussianShape,
@@ -392,8 +399,7 @@ impl Film {
         // are a function of its offset f ∈ [0, 1] there: `rows[j]` holds every tap's g
         // at f = j/TABLE, and one index and lerp per axis gives them all (error ~1e-6).
         const TABLE: usize = 1024;
-        let reach = taps / 2;
-        let record = (2 * taps + 3) * spp;
+        let (reach, record) = (taps / 2, shape.record());
         let inv = -0.5 / (sigma * sigma);
         let floor = (radius * radius * inv).exp();
         let g = |t: f32| {
@@ -426,8 +432,7 @@ impl Film {
             .zip(self.colors.par_chunks(w * 3 * spp))
             .enumerate()
             .for_each(|(y, ((row, positions), colors))| {
-                let (spp, taps) = (shape.spp(), shape.taps());
-                let record = (2 * taps + 3) * spp;
+                let (spp, taps, record) = (shape.spp(), shape.taps(), shape.record());
                 let py = y as f32;
                 let pixels = row.chunks_exact_mut(record).zip(
                     positions
@@ -484,8 +489,8 @@ impl Film {
             }
         };
         pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-            let (spp, taps) = (shape.spp(), shape.taps());
-            let (reach, record) = (taps / 2, (2 * taps + 3) * spp);
+            let (taps, record) = (shape.taps(), shape.record());
+            let reach = taps / 2;
             for (x, out) in row.iter_mut().enumerate() {
                 let (x0, x1) = (x.saturating_sub(reach), (x + reach).min(w - 1));
                 let mut part = [Vec4::ZERO; 4];

@@ -307,10 +307,10 @@ impl Lookups for Batch<'_> {
                 break;
             }
         }
+        // The buffers hold `n` lookups (checked), so the lookups that did not run are in them.
         let n = self.fps.len();
-        let rest = (done * self.stride).min(self.out.len());
         zero(
-            &mut self.out[rest..n * self.stride],
+            &mut self.out[done * self.stride..n * self.stride],
             &mut self.ages[done..n],
         );
         let s = &mut sampler.stats[g.map as usize];

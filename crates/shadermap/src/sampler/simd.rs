@@ -69,12 +69,8 @@ impl<const G: usize> Sum for Lanes<G> {
     }
     #[inline(always)]
     fn write(&self, out: &mut [f32]) {
-        // Whole vectors where the channels fill them (4 or 8), else channel by channel.
         for (o, v) in out.chunks_mut(4).zip(&self.0) {
-            match o.len() {
-                4 => o.copy_from_slice(v.as_array_ref()),
-                n => o.copy_from_slice(&v.as_array_ref()[..n]),
-            }
+            o.copy_from_slice(&v.as_array_ref()[..o.len()]);
         }
     }
 }
