@@ -554,7 +554,14 @@ pub struct CompareArgs {
     /// Skip the tile-size, probe-budget, complexity and baking studies.
     #[arg(long)]
     pub no_studies: bool,
+    /// Time the comparison and the complexity study as the fastest of N interleaved runs of
+    /// each mode (a busy machine only ever slows a run down).
+    #[arg(long, default_value_t = 1)]
+    pub repeat: u32,
 }
+
+/// Most runs of each mode `--repeat` asks for.
+const MAX_REPEAT: u32 = 20;
 
 /// A validated compare request.
 pub struct CompareConfig {
@@ -584,6 +591,8 @@ pub struct CompareConfig {
     pub filter: Filter,
     /// Skip the studies.
     pub no_studies: bool,
+    /// Timed runs of each mode (the fastest counts), 1 to [`MAX_REPEAT`].
+    pub repeat: u32,
     /// Output directory (exists and is writable).
     pub out: PathBuf,
 }
@@ -611,6 +620,9 @@ impl CompareConfig {
         if a.reference_frames == 0 {
             bail!("bad --reference-frames 0: need at least one");
         }
+        if !(1..=MAX_REPEAT).contains(&a.repeat) {
+            bail!("bad --repeat {}: need 1 to {MAX_REPEAT} runs", a.repeat);
+        }
         let threads = thread_count(a.threads)?;
         let out = a
             .out
@@ -630,6 +642,7 @@ impl CompareConfig {
             reference_frames: a.reference_frames,
             threads,
             no_studies: a.no_studies,
+            repeat: a.repeat,
             out,
         })
     }

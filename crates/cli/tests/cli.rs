@@ -264,6 +264,52 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
     );
 }
 
+#[test]
+fn compare_times_each_mode_as_the_fastest_of_its_repeated_runs() {
+    let dir = scratch("compare-repeat");
+    let d = dir.to_str().unwrap();
+    let o = shadermaps(&[
+        "compare",
+        "rings",
+        "--size",
+        "24x16",
+        "--frames",
+        "0..2",
+        "--reference-spp",
+        "4",
+        "--reference-frames",
+        "1",
+        "--no-studies",
+        "--repeat",
+        "3",
+        "--out",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let t = &s["time"];
+    assert_eq!(t["repeat"], 3);
+    for (mode, best) in [
+        ("direct", "direct_s"),
+        ("shadermap", "shadermap_s"),
+        ("warm", "warm_s"),
+    ] {
+        let runs: Vec<f64> = t["runs_s"][mode]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(runs.len(), 3, "{mode}");
+        let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(t[best].as_f64().unwrap(), fastest, "{mode}: {runs:?}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    fails_cleanly(&["compare", "rings", "--repeat", "0"], "--repeat");
+    fails_cleanly(&["compare", "rings", "--repeat", "21"], "--repeat");
+}
+
 /// Run `shadermaps ARGS` with its standard output a pipe whose reader has gone, and return the
 /// exit status it reported and its standard error.
 fn into_closed_pipe(args: &str) -> String {

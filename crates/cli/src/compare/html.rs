@@ -121,6 +121,8 @@ pub fn summary_json(c: &Comparison) -> Value {
             "ceiling": ceiling,
             "share_of_ceiling": direct_s / sm_s / ceiling,
             "cold_over_warm": sm_s / warm_s,
+            "repeat": c.repeat,
+            "runs_s": c.runs_s,
             "direct_per_frame_s": c.direct.frame_s,
             "shadermap_per_frame_s": c.shadermap.frame_s,
             "warm_per_frame_s": c.warm_frame_s,
@@ -176,9 +178,9 @@ pub fn text_summary(c: &Comparison) -> String {
     );
     let top = ceiling(&c.direct);
     let mut o = format!(
-        "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x of a ceiling {:.2}x: {:.0}%), warm {:.2} s (cold/warm {:.2})\n",
+        "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x of a ceiling {:.2}x: {:.0}%), warm {:.2} s (cold/warm {:.2}){}\n",
         c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s,
-        top, 100.0 * d / s / top, w, s / w
+        top, 100.0 * d / s / top, w, s / w, best_of(c)
     );
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
@@ -200,6 +202,27 @@ pub fn text_summary(c: &Comparison) -> String {
         );
     }
     o
+}
+
+/// How the times were taken, when each is the fastest of several runs: every run's seconds.
+fn best_of(c: &Comparison) -> String {
+    if c.repeat < 2 {
+        return String::new();
+    }
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|s| format!("{s:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let r = &c.runs_s;
+    format!(
+        " Fastest of {} runs each, taking turns: direct {}; shadermap {}; warm {}.",
+        c.repeat,
+        list(&r.direct),
+        list(&r.shadermap),
+        list(&r.warm)
+    )
 }
 
 fn esc(s: &str) -> String {
@@ -226,9 +249,9 @@ img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;marg
 .note{{color:#666;font-size:13px}}</style></head><body><h1>shadermaps — {0}</h1>\
 <p>{1} frames at {2}×{3}, {4} spp; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
 warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over its raster + dynamic phase, which shadermaps \
-cannot remove): {12:.0}% of it reached.</p>",
+cannot remove): {12:.0}% of it reached.{13}</p>",
         esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
-        top, 100.0 * d / s / top
+        top, 100.0 * d / s / top, best_of(c)
     );
 
     // Table 1.

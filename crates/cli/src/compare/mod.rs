@@ -166,6 +166,10 @@ pub struct Comparison {
     pub shadermap: Run,
     /// Shadermap run again with every tile resident.
     pub warm_frame_s: Vec<f64>,
+    /// Timed runs of each mode; `direct`, `shadermap` and `warm_frame_s` are the fastest.
+    pub repeat: u32,
+    /// Every timed run's total seconds.
+    pub runs_s: RunTotals,
     /// Quality per reference frame.
     pub quality: Vec<FrameQuality>,
     /// Tile-size study.
@@ -189,6 +193,27 @@ pub struct Comparison {
 
 fn sum(v: &[f64]) -> f64 {
     v.iter().sum()
+}
+
+/// Total seconds of every timed run of each mode, in the order they ran (`--repeat`).
+#[derive(Debug, Default, Serialize)]
+pub struct RunTotals {
+    /// Direct runs.
+    pub direct: Vec<f64>,
+    /// Shadermap runs, cold.
+    pub shadermap: Vec<f64>,
+    /// Shadermap runs again, every tile resident.
+    pub warm: Vec<f64>,
+}
+
+/// Keep `new` in `best` if it is the faster run (or the first).
+fn keep_faster(best: &mut Option<(Run, Vec<KeptFrame>)>, new: (Run, Vec<KeptFrame>)) {
+    if best
+        .as_ref()
+        .is_none_or(|(b, _)| sum(&new.0.frame_s) < sum(&b.frame_s))
+    {
+        *best = Some(new);
+    }
 }
 
 /// Run the comparison.
@@ -242,28 +267,55 @@ pub fn run(a: CompareConfig) -> Result<()> {
         frames.len(),
         a.spp
     );
-    eprintln!("  direct…");
-    let (direct, direct_imgs, _) = run_animation(
-        &pool,
-        scene,
-        settings(&base, Mode::Direct, a.spp, None),
-        &frames,
-        &is_ref,
-    )?;
-    eprintln!("  shadermap (cold, then warm)…");
-    let (shadermap, sm_imgs, mut warm) = run_animation(
-        &pool,
-        scene,
-        settings(&base, Mode::Shadermap, a.spp, None),
-        &frames,
-        &|f| is_ref(f) || in_preview(f),
-    )?;
-    let mut warm_frame_s = Vec::new();
-    for &f in &frames {
-        let before = warm.timing().wall_s;
-        pool.install(|| warm.render_frame(f))?;
-        warm_frame_s.push(warm.timing().wall_s - before);
+    // The modes take turns, so a slow spell of the machine does not fall on one mode alone;
+    // each keeps its fastest run (the runs are deterministic: images and counts agree).
+    let (mut direct, mut shadermap, mut warm_frame_s) = (None, None, None);
+    let mut runs_s = RunTotals::default();
+    for k in 1..=a.repeat {
+        let of = |k: u32| match a.repeat {
+            1 => String::new(),
+            n => format!(" ({k} of {n})"),
+        };
+        eprintln!("  direct{}…", of(k));
+        let d = run_animation(
+            &pool,
+            scene,
+            settings(&base, Mode::Direct, a.spp, None),
+            &frames,
+            &is_ref,
+        )?;
+        runs_s.direct.push(sum(&d.0.frame_s));
+        keep_faster(&mut direct, (d.0, d.1));
+        eprintln!("  shadermap, cold then warm{}…", of(k));
+        let (run, imgs, mut warm) = run_animation(
+            &pool,
+            scene,
+            settings(&base, Mode::Shadermap, a.spp, None),
+            &frames,
+            &|f| is_ref(f) || in_preview(f),
+        )?;
+        let mut warm_s = Vec::new();
+        for &f in &frames {
+            let before = warm.timing().wall_s;
+            pool.install(|| warm.render_frame(f))?;
+            warm_s.push(warm.timing().wall_s - before);
+        }
+        runs_s.shadermap.push(sum(&run.frame_s));
+        runs_s.warm.push(sum(&warm_s));
+        keep_faster(&mut shadermap, (run, imgs));
+        if warm_frame_s
+            .as_ref()
+            .is_none_or(|w: &Vec<f64>| sum(&warm_s) < sum(w))
+        {
+            warm_frame_s = Some(warm_s);
+        }
     }
+    // `repeat` is at least 1 (checked), so every mode ran.
+    let ((direct, direct_imgs), (shadermap, sm_imgs), warm_frame_s) = (
+        direct.context("no direct run")?,
+        shadermap.context("no shadermap run")?,
+        warm_frame_s.context("no warm run")?,
+    );
     eprintln!(
         "  reference ({} spp on {} frames)…",
         a.reference_spp,
@@ -351,7 +403,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
                 wall_s: sum(&run.frame_s),
             });
         }
-        complexity = complexity_study(&pool, scene, &base, &frames)?;
+        complexity = complexity_study(&pool, scene, &base, &frames, a.repeat)?;
         probes = probe_study(&pool, scene, &base, &ref_imgs)?;
         baking = Some(bake_estimate(&shadermap));
     }
@@ -381,6 +433,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
         direct,
         shadermap,
         warm_frame_s,
+        repeat: a.repeat,
+        runs_s,
         quality,
         tiles,
         complexity,
@@ -409,6 +463,7 @@ fn complexity_study(
     scene: &Scene,
     base: &RenderSettings,
     frames: &[u32],
+    repeat: u32,
 ) -> Result<Vec<ComplexityStudy>> {
     let mut out = Vec::new();
     for layers in [1, 2, 4, 8] {
@@ -434,10 +489,16 @@ fn complexity_study(
             )?;
             Ok(sum(&run.frame_s) / frames.len() as f64)
         };
+        // The fastest of `repeat` turns of each mode, as in the main comparison.
+        let (mut direct, mut shadermap) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..repeat {
+            direct = direct.min(per_frame(Mode::Direct)?);
+            shadermap = shadermap.min(per_frame(Mode::Shadermap)?);
+        }
         out.push(ComplexityStudy {
             layers,
-            direct_s_per_frame: per_frame(Mode::Direct)?,
-            shadermap_s_per_frame: per_frame(Mode::Shadermap)?,
+            direct_s_per_frame: direct,
+            shadermap_s_per_frame: shadermap,
         });
     }
     Ok(out)

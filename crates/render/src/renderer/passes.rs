@@ -150,6 +150,9 @@ impl ShadeFrame<'_> {
                 .filter_map(|(slot, s)| s.hit.map(|h| (slot as u32, h))),
         );
         out.raster_ns = t0.elapsed().as_nanos() as u64;
+        // Every covered sample leaves one shaded sample and at most one data age.
+        out.samples.reserve_exact(work.hits.len());
+        out.ages.reserve_exact(work.hits.len());
 
         // The runs of one object, found once for both passes, and where their channels go.
         let mut runs = std::mem::take(&mut work.runs);
