@@ -25,7 +25,10 @@
 //!
 //! Samples are stored one by one ([`Film::set_sample`]) or, from many threads, in bands of
 //! pixel rows ([`Film::write_bands`], [`FilmBand`]: the renderer writes each row of screen tiles
-//! from one thread); every slot belongs to one band, so the film is the same either way.
+//! from one thread); every slot belongs to one band, so the film is the same either way. A
+//! screen tile can be shaded into a [`FilmBlock`] first: its slots in the film's own layout,
+//! starting as background at stratum centres, copied in row by row
+//! ([`FilmBand::write_block`]), so the film needs no clearing where blocks cover it.
 //!
 //! A film is meant to be kept across frames ([`Film::clear`] between them): it keeps its slots
 //! and the Gaussian's records, so a frame allocates (and page-faults) nothing.
@@ -35,7 +38,7 @@ use rayon::prelude::*;
 
 use crate::error::FilmError;
 use crate::image::Image;
-use crate::raster::{sample_position, stratum_count, TileSamples, VisSample};
+use crate::raster::{sample_position, stratum_count, TileRect, TileSamples, VisSample};
 
 /// Pixel columns (and rows) a sample of a Gaussian of `radius` reaches: 2·reach + 1.
 fn gaussian_taps(radius: f32) -> usize {
@@ -152,7 +155,71 @@ pub struct FilmBand<'a> {
     nonfinite: usize,
 }
 
+/// A screen tile's sample slots in the film's layout (see the module doc): for each of its
+/// pixels, row by row, the `spp` positions, then the planar colours. Made by
+/// [`Film::block`] with every slot background at its stratum centre, filled by one thread
+/// ([`FilmBlock::set`]), stored by [`FilmBand::write_block`].
+#[derive(Debug, Clone, Default)]
+pub struct FilmBlock {
+    rect: Option<TileRect>,
+    spp: usize,
+    positions: Vec<Vec2>,
+    colors: Vec<f32>,
+    nonfinite: usize,
+}
+
+impl FilmBlock {
+    /// Store slot `slot` of the tile (`((y − y0)·width + (x − x0))·spp + k`, the raster's
+    /// order): its position and colour (a non-finite colour is stored black and counted).
+    /// Returns `false` (and stores nothing) if the tile has no such slot.
+    #[inline]
+    pub fn set(&mut self, slot: usize, film: Vec2, color: Vec3) -> bool {
+        let spp = self.spp;
+        let Some(p) = self.positions.get_mut(slot) else {
+            return false;
+        };
+        if film.is_finite() {
+            *p = film;
+        }
+        let color = if color.is_finite() {
+            color
+        } else {
+            self.nonfinite += 1;
+            Vec3::ZERO
+        };
+        let at = 3 * spp * (slot / spp) + slot % spp;
+        if let Some(c) = self.colors.get_mut(at..=at + 2 * spp) {
+            (c[0], c[spp], c[2 * spp]) = (color.x, color.y, color.z);
+        }
+        true
+    }
+}
+
 impl FilmBand<'_> {
+    /// Store a tile's block: its rows that lie in this band, whole (the rest of the band is
+    /// untouched). A block of another film's width or spp is not stored (returns `false`).
+    pub fn write_block(&mut self, block: &FilmBlock) -> bool {
+        let Some(r) = block.rect else {
+            return true;
+        };
+        let spp = self.spp as usize;
+        if block.spp != spp || r.x1 > self.width || r.x0 >= r.x1 {
+            return false;
+        }
+        let w = r.width() as usize;
+        let rows = r.y0.max(self.y0)..r.y1.min(self.y0 + self.rows);
+        for y in rows {
+            let from = (y - r.y0) as usize * w;
+            let to = ((y - self.y0) * self.width + r.x0) as usize;
+            self.positions[to * spp..(to + w) * spp]
+                .copy_from_slice(&block.positions[from * spp..(from + w) * spp]);
+            self.colors[3 * spp * to..3 * spp * (to + w)]
+                .copy_from_slice(&block.colors[3 * spp * from..3 * spp * (from + w)]);
+        }
+        self.nonfinite += block.nonfinite;
+        true
+    }
+
     /// [`Film::set_sample`] within this band: `false` (and nothing stored) for a slot
     /// outside it.
     #[inline]
@@ -271,6 +338,32 @@ impl Film {
     /// Number of non-finite colours replaced by black so far.
     pub fn nonfinite_samples(&self) -> usize {
         self.nonfinite
+    }
+
+    /// A block for the tile `rect` (clamped to the film), every slot background at its
+    /// stratum centre.
+    pub fn block(&self, rect: TileRect) -> FilmBlock {
+        let rect = TileRect {
+            x1: rect.x1.min(self.width),
+            y1: rect.y1.min(self.height),
+            ..rect
+        };
+        if rect.x0 >= rect.x1 || rect.y0 >= rect.y1 {
+            return FilmBlock::default();
+        }
+        let (spp, w) = (self.spp as usize, rect.width() as usize);
+        let mut positions = Vec::with_capacity(rect.pixel_count() * spp);
+        for y in rect.y0..rect.y1 {
+            let at = (y * self.width + rect.x0) as usize * spp;
+            positions.extend_from_slice(&self.centres[at..at + w * spp]);
+        }
+        FilmBlock {
+            rect: Some(rect),
+            spp,
+            positions,
+            colors: background_pixel(self.background, self.spp).repeat(rect.pixel_count()),
+            nonfinite: 0,
+        }
     }
 
     /// Resets every slot to background at its stratum centre.
@@ -624,6 +717,66 @@ mod tests {
         assert_eq!(banded.nonfinite_samples(), 1);
         assert_eq!(one.nonfinite_samples(), 1);
         assert_eq!(banded.resolve(), one.resolve());
+    }
+
+    #[test]
+    fn blocks_write_what_set_sample_writes_on_a_cleared_film() {
+        // 11×7 pixels in tiles of 4 (edge tiles clipped), bands of 4 rows; every third slot
+        // shaded, one of them non-finite; the film written before, so only blocks clear it.
+        let (w, h, spp, ts) = (11u32, 7u32, 4u32, 4u32);
+        let shaded = |x: u32, y: u32, k: u32| {
+            let p = sample_position(x, y, k, 2, 5, true);
+            let c = Vec3::new(x as f32, y as f32 * 0.5, k as f32 * 0.25);
+            let c = if (x, y, k) == (9, 5, 2) { Vec3::NAN } else { c };
+            ((x + 2 * y + k) % 3 == 0).then_some((p, c))
+        };
+        let bg = Vec3::new(0.3, 0.2, 0.1);
+        let mut one = Film::new(w, h, spp, PixelFilter::GAUSSIAN, bg).unwrap();
+        let mut blocked = one.clone();
+        for film in [&mut one, &mut blocked] {
+            for (x, y) in (0..h).flat_map(|y| (0..w).map(move |x| (x, y))) {
+                film.set_sample(x, y, 0, Vec2::new(x as f32, y as f32), Vec3::splat(9.0));
+            }
+        }
+        one.clear();
+        let mut blocks = Vec::new();
+        for ty in 0..h.div_ceil(ts) {
+            for tx in 0..w.div_ceil(ts) {
+                let rect = TileRect {
+                    x0: tx * ts,
+                    y0: ty * ts,
+                    x1: (tx + 1) * ts,
+                    y1: (ty + 1) * ts,
+                };
+                let mut b = blocked.block(rect);
+                let (x1, y1) = (((tx + 1) * ts).min(w), ((ty + 1) * ts).min(h));
+                for (y, x) in (rect.y0..y1).flat_map(|y| (rect.x0..x1).map(move |x| (y, x))) {
+                    for k in 0..spp {
+                        if let Some((p, c)) = shaded(x, y, k) {
+                            let slot = ((y - rect.y0) * (x1 - rect.x0) + x - rect.x0) * spp + k;
+                            assert!(b.set(slot as usize, p, c));
+                            assert!(one.set_sample(x, y, k, p, c));
+                        }
+                    }
+                }
+                assert!(!b.set(
+                    ((x1 - rect.x0) * (y1 - rect.y0) * spp) as usize,
+                    Vec2::ZERO,
+                    bg
+                ));
+                blocks.push(b);
+            }
+        }
+        let per_row = w.div_ceil(ts) as usize;
+        blocked.write_bands(ts, |b, band| {
+            for block in blocks.chunks(per_row).nth(b).unwrap_or_default() {
+                assert!(band.write_block(block));
+            }
+        });
+        assert_eq!(blocked.nonfinite_samples(), 1);
+        assert_eq!(blocked.positions, one.positions);
+        assert_eq!(blocked.colors, one.colors);
+        assert_eq!(blocked.resolve(), one.resolve());
     }
 
     #[test]

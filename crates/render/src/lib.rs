@@ -76,7 +76,7 @@ pub use error::{
     AnimationError, CameraError, FilmError, ImageError, LightError, MetricsError, RasterError,
     RenderError, SurfaceError,
 };
-pub use film::{Film, FilmBand, PixelFilter};
+pub use film::{Film, FilmBand, FilmBlock, PixelFilter};
 pub use image::{GrayImage, Image};
 pub use raster::{FrameRaster, RasterConfig, RasterObject, SurfaceHit, TileSamples, VisSample};
 pub use surface::{Sidedness, Surface, SurfacePoint, TessQuality, TriMesh};

@@ -68,13 +68,14 @@ use std::time::Instant;
 pub const MAX_FRAME_BYTES: u64 = 16 << 30;
 
 /// The bytes a frame of `settings` needs at its peak, estimated before allocating: the film's
-/// ([`Film::peak_bytes`]), per sample slot a shaded sample and a data age on their way to the
-/// film, per pixel the age sums, counts and mean.
+/// ([`Film::peak_bytes`]), per sample slot its position, colour and data age on their way to
+/// the film (the tiles' blocks), per pixel the age sums, counts and mean.
 pub fn frame_bytes(settings: &RenderSettings) -> u64 {
     let s = settings;
     let pixels = s.width as u64 * s.height as u64;
-    let per_slot =
-        (std::mem::size_of::<passes::ShadedSample>() + std::mem::size_of::<(u32, f32)>()) as u64;
+    let per_slot = (std::mem::size_of::<glam::Vec2>()
+        + std::mem::size_of::<glam::Vec3>()
+        + std::mem::size_of::<(u32, f32)>()) as u64;
     Film::peak_bytes(s.width, s.height, s.spp, s.pixel_filter)
         + pixels * s.spp as u64 * per_slot
         + pixels * 12
@@ -427,13 +428,11 @@ impl Renderer {
         }
         let s = &self.settings;
         let tiles_x = raster.tiles_x() as usize;
+        // The tiles' blocks cover the film, so it needs no clearing.
         let film = &mut self.film;
-        film.clear();
         film.write_bands(SCREEN_TILE, |b, band| {
             for r in results.chunks(tiles_x).nth(b).unwrap_or_default() {
-                for x in &r.samples {
-                    band.set_sample(x.x, x.y, x.index, x.film, x.color);
-                }
+                band.write_block(&r.block);
             }
         });
         let pixels = (s.width * s.height) as usize;

@@ -14,11 +14,12 @@
 use super::Renderer;
 use crate::camera::CameraFrame;
 use crate::error::RenderError;
+use crate::film::FilmBlock;
 use crate::light::sample_lights;
 use crate::raster::{FrameRaster, SurfaceHit, TileSamples};
 use crate::scene::Object;
 use crate::shading::{nonfinite_rows, DynamicInputs, StaticInputs};
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use shadermap::{Footprint, MapId, Sampler};
 use sl::stdlib::LightSample;
 use std::ops::Range;
@@ -57,20 +58,6 @@ struct Run {
     statics: Range<usize>,
 }
 
-/// One shaded sample, on its way to the film.
-pub(super) struct ShadedSample {
-    /// Pixel x.
-    pub x: u32,
-    /// Pixel y.
-    pub y: u32,
-    /// Sample index within the pixel.
-    pub index: u32,
-    /// Film position of the sample.
-    pub film: Vec2,
-    /// Its colour.
-    pub color: Vec3,
-}
-
 /// Nanoseconds and evaluations of one object within one screen tile.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct ObjectTileTally {
@@ -105,7 +92,8 @@ impl ObjectTileTally {
 /// What shading one screen tile produced.
 #[derive(Default)]
 pub(super) struct TileShading {
-    pub samples: Vec<ShadedSample>,
+    /// The tile's slots on their way to the film: shaded, or background.
+    pub block: FilmBlock,
     /// (pixel index, data age) per shadermap lookup.
     pub ages: Vec<(u32, f32)>,
     pub per_object: Vec<ObjectTileTally>,
@@ -150,8 +138,10 @@ impl ShadeFrame<'_> {
                 .filter_map(|(slot, s)| s.hit.map(|h| (slot as u32, h))),
         );
         out.raster_ns = t0.elapsed().as_nanos() as u64;
-        // Every covered sample leaves one shaded sample and at most one data age.
-        out.samples.reserve_exact(work.hits.len());
+        if let Some(rect) = work.samples.rect {
+            out.block = self.renderer.film.block(rect);
+        }
+        // Every covered sample leaves at most one data age.
         out.ages.reserve_exact(work.hits.len());
 
         // The runs of one object, found once for both passes, and where their channels go.
@@ -330,14 +320,8 @@ impl ShadeFrame<'_> {
                     source,
                 })?;
             for ((slot, _), &color) in hits.iter().zip(&work.colors) {
-                let s = &work.samples.samples[*slot as usize];
-                out.samples.push(ShadedSample {
-                    x: s.x,
-                    y: s.y,
-                    index: s.index,
-                    film: s.film,
-                    color,
-                });
+                let film = work.samples.samples[*slot as usize].film;
+                out.block.set(*slot as usize, film, color);
             }
             let tally = &mut out.per_object[o];
             tally.dynamic_nonfinite += work.colors.iter().filter(|c| !c.is_finite()).count() as u64;
@@ -385,6 +369,7 @@ fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
 
     fn hit(object: u32) -> (u32, SurfaceHit) {
         let hit = SurfaceHit {
