@@ -11,7 +11,9 @@
 //!    then triangle order).
 //! 3. `rasterize_tile` tests each sample of each binned triangle (coverage with the top-left
 //!    rule, z-test on inverse depth keeping the nearest; equal depth keeps the earlier triangle),
-//!    storing only (triangle, q) per sample — a visibility buffer. Then it resolves the winning
+//!    two samples at a time on SSE2 lanes without a branch per edge (`ScreenTriangle::cover2`,
+//!    the scalar test's arithmetic lane for lane), storing only (triangle, q) per sample — a
+//!    visibility buffer. Then it resolves the winning
 //!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives, taken at
 //!    the pixel's first sample on that triangle: the samples of one pixel on one triangle share
 //!    the pixel's footprint (DESIGN.md §4), bit for bit, so their lookups share a filter plan.
@@ -21,6 +23,7 @@
 
 use glam::{DVec2, Vec3};
 use rayon::prelude::*;
+use wide::{f64x2, CmpGt};
 
 use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
 use super::sampling::{sample_position, stratum_count};
@@ -260,11 +263,38 @@ impl FrameRaster {
                 let row = ((y - rect.y0) * width) as usize;
                 let first = (row + (x0 - rect.x0) as usize) * spp as usize;
                 let last = (row + (x1 - rect.x0) as usize) * spp as usize;
-                let slots = out.positions[first..last]
+                let (positions, best_q, best_tri) = (
+                    &out.positions[first..last],
+                    &mut out.best_q[first..last],
+                    &mut out.best_tri[first..last],
+                );
+                // Two slots at a time (`cover2`), then the odd one of an odd spp.
+                let pairs = positions
+                    .chunks_exact(2)
+                    .zip(best_q.chunks_exact_mut(2))
+                    .zip(best_tri.chunks_exact_mut(2));
+                for ((pos, best_q), best_tri) in pairs {
+                    let x = f64x2::new([pos[0].x, pos[1].x]);
+                    let y = f64x2::new([pos[0].y, pos[1].y]);
+                    let (q, rejected) = t.cover2(x, y);
+                    let best = f64x2::new([best_q[0], best_q[1]]);
+                    // Nearer where covered: q > best (false for NaN), as `cover`'s callers.
+                    let nearer = q.cmp_gt(best) & !rejected;
+                    let [q0, q1] = nearer.blend(q, best).to_array();
+                    (best_q[0], best_q[1]) = (q0, q1);
+                    let m = nearer.move_mask();
+                    for (lane, tri) in best_tri.iter_mut().enumerate() {
+                        if m & (1 << lane) != 0 {
+                            *tri = ti;
+                        }
+                    }
+                }
+                let odd = positions.len() & !1;
+                let rest = positions[odd..]
                     .iter()
-                    .zip(&mut out.best_q[first..last])
-                    .zip(&mut out.best_tri[first..last]);
-                for ((&pos, best_q), best_tri) in slots {
+                    .zip(&mut best_q[odd..])
+                    .zip(&mut best_tri[odd..]);
+                for ((&pos, best_q), best_tri) in rest {
                     if let Some(q) = t.cover(pos) {
                         if q > *best_q {
                             *best_q = q;

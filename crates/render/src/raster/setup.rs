@@ -23,6 +23,7 @@
 //! two-sided objects are kept, flagged, and get flipped normals at resolve time.
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
+use wide::{f64x2, CmpEq, CmpLt, CmpNe};
 
 use crate::camera::CameraFrame;
 
@@ -108,6 +109,30 @@ impl ScreenTriangle {
             }
         }
         Some(l[0] * self.q[0] + l[1] * self.q[1] + l[2] * self.q[2])
+    }
+
+    /// [`ScreenTriangle::cover`] at two positions at once, in the two lanes of `x` and `y`
+    /// (SSE2; the same f64 arithmetic in the same order, so the same answers to the bit):
+    /// the lanes' inverse depths, and the lanes not covered (all bits set there).
+    #[inline(always)]
+    pub(crate) fn cover2(&self, x: f64x2, y: f64x2) -> (f64x2, f64x2) {
+        let zero = f64x2::ZERO;
+        let mut rejected = zero.cmp_ne(zero);
+        let mut q = zero;
+        for k in 0..3 {
+            let [a, b, c] = self.lambda[k].to_array().map(f64x2::splat);
+            let l = a * x + b * y + c;
+            // As `cover`: a lane is out if λ < 0, or λ = 0 on an edge that is not top-left.
+            let on_edge = if self.top_left[k] {
+                zero.cmp_ne(zero)
+            } else {
+                l.cmp_eq(zero)
+            };
+            rejected = rejected | l.cmp_lt(zero) | on_edge;
+            let term = l * f64x2::splat(self.q[k]);
+            q = if k == 0 { term } else { q + term };
+        }
+        (q, rejected)
     }
 
     /// Perspective-correct attributes and their exact raster derivatives at `pos`.
@@ -370,6 +395,61 @@ mod tests {
         }
         let l = t.lambdas(DVec2::new(13.0, 17.0));
         assert!((l[0] + l[1] + l[2] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn paired_coverage_is_coverage_lane_by_lane() {
+        // Vertices on a coarse grid, so that many positions lie exactly on edges and corners
+        // (the top-left rule decides those) and some triangles are degenerate-thin.
+        let c = camera();
+        let mut out = Vec::new();
+        let (mut inside, mut outside, mut on_edge) = (0, 0, 0);
+        let mut seed = 7u64;
+        let mut next = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for _ in 0..200 {
+            let mut v = [vert(DVec3::ZERO, Vec2::ZERO); 3];
+            for vk in &mut v {
+                let (x, y) = (next(9) as f64 - 4.0, next(9) as f64 - 4.0);
+                *vk = vert(
+                    DVec3::new(x * 0.25, y * 0.25, -1.0 - next(3) as f64),
+                    Vec2::ZERO,
+                );
+            }
+            out.clear();
+            setup_triangle(&c, 0, 0, v, Vec3::Z, false, &mut out);
+            for t in &out {
+                for _ in 0..64 {
+                    let p =
+                        [0, 1].map(|_| DVec2::new(next(65) as f64 * 0.5, next(65) as f64 * 0.5));
+                    let (q, rejected) =
+                        t.cover2(f64x2::new([p[0].x, p[1].x]), f64x2::new([p[0].y, p[1].y]));
+                    let (q, rejected) = (q.to_array(), rejected.move_mask());
+                    for lane in 0..2 {
+                        let covered = rejected & (1 << lane) == 0;
+                        let l = t.lambdas(p[lane]);
+                        on_edge += usize::from(l.contains(&0.0));
+                        (inside, outside) = if covered {
+                            (inside + 1, outside)
+                        } else {
+                            (inside, outside + 1)
+                        };
+                        match t.cover(p[lane]) {
+                            Some(qs) => assert!(covered && qs.to_bits() == q[lane].to_bits()),
+                            None => assert!(!covered),
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            inside > 100 && outside > 100 && on_edge > 10,
+            "{inside} {outside} {on_edge}"
+        );
     }
 
     #[test]
