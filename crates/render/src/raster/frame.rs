@@ -11,7 +11,7 @@
 //!    then triangle order).
 //! 3. `rasterize_tile` tests each sample of each binned triangle (coverage with the top-left
 //!    rule, z-test on inverse depth keeping the nearest; equal depth keeps the earlier triangle),
-//!    two samples at a time on SSE2 lanes without a branch per edge (`ScreenTriangle::cover2`,
+//!    two samples at a time on SSE2 lanes without a branch per edge (`setup::PairCover`,
 //!    the scalar test's arithmetic lane for lane), storing only (triangle, q) per sample — a
 //!    visibility buffer. Then it resolves the winning
 //!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives, taken at
@@ -255,6 +255,7 @@ impl FrameRaster {
         let width = rect.width();
         for &ti in &self.bins[tile] {
             let t = &self.triangles[ti as usize];
+            let pair = t.pair_cover();
             let x0 = t.bbox[0].max(rect.x0);
             let y0 = t.bbox[1].max(rect.y0);
             let x1 = t.bbox[2].min(rect.x1);
@@ -268,7 +269,7 @@ impl FrameRaster {
                     &mut out.best_q[first..last],
                     &mut out.best_tri[first..last],
                 );
-                // Two slots at a time (`cover2`), then the odd one of an odd spp.
+                // Two slots at a time (`PairCover`), then the odd one of an odd spp.
                 let pairs = positions
                     .chunks_exact(2)
                     .zip(best_q.chunks_exact_mut(2))
@@ -276,17 +277,17 @@ impl FrameRaster {
                 for ((pos, best_q), best_tri) in pairs {
                     let x = f64x2::new([pos[0].x, pos[1].x]);
                     let y = f64x2::new([pos[0].y, pos[1].y]);
-                    let (q, rejected) = t.cover2(x, y);
+                    let (q, rejected) = pair.test(x, y);
                     let best = f64x2::new([best_q[0], best_q[1]]);
                     // Nearer where covered: q > best (false for NaN), as `cover`'s callers.
                     let nearer = q.cmp_gt(best) & !rejected;
                     let [q0, q1] = nearer.blend(q, best).to_array();
                     (best_q[0], best_q[1]) = (q0, q1);
-                    let m = nearer.move_mask();
+                    // The triangle too, lane by lane without a branch.
+                    let m = nearer.move_mask() as u32;
                     for (lane, tri) in best_tri.iter_mut().enumerate() {
-                        if m & (1 << lane) != 0 {
-                            *tri = ti;
-                        }
+                        let take = 0u32.wrapping_sub((m >> lane) & 1);
+                        *tri = (ti & take) | (*tri & !take);
                     }
                 }
                 let odd = positions.len() & !1;

@@ -23,7 +23,7 @@
 //! two-sided objects are kept, flagged, and get flipped normals at resolve time.
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
-use wide::{f64x2, CmpEq, CmpLt, CmpNe};
+use wide::{f64x2, CmpEq, CmpLt};
 
 use crate::camera::CameraFrame;
 
@@ -111,28 +111,15 @@ impl ScreenTriangle {
         Some(l[0] * self.q[0] + l[1] * self.q[1] + l[2] * self.q[2])
     }
 
-    /// [`ScreenTriangle::cover`] at two positions at once, in the two lanes of `x` and `y`
-    /// (SSE2; the same f64 arithmetic in the same order, so the same answers to the bit):
-    /// the lanes' inverse depths, and the lanes not covered (all bits set there).
+    /// The triangle's coverage test for two positions at once ([`PairCover`]).
     #[inline(always)]
-    pub(crate) fn cover2(&self, x: f64x2, y: f64x2) -> (f64x2, f64x2) {
-        let zero = f64x2::ZERO;
-        let mut rejected = zero.cmp_ne(zero);
-        let mut q = zero;
-        for k in 0..3 {
-            let [a, b, c] = self.lambda[k].to_array().map(f64x2::splat);
-            let l = a * x + b * y + c;
-            // As `cover`: a lane is out if λ < 0, or λ = 0 on an edge that is not top-left.
-            let on_edge = if self.top_left[k] {
-                zero.cmp_ne(zero)
-            } else {
-                l.cmp_eq(zero)
-            };
-            rejected = rejected | l.cmp_lt(zero) | on_edge;
-            let term = l * f64x2::splat(self.q[k]);
-            q = if k == 0 { term } else { q + term };
+    pub(crate) fn pair_cover(&self) -> PairCover {
+        let (zero, all) = (f64x2::ZERO, f64x2::ZERO.cmp_eq(f64x2::ZERO));
+        PairCover {
+            edges: std::array::from_fn(|k| self.lambda[k].to_array().map(f64x2::splat)),
+            q: self.q.map(f64x2::splat),
+            not_top_left: self.top_left.map(|tl| if tl { zero } else { all }),
         }
-        (q, rejected)
     }
 
     /// Perspective-correct attributes and their exact raster derivatives at `pos`.
@@ -188,6 +175,37 @@ impl ScreenTriangle {
                 Derivatives::default()
             },
         }
+    }
+}
+
+/// [`ScreenTriangle::cover`] for two positions at once, in the two lanes of SSE2 vectors: the
+/// same f64 arithmetic in the same order, so the same answers to the bit, and no branch per
+/// edge. Made once per triangle ([`ScreenTriangle::pair_cover`]), its constants splatted.
+pub(crate) struct PairCover {
+    /// Per edge k, λₖ's (a, b, c): `λₖ = a·x + b·y + c`.
+    edges: [[f64x2; 3]; 3],
+    /// Inverse depth per vertex.
+    q: [f64x2; 3],
+    /// Per edge, all bits set where λₖ = 0 is outside (not a top-left edge).
+    not_top_left: [f64x2; 3],
+}
+
+impl PairCover {
+    /// The lanes' inverse depths at (`x`, `y`), and the lanes not covered (all bits set).
+    #[inline(always)]
+    pub(crate) fn test(&self, x: f64x2, y: f64x2) -> (f64x2, f64x2) {
+        let zero = f64x2::ZERO;
+        let mut rejected = zero;
+        let mut q = zero;
+        for k in 0..3 {
+            let [a, b, c] = self.edges[k];
+            let l = a * x + b * y + c;
+            // As `cover`: a lane is out if λ < 0, or λ = 0 on an edge that is not top-left.
+            rejected = rejected | l.cmp_lt(zero) | (l.cmp_eq(zero) & self.not_top_left[k]);
+            let term = l * self.q[k];
+            q = if k == 0 { term } else { q + term };
+        }
+        (q, rejected)
     }
 }
 
@@ -426,8 +444,9 @@ mod tests {
                 for _ in 0..64 {
                     let p =
                         [0, 1].map(|_| DVec2::new(next(65) as f64 * 0.5, next(65) as f64 * 0.5));
-                    let (q, rejected) =
-                        t.cover2(f64x2::new([p[0].x, p[1].x]), f64x2::new([p[0].y, p[1].y]));
+                    let (q, rejected) = t
+                        .pair_cover()
+                        .test(f64x2::new([p[0].x, p[1].x]), f64x2::new([p[0].y, p[1].y]));
                     let (q, rejected) = (q.to_array(), rejected.move_mask());
                     for lane in 0..2 {
                         let covered = rejected & (1 << lane) == 0;
