@@ -65,19 +65,19 @@ fn lerp(t: f64, a: f64, b: f64) -> f64 {
     a + t * (b - a)
 }
 
-/// Dot product with one of the 12 cube-edge gradients (padded to 16), Perlin's bit trick.
+/// Dot product with one of the 12 cube-edge gradients (padded to 16), Perlin's bit trick:
+/// `u` is x for h < 8, else y; `v` is y for h < 4, x for h = 12 or 14, else z; bits 0 and 1
+/// negate them. Chosen by table and sign bit rather than by branches (the hash is random, so
+/// branches here are mispredicted about a third of the time); the same bits as the branches.
 #[inline]
 fn grad(hash: i64, x: f64, y: f64, z: f64) -> f64 {
-    let h = hash & 15;
-    let u = if h < 8 { x } else { y };
-    let v = if h < 4 {
-        y
-    } else if h == 12 || h == 14 {
-        x
-    } else {
-        z
-    };
-    (if h & 1 == 0 { u } else { -u }) + (if h & 2 == 0 { v } else { -v })
+    /// Where `v` comes from in [x, y, z], by h.
+    const V: [usize; 16] = [1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 0, 2, 0, 2];
+    let h = (hash & 15) as usize;
+    let xyz = [x, y, z];
+    // Negation is a flip of the sign bit, so this is `-a` exactly when `bit` is 1.
+    let negate_if = |a: f64, bit: usize| f64::from_bits(a.to_bits() ^ ((bit as u64) << 63));
+    negate_if(xyz[h >> 3], h & 1) + negate_if(xyz[V[h]], (h >> 1) & 1)
 }
 
 /// Integer cell of a coordinate and the offset inside it. Saturates for huge values.
@@ -328,6 +328,34 @@ mod tests {
             seen[v as usize] = true;
         }
         assert_eq!(&PERMUTATION[..6], &[151, 160, 137, 91, 90, 15]);
+    }
+
+    #[test]
+    fn gradients_are_perlins_branches_to_the_bit() {
+        // Perlin's reference form, with the branches.
+        let perlin = |h: i64, x: f64, y: f64, z: f64| {
+            let h = h & 15;
+            let u = if h < 8 { x } else { y };
+            let v = if h < 4 {
+                y
+            } else if h == 12 || h == 14 {
+                x
+            } else {
+                z
+            };
+            (if h & 1 == 0 { u } else { -u }) + (if h & 2 == 0 { v } else { -v })
+        };
+        let values = [0.0, -0.0, 0.25, -0.75, 1.0, -1.0, 0.3, f64::NAN];
+        for h in -20..300 {
+            for &x in &values {
+                for &y in &values {
+                    for &z in &values {
+                        let (ours, theirs) = (grad(h, x, y, z), perlin(h, x, y, z));
+                        assert_eq!(ours.to_bits(), theirs.to_bits(), "h {h} ({x}, {y}, {z})");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
