@@ -249,20 +249,36 @@ pub fn diffuse_specular_samples(
         lanes::lanes3(v_in.map(Vec3::normalize_or_zero)),
     );
     let e = specular_exponent(roughness);
-    let mut out = [(Vec3::ZERO, Vec3::ZERO); 4];
+    // The sums on lanes too: per channel `sum + cl·k`, the scalar `+=` of each sample, in the
+    // same order; a sample's ambient lights leave its lane as it was.
+    let mut sums = [[f32x4::ZERO; 3]; 2];
     for j in 0..count {
         let here = lights.map(|l| l[j]);
-        if here.iter().all(|s| s.ambient) {
+        let lit = here.map(|s| !s.ambient);
+        if !lit.contains(&true) {
             continue;
         }
         let [kd, ks] = lanes::diffuse_specular4(lanes::lanes3(here.map(|s| s.l)), n, v, e);
-        let (kd, ks) = (kd.to_array(), ks.to_array());
-        for (k, s) in here.iter().enumerate().filter(|(_, s)| !s.ambient) {
-            out[k].0 += s.cl * kd[k];
-            out[k].1 += s.cl * ks[k];
+        let cl = lanes::lanes3(here.map(|s| s.cl));
+        let keep = f32x4::from(lit.map(|b| f32::from_bits(if b { u32::MAX } else { 0 })));
+        for (sum, k) in sums.iter_mut().zip([kd, ks]) {
+            for (s, c) in sum.iter_mut().zip(cl) {
+                let added = *s + c * k;
+                *s = if lit.contains(&false) {
+                    keep.blend(added, *s)
+                } else {
+                    added
+                };
+            }
         }
     }
-    out
+    let [d, sp] = sums.map(|v| v.map(|c| c.to_array()));
+    std::array::from_fn(|k| {
+        (
+            Vec3::new(d[0][k], d[1][k], d[2][k]),
+            Vec3::new(sp[0][k], sp[1][k], sp[2][k]),
+        )
+    })
 }
 
 /// RSL `phong(N, V, size)` over the given light samples.
