@@ -174,25 +174,37 @@ impl FilmBlock {
     /// Returns `false` (and stores nothing) if the tile has no such slot.
     #[inline]
     pub fn set(&mut self, slot: usize, film: Vec2, color: Vec3) -> bool {
-        let spp = self.spp;
-        let Some(p) = self.positions.get_mut(slot) else {
+        if slot >= self.positions.len() {
             return false;
-        };
-        if film.is_finite() {
-            *p = film;
         }
-        let color = if color.is_finite() {
-            color
-        } else {
-            self.nonfinite += 1;
-            Vec3::ZERO
-        };
-        let at = 3 * spp * (slot / spp) + slot % spp;
-        if let Some(c) = self.colors.get_mut(at..=at + 2 * spp) {
-            (c[0], c[spp], c[2 * spp]) = (color.x, color.y, color.z);
-        }
+        let (positions, colors) = (&mut self.positions, &mut self.colors);
+        self.nonfinite += usize::from(store_slot(positions, colors, self.spp, slot, film, color));
         true
     }
+}
+
+/// Store slot `slot` (sample `slot % spp` of pixel `slot / spp`) of slots in the film's layout
+/// (`positions`, and `colors` planar per pixel): the position where it is finite, the colour,
+/// or black for a non-finite one. Returns whether the colour was non-finite. `slot` is one of
+/// `positions`'.
+#[inline(always)]
+fn store_slot(
+    positions: &mut [Vec2],
+    colors: &mut [f32],
+    spp: usize,
+    slot: usize,
+    film: Vec2,
+    color: Vec3,
+) -> bool {
+    if film.is_finite() {
+        positions[slot] = film;
+    }
+    let finite = color.is_finite();
+    let color = if finite { color } else { Vec3::ZERO };
+    let at = 3 * spp * (slot / spp) + slot % spp;
+    let c = &mut colors[at..=at + 2 * spp];
+    (c[0], c[spp], c[2 * spp]) = (color.x, color.y, color.z);
+    !finite
 }
 
 impl FilmBand<'_> {
@@ -228,19 +240,9 @@ impl FilmBand<'_> {
             return false;
         }
         let (pixel, spp) = (((y - self.y0) * self.width + x) as usize, self.spp as usize);
-        if film.is_finite() {
-            self.positions[pixel * spp + k as usize] = film;
-        }
-        let color = if color.is_finite() {
-            color
-        } else {
-            self.nonfinite += 1;
-            Vec3::ZERO
-        };
-        let at = 3 * spp * pixel + k as usize;
-        self.colors[at] = color.x;
-        self.colors[at + spp] = color.y;
-        self.colors[at + 2 * spp] = color.z;
+        let slot = pixel * spp + k as usize;
+        let nonfinite = store_slot(self.positions, self.colors, spp, slot, film, color);
+        self.nonfinite += usize::from(nonfinite);
         true
     }
 }

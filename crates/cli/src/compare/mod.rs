@@ -206,11 +206,11 @@ pub struct RunTotals {
     pub warm: Vec<f64>,
 }
 
-/// Keep `new` in `best` if it is the faster run (or the first).
-fn keep_faster(best: &mut Option<(Run, Vec<KeptFrame>)>, new: (Run, Vec<KeptFrame>)) {
+/// Keep `new` in `best` if its seconds per frame (`frame_s`) sum to less (or it is the first).
+fn keep_faster<T>(best: &mut Option<T>, new: T, frame_s: impl Fn(&T) -> &[f64]) {
     if best
         .as_ref()
-        .is_none_or(|(b, _)| sum(&new.0.frame_s) < sum(&b.frame_s))
+        .is_none_or(|b| sum(frame_s(&new)) < sum(frame_s(b)))
     {
         *best = Some(new);
     }
@@ -285,7 +285,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
             &is_ref,
         )?;
         runs_s.direct.push(sum(&d.0.frame_s));
-        keep_faster(&mut direct, (d.0, d.1));
+        keep_faster(&mut direct, (d.0, d.1), |(r, _)| &r.frame_s);
         eprintln!("  shadermap, cold then warm{}…", of(k));
         let (run, imgs, mut warm) = run_animation(
             &pool,
@@ -302,13 +302,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
         }
         runs_s.shadermap.push(sum(&run.frame_s));
         runs_s.warm.push(sum(&warm_s));
-        keep_faster(&mut shadermap, (run, imgs));
-        if warm_frame_s
-            .as_ref()
-            .is_none_or(|w: &Vec<f64>| sum(&warm_s) < sum(w))
-        {
-            warm_frame_s = Some(warm_s);
-        }
+        keep_faster(&mut shadermap, (run, imgs), |(r, _)| &r.frame_s);
+        keep_faster(&mut warm_frame_s, warm_s, |w| w);
     }
     // `repeat` is at least 1 (checked), so every mode ran.
     let ((direct, direct_imgs), (shadermap, sm_imgs), warm_frame_s) = (
