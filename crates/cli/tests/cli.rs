@@ -305,6 +305,19 @@ fn compare_times_each_mode_as_the_fastest_of_its_repeated_runs() {
         let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
         assert_eq!(t[best].as_f64().unwrap(), fastest, "{mode}: {runs:?}");
     }
+    // The ceiling is the speedup of a shadermap mode whose own costs were free: direct time
+    // less its static phase, which its threads share.
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+    let direct = num(&t["direct_s"]);
+    let static_wall = num(&t["direct_breakdown"]["static_s"]) / num(&t["threads"]);
+    let ceiling = num(&t["ceiling"]);
+    assert!(ceiling > 1.0, "{ceiling}");
+    assert!(
+        (ceiling * (direct - static_wall) / direct - 1.0).abs() < 1e-9,
+        "{t}"
+    );
+    let share = num(&t["share_of_ceiling"]);
+    assert!((share * ceiling - num(&t["speedup"])).abs() < 1e-9, "{t}");
     let _ = std::fs::remove_dir_all(dir);
     fails_cleanly(&["compare", "rings", "--repeat", "0"], "--repeat");
     fails_cleanly(&["compare", "rings", "--repeat", "21"], "--repeat");

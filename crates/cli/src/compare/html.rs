@@ -95,7 +95,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         })
         .collect();
     let q = |f: fn(&super::FrameQuality) -> f64| mean(c.quality.iter().map(f));
-    let ceiling = ceiling(&c.direct);
+    let ceiling = ceiling(&c.direct, c.threads);
     json!({
         "scene": c.scene,
         "frames": c.frames.len(),
@@ -119,6 +119,7 @@ pub fn summary_json(c: &Comparison) -> Value {
             "warm_s": warm_s,
             "speedup": direct_s / sm_s,
             "ceiling": ceiling,
+            "threads": c.threads,
             "share_of_ceiling": direct_s / sm_s / ceiling,
             "cold_over_warm": sm_s / warm_s,
             "repeat": c.repeat,
@@ -151,13 +152,18 @@ pub fn summary_json(c: &Comparison) -> Value {
     })
 }
 
-/// The animation's speedup ceiling, from the direct run's split (summed over threads): its
-/// time over the part shadermaps cannot remove, raster + dynamic phase (issue 14's definition).
-fn ceiling(direct: &Run) -> f64 {
-    let t = &direct.report.timing;
-    let p = direct.report.total().seconds;
-    let all = t.raster_s + p.static_s + p.overhead_s + p.reconstruct_s + p.dynamic_s;
-    all / (t.raster_s + p.dynamic_s)
+/// The animation's speedup ceiling: the speedup of a shadermap mode whose own costs (production,
+/// overhead, reconstruction) were free. Every other cost — frame setup, raster, the dynamic
+/// phase, the film — is the same in both modes (issue 14), so that mode would take direct
+/// mode's wall time less its static phase. The static phase is summed over the `threads` that
+/// run it in the parallel tile loop, so it takes `static_s / threads` of the wall. (Rounds 2–8
+/// took the phases' sum over raster + dynamic, leaving setup, the film and idle threads out of
+/// the denominator, so that even a free shadermap fell short of it.)
+fn ceiling(direct: &Run, threads: usize) -> f64 {
+    let wall = sum(&direct.frame_s);
+    let static_wall = direct.report.total().seconds.static_s / threads.max(1) as f64;
+    let removable = (static_wall / wall).clamp(0.0, 0.999);
+    1.0 / (1.0 - removable)
 }
 
 fn timing_json(r: &Run) -> Value {
@@ -176,7 +182,7 @@ pub fn text_summary(c: &Comparison) -> String {
         sum(&c.shadermap.frame_s),
         sum(&c.warm_frame_s),
     );
-    let top = ceiling(&c.direct);
+    let top = ceiling(&c.direct, c.threads);
     let mut o = format!(
         "{}: {} frames {}x{} {} spp — direct {:.2} s, shadermap {:.2} s (speedup {:.2}x of a ceiling {:.2}x: {:.0}%), warm {:.2} s (cold/warm {:.2}){}\n",
         c.scene, c.frames.len(), c.width, c.height, c.spp, d, s, d / s,
@@ -239,7 +245,7 @@ pub fn report(c: &Comparison) -> String {
         sum(&c.shadermap.frame_s),
         sum(&c.warm_frame_s),
     );
-    let top = ceiling(&c.direct);
+    let top = ceiling(&c.direct, c.threads);
     let _ = write!(
         h,
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>shadermaps — {0}</title><style>\
@@ -248,8 +254,8 @@ td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}th{{background:#f
 img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;margin:4px}}figcaption{{font-size:12px;text-align:center}}\
 .note{{color:#666;font-size:13px}}</style></head><body><h1>shadermaps — {0}</h1>\
 <p>{1} frames at {2}×{3}, {4} spp; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
-warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over its raster + dynamic phase, which shadermaps \
-cannot remove): {12:.0}% of it reached.{13}</p>",
+warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over direct time less its static phase: the speedup of a \
+shadermap mode whose own costs were free): {12:.0}% of it reached.{13}</p>",
         esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
         top, 100.0 * d / s / top, best_of(c)
     );

@@ -160,6 +160,8 @@ pub struct Comparison {
     pub shading_rate: f32,
     /// Reference spp.
     pub reference_spp: u32,
+    /// Worker threads of every run.
+    pub threads: usize,
     /// Direct run.
     pub direct: Run,
     /// Shadermap run, cold (tiles produced on demand).
@@ -425,6 +427,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         spp: a.spp,
         shading_rate: a.shading_rate,
         reference_spp: a.reference_spp,
+        threads: *threads,
         direct,
         shadermap,
         warm_frame_s,
