@@ -3,7 +3,7 @@
 //!
 //! Owns [`FrameRaster`], [`RasterObject`], [`RasterConfig`] and [`FrameStats`].
 //!
-//! Pipeline: `FrameRaster::new` (serial, allocates) → `rasterize_tile` (per tile, allocation-free
+//! Pipeline: `FrameRaster::new` (parallel over runs of triangles, allocates) → `rasterize_tile` (per tile, allocation-free
 //! once the [`TileSamples`] buffer has grown, callable from many threads at once).
 //! 1. Each object's [`TriMesh`] is taken to world space by its `world_from_object`, then to camera
 //!    space; triangles are clipped against the near plane and set up ([`super::setup`]).
@@ -21,8 +21,9 @@
 //! Invariant: the samples of a tile are a pure function of (scene, camera, config, tile): they
 //! never depend on which other tiles were rasterized, in what order, or on how many threads.
 
-use glam::{DVec2, Vec3};
+use glam::{DVec2, DVec3, Vec3};
 use rayon::prelude::*;
+use std::ops::Range;
 use wide::{f64x2, CmpGt};
 
 use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
@@ -143,19 +144,46 @@ impl FrameRaster {
         if !(4..=256).contains(&config.tile_size) {
             return Err(RasterError::BadTileSize(config.tile_size));
         }
-        // Objects in parallel, merged in object order: the triangle list is the serial loop's,
-        // whatever the thread count.
-        let per_object: Vec<(Vec<ScreenTriangle>, FrameStats)> = objects
+        // Objects' vertices, then runs of their triangles, in parallel; the runs are merged in
+        // object then triangle order, so the triangle list is the serial loop's whatever the
+        // thread count.
+        let posed: Vec<PosedMesh> = objects
             .par_iter()
             .enumerate()
-            .map(|(index, obj)| setup_object(camera, index, obj))
+            .map(|(index, obj)| pose_mesh(camera, index, obj))
             .collect::<Result<_, _>>()?;
+        let runs: Vec<(Vec<ScreenTriangle>, FrameStats)> = posed
+            .par_iter()
+            .enumerate()
+            .flat_map(|(index, posed)| {
+                let tris = &objects[index].mesh.triangles;
+                (0..tris.len().div_ceil(SETUP_RUN))
+                    .into_par_iter()
+                    .map(move |r| {
+                        let first = r * SETUP_RUN;
+                        let run = first..(first + SETUP_RUN).min(tris.len());
+                        setup_run(camera, index, &objects[index], posed, run)
+                    })
+            })
+            .collect();
         let mut stats = FrameStats::default();
-        let mut triangles = Vec::with_capacity(per_object.iter().map(|(t, _)| t.len()).sum());
-        for (out, s) in per_object {
-            triangles.extend(out);
-            stats += s;
+        // Where each run starts in the merged list; the copy is parallel too.
+        let mut starts = Vec::with_capacity(runs.len());
+        let mut total = 0;
+        for (out, s) in &runs {
+            starts.push(total);
+            total += out.len();
+            stats += *s;
         }
+        let mut triangles = Vec::with_capacity(total);
+        (0..total)
+            .into_par_iter()
+            .with_min_len(SETUP_RUN)
+            .map(|k| {
+                let r = starts.partition_point(|&s| s <= k) - 1;
+                runs[r].0[k - starts[r]]
+            })
+            .collect_into_vec(&mut triangles);
         stats.screen_triangles = triangles.len();
 
         let ts = config.tile_size;
@@ -349,11 +377,21 @@ impl FrameRaster {
 }
 
 /// Object `index`'s screen triangles (transformed, clipped, set up) and its setup counts.
-fn setup_object(
+/// An object's vertices this frame: in world space, and in camera space (f64).
+struct PosedMesh {
+    world: Vec<Vec3>,
+    cam: Vec<DVec3>,
+}
+
+/// Triangles set up per parallel task of frame setup.
+const SETUP_RUN: usize = 2048;
+
+/// Object `index`'s mesh, checked, with its vertices in world and camera space.
+fn pose_mesh(
     camera: &CameraFrame,
     index: usize,
     obj: &RasterObject<'_>,
-) -> Result<(Vec<ScreenTriangle>, FrameStats), RasterError> {
+) -> Result<PosedMesh, RasterError> {
     obj.mesh
         .validate()
         .map_err(|message| RasterError::BadMesh {
@@ -363,17 +401,32 @@ fn setup_object(
     let world: Vec<Vec3> = obj
         .mesh
         .positions
-        .iter()
+        .par_iter()
+        .with_min_len(SETUP_RUN)
         .map(|&p| obj.world_from_object.transform_point(p))
         .collect();
-    let cam: Vec<_> = world
-        .iter()
+    let cam = world
+        .par_iter()
+        .with_min_len(SETUP_RUN)
         .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
         .collect();
+    Ok(PosedMesh { world, cam })
+}
+
+/// Screen triangles of the triangles `run` of object `index` (posed as `posed`), in order.
+fn setup_run(
+    camera: &CameraFrame,
+    index: usize,
+    obj: &RasterObject<'_>,
+    posed: &PosedMesh,
+    run: Range<usize>,
+) -> (Vec<ScreenTriangle>, FrameStats) {
+    let (world, cam) = (&posed.world, &posed.cam);
     let cull = obj.sidedness == Sidedness::Closed;
-    let mut out = Vec::with_capacity(obj.mesh.triangles.len());
+    let mut out = Vec::with_capacity(run.len());
     let mut stats = FrameStats::default();
-    for (t, tri) in obj.mesh.triangles.iter().enumerate() {
+    for t in run {
+        let tri = obj.mesh.triangles[t];
         stats.triangles_in += 1;
         let idx = tri.map(|i| i as usize);
         let verts = idx.map(|i| SetupVertex {
@@ -395,7 +448,7 @@ fn setup_object(
             SetupOutcome::Rejected => stats.rejected += 1,
         }
     }
-    Ok((out, stats))
+    (out, stats)
 }
 
 /// Triangle `ti`'s attributes at `pos` and its derivatives for the current pixel, whose

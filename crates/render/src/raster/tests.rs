@@ -435,6 +435,66 @@ fn results_do_not_depend_on_threads_tile_order_or_tile_size() {
     assert!(a.len() > 1000);
 }
 
+/// Frame setup runs in parallel over runs of an object's triangles: a sphere of many runs, with
+/// a second object hidden behind it, has no holes and nothing beyond its silhouette, and sets
+/// up the same screen triangles, bins and counts on any number of threads.
+#[test]
+fn setup_of_a_large_mesh_does_not_depend_on_threads() {
+    let cam = camera(Vec3::new(0.0, -5.0, 0.0), Vec3::ZERO, 64, 64);
+    let fine = TessQuality {
+        min_segments: 80,
+        max_segments: 80,
+        ..TessQuality::default()
+    };
+    let sphere = Sphere::new(1.5).tessellate(fine);
+    assert!(
+        sphere.triangles.len() > 5 * 2048,
+        "{}",
+        sphere.triangles.len()
+    );
+    let hidden = Sphere::new(0.3).tessellate(TessQuality::default());
+    let objects =
+        [(&sphere, Vec3::ZERO), (&hidden, Vec3::new(0.0, 3.0, 0.0))].map(|(m, at)| RasterObject {
+            mesh: m,
+            world_from_object: Transform::from_translation(at),
+            sidedness: Sidedness::Closed,
+        });
+    let frame_on = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| FrameRaster::new(&cam, &objects, config(4, 8)).unwrap())
+    };
+    let one = frame_on(1);
+    let stats = *one.stats();
+    assert_eq!(
+        stats.triangles_in,
+        sphere.triangles.len() + hidden.triangles.len()
+    );
+    assert!(
+        stats.culled_back > 0 && stats.screen_triangles > 2048,
+        "{stats:?}"
+    );
+    let samples = all_samples(&one);
+    let radius = cam.focal_px * (1.5f32 / 5.0).asin().tan();
+    for s in &samples {
+        let dist = (s.film - Vec2::new(32.0, 32.0)).length();
+        if dist < radius - 1.0 {
+            let hit = s.hit.expect("hole inside the silhouette");
+            assert_eq!(hit.object, 0);
+            assert!(hit.depth > 3.4 && hit.depth < 5.0);
+        } else if dist > radius + 0.5 {
+            assert!(s.hit.is_none());
+        }
+    }
+    for threads in [2, 3] {
+        let many = frame_on(threads);
+        assert_eq!(*many.stats(), stats, "{threads} threads");
+        assert_eq!(all_samples(&many), samples, "{threads} threads");
+    }
+}
+
 #[test]
 fn invalid_configuration_is_an_error() {
     let cam = camera(Vec3::new(0.0, -4.0, 0.0), Vec3::ZERO, 16, 16);
