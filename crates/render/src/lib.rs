@@ -57,6 +57,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod complexity;
 pub mod error;
 pub mod film;
 pub mod image;

@@ -92,14 +92,6 @@ pub trait StaticPhase: Send + Sync {
     /// Evaluate one point into `out` (`channels().len()` values).
     fn eval(&self, x: &StaticInputs, out: &mut [f32]);
 
-    /// The same shader doing `layers` times its noise work at any footprint (independent
-    /// noise layers; 1 is the shader as it is): the cost knob of the complexity study, or
-    /// `None` if it has no such knob.
-    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        let _ = layers;
-        None
-    }
-
     /// Evaluate a batch (one shadermap tile, or the samples of a screen tile) into `out`
     /// (point-major, channels interleaved).
     fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {

@@ -3,7 +3,7 @@
 //! counts and are composed like the paper's Table 1 (shares of shader evaluations); shadermap quality against a 16-spp
 //! direct reference is within [`PSNR_TOLERANCE_DB`] of direct shading at the same spp; every
 //! static phase is pure (same inputs, same bits; batch = one by one) and survives bad input; the
-//! complexity knobs scale the static phase's noise evaluations; the pin textures load and show.
+//! noise work follows octaves and frequency clamping; the pin textures load and show.
 
 use glam::Vec3;
 use render::image::Image;
@@ -355,18 +355,6 @@ fn complexity_knobs_scale_the_static_phase() {
     };
     let o16 = OakplankStatic::default().with_octaves(16.0);
     assert!(o16.noise_evals(&coarse) < o16.noise_evals(&fine));
-    // The complexity study's knob, layers, multiplies the work at any footprint, coarse too.
-    for x in [fine, coarse] {
-        let warp = |layers| {
-            OakplankStatic {
-                layers,
-                ..OakplankStatic::default()
-            }
-            .noise_evals(&x)
-        };
-        assert_eq!(warp(8) - warp(1), 7 * (warp(2) - warp(1)));
-        assert!(warp(8) >= 4 * warp(1), "{} vs {}", warp(8), warp(1));
-    }
 }
 
 #[test]

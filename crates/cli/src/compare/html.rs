@@ -469,7 +469,7 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
         );
     }
     if !c.complexity.is_empty() {
-        h += "<h2>Complexity study — independent noise layers in the static phases (work ×1 to ×8)</h2>";
+        h += "<h2>Complexity study — every static phase replicated (work ×1 to ×8)</h2><p class=\"note\">Each object's static phase evaluated 1, 2, 4 and 8 times at far-apart offsets of its position and averaged: its whole work multiplied, at any footprint.</p>";
         let pts = |f: fn(&super::ComplexityStudy) -> f64| {
             c.complexity
                 .iter()
@@ -477,8 +477,8 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
                 .collect()
         };
         h += &line_chart(
-            "seconds per frame vs noise layers",
-            "layers",
+            "seconds per frame vs static work",
+            "copies",
             "s / frame",
             &[
                 Series {
@@ -493,8 +493,6 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
                 },
             ],
         );
-    } else if !c.tiles.is_empty() {
-        h += "<p class=\"note\">No object in this scene has a complexity knob; no complexity study.</p>";
     }
     if !c.probes.is_empty() {
         h += "<h2>Probe-budget study — FELINE's most probes per lookup</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference; reconstruction time per lookup summed over threads. Spacing <i>texel</i>: FELINE's 2M/m − 1 probes one texel apart; <i>minor</i>: one probe per M/m, two texels apart; <i>adaptive</i>: texel where the budget holds its probes, minor where texel would lengthen the minor axis.</p><table><tr><th>spacing</th><th>max probes</th><th>mean probes A</th><th>ns per lookup</th><th>PSNR dB</th><th>FLIP</th></tr>";

@@ -11,6 +11,7 @@ mod svg;
 
 use crate::config::{CompareConfig, FelineArgs, SpacingArg};
 use anyhow::{Context, Result};
+use render::complexity::Replicated;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
@@ -20,6 +21,7 @@ use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
 use shadermap::{FelineParams, Filter};
 use std::io::Write;
+use std::sync::Arc;
 
 /// One run of the animation.
 pub struct Run {
@@ -104,7 +106,7 @@ pub struct TileStudy {
 /// One point of the complexity study.
 #[derive(Debug, Serialize)]
 pub struct ComplexityStudy {
-    /// Independent noise layers in the static phases (the work multiplier).
+    /// Copies of every static phase ([`Replicated`]): the work multiplier.
     pub layers: u32,
     /// Direct seconds per frame.
     pub direct_s_per_frame: f64,
@@ -452,8 +454,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
     Ok(())
 }
 
-/// Direct and shadermap seconds per frame as the static phases' work grows (independent noise
-/// layers, 1 to 8), on objects whose shader has a complexity knob, over all of the comparison's
+/// Direct and shadermap seconds per frame as the static phases' work grows (every object's
+/// static phase [`Replicated`] 1 to 8 times, its FLOPs with it), over all of the comparison's
 /// `frames` (the paper's claim is about an animation: over its first 24 frames, mostly the cold
 /// start where every tile is new, the hallway's shadermap time grew 1.59× at ×8 work).
 fn complexity_study(
@@ -466,17 +468,13 @@ fn complexity_study(
     let mut out = Vec::new();
     for layers in [1, 2, 4, 8] {
         let mut s = scene.clone();
-        let mut any = false;
         for o in &mut s.objects {
-            if let Some(p) = o.binding.shader.static_phase.with_complexity(layers) {
-                o.binding.shader.static_phase = p;
-                any = true;
-            }
+            let b = &mut o.binding;
+            let phase = b.shader.static_phase.clone();
+            b.shader.static_phase = Arc::new(Replicated::new(phase, layers));
+            b.static_flops = b.static_flops.map(|g| g * f64::from(layers));
         }
-        if !any {
-            return Ok(Vec::new());
-        }
-        eprintln!("  complexity study: {layers} noise layers…");
+        eprintln!("  complexity study: static work ×{layers}…");
         let per_frame = |mode| -> Result<f64> {
             let (run, _, _) = run_animation(
                 pool,

@@ -376,7 +376,6 @@ impl FrameRaster {
     }
 }
 
-/// Object `index`'s screen triangles (transformed, clipped, set up) and its setup counts.
 /// An object's vertices this frame: in world space, and in camera space (f64).
 struct PosedMesh {
     world: Vec<Vec3>,

@@ -16,7 +16,6 @@
 //! single channel), not colour.
 
 use super::domain::clamp_domain;
-use super::layers::layered;
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -34,8 +33,6 @@ pub struct BowlingBallStatic {
     pub gain: f32,
     /// Turbulence octaves (fractional allowed; frequency-clamped).
     pub octaves: f32,
-    /// Complexity knob: independent turbulence layers (1: the shader as written).
-    pub layers: u32,
 }
 
 impl Default for BowlingBallStatic {
@@ -44,7 +41,6 @@ impl Default for BowlingBallStatic {
             freq: 14.0,
             gain: 2.2,
             octaves: 6.0,
-            layers: 1,
         }
     }
 }
@@ -58,17 +54,13 @@ impl BowlingBallStatic {
     /// Noise evaluations one [`StaticPhase::eval`] at `x` makes.
     pub fn noise_evals(&self, x: &StaticInputs) -> u32 {
         let fw = x.filterwidth_p() * self.freq;
-        OctaveSchedule::new(fw, self.octaves, 2.0, 0.5).count() as u32 * self.layers.max(1) + 1
+        OctaveSchedule::new(fw, self.octaves, 2.0, 0.5).count() as u32 + 1
     }
 }
 
 impl StaticPhase for BowlingBallStatic {
     fn name(&self) -> &str {
         "bowling_ball_static"
-    }
-
-    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(BowlingBallStatic { layers, ..*self }))
     }
 
     fn channels(&self) -> &[&'static str] {
@@ -79,9 +71,7 @@ impl StaticPhase for BowlingBallStatic {
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         let fw = x.filterwidth_p() * self.freq;
         let p = clamp_domain(x.p) * self.freq;
-        let t = layered(self.layers, p, |q| {
-            turbulence(q, fw, self.octaves, 2.0, 0.5)
-        });
+        let t = turbulence(p, fw, self.octaves, 2.0, 0.5);
         let swirl = 0.25 * filteredsnoise(p * 0.7 + Vec3::splat(5.3), fw * 0.7);
         let index = (0.5 + self.gain * (t - 0.35) + swirl).clamp(0.0, 1.0);
         if let Some(o) = out.first_mut() {

@@ -15,7 +15,6 @@
 //! instead.
 
 use super::domain::clamp_domain;
-use super::layers::layered;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -44,8 +43,6 @@ pub struct MarbleStatic {
     pub polish: Option<f32>,
     /// Turbulence octaves (frequency-clamped).
     pub octaves: f32,
-    /// Complexity knob: independent turbulence layers (1: the shader as written).
-    pub layers: u32,
 }
 
 impl Default for MarbleStatic {
@@ -69,7 +66,6 @@ impl Default for MarbleStatic {
             ],
             polish: Some(0.6),
             octaves: 6.0,
-            layers: 1,
         }
     }
 }
@@ -118,7 +114,6 @@ impl MarbleStatic {
     /// Noise evaluations one [`StaticPhase::eval`] at `x` makes.
     pub fn noise_evals(&self, x: &StaticInputs) -> u32 {
         OctaveSchedule::new(x.filterwidth_p() * self.freq, self.octaves, 2.0, 0.5).count() as u32
-            * self.layers.max(1)
     }
 }
 
@@ -128,13 +123,6 @@ impl StaticPhase for MarbleStatic {
             Some(_) => "marble_static",
             None => "marble_colour_static",
         }
-    }
-
-    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(MarbleStatic {
-            layers,
-            ..self.clone()
-        }))
     }
 
     fn channels(&self) -> &[&'static str] {
@@ -148,9 +136,7 @@ impl StaticPhase for MarbleStatic {
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         let fw = x.filterwidth_p() * self.freq;
         let q = clamp_domain(x.p) * self.freq;
-        let t = layered(self.layers, q, |q| {
-            turbulence(q, fw, self.octaves, 2.0, 0.5)
-        });
+        let t = turbulence(q, fw, self.octaves, 2.0, 0.5);
         let phase =
             self.vein_dir.normalize_or_zero().dot(q) * self.vein_scale + self.distortion * t;
         let wx = fw * (self.vein_scale + self.distortion);

@@ -8,7 +8,6 @@ pub mod constant;
 pub mod domain;
 pub mod glossy;
 pub mod highlights;
-pub mod layers;
 pub mod marble;
 pub mod matte;
 pub mod metal;

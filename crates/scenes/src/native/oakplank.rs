@@ -13,8 +13,7 @@
 //! 3. **Rings** from the distance to the plank's own trunk axis, a line along x below the
 //!    surface at `(y_c, z_c)` from `vcellnoise(c, r)`, tilted by `trunk_tilt` along the plank
 //!    (the cathedral arches), wobbling with low-frequency noise (trunk wobble). The position is
-//!    domain-warped by a vector fBm of `octaves` octaves: 3 fBm calls, each the mean of `layers`
-//!    independent layers (the **complexity** knob, 1 by default).
+//!    domain-warped by a vector fBm of `octaves` octaves: 3 fBm calls.
 //!    The radius wobbles with the angle around the axis (angular wobble), `rr = ringfreq·r` is
 //!    made uneven by noise along r, and the ring profile is
 //!    `ring = ½·(1 − filteredpulsetrain(0.35, 1, rr, wr)) + ½·(½ − ½·cos(2π·rr)·sinc(wr))`
@@ -44,7 +43,6 @@
 //! `rings`; grooves are matte). The dynamic phase is [`GlossyDynamic`](super::GlossyDynamic).
 
 use super::domain::clamp_domain;
-use super::layers::layered;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -110,8 +108,6 @@ pub struct OakplankStatic {
     pub shine_dark: f32,
     /// Octaves of the domain-warp fBm (fractional allowed; frequency-clamped).
     pub octaves: f32,
-    /// Complexity knob: independent layers of the domain warp (1: the shader as written).
-    pub layers: u32,
 }
 
 impl Default for OakplankStatic {
@@ -141,7 +137,6 @@ impl Default for OakplankStatic {
             shine_light: 0.4,
             shine_dark: 1.0,
             octaves: 6.0,
-            layers: 1,
         }
     }
 }
@@ -169,24 +164,19 @@ impl OakplankStatic {
         OakplankStatic { octaves, ..self }
     }
 
-    /// Noise evaluations one [`StaticPhase::eval`] at `x` makes (frequency clamping included):
-    /// the shader's cost in the unit the complexity knob scales.
+    /// Noise evaluations one [`StaticPhase::eval`] at `x` makes (frequency clamping included).
     pub fn noise_evals(&self, x: &StaticInputs) -> u32 {
         let fw = x.filterwidth_p();
         let warp = OctaveSchedule::new(fw * self.warp_freq, self.octaves, 2.0, 0.5).count();
         let grain = OctaveSchedule::new(fw * self.grain_freq, 2.0, 2.0, 0.5).count();
         // Trunk wobble, angular wobble, ring unevenness.
-        (3 * warp * self.layers.max(1) as usize + grain + 3) as u32
+        (3 * warp + grain + 3) as u32
     }
 }
 
 impl StaticPhase for OakplankStatic {
     fn name(&self) -> &str {
         "oakplank_static"
-    }
-
-    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(OakplankStatic { layers, ..*self }))
     }
 
     fn channels(&self) -> &[&'static str] {
@@ -222,15 +212,9 @@ impl StaticPhase for OakplankStatic {
         let pw = (q + seed) * self.warp_freq;
         let ww = fw * self.warp_freq;
         let warp = Vec3::new(
-            layered(self.layers, pw + WARP_OFFSETS[0], |q| {
-                fbm(q, ww, self.octaves, 2.0, 0.5)
-            }),
-            layered(self.layers, pw + WARP_OFFSETS[1], |q| {
-                fbm(q, ww, self.octaves, 2.0, 0.5)
-            }),
-            layered(self.layers, pw + WARP_OFFSETS[2], |q| {
-                fbm(q, ww, self.octaves, 2.0, 0.5)
-            }),
+            fbm(pw + WARP_OFFSETS[0], ww, self.octaves, 2.0, 0.5),
+            fbm(pw + WARP_OFFSETS[1], ww, self.octaves, 2.0, 0.5),
+            fbm(pw + WARP_OFFSETS[2], ww, self.octaves, 2.0, 0.5),
         );
         let qw = q + self.warp_amp * warp;
         let (dy, dz) = (qw.y - y_c, qw.z - z_c);

@@ -8,15 +8,13 @@
 //! - tile `(i, j) = (⌊x/S⌋, ⌊y/S⌋)` is `tile_a` or `tile_b` by the parity of `i + j`, with a
 //!   per-tile lightness factor `1 + variation·(2·cellnoise(i, j) − 1)`; both are faded to their
 //!   mean by `fade = 1 − smoothstep(0.2, 0.75, fw/S)` so coarse levels do not alias;
-//! - the glaze is mottled by `1 + mottle·fbm(freq·P, freq·fw, octaves, 2, ½)` (frequency-clamped),
-//!   averaged over `layers` independent layers of it (the complexity study's knob, 1 as written).
+//! - the glaze is mottled by `1 + mottle·fbm(freq·P, freq·fw, octaves, 2, ½)` (frequency-clamped).
 //!
 //! Channels `Cs.r, Cs.g, Cs.b, spec` with `Cs = mix(groutcolor, tile, grout)` and
 //! `spec = glaze·grout` (grout is matte); the dynamic phase is
 //! [`GlossyDynamic`](super::GlossyDynamic).
 
 use super::domain::clamp_domain;
-use super::layers::layered;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
 use sl::interp::Value;
@@ -43,8 +41,6 @@ pub struct TilesStatic {
     pub freq: f32,
     /// Mottling octaves.
     pub octaves: f32,
-    /// Complexity knob: independent mottling layers (1: the shader as written).
-    pub layers: u32,
     /// Specular weight of the glaze.
     pub glaze: f32,
 }
@@ -62,7 +58,6 @@ impl Default for TilesStatic {
             mottle: 0.15,
             freq: 6.0,
             octaves: 5.0,
-            layers: 1,
             glaze: 0.8,
         }
     }
@@ -75,10 +70,6 @@ impl StaticPhase for TilesStatic {
 
     fn channels(&self) -> &[&'static str] {
         &["Cs.r", "Cs.g", "Cs.b", "spec"]
-    }
-
-    fn with_complexity(&self, layers: u32) -> Option<std::sync::Arc<dyn StaticPhase>> {
-        Some(std::sync::Arc::new(TilesStatic { layers, ..*self }))
     }
 
     #[inline]
@@ -95,9 +86,7 @@ impl StaticPhase for TilesStatic {
         let pick = mix_vec3(self.tile_a, self.tile_b, odd);
         let mut tile = mix_vec3(mean, pick, fade);
         tile *= 1.0 + self.variation * (2.0 * cellnoise2(i, j) - 1.0) * fade;
-        let m = layered(self.layers, p * self.freq, |q| {
-            fbm(q, fw * self.freq, self.octaves, 2.0, 0.5)
-        });
+        let m = fbm(p * self.freq, fw * self.freq, self.octaves, 2.0, 0.5);
         tile *= 1.0 + self.mottle * m;
         let cs = mix_vec3(self.groutcolor, tile.max(Vec3::ZERO), grout);
         let spec = self.glaze * grout;
@@ -122,36 +111,5 @@ impl StaticPhase for TilesStatic {
             ("octaves", f(self.octaves)),
             ("glaze", f(self.glaze)),
         ]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_complexity_knob_layers_the_mottling_and_one_layer_is_the_shader() {
-        let x = StaticInputs {
-            u: 0.3,
-            v: 0.6,
-            p: Vec3::new(0.41, 0.17, 0.0),
-            n: Vec3::Z,
-            dpdu: Vec3::X,
-            dpdv: Vec3::Y,
-            du: 1e-3,
-            dv: 1e-3,
-        };
-        let eval = |s: &dyn StaticPhase| {
-            let mut o = [0.0; 4];
-            s.eval(&x, &mut o);
-            o
-        };
-        let tiles = TilesStatic::default();
-        let one = tiles.with_complexity(1).unwrap();
-        let four = tiles.with_complexity(4).unwrap();
-        assert_eq!(eval(&tiles), eval(one.as_ref()));
-        assert_ne!(eval(&tiles), eval(four.as_ref()));
-        // The grout and the glaze do not depend on the mottling.
-        assert_eq!(eval(&tiles)[3], eval(four.as_ref())[3]);
     }
 }
