@@ -227,15 +227,17 @@ struct PlanMemo<'c> {
     levels: ProbeLevels<'c>,
 }
 
-/// (map, max probes, α bits, spacing, level blend bits, derivative bits).
-type PlanKey = (u32, u32, u32, ProbeSpacing, u32, [u32; 4]);
+/// (derivative bits, map, max probes, α bits, spacing, level blend bits): the derivatives
+/// first, the part that differs between the lookups of one batch, so a miss is found by the
+/// first compare.
+type PlanKey = ([u32; 4], u32, u32, u32, ProbeSpacing, u32);
 
 impl PlanMemo<'_> {
     #[inline(always)]
     fn key(map: u32, fp: &Footprint, p: &FelineParams) -> PlanKey {
         let d = [fp.dudx, fp.dvdx, fp.dudy, fp.dvdy].map(f32::to_bits);
         let (alpha, blend) = (p.alpha().to_bits(), p.level_blend().to_bits());
-        (map, p.max_probes(), alpha, p.spacing(), blend, d)
+        (d, map, p.max_probes(), alpha, p.spacing(), blend)
     }
 }
 
