@@ -351,7 +351,14 @@ mod tests {
                 for &y in &values {
                     for &z in &values {
                         let (ours, theirs) = (grad(h, x, y, z), perlin(h, x, y, z));
-                        assert_eq!(ours.to_bits(), theirs.to_bits(), "h {h} ({x}, {y}, {z})");
+                        // A NaN's sign and payload after arithmetic are not specified (the
+                        // optimizer may differ), so NaN must meet NaN; every other result,
+                        // ±0 included, the same bits.
+                        if theirs.is_nan() {
+                            assert!(ours.is_nan(), "h {h} ({x}, {y}, {z}): {ours}");
+                        } else {
+                            assert_eq!(ours.to_bits(), theirs.to_bits(), "h {h} ({x}, {y}, {z})");
+                        }
                     }
                 }
             }
