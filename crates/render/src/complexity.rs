@@ -43,12 +43,28 @@ impl Replicated {
         }
     }
 
-    /// `out` ← the mean of `out` (copy 0) and `extra` summed over the other copies.
-    fn average(&self, out: &mut [f32], extra: &[f32]) {
-        let k = self.copies as f32;
-        for (o, e) in out.iter_mut().zip(extra) {
-            *o = (*o + e) / k;
+    /// `out` (copy 0, already evaluated) ← the mean of every copy: copies 1.. are evaluated by
+    /// `copy(c, one)` into the cleared scratch `one` (a channel left unwritten stays zero, as
+    /// the renderer clears a batch) and summed into `sum`, which starts zeroed.
+    fn mean_of_copies<E>(
+        &self,
+        out: &mut [f32],
+        sum: &mut [f32],
+        one: &mut [f32],
+        mut copy: impl FnMut(u32, &mut [f32]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        for c in 1..self.copies {
+            one.fill(0.0);
+            copy(c, one)?;
+            for (s, v) in sum.iter_mut().zip(&*one) {
+                *s += v;
+            }
         }
+        let k = self.copies as f32;
+        for (o, s) in out.iter_mut().zip(&*sum) {
+            *o = (*o + s) / k;
+        }
+        Ok(())
     }
 }
 
@@ -68,14 +84,11 @@ impl StaticPhase for Replicated {
         }
         let n = out.len().min(MAX_STATIC_CHANNELS);
         let (mut sum, mut one) = ([0.0f32; MAX_STATIC_CHANNELS], [0.0f32; MAX_STATIC_CHANNELS]);
-        for c in 1..self.copies {
-            one[..n].fill(0.0);
-            self.phase.eval(&Self::shifted(x, c), &mut one[..n]);
-            for (s, v) in sum[..n].iter_mut().zip(&one[..n]) {
-                *s += v;
-            }
-        }
-        self.average(out, &sum[..n]);
+        let copy = |c, one: &mut [f32]| {
+            self.phase.eval(&Self::shifted(x, c), one);
+            Ok::<(), std::convert::Infallible>(())
+        };
+        let _ = self.mean_of_copies(out, &mut sum[..n], &mut one[..n], copy);
     }
 
     fn try_eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<(), ShadingError> {
@@ -85,19 +98,13 @@ impl StaticPhase for Replicated {
         }
         let (mut sum, mut one) = (vec![0.0f32; out.len()], vec![0.0f32; out.len()]);
         let mut shifted = xs.to_vec();
-        for c in 1..self.copies {
+        let copy = |c, one: &mut [f32]| {
             for (s, x) in shifted.iter_mut().zip(xs) {
                 *s = Self::shifted(x, c);
             }
-            // Cleared, as the renderer clears a batch: a channel left unwritten stays zero.
-            one.fill(0.0);
-            self.phase.try_eval_batch(&shifted, &mut one)?;
-            for (s, v) in sum.iter_mut().zip(&one) {
-                *s += v;
-            }
-        }
-        self.average(out, &sum);
-        Ok(())
+            self.phase.try_eval_batch(&shifted, one)
+        };
+        self.mean_of_copies(out, &mut sum, &mut one, copy)
     }
 
     fn sl_parameters(&self) -> Vec<(&'static str, Value)> {

@@ -169,6 +169,9 @@ pub struct FilmBlock {
 }
 
 impl FilmBlock {
+    /// Bytes a slot of a block holds: its position and its three colour floats.
+    pub const SLOT_BYTES: usize = std::mem::size_of::<Vec2>() + 3 * std::mem::size_of::<f32>();
+
     /// Store slot `slot` of the tile (`((y − y0)·width + (x − x0))·spp + k`, the raster's
     /// order): its position and colour (a non-finite colour is stored black and counted).
     /// Returns `false` (and stores nothing) if the tile has no such slot.

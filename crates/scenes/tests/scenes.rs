@@ -316,7 +316,7 @@ fn static_phases_do_not_panic_on_bad_input() {
 }
 
 #[test]
-fn complexity_knobs_scale_the_static_phase() {
+fn noise_work_follows_octaves_and_frequency_clamping() {
     let fine = StaticInputs {
         p: Vec3::new(0.3, 0.2, 0.0),
         n: Vec3::Z,

@@ -3,8 +3,9 @@
 //!
 //! Owns [`FrameRaster`], [`RasterObject`], [`RasterConfig`] and [`FrameStats`].
 //!
-//! Pipeline: `FrameRaster::new` (parallel over runs of triangles, allocates) → `rasterize_tile` (per tile, allocation-free
-//! once the [`TileSamples`] buffer has grown, callable from many threads at once).
+//! Pipeline: `FrameRaster::new` (parallel over runs of triangles, allocates) → `rasterize_tile`
+//! (per tile, allocation-free once the [`TileSamples`] buffer has grown, callable from many
+//! threads at once).
 //! 1. Each object's [`TriMesh`] is taken to world space by its `world_from_object`, then to camera
 //!    space; triangles are clipped against the near plane and set up ([`super::setup`]).
 //! 2. Screen triangles are binned to square tiles by bounding box, in global order (object order,

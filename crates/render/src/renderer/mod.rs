@@ -47,7 +47,7 @@ pub use report::{
 pub use settings::{Mode, RenderSettings, SCREEN_TILE};
 
 use crate::camera::Camera;
-use crate::film::Film;
+use crate::film::{Film, FilmBlock};
 use crate::image::Image;
 use crate::raster::{FrameRaster, RasterConfig, RasterObject};
 use crate::scene::{Binding, Object, Scene};
@@ -73,9 +73,7 @@ pub const MAX_FRAME_BYTES: u64 = 16 << 30;
 pub fn frame_bytes(settings: &RenderSettings) -> u64 {
     let s = settings;
     let pixels = s.width as u64 * s.height as u64;
-    let per_slot = (std::mem::size_of::<glam::Vec2>()
-        + std::mem::size_of::<glam::Vec3>()
-        + std::mem::size_of::<(u32, f32)>()) as u64;
+    let per_slot = (FilmBlock::SLOT_BYTES + std::mem::size_of::<(u32, f32)>()) as u64;
     Film::peak_bytes(s.width, s.height, s.spp, s.pixel_filter)
         + pixels * s.spp as u64 * per_slot
         + pixels * 12

@@ -261,10 +261,11 @@ pub fn diffuse_specular_samples(
         let [kd, ks] = lanes::diffuse_specular4(lanes::lanes3(here.map(|s| s.l)), n, v, e);
         let cl = lanes::lanes3(here.map(|s| s.cl));
         let keep = f32x4::from(lit.map(|b| f32::from_bits(if b { u32::MAX } else { 0 })));
+        let some_ambient = lit.contains(&false);
         for (sum, k) in sums.iter_mut().zip([kd, ks]) {
             for (s, c) in sum.iter_mut().zip(cl) {
                 let added = *s + c * k;
-                *s = if lit.contains(&false) {
+                *s = if some_ambient {
                     keep.blend(added, *s)
                 } else {
                     added
