@@ -5,8 +5,10 @@
 //! `out[k·n .. (k+1)·n]` for `n` lights, in light order) — what the renderer hands the dynamic
 //! phase of a batch.
 //!
-//! A native light is sampled point by point (`StandardLight::sample`); a light shader is called
-//! once with all the points (an SL light: one batched-interpreter run, lanes = points).
+//! A native light is sampled point by point (`StandardLight::sample`), except that an ambient or
+//! distant light, whose sample is the same at every point, is sampled once per batch; a light
+//! shader is called once with all the points (an SL light: one batched-interpreter run, lanes =
+//! points).
 
 use crate::error::LightError;
 use crate::shading::ShadingError;
@@ -71,6 +73,12 @@ pub fn sample_lights(
     for (j, light) in lights.iter().enumerate() {
         let slots = out.iter_mut().skip(j).step_by(n);
         match light {
+            Light::Standard(l) if same_everywhere(l) => {
+                if let Some(&p) = points.first() {
+                    let sample = l.sample(p);
+                    slots.for_each(|slot| *slot = sample);
+                }
+            }
             Light::Standard(l) => {
                 for (slot, p) in slots.zip(points) {
                     *slot = l.sample(*p);
@@ -90,10 +98,16 @@ pub fn sample_lights(
     Ok(())
 }
 
+/// Whether a native light's sample is the same at every point: an ambient light has no
+/// position, a distant light only a direction.
+fn same_everywhere(light: &StandardLight) -> bool {
+    matches!(light, StandardLight::Ambient(_) | StandardLight::Distant(_))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sl::stdlib::{AmbientLight, PointLight};
+    use sl::stdlib::{AmbientLight, DistantLight, PointLight, SpotLight};
 
     #[test]
     fn samples_are_point_major_in_light_order() {
@@ -115,5 +129,39 @@ mod tests {
         }
         sample_lights(&[], &points, &mut out).unwrap();
         assert!(out.is_empty());
+    }
+
+    #[test]
+    fn batch_samples_are_each_points_own_sample() {
+        let lights = [
+            StandardLight::Ambient(AmbientLight::default()),
+            StandardLight::Distant(DistantLight {
+                from: Vec3::new(1.0, 2.0, 3.0),
+                to: Vec3::new(-0.5, 0.25, 0.0),
+                ..Default::default()
+            }),
+            StandardLight::Point(PointLight {
+                from: Vec3::new(0.0, 0.0, 2.0),
+                ..Default::default()
+            }),
+            StandardLight::Spot(SpotLight {
+                from: Vec3::new(0.0, 3.0, 1.0),
+                ..Default::default()
+            }),
+        ];
+        let points: Vec<Vec3> = (0..50)
+            .map(|k| Vec3::new((k % 7) as f32 - 3.0, (k / 7) as f32 * 0.3, k as f32 * -0.1))
+            .collect();
+        let mut out = Vec::new();
+        let as_lights: Vec<Light> = lights.iter().map(|&l| l.into()).collect();
+        sample_lights(&as_lights, &points, &mut out).unwrap();
+        for (k, p) in points.iter().enumerate() {
+            for (j, l) in lights.iter().enumerate() {
+                let (got, want) = (out[k * lights.len() + j], l.sample(*p));
+                let bits = |s: LightSample| [s.cl, s.l].map(|v| v.to_array().map(f32::to_bits));
+                assert_eq!(got.ambient, want.ambient);
+                assert_eq!(bits(got), bits(want), "point {k}, light {j}");
+            }
+        }
     }
 }

@@ -12,12 +12,13 @@
 //!    then triangle order).
 //! 3. `rasterize_tile` tests each sample of each binned triangle (coverage with the top-left
 //!    rule, z-test on inverse depth keeping the nearest; equal depth keeps the earlier triangle),
-//!    two samples at a time on SSE2 lanes without a branch per edge (`setup::PairCover`,
-//!    the scalar test's arithmetic lane for lane), storing only (triangle, q) per sample — a
-//!    visibility buffer. Then it resolves the winning
-//!    triangle of every covered sample into a [`SurfaceHit`] with exact derivatives, taken at
-//!    the pixel's first sample on that triangle: the samples of one pixel on one triangle share
-//!    the pixel's footprint (DESIGN.md §4), bit for bit, so their lookups share a filter plan.
+//!    in each row only the pixels of the row's conservative span (`span::RowSpans`: the pixels
+//!    it leaves out would be rejected), two samples at a time on SSE2 lanes without a branch
+//!    per edge (`setup::PairCover`, the scalar test's arithmetic lane for lane), storing only
+//!    (triangle, q) per sample — a visibility buffer. Then it resolves the winning triangle of
+//!    every covered sample into a [`SurfaceHit`] with exact derivatives, taken at the pixel's
+//!    first sample on that triangle: the samples of one pixel on one triangle share the
+//!    pixel's footprint (DESIGN.md §4), bit for bit, so their lookups share a filter plan.
 //!
 //! Invariant: the samples of a tile are a pure function of (scene, camera, config, tile): they
 //! never depend on which other tiles were rasterized, in what order, or on how many threads.
@@ -28,10 +29,11 @@ use std::ops::Range;
 use wide::{f64x2, CmpGt};
 
 use super::sample::{SurfaceHit, TileRect, TileSamples, VisSample};
-use super::sampling::{sample_position, stratum_count};
+use super::sampling::{pixel_sample_positions, stratum_count};
 use super::setup::{
     setup_triangle, Derivatives, Interpolated, ScreenTriangle, SetupOutcome, SetupVertex,
 };
+use super::span::RowSpans;
 use crate::camera::CameraFrame;
 use crate::error::RasterError;
 use crate::surface::{Sidedness, TriMesh};
@@ -270,13 +272,11 @@ impl FrameRaster {
         out.best_q.resize(slots, 0.0);
         out.best_tri.resize(slots, NO_TRIANGLE);
         // Sample positions in a compact array (the coverage loop reads them many times).
+        let (seed, jittered) = (self.config.seed, self.config.jitter);
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
-                for k in 0..spp {
-                    let film =
-                        sample_position(x, y, k, self.strata, self.config.seed, self.config.jitter);
-                    out.positions.push(film.as_dvec2());
-                }
+                let pixel = pixel_sample_positions(x, y, self.strata, seed, jittered);
+                out.positions.extend(pixel.map(|film| film.as_dvec2()));
             }
         }
 
@@ -285,11 +285,16 @@ impl FrameRaster {
         for &ti in &self.bins[tile] {
             let t = &self.triangles[ti as usize];
             let pair = t.pair_cover();
+            let spans = RowSpans::new(t, self.camera.width, self.camera.height);
             let x0 = t.bbox[0].max(rect.x0);
             let y0 = t.bbox[1].max(rect.y0);
             let x1 = t.bbox[2].min(rect.x1);
             let y1 = t.bbox[3].min(rect.y1);
             for y in y0..y1 {
+                let (x0, x1) = spans.row(y, x0, x1);
+                if x0 >= x1 {
+                    continue;
+                }
                 let row = ((y - rect.y0) * width) as usize;
                 let first = (row + (x0 - rect.x0) as usize) * spp as usize;
                 let last = (row + (x1 - rect.x0) as usize) * spp as usize;
@@ -377,10 +382,12 @@ impl FrameRaster {
     }
 }
 
-/// An object's vertices this frame: in world space, and in camera space (f64).
+/// An object's vertices this frame: in world space, and in camera space (f64), and its vertex
+/// normals in world space.
 struct PosedMesh {
     world: Vec<Vec3>,
     cam: Vec<DVec3>,
+    normals: Vec<Vec3>,
 }
 
 /// Triangles set up per parallel task of frame setup.
@@ -410,7 +417,18 @@ fn pose_mesh(
         .with_min_len(SETUP_RUN)
         .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
         .collect();
-    Ok(PosedMesh { world, cam })
+    let normals = obj
+        .mesh
+        .normals
+        .par_iter()
+        .with_min_len(SETUP_RUN)
+        .map(|&n| obj.world_from_object.transform_normal(n))
+        .collect();
+    Ok(PosedMesh {
+        world,
+        cam,
+        normals,
+    })
 }
 
 /// Screen triangles of the triangles `run` of object `index` (posed as `posed`), in order.
@@ -421,7 +439,7 @@ fn setup_run(
     posed: &PosedMesh,
     run: Range<usize>,
 ) -> (Vec<ScreenTriangle>, FrameStats) {
-    let (world, cam) = (&posed.world, &posed.cam);
+    let (world, cam, normals) = (&posed.world, &posed.cam, &posed.normals);
     let cull = obj.sidedness == Sidedness::Closed;
     let mut out = Vec::with_capacity(run.len());
     let mut stats = FrameStats::default();
@@ -433,7 +451,7 @@ fn setup_run(
             cam: cam[i],
             uv: obj.mesh.uvs[i],
             p: world[i],
-            n: obj.world_from_object.transform_normal(obj.mesh.normals[i]),
+            n: normals[i],
         });
         // Geometric normal; a sliver too thin for f32 falls back to the vertex normals so that
         // every hit carries unit normals.

@@ -2,8 +2,9 @@
 //!
 //! Owns the stages, one file each: [`sampling`] (stratified jittered sample positions from a
 //! deterministic hash), [`setup`] (near-plane clipping, projection, perspective-correct planes
-//! and analytic derivatives), [`frame`] ([`FrameRaster`]: transform, set up, bin to tiles,
-//! rasterize a tile), [`sample`] (the visibility-buffer records).
+//! and analytic derivatives), `span` (the conservative pixel span of a triangle's row that the
+//! coverage loop tests), [`frame`] ([`FrameRaster`]: transform, set up, bin to tiles, rasterize
+//! a tile), [`sample`] (the visibility-buffer records).
 //!
 //! Driving a frame: build [`RasterObject`]s from each object's [`crate::surface::TriMesh`] and
 //! its `world_from_object(t)`, call [`FrameRaster::new`] with the [`crate::camera::CameraFrame`]
@@ -15,6 +16,7 @@ pub mod frame;
 pub mod sample;
 pub mod sampling;
 pub mod setup;
+mod span;
 
 #[cfg(test)]
 mod tests;

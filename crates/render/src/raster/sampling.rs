@@ -1,6 +1,7 @@
 //! Stratified, jittered sample positions inside pixels, from a deterministic hash.
 //!
-//! Owns [`sample_position`], [`stratum_count`] and the hash [`jitter`]. With `spp = s²` samples
+//! Owns [`sample_position`] (and [`pixel_sample_positions`], all of a pixel's at once),
+//! [`stratum_count`] and the hash [`jitter`]. With `spp = s²` samples
 //! per pixel, sample `k` of pixel (x, y) lies in stratum `(k mod s, k div s)`:
 //! `film = (x + (k mod s + jx)/s, y + (k div s + jy)/s)`, where `(jx, jy) ∈ [0, 1)²` comes from a
 //! 64-bit mix (SplitMix64 finalizer) of (frame seed, x, y, k) — or is (½, ½) without jitter.
@@ -21,15 +22,30 @@ fn mix64(mut z: u64) -> u64 {
 /// Jitter in [0, 1)² for sample `k` of pixel (x, y) in the frame with `seed`.
 #[inline]
 pub fn jitter(x: u32, y: u32, k: u32, seed: u64) -> Vec2 {
-    let mut h = mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15));
-    h = mix64(h ^ u64::from(x));
-    h = mix64(h ^ (u64::from(y) << 20));
-    h = mix64(h ^ (u64::from(k) << 40));
-    let scale = 1.0 / (1u32 << 24) as f32;
-    Vec2::new(
-        (h >> 40) as f32 * scale,
-        ((h >> 16) & 0x00ff_ffff) as f32 * scale,
-    )
+    PixelHash::new(x, y, seed).jitter(k)
+}
+
+/// The part of the jitter hash shared by the samples of one pixel (x, y) of a frame.
+#[derive(Debug, Clone, Copy)]
+struct PixelHash(u64);
+
+impl PixelHash {
+    #[inline]
+    fn new(x: u32, y: u32, seed: u64) -> Self {
+        let h = mix64(seed.wrapping_add(0x9e37_79b9_7f4a_7c15));
+        Self(mix64(mix64(h ^ u64::from(x)) ^ (u64::from(y) << 20)))
+    }
+
+    /// [`jitter`] of sample `k` of the pixel.
+    #[inline]
+    fn jitter(self, k: u32) -> Vec2 {
+        let h = mix64(self.0 ^ (u64::from(k) << 40));
+        let scale = 1.0 / (1u32 << 24) as f32;
+        Vec2::new(
+            (h >> 40) as f32 * scale,
+            ((h >> 16) & 0x00ff_ffff) as f32 * scale,
+        )
+    }
 }
 
 /// `s = √spp` if `spp` is a perfect square in 1..=256, else `None`.
@@ -44,12 +60,31 @@ pub fn stratum_count(spp: u32) -> Option<u32> {
 /// Film (raster) position of sample `k` of pixel (x, y); `s = √spp` strata per axis.
 #[inline]
 pub fn sample_position(x: u32, y: u32, k: u32, s: u32, seed: u64, jittered: bool) -> Vec2 {
+    let hash = jittered.then(|| PixelHash::new(x, y, seed));
+    position_in_stratum(x, y, k, s, hash)
+}
+
+/// The film positions of samples `0..s²` of pixel (x, y), in order: [`sample_position`] of
+/// each, the pixel's part of the hash made once.
+#[inline]
+pub(crate) fn pixel_sample_positions(
+    x: u32,
+    y: u32,
+    s: u32,
+    seed: u64,
+    jittered: bool,
+) -> impl Iterator<Item = Vec2> {
+    let hash = jittered.then(|| PixelHash::new(x, y, seed));
     let s = s.max(1);
-    let j = if jittered {
-        jitter(x, y, k, seed)
-    } else {
-        Vec2::splat(0.5)
-    };
+    (0..s * s).map(move |k| position_in_stratum(x, y, k, s, hash))
+}
+
+/// Sample `k` of pixel (x, y) in stratum `(k mod s, k div s)`, jittered by the pixel's `hash`
+/// (none: the stratum's centre).
+#[inline]
+fn position_in_stratum(x: u32, y: u32, k: u32, s: u32, hash: Option<PixelHash>) -> Vec2 {
+    let s = s.max(1);
+    let j = hash.map_or(Vec2::splat(0.5), |h| h.jitter(k));
     let inv = 1.0 / s as f32;
     Vec2::new(
         x as f32 + ((k % s) as f32 + j.x) * inv,
@@ -77,6 +112,18 @@ mod tests {
         assert_eq!(stratum_count(3), None);
         assert_eq!(stratum_count(0), None);
         assert_eq!(stratum_count(1024), None);
+    }
+
+    #[test]
+    fn a_pixels_positions_are_its_samples_positions() {
+        for (spp, jittered) in [(1, true), (4, true), (16, false), (64, true)] {
+            let s = stratum_count(spp).unwrap();
+            let all: Vec<Vec2> = pixel_sample_positions(7, 2, s, 5, jittered).collect();
+            assert_eq!(all.len(), spp as usize);
+            for (k, p) in (0..spp).zip(&all) {
+                assert_eq!(*p, sample_position(7, 2, k, s, 5, jittered));
+            }
+        }
     }
 
     #[test]

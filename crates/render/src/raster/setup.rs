@@ -323,11 +323,14 @@ fn project(
     if hi.x < 0.0 || hi.y < 0.0 || lo.x >= w || lo.y >= h {
         return None;
     }
+    // `⌊lo⌋` clamped to the image, and `⌊hi⌋ + 1`: here `lo < (w, h)` and `hi ≥ 0`, all
+    // finite, so over the clamped values truncation is the floor.
+    let (width, height) = (camera.width, camera.height);
     let bbox = [
-        lo.x.floor().clamp(0.0, w) as u32,
-        lo.y.floor().clamp(0.0, h) as u32,
-        (hi.x.floor() + 1.0).clamp(0.0, w) as u32,
-        (hi.y.floor() + 1.0).clamp(0.0, h) as u32,
+        lo.x.max(0.0) as u32,
+        lo.y.max(0.0) as u32,
+        (hi.x.min(w) as u32 + 1).min(width),
+        (hi.y.min(h) as u32 + 1).min(height),
     ];
     let mut lambda = [DVec3::ZERO; 3];
     let mut top_left = [false; 3];
@@ -469,6 +472,43 @@ mod tests {
             inside > 100 && outside > 100 && on_edge > 10,
             "{inside} {outside} {on_edge}"
         );
+    }
+
+    #[test]
+    fn bounding_box_is_the_clamped_floor_of_the_vertices() {
+        // Triangles inside, across and beyond the image's edges.
+        let c = camera();
+        let (w, h) = (f64::from(c.width), f64::from(c.height));
+        let mut out = Vec::new();
+        let mut seed = 3u64;
+        let mut next = |n: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for _ in 0..500 {
+            let v = [0; 3].map(|_| {
+                let (x, y) = (next(41) as f64 - 20.0, next(41) as f64 - 20.0);
+                vert(DVec3::new(x * 0.1, y * 0.1, -1.0), Vec2::ZERO)
+            });
+            out.clear();
+            setup_triangle(&c, 0, 0, v, Vec3::Z, false, &mut out);
+            for t in &out {
+                // Projected as `project` does (here every depth is 1).
+                let (f, cx, cy) = (f64::from(c.focal_px), 0.5 * w, 0.5 * h);
+                let r = v.map(|vk| DVec2::new(cx + f * vk.cam.x, cy - f * vk.cam.y));
+                let lo = r[0].min(r[1]).min(r[2]);
+                let hi = r[0].max(r[1]).max(r[2]);
+                let want = [
+                    lo.x.floor().clamp(0.0, w) as u32,
+                    lo.y.floor().clamp(0.0, h) as u32,
+                    (hi.x.floor() + 1.0).clamp(0.0, w) as u32,
+                    (hi.y.floor() + 1.0).clamp(0.0, h) as u32,
+                ];
+                assert_eq!(t.bbox, want, "{r:?}");
+            }
+        }
     }
 
     #[test]
