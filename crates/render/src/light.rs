@@ -5,7 +5,7 @@
 //! `out[k·n .. (k+1)·n]` for `n` lights, in light order) — what the renderer hands the dynamic
 //! phase of a batch.
 //!
-//! A native light is sampled point by point (`StandardLight::sample`), except that an ambient or
+//! A native light is sampled point by point (its kind's `sample`), except that an ambient or
 //! distant light, whose sample is the same at every point, is sampled once per batch; a light
 //! shader is called once with all the points (an SL light: one batched-interpreter run, lanes =
 //! points).
@@ -73,17 +73,7 @@ pub fn sample_lights(
     for (j, light) in lights.iter().enumerate() {
         let slots = out.iter_mut().skip(j).step_by(n);
         match light {
-            Light::Standard(l) if same_everywhere(l) => {
-                if let Some(&p) = points.first() {
-                    let sample = l.sample(p);
-                    slots.for_each(|slot| *slot = sample);
-                }
-            }
-            Light::Standard(l) => {
-                for (slot, p) in slots.zip(points) {
-                    *slot = l.sample(*p);
-                }
-            }
+            Light::Standard(l) => sample_native(l, points, slots),
             Light::Shader(l) => {
                 let samples = l.samples(points).map_err(|source| LightError {
                     light: l.name().into(),
@@ -98,10 +88,34 @@ pub fn sample_lights(
     Ok(())
 }
 
-/// Whether a native light's sample is the same at every point: an ambient light has no
-/// position, a distant light only a direction.
-fn same_everywhere(light: &StandardLight) -> bool {
-    matches!(light, StandardLight::Ambient(_) | StandardLight::Distant(_))
+/// The samples of native light `light` at `points` into `slots`, in order. The kind is told
+/// once, not per point, so that each kind's own `sample` is inlined into its loop. An ambient
+/// light has no position and a distant light only a direction: their sample, the same at every
+/// point, is taken once.
+fn sample_native<'a>(
+    light: &StandardLight,
+    points: &[Vec3],
+    slots: impl Iterator<Item = &'a mut LightSample>,
+) {
+    fn each<'a>(
+        points: &[Vec3],
+        slots: impl Iterator<Item = &'a mut LightSample>,
+        sample: impl Fn(Vec3) -> LightSample,
+    ) {
+        for (slot, &p) in slots.zip(points) {
+            *slot = sample(p);
+        }
+    }
+    match light {
+        StandardLight::Ambient(_) | StandardLight::Distant(_) => {
+            if let Some(&p) = points.first() {
+                let sample = light.sample(p);
+                slots.for_each(|slot| *slot = sample);
+            }
+        }
+        StandardLight::Point(l) => each(points, slots, |p| l.sample(p)),
+        StandardLight::Spot(l) => each(points, slots, |p| l.sample(p)),
+    }
 }
 
 #[cfg(test)]

@@ -129,6 +129,9 @@ pub struct FrameRaster {
 
 const NO_TRIANGLE: u32 = u32::MAX;
 
+/// Per `move_mask` of two lanes, the bits of a u64 that hold those lanes' u32s (low: lane 0).
+const LANE_MASKS: [u64; 4] = [0, 0xffff_ffff, 0xffff_ffff << 32, u64::MAX];
+
 /// Largest shading rate accepted (a 32×32-pixel footprint).
 pub const MAX_SHADING_RATE: f32 = 1024.0;
 
@@ -285,6 +288,7 @@ impl FrameRaster {
         for &ti in &self.bins[tile] {
             let t = &self.triangles[ti as usize];
             let pair = t.pair_cover();
+            let pair_ti = u64::from(ti) * 0x1_0000_0001;
             let spans = RowSpans::new(t, self.camera.width, self.camera.height);
             let x0 = t.bbox[0].max(rect.x0);
             let y0 = t.bbox[1].max(rect.y0);
@@ -317,12 +321,11 @@ impl FrameRaster {
                     let nearer = q.cmp_gt(best) & !rejected;
                     let [q0, q1] = nearer.blend(q, best).to_array();
                     (best_q[0], best_q[1]) = (q0, q1);
-                    // The triangle too, lane by lane without a branch.
-                    let m = nearer.move_mask() as u32;
-                    for (lane, tri) in best_tri.iter_mut().enumerate() {
-                        let take = 0u32.wrapping_sub((m >> lane) & 1);
-                        *tri = (ti & take) | (*tri & !take);
-                    }
+                    // The triangle too, both lanes as one u64 without a branch.
+                    let take = LANE_MASKS[nearer.move_mask() as usize & 3];
+                    let old = u64::from(best_tri[0]) | (u64::from(best_tri[1]) << 32);
+                    let new = (pair_ti & take) | (old & !take);
+                    (best_tri[0], best_tri[1]) = (new as u32, (new >> 32) as u32);
                 }
                 let odd = positions.len() & !1;
                 let rest = positions[odd..]
