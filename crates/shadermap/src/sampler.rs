@@ -206,11 +206,12 @@ fn bilerp(a: f32, b: f32, c: f32, d: f32, fx: f32, fy: f32) -> f32 {
     top + fy * (bottom - top)
 }
 
-/// The map being read, from the cache, once per lookup or batch.
+/// The map being read, from the cache, once per lookup or batch (by reference: a copy of the
+/// pyramid, read back at once in wider loads than it was written in, stalls store forwarding).
 #[derive(Clone, Copy)]
 struct MapGeom<'c> {
     map: u32,
-    pyr: Pyramid,
+    pyr: &'c Pyramid,
     channels: usize,
     levels: &'c MapLevels,
 }
@@ -567,7 +568,7 @@ impl<'c> Sampler<'c> {
         }
         Some(MapGeom {
             map: map.0,
-            pyr: entry.desc.pyramid,
+            pyr: &entry.desc.pyramid,
             channels,
             levels: &entry.levels,
         })
@@ -608,7 +609,7 @@ impl<'c> Sampler<'c> {
             Filter::Point => self.point(g, fp, &mut acc),
             Filter::Trilinear => {
                 self.memo = None;
-                let line = ProbeLine::trilinear(&g.pyr, fp, &mut self.half);
+                let line = ProbeLine::trilinear(g.pyr, fp, &mut self.half);
                 let levels = g.levels.probe(line.lod, 1.0);
                 self.probe_line::<S, AGE, FAST>(g, &line, &levels, &mut acc)
             }
@@ -643,7 +644,7 @@ impl<'c> Sampler<'c> {
                 return (line, m.levels);
             }
         }
-        let line = ProbeLine::feline(&g.pyr, fp, p, &mut self.half);
+        let line = ProbeLine::feline(g.pyr, fp, p, &mut self.half);
         let levels = g.levels.probe(line.lod, p.level_blend());
         self.memo = Some(PlanMemo { key, line, levels });
         (line, levels)

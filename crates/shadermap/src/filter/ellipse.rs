@@ -2,10 +2,12 @@
 //!
 //! The Jacobian `J = [[ux, uy], [vx, vy]]` maps a pixel offset to a level-0 texel offset; the
 //! image of the unit pixel circle is an ellipse whose radii are the singular values of `J`:
-//! `M = sqrt(λmax(J·Jᵀ)) = sqrt((Ann + Cnn + r)/2)` with Heckbert's unnormalized coefficients
-//! `Ann = vx² + vy²`, `Bnn = −2(ux·vx + uy·vy)`, `Cnn = ux² + uy²`, `r = hypot(Ann − Cnn, Bnn)`,
-//! and `m = |det J| / M`. The major direction is the eigenvector of `J·Jᵀ` for `λmax`, which
-//! equals `θ = ½·atan2(Bnn, Ann − Cnn) + π/2` without the trigonometry.
+//! `M, m = (√p ± √q)/2` with `p = (ux + vy)² + (uy − vx)²`, `q = (ux − vy)² + (uy + vx)²`
+//! (so `M·m = |det J|`; the two roots are independent, so they run side by side instead of
+//! one after the other as `sqrt(λmax(J·Jᵀ))` would have them). The major direction is the
+//! eigenvector of `J·Jᵀ` for `λmax = M²`, which equals `θ = ½·atan2(Bnn, Ann − Cnn) + π/2`
+//! with Heckbert's unnormalized coefficients `Ann = vx² + vy²`, `Bnn = −2(ux·vx + uy·vy)`,
+//! `Cnn = ux² + uy²`, without the trigonometry.
 
 /// Radii and major direction of a footprint ellipse, in level-0 texels.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,21 +50,16 @@ impl Axes {
         if !(ux.is_finite() && vx.is_finite() && uy.is_finite() && vy.is_finite()) {
             return None;
         }
-        // In f64: squares of huge derivatives overflow f32.
+        // In f64: squares of huge derivatives overflow f32; f64 squares of f32 inputs cannot
+        // overflow, so plain sqrt replaces the slower hypot.
         let (ux, vx, uy, vy) = (ux as f64, vx as f64, uy as f64, vy as f64);
-        let a = ux * ux + uy * uy; // Cnn
-        let c = vx * vx + vy * vy; // Ann
-        let b = ux * vx + uy * vy; // −Bnn/2
-                                   // f64 squares of f32 inputs cannot overflow, so plain sqrt replaces the slower hypot.
-        let r = ((a - c) * (a - c) + 4.0 * b * b).sqrt();
-        let lambda = 0.5 * (a + c + r);
-        let major = lambda.sqrt();
-        let minor = if major > 0.0 {
-            (ux * vy - uy * vx).abs() / major
-        } else {
-            0.0
-        };
-        // Eigenvector for λmax; pick the better-conditioned of the two equivalent forms.
+        let p = ((ux + vy) * (ux + vy) + (uy - vx) * (uy - vx)).sqrt();
+        let q = ((ux - vy) * (ux - vy) + (uy + vx) * (uy + vx)).sqrt();
+        let (major, minor) = (0.5 * (p + q), 0.5 * (p - q).abs());
+        let lambda = major * major;
+        // Cnn, Ann and −Bnn/2; the eigenvector for λmax from the better-conditioned of its two
+        // equivalent forms.
+        let (a, c, b) = (ux * ux + uy * uy, vx * vx + vy * vy, ux * vx + uy * vy);
         let axis = if a >= c {
             [lambda - c, b]
         } else {

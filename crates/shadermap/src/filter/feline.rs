@@ -297,7 +297,8 @@ impl ProbeLine {
         // 6. Positions along the major axis.
         let spacing = 2.0 * (major - m) / (n - 1) as f32;
         let dir = e.dir();
-        let step = (spacing * dir[0] / w0, spacing * dir[1] / h0);
+        // W0 and H0 are powers of two, so multiplying by their reciprocals is dividing, exactly.
+        let step = (spacing * dir[0] * (1.0 / w0), spacing * dir[1] * (1.0 / h0));
         // 7. Gaussian weights on distance over M, relative to the central probe(s): probe
         // `j` (odd n) or `j + ½` (even n) steps out weighs q^(j²) or q^(j² + j), with
         // q = exp(−α·(spacing/M)²), by the recurrence w(j+1) = w(j)·r(j), r(j+1) = r(j)·q²
