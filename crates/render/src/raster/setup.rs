@@ -362,12 +362,13 @@ fn project(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::camera::{Camera, CameraPose};
     use crate::transform::Transform;
 
-    fn camera() -> CameraFrame {
+    /// A 32×32 camera at the origin looking down −z.
+    pub(crate) fn camera() -> CameraFrame {
         Camera::new(
             CameraPose::Transform(Transform::IDENTITY.into()),
             60.0,
@@ -381,12 +382,22 @@ mod tests {
         .unwrap()
     }
 
-    fn vert(cam: DVec3, uv: Vec2) -> SetupVertex {
+    pub(crate) fn vert(cam: DVec3, uv: Vec2) -> SetupVertex {
         SetupVertex {
             cam,
             uv,
             p: cam.as_vec3(),
             n: Vec3::Z,
+        }
+    }
+
+    /// Reproducible draws for grid-aligned test vertices: `next(n)` is in `0..n` (a 64-bit LCG).
+    pub(crate) fn grid_random(mut seed: u64) -> impl FnMut(u64) -> u64 {
+        move |n| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % n
         }
     }
 
@@ -425,13 +436,7 @@ mod tests {
         let c = camera();
         let mut out = Vec::new();
         let (mut inside, mut outside, mut on_edge) = (0, 0, 0);
-        let mut seed = 7u64;
-        let mut next = |n: u64| {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 33) % n
-        };
+        let mut next = grid_random(7);
         for _ in 0..200 {
             let mut v = [vert(DVec3::ZERO, Vec2::ZERO); 3];
             for vk in &mut v {
@@ -480,13 +485,7 @@ mod tests {
         let c = camera();
         let (w, h) = (f64::from(c.width), f64::from(c.height));
         let mut out = Vec::new();
-        let mut seed = 3u64;
-        let mut next = |n: u64| {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 33) % n
-        };
+        let mut next = grid_random(3);
         for _ in 0..500 {
             let v = [0; 3].map(|_| {
                 let (x, y) = (next(41) as f64 - 20.0, next(41) as f64 - 20.0);

@@ -111,45 +111,25 @@ fn floor(v: f64) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::{Camera, CameraPose};
-    use crate::raster::setup::{setup_triangle, SetupVertex};
-    use crate::transform::Transform;
+    use crate::raster::setup::setup_triangle;
+    use crate::raster::setup::tests::{camera, grid_random, vert};
     use glam::{DVec2, DVec3, Vec2, Vec3};
 
     #[test]
     fn pixels_outside_a_span_have_no_covered_position() {
         // Vertices on a coarse grid, so that edges pass exactly through pixel corners and
         // sample positions; positions tried include every pixel's corners and edge midpoints.
-        let camera = Camera::new(
-            CameraPose::Transform(Transform::IDENTITY.into()),
-            60.0,
-            32,
-            32,
-        )
-        .unwrap()
-        .with_near(0.5)
-        .unwrap()
-        .at(0.0)
-        .unwrap();
-        let mut seed = 11u64;
-        let mut next = |n: u64| {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 33) % n
-        };
+        let camera = camera();
+        let mut next = grid_random(11);
         let (mut tested, mut bbox, mut covered) = (0usize, 0usize, 0usize);
         let mut out = Vec::new();
         for _ in 0..300 {
-            let v = [0; 3].map(|_| SetupVertex {
-                cam: DVec3::new(
-                    (next(17) as f64 - 8.0) * 0.125,
-                    (next(17) as f64 - 8.0) * 0.125,
-                    -1.0 - next(3) as f64,
-                ),
-                uv: Vec2::ZERO,
-                p: Vec3::ZERO,
-                n: Vec3::Z,
+            let v = [0; 3].map(|_| {
+                let (x, y) = (next(17) as f64 - 8.0, next(17) as f64 - 8.0);
+                vert(
+                    DVec3::new(x * 0.125, y * 0.125, -1.0 - next(3) as f64),
+                    Vec2::ZERO,
+                )
             });
             out.clear();
             setup_triangle(&camera, 0, 0, v, Vec3::Z, false, &mut out);
