@@ -5,7 +5,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use render::film::PixelFilter;
-use render::renderer::{Mode, RenderSettings};
+use render::renderer::{LookupRate, Mode, RenderSettings};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{
     count_static_flops, use_auto_factored_shaders, use_sl_shaders, ShaderPath,
@@ -140,6 +140,25 @@ impl ShadersArg {
     }
 }
 
+/// Lookup-rate flag: how often shadermap lookups run.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum LookupRateArg {
+    /// Once per pixel and triangle, at its covered samples' (u, v) centroid.
+    Pixel,
+    /// At every sample.
+    Sample,
+}
+
+impl LookupRateArg {
+    /// The renderer's lookup rate.
+    pub fn rate(self) -> LookupRate {
+        match self {
+            LookupRateArg::Pixel => LookupRate::Pixel,
+            LookupRateArg::Sample => LookupRate::Sample,
+        }
+    }
+}
+
 /// Binding flag: how objects' static phases reach their dynamic phases in shadermap mode.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum BindingArg {
@@ -213,6 +232,10 @@ pub struct ShadingArgs {
     /// the paper's cost model says it pays), shadermap, or direct.
     #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
     pub binding: BindingArg,
+    /// How often shadermap lookups filter the static channels: once per pixel and triangle,
+    /// shared by its samples there, or at every sample (the paper's).
+    #[arg(long, value_enum, default_value_t = LookupRateArg::Pixel)]
+    pub lookup_rate: LookupRateArg,
 }
 
 impl ShadingArgs {
@@ -426,6 +449,7 @@ impl RenderArgs {
             height,
             spp: self.spp,
             shading_rate,
+            lookup_rate: self.shading.lookup_rate.rate(),
             mode: self.mode.mode(),
             filter: self.filter.with_feline(self.feline.params()?),
             tile_size: self.tile_size,
@@ -579,6 +603,8 @@ pub struct CompareConfig {
     pub spp: u32,
     /// Shading rate of both modes (the reference's is one sample's, 1/reference_spp).
     pub shading_rate: f32,
+    /// How often the shadermap runs' lookups run.
+    pub lookup_rate: LookupRate,
     /// Binding of the shadermap runs.
     pub binding: Binding,
     /// Samples per pixel of the direct reference.
@@ -637,6 +663,7 @@ impl CompareConfig {
             end,
             spp: a.spp,
             shading_rate,
+            lookup_rate: a.shading.lookup_rate.rate(),
             binding,
             reference_spp: a.reference_spp,
             reference_frames: a.reference_frames,

@@ -128,6 +128,8 @@ pub struct Stats {
     pub spp: u32,
     /// Shading rate (footprint area in pixels).
     pub shading_rate: f32,
+    /// How often shadermap lookups run: `pixel` (per pixel and triangle) or `sample`.
+    pub lookup_rate: &'static str,
     /// Worker threads.
     pub threads: usize,
     /// Wall-clock seconds for all frames.
@@ -182,6 +184,7 @@ impl Stats {
             height: report.height,
             spp: report.spp,
             shading_rate: report.shading_rate,
+            lookup_rate: r.settings().lookup_rate.name(),
             threads,
             wall_s: t.wall_s,
             shading_s: p.shading_s(),

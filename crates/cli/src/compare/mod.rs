@@ -15,7 +15,7 @@ use render::complexity::Replicated;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
-use render::renderer::{Mode, RenderSettings, Renderer, RunReport};
+use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
@@ -160,6 +160,8 @@ pub struct Comparison {
     pub spp: u32,
     /// Shading rate of both modes.
     pub shading_rate: f32,
+    /// How often the shadermap runs' lookups run.
+    pub lookup_rate: LookupRate,
     /// Reference spp.
     pub reference_spp: u32,
     /// Worker threads of every run.
@@ -258,6 +260,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
     let base = RenderSettings {
         filter: a.filter,
         shading_rate: a.shading_rate,
+        lookup_rate: a.lookup_rate,
         binding: Some(a.binding),
         ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
@@ -428,6 +431,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         height,
         spp: a.spp,
         shading_rate: a.shading_rate,
+        lookup_rate: a.lookup_rate,
         reference_spp: a.reference_spp,
         threads: *threads,
         direct,

@@ -6,7 +6,9 @@
 //! R a probe's cost per channel in FLOP-equivalents ([`PROBE_FLOPS_PER_CHANNEL`]: the paper
 //! estimates 20, we measured 30), A the mean probes per lookup of the object's report group
 //! (the paper's object: one decision for the 32 teapot patches, whose silhouette patches alone
-//! would read as anisotropic) over the frames since its cold start. O, the surface evaluation,
+//! would read as anisotropic) over the frames since its cold start, weighed by the group's
+//! lookups per shader evaluation (below 1 where a pixel's samples share one lookup,
+//! [`super::LookupRate::Pixel`]): reconstruction's cost per evaluation is R·A·lookups/evaluations. O, the surface evaluation,
 //! is paid by both sides in this renderer (direct mode shades the exact surface too). The rule
 //! is the one that holds over a whole animation, where the reuse U is large: **shade directly
 //! when R·A ≥ G** — reconstruction alone costs more than the static phase (constants, the
@@ -101,7 +103,8 @@ impl BindingDecision {
             };
         };
         let a = counts.mean_probes();
-        let reconstruction = PROBE_FLOPS_PER_CHANNEL * channels as f64 * a;
+        let reconstruction =
+            PROBE_FLOPS_PER_CHANNEL * channels as f64 * counts.probes_per_evaluation();
         // The spacing A was measured at (FELINE's), if any.
         let measured_at = match self.filter(filter) {
             Filter::Feline(p) => Some(p.spacing()),
@@ -118,9 +121,10 @@ impl BindingDecision {
             _ => (true, self.spacing, "shaded directly"),
         };
         let at = measured_at.map_or(String::new(), |s| format!(", {} spacing", s.name()));
+        let per_eval = counts.lookups_per_evaluation();
         let reason = format!(
-            "auto: R·A = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}): \
-             {outcome}",
+            "auto: R·A·L/S = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}, \
+             {per_eval:.2} lookups per evaluation): {outcome}",
             if pays { "<" } else { "≥" },
         );
         BindingDecision {

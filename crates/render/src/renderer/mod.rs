@@ -44,7 +44,7 @@ pub use report::{
     CacheSummary, Costs, GroupReport, NonfiniteResults, ObjectCounts, ObjectReport, PhaseSeconds,
     RunReport, Tally, Timing,
 };
-pub use settings::{Mode, RenderSettings, SCREEN_TILE};
+pub use settings::{LookupRate, Mode, RenderSettings, SCREEN_TILE};
 
 use crate::camera::Camera;
 use crate::film::{Film, FilmBlock};

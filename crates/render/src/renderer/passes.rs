@@ -2,6 +2,8 @@
 //! reads the static channels (shadermap lookups, or the static phase itself for objects shaded
 //! directly: all of them in direct mode),
 //! pass 2 runs the dynamic phases — so each is timed without a clock read per sample.
+//! Lookups run once per pixel and triangle at the default [`LookupRate::Pixel`]
+//! ([`pixel_lookups`]): the pixel's samples on the triangle copy the lookup's channels.
 //!
 //! Both passes call shaders once per run of consecutive samples on one object
 //! ([`object_runs`]): a shader with per-batch setup (an interpreter run, a texture sampler) pays
@@ -11,7 +13,7 @@
 //! light over the run into one flat buffer first. Each batch's results are scanned once for
 //! non-finite values (counted per object, never per sample inside a shader call).
 
-use super::Renderer;
+use super::{LookupRate, Renderer};
 use crate::camera::CameraFrame;
 use crate::error::RenderError;
 use crate::film::FilmBlock;
@@ -19,7 +21,7 @@ use crate::light::sample_lights;
 use crate::raster::{FrameRaster, SurfaceHit, TileSamples};
 use crate::scene::Object;
 use crate::shading::{nonfinite_rows, DynamicInputs, StaticInputs};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use shadermap::{Footprint, MapId, Sampler};
 use sl::stdlib::LightSample;
 use std::ops::Range;
@@ -42,9 +44,15 @@ pub(super) struct TileWork {
     hits: Vec<(u32, SurfaceHit)>,
     /// Their runs of one object (both passes' batches).
     runs: Vec<Run>,
-    /// A lookup run's footprints and the data age each lookup read.
+    /// A lookup run's footprints (one per pixel and triangle), the data age each lookup
+    /// read, and the channels it reconstructed (a row per lookup).
     footprints: Vec<Footprint>,
     lookup_ages: Vec<f32>,
+    lookup_statics: Vec<f32>,
+    /// The lookup of each of the run's samples (an index into `footprints`).
+    lookup_of: Vec<u32>,
+    /// Per lookup: the samples it serves.
+    centroids: Vec<Centroid>,
 }
 
 /// A run of consecutive covered samples on one object: a batch of both passes.
@@ -210,21 +218,28 @@ impl ShadeFrame<'_> {
         let start = Instant::now();
         let produced_before = produce_ns(sampler, map);
         let hits = &work.hits[run.hits.clone()];
+        let per_pixel = r.settings.lookup_rate == LookupRate::Pixel;
+        let spp = if per_pixel { work.samples.spp } else { 1 };
+        pixel_lookups(hits, spp, &mut work.centroids, &mut work.lookup_of);
         work.footprints.clear();
-        work.footprints.extend(hits.iter().map(|(_, h)| {
-            Footprint::new(
-                h.uv.x, h.uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y,
-            )
+        work.footprints.extend(work.centroids.iter().map(|c| {
+            // The pixel's samples on one triangle share its derivatives, to the bit.
+            let h = &hits[c.first].1;
+            let uv = c.uv_sum / c.samples as f32;
+            Footprint::new(uv.x, uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y)
         }));
-        work.lookup_ages.clear();
-        work.lookup_ages.resize(hits.len(), 0.0);
+        let lookups = work.footprints.len();
         let statics = &mut work.statics[run.statics.clone()];
         let stride = statics.len().checked_div(hits.len()).unwrap_or(0);
+        work.lookup_ages.clear();
+        work.lookup_ages.resize(lookups, 0.0);
+        work.lookup_statics.clear();
+        work.lookup_statics.resize(lookups * stride, 0.0);
         sampler.lookup_batch_with_age(
             map,
             &filter,
             &work.footprints,
-            statics,
+            &mut work.lookup_statics,
             stride,
             &mut work.lookup_ages,
         );
@@ -232,13 +247,16 @@ impl ShadeFrame<'_> {
         if let Some(e) = sampler.take_error() {
             return Err(e.into());
         }
-        for ((slot, _), &age) in hits.iter().zip(&work.lookup_ages) {
+        // Each sample's row and data age are its lookup's.
+        for (i, ((slot, _), &k)) in hits.iter().zip(&work.lookup_of).enumerate() {
+            let k = k as usize;
+            statics[i * stride..][..stride]
+                .copy_from_slice(&work.lookup_statics[k * stride..][..stride]);
             let s = &work.samples.samples[*slot as usize];
-            out.ages.push((s.y * width + s.x, age));
-            if age.is_finite() {
-                out.per_object[o].age_sum += f64::from(age);
-            }
+            out.ages.push((s.y * width + s.x, work.lookup_ages[k]));
         }
+        let finite = work.lookup_ages.iter().filter(|a| a.is_finite());
+        out.per_object[o].age_sum += finite.map(|&a| f64::from(a)).sum::<f64>();
         let produced = produce_ns(sampler, map) - produced_before;
         out.per_object[o].lookup_ns += (start.elapsed().as_nanos() as u64).saturating_sub(produced);
         Ok(())
@@ -349,6 +367,59 @@ fn object_runs(hits: &[(u32, SurfaceHit)]) -> impl Iterator<Item = (usize, Range
     })
 }
 
+/// The samples of a run that one lookup serves: a pixel's on one triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Centroid {
+    triangle: u32,
+    /// The first of them, in the run's hits.
+    first: usize,
+    /// The sum of their (u, v).
+    uv_sum: Vec2,
+    samples: u32,
+}
+
+/// One lookup per pixel and triangle ([`LookupRate::Pixel`]): `centroids` gets each lookup's
+/// samples, in order of first sample, and `lookup_of` each hit's lookup. Hits are in slot
+/// order, so a pixel's samples are consecutive, `spp` slots per pixel; `spp` 1 gives one
+/// lookup per sample.
+fn pixel_lookups(
+    hits: &[(u32, SurfaceHit)],
+    spp: u32,
+    centroids: &mut Vec<Centroid>,
+    lookup_of: &mut Vec<u32>,
+) {
+    centroids.clear();
+    lookup_of.clear();
+    let (mut pixel, mut pixel_first) = (u32::MAX, 0);
+    for (i, (slot, h)) in hits.iter().enumerate() {
+        if slot / spp != pixel {
+            pixel = slot / spp;
+            pixel_first = centroids.len();
+        }
+        let same = centroids[pixel_first..]
+            .iter()
+            .position(|c| c.triangle == h.triangle);
+        let k = match same {
+            Some(j) => {
+                let c = &mut centroids[pixel_first + j];
+                c.uv_sum += h.uv;
+                c.samples += 1;
+                pixel_first + j
+            }
+            None => {
+                centroids.push(Centroid {
+                    triangle: h.triangle,
+                    first: i,
+                    uv_sum: h.uv,
+                    samples: 1,
+                });
+                centroids.len() - 1
+            }
+        };
+        lookup_of.push(k as u32);
+    }
+}
+
 /// Producer time this sampler has seen on `map`.
 fn produce_ns(sampler: &Sampler<'_>, map: MapId) -> u64 {
     sampler.stats(map).map_or(0, |s| s.produce_ns)
@@ -369,7 +440,6 @@ fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec2;
 
     fn hit(object: u32) -> (u32, SurfaceHit) {
         let hit = SurfaceHit {
@@ -388,6 +458,49 @@ mod tests {
             back_facing: false,
         };
         (0, hit)
+    }
+
+    /// A hit in slot `slot` on `triangle` at (u, v) = (`u`, 0).
+    fn on(slot: u32, triangle: u32, u: f32) -> (u32, SurfaceHit) {
+        let (_, mut h) = hit(0);
+        h.triangle = triangle;
+        h.uv = Vec2::new(u, 0.0);
+        (slot, h)
+    }
+
+    #[test]
+    fn one_lookup_per_pixel_and_triangle_at_its_samples_centroid() {
+        // Pixel 0 (slots 0–3): triangles 7, 7, 9, 7; pixel 1: slot 5 missing, 6 and 7 on 7.
+        let hits = [
+            on(0, 7, 0.0),
+            on(1, 7, 1.0),
+            on(2, 9, 5.0),
+            on(3, 7, 2.0),
+            on(6, 7, 4.0),
+            on(7, 7, 6.0),
+        ];
+        let (mut centroids, mut lookup_of) = (Vec::new(), Vec::new());
+        pixel_lookups(&hits, 4, &mut centroids, &mut lookup_of);
+        assert_eq!(lookup_of, [0, 0, 1, 0, 2, 2]);
+        let seen: Vec<_> = centroids
+            .iter()
+            .map(|c| {
+                (
+                    c.triangle,
+                    c.first,
+                    c.uv_sum.x / c.samples as f32,
+                    c.samples,
+                )
+            })
+            .collect();
+        assert_eq!(seen, [(7, 0, 1.0, 3), (9, 2, 5.0, 1), (7, 4, 5.0, 2)]);
+        // One slot per "pixel": a lookup per sample, each at its own (u, v).
+        pixel_lookups(&hits, 1, &mut centroids, &mut lookup_of);
+        assert_eq!(lookup_of, [0, 1, 2, 3, 4, 5]);
+        assert!(centroids
+            .iter()
+            .zip(&hits)
+            .all(|(c, (_, h))| c.samples == 1 && c.uv_sum == h.uv));
     }
 
     #[test]

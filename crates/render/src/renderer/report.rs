@@ -39,6 +39,17 @@ impl ObjectCounts {
         ratio(self.probes as f64, self.lookups)
     }
 
+    /// Lookups per shader evaluation (below 1 where lookups run once per pixel and several
+    /// samples share them).
+    pub fn lookups_per_evaluation(&self) -> f64 {
+        ratio(self.lookups as f64, self.dynamic_evals)
+    }
+
+    /// Probes per shader evaluation: A times the lookups per evaluation.
+    pub fn probes_per_evaluation(&self) -> f64 {
+        ratio(self.probes as f64, self.dynamic_evals)
+    }
+
     /// The counts added since `before` (an earlier snapshot of the same object).
     pub fn since(&self, before: &ObjectCounts) -> ObjectCounts {
         ObjectCounts {

@@ -1,4 +1,5 @@
-//! How a scene is rendered: the [`Mode`] (direct or shadermap) and the [`RenderSettings`].
+//! How a scene is rendered: the [`Mode`] (direct or shadermap), the [`LookupRate`] and the
+//! [`RenderSettings`].
 
 use crate::film::PixelFilter;
 use crate::scene::Binding;
@@ -26,6 +27,30 @@ impl Mode {
     }
 }
 
+/// How often shadermap lookups filter an object's static channels: the dynamic phase runs at
+/// every sample either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LookupRate {
+    /// Once per pixel and triangle, at its covered samples' (u, v) centroid, shared by those
+    /// samples: the footprint is the pixel's (the shading rate's), so its samples would filter
+    /// nearly the same area (multisampling's once-per-pixel shading, Reyes's one shading
+    /// sample per micropolygon).
+    #[default]
+    Pixel,
+    /// At every sample (the paper's renderer).
+    Sample,
+}
+
+impl LookupRate {
+    /// Lower-case name (`pixel`, `sample`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LookupRate::Pixel => "pixel",
+            LookupRate::Sample => "sample",
+        }
+    }
+}
+
 /// How to render a scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RenderSettings {
@@ -38,6 +63,8 @@ pub struct RenderSettings {
     /// RenderMan `ShadingRate`: the footprint area in pixels that lookups and direct-mode
     /// band-limiting filter over (1: the pixel), independent of `spp`.
     pub shading_rate: f32,
+    /// How often shadermap lookups run (direct mode's static phase runs at every sample).
+    pub lookup_rate: LookupRate,
     /// Direct or shadermap shading.
     pub mode: Mode,
     /// Reconstruction filter for shadermap lookups.
@@ -54,7 +81,7 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
-    /// shading rate 1, FELINE with default parameters, each object's own tile size and binding, no memory budget, the
+    /// shading rate 1, lookups per pixel, FELINE with default parameters, each object's own tile size and binding, no memory budget, the
     /// Gaussian pixel filter.
     pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
         RenderSettings {
@@ -62,6 +89,7 @@ impl RenderSettings {
             height,
             spp,
             shading_rate: 1.0,
+            lookup_rate: LookupRate::Pixel,
             mode,
             filter: Filter::default(),
             tile_size: None,
