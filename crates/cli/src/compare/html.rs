@@ -142,7 +142,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         },
         "costs_ns": cost_rows(c).iter().map(|r| json!({
             "group": r.group, "static_phase": r.shader, "channels": r.channels, "G_flops": r.flops,
-            "G": r.costs.g_ns, "O": r.costs.o_ns, "R": r.costs.r_ns, "A": r.costs.a, "U": r.costs.u,
+            "G": r.costs.g_ns, "O": r.costs.o_ns, "R": r.costs.r_ns, "A": r.costs.a, "L": r.costs.l, "U": r.costs.u,
             "C_predicted": r.costs.predicted_ns(), "C_measured": r.costs.measured_ns,
             "unfactored": r.unfactored_ns,
         })).collect::<Vec<_>>(),
@@ -349,7 +349,7 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
     h += "</table>";
     let direct = c.direct.report.total().costs();
     let sm = c.shadermap.report.total().costs();
-    h += "<h2>Table 3 — unfactored static cost vs C = R·A + (G+O)/U (ns per shader evaluation)</h2><p class=\"note\">unfactored: the direct run's static phase per sample; C measured: the shadermap run's static phase, overhead and reconstruction per sample.</p><table><tr><th>object</th><th>unfactored</th><th>A</th><th>U</th><th>C predicted</th><th>C measured</th><th>C / unfactored</th></tr>";
+    h += "<h2>Table 3 — unfactored static cost vs C = R·A·L + (G+O)/U (ns per shader evaluation)</h2><p class=\"note\">unfactored: the direct run's static phase per sample; C measured: the shadermap run's static phase, overhead and reconstruction per sample; L: lookups per shader evaluation (the paper's C = R·A + (G+O)/U has L = 1: a lookup at every sample; here a pixel's samples on one triangle share one).</p><table><tr><th>object</th><th>unfactored</th><th>A</th><th>L</th><th>U</th><th>C predicted</th><th>C measured</th><th>C / unfactored</th></tr>";
     let table3 = rows
         .iter()
         .map(|r| (esc(&r.group), r.unfactored_ns, r.costs))
@@ -357,10 +357,11 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
     for (group, unfactored, k) in table3 {
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1}</td><td>{:.2}</td></tr>",
+            "<tr><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.2}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1}</td><td>{:.2}</td></tr>",
             group,
             unfactored,
             k.a,
+            k.l,
             k.u,
             k.predicted_ns(),
             k.measured_ns,

@@ -123,6 +123,9 @@ pub struct Costs {
     pub r_ns: f64,
     /// A: mean probes per lookup.
     pub a: f64,
+    /// L: lookups per shader evaluation (1 where every sample looks up; below 1 where a
+    /// pixel's samples share a lookup).
+    pub l: f64,
     /// U: reuse ratio.
     pub u: f64,
     /// Static phase + reconstruction actually spent per shader evaluation.
@@ -130,14 +133,15 @@ pub struct Costs {
 }
 
 impl Costs {
-    /// The paper's predicted shadermap cost per shader evaluation, C = R·A + (G + O)/U.
+    /// The paper's predicted shadermap cost per shader evaluation, C = R·A + (G + O)/U, its
+    /// reconstruction paid L times per evaluation: C = R·A·L + (G + O)/U.
     pub fn predicted_ns(&self) -> f64 {
         let amortized = if self.u > 0.0 {
             (self.g_ns + self.o_ns) / self.u
         } else {
             0.0
         };
-        self.r_ns * self.a + amortized
+        self.r_ns * self.a * self.l + amortized
     }
 }
 
@@ -175,6 +179,7 @@ impl Tally {
             o_ns: ns(s.overhead_s, c.static_evals),
             r_ns: ns(s.reconstruct_s, c.probes),
             a: c.mean_probes(),
+            l: c.lookups_per_evaluation(),
             u: c.ratio(),
             measured_ns: ns(s.static_s + s.overhead_s + s.reconstruct_s, c.dynamic_evals),
         }
@@ -353,5 +358,39 @@ impl RunReport {
     /// The group called `name`.
     pub fn group_named(&self, name: &str) -> Option<&GroupReport> {
         self.groups.iter().find(|g| g.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_lookups_are_paid_once_per_lookup_in_the_predicted_cost() {
+        // 1000 samples, 400 lookups of 3 probes, 100 texels: 2 s static, 0.5 s overhead,
+        // 1.2 s reconstruction.
+        let t = Tally {
+            counts: ObjectCounts {
+                dynamic_evals: 1000,
+                static_evals: 100,
+                lookups: 400,
+                probes: 1200,
+                ..ObjectCounts::default()
+            },
+            seconds: PhaseSeconds {
+                static_s: 2e-6,
+                overhead_s: 0.5e-6,
+                reconstruct_s: 1.2e-6,
+                dynamic_s: 0.0,
+            },
+            age_frames: 0.0,
+        };
+        let k = t.costs();
+        assert_eq!((k.a, k.l, k.u), (3.0, 0.4, 10.0));
+        // R = 1 ns per probe; C = R·A·L + (G + O)/U = 1.2 + 25 / 10.
+        assert!((k.r_ns - 1.0).abs() < 1e-9);
+        assert!((k.predicted_ns() - 3.7).abs() < 1e-9, "{}", k.predicted_ns());
+        // What was spent per sample is what was predicted: every term is measured.
+        assert!((k.measured_ns - k.predicted_ns()).abs() < 1e-9);
     }
 }
