@@ -575,7 +575,7 @@ pub struct CompareArgs {
     /// FELINE's probes.
     #[command(flatten)]
     pub feline: FelineArgs,
-    /// Skip the tile-size, probe-budget, complexity and baking studies.
+    /// Skip the tile-size, probe-budget, complexity, lookup-rate and baking studies.
     #[arg(long)]
     pub no_studies: bool,
     /// Time the comparison and the complexity study as the fastest of N interleaved runs of

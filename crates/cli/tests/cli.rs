@@ -250,6 +250,16 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
         assert_eq!(row["G_flops"], 39.0, "{row}");
     }
     assert_eq!(s["tile_size_study"].as_array().unwrap().len(), 4);
+    // The lookup-rate study: a lookup per pixel and triangle is at most one per sample, and
+    // at 4 spp fewer; a lookup per sample is one per sample.
+    assert_eq!(s["lookup_rate"], "pixel");
+    let rates = s["lookup_rate_study"].as_array().unwrap();
+    let l = |k: usize| rates[k]["lookups_per_sample"].as_f64().unwrap();
+    assert_eq!(
+        (&rates[0]["lookup_rate"], &rates[1]["lookup_rate"]),
+        (&"pixel".into(), &"sample".into())
+    );
+    assert!(0.0 < l(0) && l(0) < 1.0 && l(1) == 1.0, "{rates:?}");
     // Every image the report shows is beside it.
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("Table 1") && html.contains("Table 3") && html.contains("<svg"));

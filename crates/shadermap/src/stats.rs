@@ -195,7 +195,7 @@ impl fmt::Display for CacheStats {
         for (name, s) in self.map_names.iter().zip(&self.per_map) {
             writeln!(
                 f,
-                "    {name:24} lookups {:10}  A {:5.2}  tiles {:7}  texels {:10}  reuse {:6.1}:1",
+                "    {name:24} lookups {:10}  A {:5.2}  tiles {:7}  texels {:10}  lookups per texel {:6.1}",
                 s.lookups,
                 s.mean_probes(),
                 s.tiles(),

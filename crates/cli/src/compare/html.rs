@@ -149,6 +149,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         "tile_size_study": c.tiles,
         "complexity_study": c.complexity,
         "probe_budget_study": c.probes,
+        "lookup_rate_study": c.lookup_rates,
         "baking": c.baking,
     })
 }
@@ -503,6 +504,17 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
                 h,
                 "<tr><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{:.4}</td></tr>",
                 p.spacing, p.max_probes, p.mean_probes, p.ns_per_lookup, p.psnr_db, p.flip
+            );
+        }
+        h += "</table>";
+    }
+    if !c.lookup_rates.is_empty() {
+        h += "<h2>Lookup-rate study — a lookup per pixel and triangle, or per sample</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference. <i>pixel</i>: a pixel's samples on one triangle share one lookup at the centroid of their (u, v) (they share its footprint already: the pixel's); <i>sample</i>: a lookup at every sample (the paper's). Reconstruction time per shader evaluation summed over threads.</p><table><tr><th>lookups per</th><th>lookups per sample L</th><th>ns per sample</th><th>PSNR dB</th><th>FLIP</th></tr>";
+        for r in &c.lookup_rates {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{:.4}</td></tr>",
+                r.lookup_rate, r.lookups_per_sample, r.ns_per_sample, r.psnr_db, r.flip
             );
         }
         h += "</table>";

@@ -131,6 +131,21 @@ pub struct ProbeStudy {
     pub flip: f64,
 }
 
+/// One lookup rate of the lookup-rate study.
+#[derive(Debug, Serialize)]
+pub struct LookupRateStudy {
+    /// `pixel` (a lookup per pixel and triangle, shared by its samples) or `sample`.
+    pub lookup_rate: &'static str,
+    /// Lookups per shader evaluation (L).
+    pub lookups_per_sample: f64,
+    /// Reconstruction nanoseconds per shader evaluation (R·A·L, summed over threads).
+    pub ns_per_sample: f64,
+    /// Mean PSNR against the reference frames (dB, sRGB).
+    pub psnr_db: f64,
+    /// Mean FLIP against the reference frames.
+    pub flip: f64,
+}
+
 /// Baking every tile of every level down to the finest level used, against on demand.
 #[derive(Debug, Serialize)]
 pub struct Baking {
@@ -184,6 +199,8 @@ pub struct Comparison {
     pub complexity: Vec<ComplexityStudy>,
     /// Probe-budget study.
     pub probes: Vec<ProbeStudy>,
+    /// Lookup-rate study.
+    pub lookup_rates: Vec<LookupRateStudy>,
     /// Baking.
     pub baking: Option<Baking>,
     /// Images written, relative to the report.
@@ -384,8 +401,8 @@ pub fn run(a: CompareConfig) -> Result<()> {
         (scene.fps / step as f32).round() as u16,
     )?;
 
-    let (mut tiles, mut complexity, mut probes, mut baking) =
-        (Vec::new(), Vec::new(), Vec::new(), None);
+    let (mut tiles, mut complexity, mut probes, mut lookup_rates, mut baking) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), None);
     if !a.no_studies {
         eprintln!("  tile-size study…");
         for t in [8, 16, 32, 64] {
@@ -407,6 +424,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         }
         complexity = complexity_study(&pool, scene, &base, &frames, a.repeat)?;
         probes = probe_study(&pool, scene, &base, &ref_imgs)?;
+        lookup_rates = lookup_rate_study(&pool, scene, &base, &ref_imgs)?;
         baking = Some(bake_estimate(&shadermap));
     }
 
@@ -443,6 +461,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         tiles,
         complexity,
         probes,
+        lookup_rates,
         baking,
         figures,
         ages,
@@ -541,23 +560,62 @@ fn probe_study(
             ..settings(base, Mode::Shadermap, base.spp, None)
         };
         let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
-        let (mut psnr_sum, mut flip_sum) = (0.0, 0.0);
-        for ((_, img, _), (_, reference, _)) in images.iter().zip(references) {
-            psnr_sum += psnr(img, reference, Space::Srgb)?;
-            flip_sum += flip(reference, img)?;
-        }
+        let (psnr_db, flip) = mean_quality(&images, references)?;
         let total = run.report.total();
-        let n = images.len().max(1) as f64;
         out.push(ProbeStudy {
             spacing: spacing.name(),
             max_probes,
             mean_probes: total.counts.mean_probes(),
             ns_per_lookup: total.seconds.reconstruct_s * 1e9 / total.counts.lookups.max(1) as f64,
-            psnr_db: psnr_sum / n,
-            flip: flip_sum / n,
+            psnr_db,
+            flip,
         });
     }
     Ok(out)
+}
+
+/// Quality and reconstruction cost of a lookup per pixel and triangle against a lookup per
+/// sample: the reference frames in shadermap mode (every object through its shadermap, the
+/// comparison's filter) at both rates.
+fn lookup_rate_study(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    base: &RenderSettings,
+    references: &[KeptFrame],
+) -> Result<Vec<LookupRateStudy>> {
+    let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
+    let mut out = Vec::new();
+    for lookup_rate in [LookupRate::Pixel, LookupRate::Sample] {
+        eprintln!("  lookup-rate study: per {}…", lookup_rate.name());
+        let s = RenderSettings {
+            lookup_rate,
+            binding: Some(Binding::Shadermap),
+            ..settings(base, Mode::Shadermap, base.spp, None)
+        };
+        let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
+        let (psnr_db, flip) = mean_quality(&images, references)?;
+        let total = run.report.total();
+        let samples = total.counts.dynamic_evals.max(1) as f64;
+        out.push(LookupRateStudy {
+            lookup_rate: lookup_rate.name(),
+            lookups_per_sample: total.counts.lookups_per_evaluation(),
+            ns_per_sample: total.seconds.reconstruct_s * 1e9 / samples,
+            psnr_db,
+            flip,
+        });
+    }
+    Ok(out)
+}
+
+/// Mean PSNR (dB, sRGB) and FLIP of `images` against `references`, frame by frame.
+fn mean_quality(images: &[KeptFrame], references: &[KeptFrame]) -> Result<(f64, f64)> {
+    let (mut psnr_sum, mut flip_sum) = (0.0, 0.0);
+    for ((_, img, _), (_, reference, _)) in images.iter().zip(references) {
+        psnr_sum += psnr(img, reference, Space::Srgb)?;
+        flip_sum += flip(reference, img)?;
+    }
+    let n = images.len().max(1) as f64;
+    Ok((psnr_sum / n, flip_sum / n))
 }
 
 /// What baking every tile down to the finest level each map used would cost.

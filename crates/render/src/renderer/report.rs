@@ -389,7 +389,11 @@ mod tests {
         assert_eq!((k.a, k.l, k.u), (3.0, 0.4, 10.0));
         // R = 1 ns per probe; C = R·A·L + (G + O)/U = 1.2 + 25 / 10.
         assert!((k.r_ns - 1.0).abs() < 1e-9);
-        assert!((k.predicted_ns() - 3.7).abs() < 1e-9, "{}", k.predicted_ns());
+        assert!(
+            (k.predicted_ns() - 3.7).abs() < 1e-9,
+            "{}",
+            k.predicted_ns()
+        );
         // What was spent per sample is what was predicted: every term is measured.
         assert!((k.measured_ns - k.predicted_ns()).abs() < 1e-9);
     }
