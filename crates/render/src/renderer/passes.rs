@@ -231,18 +231,19 @@ impl ShadeFrame<'_> {
         let lookups = work.footprints.len();
         let statics = &mut work.statics[run.statics.clone()];
         let stride = statics.len().checked_div(hits.len()).unwrap_or(0);
-        work.lookup_ages.clear();
-        work.lookup_ages.resize(lookups, 0.0);
-        work.lookup_statics.clear();
-        work.lookup_statics.resize(lookups * stride, 0.0);
-        sampler.lookup_batch_with_age(
-            map,
-            &filter,
-            &work.footprints,
-            &mut work.lookup_statics,
-            stride,
-            &mut work.lookup_ages,
+        // The batch writes every float of its lookups' rows and ages (zeros past a failure),
+        // so the buffers only grow, never cleared.
+        if work.lookup_ages.len() < lookups {
+            work.lookup_ages.resize(lookups, 0.0);
+        }
+        if work.lookup_statics.len() < lookups * stride {
+            work.lookup_statics.resize(lookups * stride, 0.0);
+        }
+        let (ages, rows) = (
+            &mut work.lookup_ages[..lookups],
+            &mut work.lookup_statics[..lookups * stride],
         );
+        sampler.lookup_batch_with_age(map, &filter, &work.footprints, rows, stride, ages);
         // A failed tile fails the frame.
         if let Some(e) = sampler.take_error() {
             return Err(e.into());
@@ -255,7 +256,7 @@ impl ShadeFrame<'_> {
             let s = &work.samples.samples[*slot as usize];
             out.ages.push((s.y * width + s.x, work.lookup_ages[k]));
         }
-        let finite = work.lookup_ages.iter().filter(|a| a.is_finite());
+        let finite = work.lookup_ages[..lookups].iter().filter(|a| a.is_finite());
         out.per_object[o].age_sum += finite.map(|&a| f64::from(a)).sum::<f64>();
         let produced = produce_ns(sampler, map) - produced_before;
         out.per_object[o].lookup_ns += (start.elapsed().as_nanos() as u64).saturating_sub(produced);
