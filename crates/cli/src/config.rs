@@ -143,7 +143,7 @@ impl ShadersArg {
 /// Lookup-rate flag: how often shadermap lookups run.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum LookupRateArg {
-    /// Once per pixel and triangle, at its covered samples' (u, v) centroid.
+    /// Once per pixel and stretch of surface, at its covered samples' (u, v) centroid.
     Pixel,
     /// At every sample.
     Sample,
@@ -232,7 +232,7 @@ pub struct ShadingArgs {
     /// the paper's cost model says it pays), shadermap, or direct.
     #[arg(long, value_enum, default_value_t = BindingArg::Auto)]
     pub binding: BindingArg,
-    /// How often shadermap lookups filter the static channels: once per pixel and triangle,
+    /// How often shadermap lookups filter the static channels: once per pixel and stretch of surface,
     /// shared by its samples there, or at every sample (the paper's).
     #[arg(long, value_enum, default_value_t = LookupRateArg::Pixel)]
     pub lookup_rate: LookupRateArg,

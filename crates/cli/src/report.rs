@@ -128,7 +128,7 @@ pub struct Stats {
     pub spp: u32,
     /// Shading rate (footprint area in pixels).
     pub shading_rate: f32,
-    /// How often shadermap lookups run: `pixel` (per pixel and triangle) or `sample`.
+    /// How often shadermap lookups run: `pixel` (per pixel and stretch of surface) or `sample`.
     pub lookup_rate: &'static str,
     /// Worker threads.
     pub threads: usize,

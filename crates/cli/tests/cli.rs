@@ -250,7 +250,7 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
         assert_eq!(row["G_flops"], 39.0, "{row}");
     }
     assert_eq!(s["tile_size_study"].as_array().unwrap().len(), 4);
-    // The lookup-rate study: a lookup per pixel and triangle is at most one per sample, and
+    // The lookup-rate study: a lookup per pixel is at most one per sample, and
     // at 4 spp fewer; a lookup per sample is one per sample.
     assert_eq!(s["lookup_rate"], "pixel");
     let rates = s["lookup_rate_study"].as_array().unwrap();

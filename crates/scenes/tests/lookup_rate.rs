@@ -1,5 +1,5 @@
-//! The lookup rate: at `LookupRate::Pixel` a pixel's samples on one triangle share one
-//! shadermap lookup at their (u, v) centroid. With one sample per pixel that is the lookup per
+//! The lookup rate: at `LookupRate::Pixel` a pixel's samples on one stretch of surface share
+//! one shadermap lookup at their (u, v) centroid. With one sample per pixel that is the lookup per
 //! sample, to the bit; with four, lookups fall below the shaded samples, the texels produced
 //! stay those of the per-sample lookups (within a few percent: the same footprints, at
 //! centroids instead of samples), and the image stays close to the per-sample one.

@@ -509,7 +509,7 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
         h += "</table>";
     }
     if !c.lookup_rates.is_empty() {
-        h += "<h2>Lookup-rate study — a lookup per pixel and triangle, or per sample</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference. <i>pixel</i>: a pixel's samples on one triangle share one lookup at the centroid of their (u, v) (they share its footprint already: the pixel's); <i>sample</i>: a lookup at every sample (the paper's). Reconstruction time per shader evaluation summed over threads.</p><table><tr><th>lookups per</th><th>lookups per sample L</th><th>ns per sample</th><th>PSNR dB</th><th>FLIP</th></tr>";
+        h += "<h2>Lookup-rate study — a lookup per pixel, or per sample</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap, against the reference. <i>pixel</i>: a pixel's samples on one stretch of surface (one triangle, or neighbouring triangles within the footprint in (u, v)) share one lookup at the centroid of their (u, v) (their footprint is the pixel's anyway); <i>sample</i>: a lookup at every sample (the paper's). Reconstruction time per shader evaluation summed over threads.</p><table><tr><th>lookups per</th><th>lookups per sample L</th><th>ns per sample</th><th>PSNR dB</th><th>FLIP</th></tr>";
         for r in &c.lookup_rates {
             let _ = write!(
                 h,

@@ -134,7 +134,7 @@ pub struct ProbeStudy {
 /// One lookup rate of the lookup-rate study.
 #[derive(Debug, Serialize)]
 pub struct LookupRateStudy {
-    /// `pixel` (a lookup per pixel and triangle, shared by its samples) or `sample`.
+    /// `pixel` (a lookup per pixel and stretch of surface, shared by its samples) or `sample`.
     pub lookup_rate: &'static str,
     /// Lookups per shader evaluation (L).
     pub lookups_per_sample: f64,
@@ -574,7 +574,7 @@ fn probe_study(
     Ok(out)
 }
 
-/// Quality and reconstruction cost of a lookup per pixel and triangle against a lookup per
+/// Quality and reconstruction cost of a lookup per pixel and stretch of surface against one per
 /// sample: the reference frames in shadermap mode (every object through its shadermap, the
 /// comparison's filter) at both rates.
 fn lookup_rate_study(

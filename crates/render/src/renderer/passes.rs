@@ -2,8 +2,8 @@
 //! reads the static channels (shadermap lookups, or the static phase itself for objects shaded
 //! directly: all of them in direct mode),
 //! pass 2 runs the dynamic phases — so each is timed without a clock read per sample.
-//! Lookups run once per pixel and triangle at the default [`LookupRate::Pixel`]
-//! ([`pixel_lookups`]): the pixel's samples on the triangle copy the lookup's channels.
+//! Lookups run once per pixel and stretch of surface at the default [`LookupRate::Pixel`]
+//! ([`pixel_lookups`]): the pixel's samples there copy the lookup's channels.
 //!
 //! Both passes call shaders once per run of consecutive samples on one object
 //! ([`object_runs`]): a shader with per-batch setup (an interpreter run, a texture sampler) pays
@@ -44,7 +44,7 @@ pub(super) struct TileWork {
     hits: Vec<(u32, SurfaceHit)>,
     /// Their runs of one object (both passes' batches).
     runs: Vec<Run>,
-    /// A lookup run's footprints (one per pixel and triangle), the data age each lookup
+    /// A lookup run's footprints (one per pixel and stretch of surface), the data age each lookup
     /// read, and the channels it reconstructed (a row per lookup).
     footprints: Vec<Footprint>,
     lookup_ages: Vec<f32>,
@@ -368,10 +368,15 @@ fn object_runs(hits: &[(u32, SurfaceHit)]) -> impl Iterator<Item = (usize, Range
     })
 }
 
-/// The samples of a run that one lookup serves: a pixel's on one triangle.
+/// The samples of a run that one lookup serves: a pixel's on one stretch of its object's
+/// surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Centroid {
+    /// The first sample's triangle, (u, v) and footprint reach in (u, v),
+    /// `(|∂u/∂x| + |∂u/∂y|, |∂v/∂x| + |∂v/∂y|)`: how far (u, v) moves within one pixel.
     triangle: u32,
+    uv0: Vec2,
+    reach: Vec2,
     /// The first of them, in the run's hits.
     first: usize,
     /// The sum of their (u, v).
@@ -379,9 +384,19 @@ struct Centroid {
     samples: u32,
 }
 
-/// One lookup per pixel and triangle ([`LookupRate::Pixel`]): `centroids` gets each lookup's
-/// samples, in order of first sample, and `lookup_of` each hit's lookup. Hits are in slot
-/// order, so a pixel's samples are consecutive, `spp` slots per pixel; `spp` 1 gives one
+impl Centroid {
+    /// Whether `h`, a sample of the same pixel, shares this lookup: on the same triangle, or on
+    /// a neighbouring one of the same surface — its (u, v) within the first sample's reach,
+    /// which (u, v) jumping across a seam (a sphere's u from 1 back to 0) never is.
+    fn serves(&self, h: &SurfaceHit) -> bool {
+        let d = (h.uv - self.uv0).abs();
+        h.triangle == self.triangle || (d.x <= self.reach.x && d.y <= self.reach.y)
+    }
+}
+
+/// One lookup per pixel and stretch of surface ([`LookupRate::Pixel`]): `centroids` gets each
+/// lookup's samples, in order of first sample, and `lookup_of` each hit's lookup. Hits are in
+/// slot order, so a pixel's samples are consecutive, `spp` slots per pixel; `spp` 1 gives one
 /// lookup per sample.
 fn pixel_lookups(
     hits: &[(u32, SurfaceHit)],
@@ -397,10 +412,7 @@ fn pixel_lookups(
             pixel = slot / spp;
             pixel_first = centroids.len();
         }
-        let same = centroids[pixel_first..]
-            .iter()
-            .position(|c| c.triangle == h.triangle);
-        let k = match same {
+        let k = match centroids[pixel_first..].iter().position(|c| c.serves(h)) {
             Some(j) => {
                 let c = &mut centroids[pixel_first + j];
                 c.uv_sum += h.uv;
@@ -410,6 +422,8 @@ fn pixel_lookups(
             None => {
                 centroids.push(Centroid {
                     triangle: h.triangle,
+                    uv0: h.uv,
+                    reach: h.duv_dx.abs() + h.duv_dy.abs(),
                     first: i,
                     uv_sum: h.uv,
                     samples: 1,
@@ -471,6 +485,7 @@ mod tests {
 
     #[test]
     fn one_lookup_per_pixel_and_triangle_at_its_samples_centroid() {
+        // No footprint (zero derivatives): only a triangle's own samples share a lookup.
         // Pixel 0 (slots 0–3): triangles 7, 7, 9, 7; pixel 1: slot 5 missing, 6 and 7 on 7.
         let hits = [
             on(0, 7, 0.0),
@@ -502,6 +517,30 @@ mod tests {
             .iter()
             .zip(&hits)
             .all(|(c, (_, h))| c.samples == 1 && c.uv_sum == h.uv));
+    }
+
+    #[test]
+    fn neighbouring_triangles_share_a_lookup_but_not_across_a_seam() {
+        // A footprint reaching 0.01 + 0.01 in u: triangle 8 at Δu 0.015 shares triangle 7's
+        // lookup; triangle 9 across a seam (u 0.995 against 0.005) does not, nor does a
+        // sample Δu 0.03 away, whatever its triangle.
+        let with_reach = |(slot, mut h): (u32, SurfaceHit)| {
+            h.duv_dx = Vec2::new(0.01, 0.01);
+            h.duv_dy = Vec2::new(-0.01, 0.01);
+            (slot, h)
+        };
+        let hits = [
+            on(0, 7, 0.005),
+            on(1, 8, 0.02),
+            on(2, 9, 0.995),
+            on(3, 10, 0.035),
+        ]
+        .map(with_reach);
+        let (mut centroids, mut lookup_of) = (Vec::new(), Vec::new());
+        pixel_lookups(&hits, 4, &mut centroids, &mut lookup_of);
+        assert_eq!(lookup_of, [0, 0, 1, 2]);
+        assert_eq!(centroids[0].samples, 2);
+        assert!((centroids[0].uv_sum.x / 2.0 - 0.0125).abs() < 1e-7);
     }
 
     #[test]

@@ -31,8 +31,9 @@ impl Mode {
 /// every sample either way.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LookupRate {
-    /// Once per pixel and triangle, at its covered samples' (u, v) centroid, shared by those
-    /// samples: the footprint is the pixel's (the shading rate's), so its samples would filter
+    /// Once per pixel and stretch of surface — its covered samples on one triangle, or on
+    /// neighbouring triangles of the object whose (u, v) lie within the first sample's
+    /// footprint (never across a seam) — at their (u, v) centroid, shared by those samples: the footprint is the pixel's (the shading rate's), so its samples would filter
     /// nearly the same area (multisampling's once-per-pixel shading, Reyes's one shading
     /// sample per micropolygon).
     #[default]
