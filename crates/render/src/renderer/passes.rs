@@ -223,7 +223,8 @@ impl ShadeFrame<'_> {
         pixel_lookups(hits, spp, &mut work.centroids, &mut work.lookup_of);
         work.footprints.clear();
         work.footprints.extend(work.centroids.iter().map(|c| {
-            // The pixel's samples on one triangle share its derivatives, to the bit.
+            // The first sample's derivatives: its triangle's samples in the pixel share them to
+            // the bit; a neighbouring triangle's differ by the surface's bend over the pixel.
             let h = &hits[c.first].1;
             let uv = c.uv_sum / c.samples as f32;
             Footprint::new(uv.x, uv.y, h.duv_dx.x, h.duv_dx.y, h.duv_dy.x, h.duv_dy.y)
