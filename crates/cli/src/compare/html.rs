@@ -350,7 +350,7 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
     h += "</table>";
     let direct = c.direct.report.total().costs();
     let sm = c.shadermap.report.total().costs();
-    h += "<h2>Table 3 — unfactored static cost vs C = R·A·L + (G+O)/U (ns per shader evaluation)</h2><p class=\"note\">unfactored: the direct run's static phase per sample; C measured: the shadermap run's static phase, overhead and reconstruction per sample; L: lookups per shader evaluation (the paper's C = R·A + (G+O)/U has L = 1: a lookup at every sample; here a pixel's samples on one triangle share one).</p><table><tr><th>object</th><th>unfactored</th><th>A</th><th>L</th><th>U</th><th>C predicted</th><th>C measured</th><th>C / unfactored</th></tr>";
+    h += "<h2>Table 3 — unfactored static cost vs C = R·A·L + (G+O)/U (ns per shader evaluation)</h2><p class=\"note\">unfactored: the direct run's static phase per sample; C measured: the shadermap run's static phase, overhead and reconstruction per sample; L: lookups per shader evaluation (the paper's C = R·A + (G+O)/U has L = 1: a lookup at every sample; here a pixel's samples on one stretch of surface share one).</p><table><tr><th>object</th><th>unfactored</th><th>A</th><th>L</th><th>U</th><th>C predicted</th><th>C measured</th><th>C / unfactored</th></tr>";
     let table3 = rows
         .iter()
         .map(|r| (esc(&r.group), r.unfactored_ns, r.costs))
