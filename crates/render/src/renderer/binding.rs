@@ -6,12 +6,13 @@
 //! R a probe's cost per channel in FLOP-equivalents ([`PROBE_FLOPS_PER_CHANNEL`]: the paper
 //! estimates 20, we measured 30), A the mean probes per lookup of the object's report group
 //! (the paper's object: one decision for the 32 teapot patches, whose silhouette patches alone
-//! would read as anisotropic) over the frames since its cold start, weighed by the group's
-//! lookups per shader evaluation (below 1 where a pixel's samples share one lookup,
-//! [`super::LookupRate::Pixel`]): reconstruction's cost per evaluation is R·A·lookups/evaluations. O, the surface evaluation,
-//! is paid by both sides in this renderer (direct mode shades the exact surface too). The rule
-//! is the one that holds over a whole animation, where the reuse U is large: **shade directly
-//! when R·A ≥ G** — reconstruction alone costs more than the static phase (constants, the
+//! would read as anisotropic) over the frames since its cold start, and L the group's lookups
+//! per shader evaluation (below 1 where a pixel's samples share one lookup,
+//! [`super::LookupRate::Pixel`]), so that R·A·L is reconstruction's cost per evaluation. O,
+//! the surface evaluation, is paid by both sides in this renderer (direct mode shades the exact
+//! surface too). The rule is the one that holds over a whole animation, where the reuse U is
+//! large: **shade directly when R·A·L ≥ G** — reconstruction alone costs more than the static
+//! phase (constants, the
 //! paper's pins). The (G + O)/U term is not judged from the counts so far: early U (shader
 //! evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
 //! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
@@ -123,8 +124,8 @@ impl BindingDecision {
         let at = measured_at.map_or(String::new(), |s| format!(", {} spacing", s.name()));
         let per_eval = counts.lookups_per_evaluation();
         let reason = format!(
-            "auto: R·A·L/S = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}, \
-             {per_eval:.2} lookups per evaluation): {outcome}",
+            "auto: R·A·L = {reconstruction:.0} {} G = {g:.0} FLOPs per evaluation (A {a:.2}{at}, \
+             L {per_eval:.2} lookups per evaluation): {outcome}",
             if pays { "<" } else { "≥" },
         );
         BindingDecision {
@@ -173,6 +174,21 @@ mod tests {
         assert!(!revise(Some(g + 1.0), 4, &frame(1000, 10, 2), &t));
         // Unknown cost: stays.
         assert!(!revise(None, 4, &frame(1000, 1000, 5), &t));
+    }
+
+    #[test]
+    fn lookups_shared_by_a_pixels_samples_cost_once() {
+        let t = Filter::Trilinear;
+        // The paper's pin (~200 FLOPs, 3 channels) at A = 5: R·A = 450 per lookup. Looked up
+        // at every sample it is shaded directly; with a lookup per four samples, R·A·L = 112.5.
+        let per_sample = frame(1000, 10, 5);
+        let per_pixel = ObjectCounts {
+            lookups: 250,
+            probes: 1250,
+            ..per_sample
+        };
+        assert!(revise(Some(195.0), 3, &per_sample, &t));
+        assert!(!revise(Some(195.0), 3, &per_pixel, &t));
     }
 
     #[test]

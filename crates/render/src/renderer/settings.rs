@@ -33,9 +33,10 @@ impl Mode {
 pub enum LookupRate {
     /// Once per pixel and stretch of surface — its covered samples on one triangle, or on
     /// neighbouring triangles of the object whose (u, v) lie within the first sample's
-    /// footprint (never across a seam) — at their (u, v) centroid, shared by those samples: the footprint is the pixel's (the shading rate's), so its samples would filter
-    /// nearly the same area (multisampling's once-per-pixel shading, Reyes's one shading
-    /// sample per micropolygon).
+    /// footprint (never across a seam) — at their (u, v) centroid, shared by those samples:
+    /// the footprint is the pixel's (the shading rate's), so its samples would filter nearly
+    /// the same area (multisampling's once-per-pixel shading, Reyes's one shading sample per
+    /// micropolygon).
     #[default]
     Pixel,
     /// At every sample (the paper's renderer).
@@ -82,8 +83,8 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// `width × height` at `spp` in `mode`, with the defaults a user gets from the command line:
-    /// shading rate 1, lookups per pixel, FELINE with default parameters, each object's own tile size and binding, no memory budget, the
-    /// Gaussian pixel filter.
+    /// shading rate 1, lookups per pixel, FELINE with default parameters, each object's own
+    /// tile size and binding, no memory budget, the Gaussian pixel filter.
     pub fn new(width: u32, height: u32, spp: u32, mode: Mode) -> Self {
         RenderSettings {
             width,
