@@ -15,7 +15,7 @@ use render::complexity::Replicated;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
-use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport};
+use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport, Tally};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
@@ -533,7 +533,6 @@ fn probe_study(
     base: &RenderSettings,
     references: &[KeptFrame],
 ) -> Result<Vec<ProbeStudy>> {
-    let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
     let level_blend = match &base.filter {
         Filter::Feline(p) => p.level_blend(),
         _ => FelineParams::default().level_blend(),
@@ -556,12 +555,9 @@ fn probe_study(
                 }
                 .params()?,
             ),
-            binding: Some(Binding::Shadermap),
-            ..settings(base, Mode::Shadermap, base.spp, None)
+            ..*base
         };
-        let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
-        let (psnr_db, flip) = mean_quality(&images, references)?;
-        let total = run.report.total();
+        let (total, psnr_db, flip) = study_run(pool, scene, s, references)?;
         out.push(ProbeStudy {
             spacing: spacing.name(),
             max_probes,
@@ -583,18 +579,14 @@ fn lookup_rate_study(
     base: &RenderSettings,
     references: &[KeptFrame],
 ) -> Result<Vec<LookupRateStudy>> {
-    let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
     let mut out = Vec::new();
     for lookup_rate in [LookupRate::Pixel, LookupRate::Sample] {
         eprintln!("  lookup-rate study: per {}…", lookup_rate.name());
         let s = RenderSettings {
             lookup_rate,
-            binding: Some(Binding::Shadermap),
-            ..settings(base, Mode::Shadermap, base.spp, None)
+            ..*base
         };
-        let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
-        let (psnr_db, flip) = mean_quality(&images, references)?;
-        let total = run.report.total();
+        let (total, psnr_db, flip) = study_run(pool, scene, s, references)?;
         let samples = total.counts.dynamic_evals.max(1) as f64;
         out.push(LookupRateStudy {
             lookup_rate: lookup_rate.name(),
@@ -607,15 +599,28 @@ fn lookup_rate_study(
     Ok(out)
 }
 
-/// Mean PSNR (dB, sRGB) and FLIP of `images` against `references`, frame by frame.
-fn mean_quality(images: &[KeptFrame], references: &[KeptFrame]) -> Result<(f64, f64)> {
+/// The reference frames rendered in shadermap mode at `s` with every object through its
+/// shadermap (a study's point): the run's totals and its mean PSNR (dB, sRGB) and FLIP
+/// against `references`.
+fn study_run(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    s: RenderSettings,
+    references: &[KeptFrame],
+) -> Result<(Tally, f64, f64)> {
+    let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
+    let s = RenderSettings {
+        binding: Some(Binding::Shadermap),
+        ..settings(&s, Mode::Shadermap, s.spp, None)
+    };
+    let (run, images, _) = run_animation(pool, scene, s, &frames, &|_| true)?;
     let (mut psnr_sum, mut flip_sum) = (0.0, 0.0);
     for ((_, img, _), (_, reference, _)) in images.iter().zip(references) {
         psnr_sum += psnr(img, reference, Space::Srgb)?;
         flip_sum += flip(reference, img)?;
     }
     let n = images.len().max(1) as f64;
-    Ok((psnr_sum / n, flip_sum / n))
+    Ok((run.report.total(), psnr_sum / n, flip_sum / n))
 }
 
 /// What baking every tile down to the finest level each map used would cost.

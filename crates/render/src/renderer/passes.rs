@@ -373,26 +373,21 @@ fn object_runs(hits: &[(u32, SurfaceHit)]) -> impl Iterator<Item = (usize, Range
 /// surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Centroid {
-    /// The first sample's triangle, (u, v) and footprint reach in (u, v),
-    /// `(|∂u/∂x| + |∂u/∂y|, |∂v/∂x| + |∂v/∂y|)`: how far (u, v) moves within one pixel.
-    triangle: u32,
-    uv0: Vec2,
-    reach: Vec2,
-    /// The first of them, in the run's hits.
+    /// The first of them, in the run's hits: its derivatives are the lookup's.
     first: usize,
     /// The sum of their (u, v).
     uv_sum: Vec2,
     samples: u32,
 }
 
-impl Centroid {
-    /// Whether `h`, a sample of the same pixel, shares this lookup: on the same triangle, or on
-    /// a neighbouring one of the same surface — its (u, v) within the first sample's reach,
-    /// which (u, v) jumping across a seam (a sphere's u from 1 back to 0) never is.
-    fn serves(&self, h: &SurfaceHit) -> bool {
-        let d = (h.uv - self.uv0).abs();
-        h.triangle == self.triangle || (d.x <= self.reach.x && d.y <= self.reach.y)
-    }
+/// Whether `h`, a sample of the same pixel as `first`, shares `first`'s lookup: on the same
+/// triangle, or on a neighbouring one of the same surface — its (u, v) within `first`'s
+/// footprint reach `(|∂u/∂x| + |∂u/∂y|, |∂v/∂x| + |∂v/∂y|)`, how far (u, v) moves within one
+/// pixel, which (u, v) jumping across a seam (a sphere's u from 1 back to 0) never is.
+fn shares_lookup(first: &SurfaceHit, h: &SurfaceHit) -> bool {
+    let d = (h.uv - first.uv).abs();
+    let reach = first.duv_dx.abs() + first.duv_dy.abs();
+    h.triangle == first.triangle || (d.x <= reach.x && d.y <= reach.y)
 }
 
 /// One lookup per pixel and stretch of surface ([`LookupRate::Pixel`]): `centroids` gets each
@@ -413,7 +408,10 @@ fn pixel_lookups(
             pixel = slot / spp;
             pixel_first = centroids.len();
         }
-        let k = match centroids[pixel_first..].iter().position(|c| c.serves(h)) {
+        let same = centroids[pixel_first..]
+            .iter()
+            .position(|c| shares_lookup(&hits[c.first].1, h));
+        let k = match same {
             Some(j) => {
                 let c = &mut centroids[pixel_first + j];
                 c.uv_sum += h.uv;
@@ -422,9 +420,6 @@ fn pixel_lookups(
             }
             None => {
                 centroids.push(Centroid {
-                    triangle: h.triangle,
-                    uv0: h.uv,
-                    reach: h.duv_dx.abs() + h.duv_dy.abs(),
                     first: i,
                     uv_sum: h.uv,
                     samples: 1,
@@ -503,7 +498,7 @@ mod tests {
             .iter()
             .map(|c| {
                 (
-                    c.triangle,
+                    hits[c.first].1.triangle,
                     c.first,
                     c.uv_sum.x / c.samples as f32,
                     c.samples,
