@@ -77,6 +77,11 @@ impl StaticPhase for Replicated {
         self.phase.channels()
     }
 
+    /// Its phase's: each copy reads the point's own inputs, shifted.
+    fn pointwise(&self) -> bool {
+        self.phase.pointwise()
+    }
+
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         self.phase.eval(x, out);
         if self.copies == 1 {

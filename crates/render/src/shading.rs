@@ -101,6 +101,16 @@ pub trait StaticPhase: Send + Sync {
         }
     }
 
+    /// Whether a batch's channels at each point depend on that point's inputs alone, as the
+    /// default [`eval_batch`](Self::eval_batch) makes them: a shadermap tile may then copy the
+    /// texels it shares with resident neighbours instead of producing them again
+    /// ([`shadermap::Producer::pointwise`]). `false` unless a phase says so; a phase that
+    /// differences neighbouring points of a batch (the shading language's `Du`, `area`) must
+    /// not.
+    fn pointwise(&self) -> bool {
+        false
+    }
+
     /// [`eval_batch`](Self::eval_batch) for shaders that can fail at run time (interpreted
     /// ones); the renderer calls this. Native shaders cannot fail and keep the default.
     fn try_eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) -> Result<(), ShadingError> {

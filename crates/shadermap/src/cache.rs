@@ -21,6 +21,8 @@
 use crate::error::Error;
 use crate::level::MapLevels;
 use crate::map::{Producer, ShadermapDesc, TileGrid};
+use crate::pyramid::Wrap;
+use crate::share::{Neighbour, SharePlan};
 use crate::stats::{CacheStats, Stats};
 use crate::tile::{lane_padding, Tile};
 use crate::tile_id::{TileId, MAX_MAPS};
@@ -308,25 +310,7 @@ impl TileCache {
         let entry = &self.maps[id.map as usize];
         let pyr = entry.desc.pyramid;
         let channels = entry.desc.channels.len();
-        let (nx, ny) = pyr.tile_extent(id.level);
-        let t = pyr.tile_size();
-        let (x0, y0) = (id.tx * t, id.ty * t);
-        let (w, h) = (pyr.width(id.level), pyr.height(id.level));
-        // The tile and its apron, the texels after its last column and row.
-        let grid = TileGrid {
-            level: id.level,
-            x0,
-            y0,
-            nx: nx + 1,
-            ny: ny + 1,
-            apron: (
-                pyr.wrap_u.apply((x0 + nx) as i32, w),
-                pyr.wrap_v.apply((y0 + ny) as i32, h),
-            ),
-            du: 1.0 / w as f32,
-            dv: 1.0 / h as f32,
-            channels,
-        };
+        let grid = TileGrid::of_tile(&pyr, id.level, (id.tx, id.ty), channels);
         let bytes = pyr.tile_bytes(id.level, channels);
         self.reserve(bytes, per_map);
         let stats = &mut per_map[id.map as usize];
@@ -334,8 +318,24 @@ impl TileCache {
         let mut data = vec![0.0f32; len + lane_padding(channels)].into_boxed_slice();
         let frame = self.frame();
         let start = Instant::now();
-        let outcome = catch_unwind(AssertUnwindSafe(|| {
-            entry.producer.produce(&grid, &mut data[..len])
+        let neighbours = match entry.producer.pointwise() {
+            true => self.resident_neighbours(id),
+            false => Vec::new(),
+        };
+        let plan = entry
+            .producer
+            .pointwise()
+            .then(|| SharePlan::new(&grid, &neighbours));
+        let outcome = catch_unwind(AssertUnwindSafe(|| match &plan {
+            Some(plan) if plan.shared() > 0 => {
+                let mut produced = vec![0.0f32; plan.produce.len() * channels];
+                entry
+                    .producer
+                    .produce_texels(&grid, &plan.produce, &mut produced)?;
+                plan.fill(channels, &neighbours, &produced, &mut data[..len]);
+                Ok(())
+            }
+            _ => entry.producer.produce(&grid, &mut data[..len]),
         }));
         stats.produce_ns += start.elapsed().as_nanos() as u64;
         let message = match outcome {
@@ -359,19 +359,52 @@ impl TileCache {
             });
         }
         stats.tiles_produced[id.level as usize] += 1;
-        stats.texels_produced[id.level as usize] += grid.texels() as u64;
+        let shared = plan.as_ref().map_or(0, SharePlan::shared);
+        stats.texels_produced[id.level as usize] += (grid.texels() - shared) as u64;
+        stats.texels_shared += shared as u64;
         // Without a budget nothing is evicted, so nothing can be produced twice: skip the set.
         if self.budget.is_some() && !lock(&self.ever_produced).insert(id) {
             stats.reproductions += 1;
         }
         Ok(Arc::new(Tile {
             id,
-            stride: nx + 1,
+            stride: grid.nx,
             channels,
             frame,
             used: Default::default(),
             data,
         }))
+    }
+
+    /// The resident tiles left of, right of, above and below `id` at its level (across a
+    /// periodic edge, not across a clamped one).
+    fn resident_neighbours(&self, id: TileId) -> Vec<Neighbour> {
+        let entry = &self.maps[id.map as usize];
+        let pyr = &entry.desc.pyramid;
+        let (w, h) = pyr.tiles(id.level);
+        let step = |t: u32, d: i32, n: u32, wrap: Wrap| match wrap {
+            Wrap::Periodic => Some((t as i32 + d).rem_euclid(n as i32) as u32),
+            Wrap::Clamp => t.checked_add_signed(d).filter(|&t| t < n),
+        };
+        let at = [(-1, 0), (1, 0), (0, -1), (0, 1)]
+            .into_iter()
+            .filter_map(|(dx, dy)| {
+                Some((
+                    step(id.tx, dx, w, pyr.wrap_u)?,
+                    step(id.ty, dy, h, pyr.wrap_v)?,
+                ))
+            });
+        let channels = entry.desc.channels.len();
+        at.filter(|&(tx, ty)| (tx, ty) != (id.tx, id.ty))
+            .filter_map(|(tx, ty)| {
+                let n = TileId { tx, ty, ..id };
+                match lock(self.shard(n)).get(&n) {
+                    Some(Slot::Ready(t)) => Some(t.clone()),
+                    _ => None,
+                }
+                .map(|t| (TileGrid::of_tile(pyr, id.level, (tx, ty), channels), t))
+            })
+            .collect()
     }
 
     /// Account `bytes` for a tile about to be produced, evicting to stay within the budget.

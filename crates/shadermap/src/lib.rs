@@ -41,6 +41,7 @@ mod level;
 mod map;
 mod pyramid;
 mod sampler;
+mod share;
 mod stats;
 mod tile;
 mod tile_id;

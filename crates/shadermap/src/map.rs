@@ -6,8 +6,17 @@
 //! itself (paper §3.6). Output is texel-major with channels interleaved:
 //! `out[(y * nx + x) * channels + c]`.
 //!
+//! A producer may declare itself *pointwise* ([`Producer::pointwise`]): each texel's channels are a
+//! function of that texel alone (its level and index), not of the tile around it — true of a
+//! static phase that band-limits itself by the texel spacing, false of one that differences
+//! neighbouring grid points (RSL's `Du`, `area`). The cache then copies the texels a tile shares
+//! with resident neighbours (its first column and row are their aprons, its apron their first
+//! column and row) and asks the producer for the rest alone ([`Producer::produce_texels`]).
+//!
 //! Architecture invariant: a tile's content is a pure function of (producer, level, tx, ty); the
-//! cache may call the producer for any tile at any time, on any thread, again after eviction.
+//! cache may call the producer for any tile at any time, on any thread, again after eviction. For
+//! a pointwise producer a texel's content is a pure function of (producer, level, i, j), so a
+//! texel copied from a neighbour is the texel the producer would have written, to the bit.
 
 use crate::error::{Error, ProducerError};
 use crate::pyramid::Pyramid;
@@ -106,6 +115,48 @@ pub struct TileGrid {
 }
 
 impl TileGrid {
+    /// The grid of tile (`tx`, `ty`) of `level` of `pyr`, apron included, for `channels`
+    /// channels.
+    pub fn of_tile(pyr: &Pyramid, level: u32, (tx, ty): (u32, u32), channels: usize) -> Self {
+        let (nx, ny) = pyr.tile_extent(level);
+        let t = pyr.tile_size();
+        let (x0, y0) = (tx * t, ty * t);
+        let (w, h) = (pyr.width(level), pyr.height(level));
+        TileGrid {
+            level,
+            x0,
+            y0,
+            nx: nx + 1,
+            ny: ny + 1,
+            apron: (
+                pyr.wrap_u.apply((x0 + nx) as i32, w),
+                pyr.wrap_v.apply((y0 + ny) as i32, h),
+            ),
+            du: 1.0 / w as f32,
+            dv: 1.0 / h as f32,
+            channels,
+        }
+    }
+
+    /// The grid column and row holding level texel (`i`, `j`), if the grid holds it: its own
+    /// column before the apron's (at a clamped edge the apron repeats the last column).
+    #[inline]
+    pub fn position(&self, i: u32, j: u32) -> Option<(u32, u32)> {
+        let at = |k: u32, first: u32, n: u32, apron: u32| {
+            if k >= first && k - first + 1 < n {
+                Some(k - first)
+            } else if k == apron {
+                Some(n - 1)
+            } else {
+                None
+            }
+        };
+        Some((
+            at(i, self.x0, self.nx, self.apron.0)?,
+            at(j, self.y0, self.ny, self.apron.1)?,
+        ))
+    }
+
     /// Level texel index of tile column `x` (the last column is the apron's).
     #[inline(always)]
     pub fn i(&self, x: u32) -> u32 {
@@ -154,6 +205,33 @@ pub trait Producer: Send + Sync {
     /// Write `grid.texels() * grid.channels` values into `out` (texel-major, channels
     /// interleaved). `out` arrives zeroed.
     fn produce(&self, grid: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError>;
+
+    /// Whether each texel's channels depend on that texel alone, not on the grid around it
+    /// (see the module docs): the cache may then copy texels it already holds. `false` unless
+    /// a producer says so.
+    fn pointwise(&self) -> bool {
+        false
+    }
+
+    /// Write the channels of the grid texels `texels` (indices `y * nx + x` into `grid`) alone,
+    /// compactly: texel `texels[k]` at `out[k * channels..]`. `out` arrives zeroed. Called only
+    /// on a [`Producer::pointwise`] producer, so the default — the whole grid, then the texels
+    /// asked for — is right for any producer, and a pointwise one overrides it to skip the
+    /// rest.
+    fn produce_texels(
+        &self,
+        grid: &TileGrid,
+        texels: &[u32],
+        out: &mut [f32],
+    ) -> Result<(), ProducerError> {
+        let c = grid.channels;
+        let mut all = vec![0.0; grid.texels() * c];
+        self.produce(grid, &mut all)?;
+        for (o, &t) in out.chunks_exact_mut(c).zip(texels) {
+            o.copy_from_slice(&all[t as usize * c..][..c]);
+        }
+        Ok(())
+    }
 }
 
 impl<F> Producer for F

@@ -28,6 +28,9 @@ pub struct Stats {
     pub tiles_produced: [u64; MAX_LEVELS],
     /// Texels produced (static-phase evaluations), per level.
     pub texels_produced: [u64; MAX_LEVELS],
+    /// Texels of produced tiles copied from resident neighbours instead of produced (pointwise
+    /// producers only; see [`crate::Producer::pointwise`]).
+    pub texels_shared: u64,
     /// Tiles produced again after having been evicted.
     pub reproductions: u64,
     /// Tiles evicted to stay within the memory budget.
@@ -49,6 +52,7 @@ impl Default for Stats {
             misses: 0,
             tiles_produced: [0; MAX_LEVELS],
             texels_produced: [0; MAX_LEVELS],
+            texels_shared: 0,
             reproductions: 0,
             evictions: 0,
             producer_failures: 0,
@@ -70,6 +74,7 @@ impl Stats {
             self.tiles_produced[l] += o.tiles_produced[l];
             self.texels_produced[l] += o.texels_produced[l];
         }
+        self.texels_shared += o.texels_shared;
         self.reproductions += o.reproductions;
         self.evictions += o.evictions;
         self.producer_failures += o.producer_failures;
@@ -160,9 +165,10 @@ impl fmt::Display for CacheStats {
         )?;
         writeln!(
             f,
-            "  Tiles produced: {}   texels produced: {}   time producing: {:.3} s",
+            "  Tiles produced: {}   texels produced: {} (and {} shared with neighbours)   time producing: {:.3} s",
             t.tiles(),
             t.texels(),
+            t.texels_shared,
             t.produce_time().as_secs_f64()
         )?;
         writeln!(

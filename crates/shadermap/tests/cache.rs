@@ -92,6 +92,73 @@ fn results_are_bit_identical_for_any_thread_count_and_budget() {
     }
 }
 
+/// The waves pattern as a pointwise producer: texels it is not asked for are copied by the cache
+/// from resident neighbours.
+struct PointwiseWaves(Waves);
+
+impl PointwiseWaves {
+    fn texel(&self, g: &TileGrid, t: u32) -> f32 {
+        let (u, v) = (g.u(t % g.nx), g.v(t / g.nx));
+        self.0.at_level(u as f64, v as f64, 1.0 / g.du as f64) as f32
+    }
+}
+
+impl Producer for PointwiseWaves {
+    fn produce(&self, g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
+        for (t, o) in out.iter_mut().enumerate() {
+            *o = self.texel(g, t as u32);
+        }
+        Ok(())
+    }
+
+    fn pointwise(&self) -> bool {
+        true
+    }
+
+    fn produce_texels(
+        &self,
+        g: &TileGrid,
+        texels: &[u32],
+        out: &mut [f32],
+    ) -> Result<(), ProducerError> {
+        for (&t, o) in texels.iter().zip(out) {
+            *o = self.texel(g, t);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn shared_texels_are_the_texels_a_producer_would_write() {
+    let waves = Waves::new(3, 6, RES as f64);
+    let fps = footprints();
+    let filter = Filter::Feline(FelineParams::default());
+    let (cache, map) = waves_cache(&waves, RES, 16, None);
+    let reference = render(&cache, map, &filter, &fps, 1);
+    let full = cache.stats().total;
+    for (threads, budget) in [(1, None), (4, None), (3, Some(12 * 17 * 17 * 4))] {
+        let mut shared = TileCache::new(CacheConfig {
+            budget_bytes: budget,
+        });
+        let desc = cache.desc(map).unwrap().clone();
+        let smap = shared
+            .register(desc, PointwiseWaves(waves.clone()))
+            .unwrap();
+        assert_eq!(
+            render(&shared, smap, &filter, &fps, threads),
+            reference,
+            "{threads} threads, budget {budget:?}"
+        );
+        let st = shared.stats().total;
+        assert!(st.texels_shared > 0, "{st:?}");
+        if budget.is_none() {
+            // The same tiles, each of its texels either produced or copied.
+            assert_eq!(st.tiles(), full.tiles());
+            assert_eq!(st.texels() + st.texels_shared, full.texels());
+        }
+    }
+}
+
 #[test]
 fn no_tile_is_produced_twice_while_resident_under_contention() {
     let calls: CallCounts = Arc::default();

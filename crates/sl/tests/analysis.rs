@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use sl::ir::analysis::{
-    check_compatible, shadermap_layout, shadermap_lookups, Channel, LayoutError, MapName,
+    check_compatible, differences_grid, shadermap_layout, shadermap_lookups, Channel, LayoutError,
+    MapName,
 };
 use sl::ir::Ty;
 
@@ -40,18 +41,20 @@ fn rings_layout_is_dist_then_color() {
         .is_empty());
 }
 
+/// A shader compiled from source text.
+fn c(src: &str) -> sl::CompiledShader {
+    sl::compile(
+        sl::Input::Source {
+            name: "t.sl",
+            text: src,
+        },
+        &[],
+    )
+    .unwrap()
+}
+
 #[test]
 fn layout_errors() {
-    let c = |src: &str| {
-        sl::compile(
-            sl::Input::Source {
-                name: "t.sl",
-                text: src,
-            },
-            &[],
-        )
-        .unwrap()
-    };
     let conflict =
         c("shadermap_shader s() { shadermap_store(\"m\", 0, 1); shadermap_store(\"m\", 0, Ci); }");
     assert!(matches!(
@@ -74,4 +77,23 @@ fn layout_errors() {
         check_compatible(&writes[0], &reads[0]),
         Err(LayoutError::Conflict { .. } | LayoutError::Missing { .. })
     ));
+}
+
+#[test]
+fn grid_differencing_is_found_in_static_phases() {
+    let pointwise = c("shadermap_shader s() { shadermap_store(\"m\", 0, noise(P)); }");
+    assert!(!differences_grid(&pointwise.ir));
+    for call in [
+        "Du(u)",
+        "area(P)",
+        "filterwidth(u)",
+        "texture(\"t.png\", s, t)",
+    ] {
+        let src = format!("shadermap_shader s() {{ shadermap_store(\"m\", 0, {call}); }}");
+        assert!(differences_grid(&c(&src).ir), "{call}");
+    }
+    // The built-in oakplank band-limits itself with the analytic texel footprint: pointwise;
+    // paintedplastic reads its texture along Du/Dv axes.
+    assert!(!differences_grid(&shader("oakplank_static.sl").ir));
+    assert!(differences_grid(&shader("paintedplastic.sl").ir));
 }

@@ -1,6 +1,7 @@
 //! The tile producer: one object's static phase over a shadermap tile's texel grid, timed as the
 //! paper's Table 2 splits it (surface evaluation = factoring overhead O, the phase itself = G),
-//! and the texels whose channels came out non-finite counted.
+//! and the texels whose channels came out non-finite counted. A pointwise static phase is run on
+//! the texels the cache asks for alone (those it did not copy from neighbouring tiles).
 
 use crate::shading::{nonfinite_rows, StaticInputs, StaticPhase};
 use crate::surface::Surface;
@@ -44,16 +45,22 @@ pub(super) struct StaticProducer {
     pub(super) clock: Arc<ProducerClock>,
 }
 
-impl Producer for StaticProducer {
-    fn produce(&self, g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
+impl StaticProducer {
+    /// The static phase at the grid texels `texels` (indices `y * nx + x`), into `out` (a row
+    /// per texel), timed as G and O.
+    fn run(
+        &self,
+        g: &TileGrid,
+        texels: impl Iterator<Item = (u32, u32)>,
+        out: &mut [f32],
+    ) -> Result<(), ProducerError> {
         let t0 = Instant::now();
-        let xs: Vec<StaticInputs> = g
-            .centres()
-            .map(|(u, v)| {
+        let xs: Vec<StaticInputs> = texels
+            .map(|(x, y)| {
                 StaticInputs::on_surface(
                     &*self.surface,
                     &self.shader_from_object,
-                    (u, v),
+                    (g.u(x), g.v(y)),
                     (g.du, g.dv),
                 )
             })
@@ -73,5 +80,25 @@ impl Producer for StaticProducer {
             .static_ns
             .fetch_add(ns(t2 - t1), Ordering::Relaxed);
         result
+    }
+}
+
+impl Producer for StaticProducer {
+    fn produce(&self, g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
+        let texels = (0..g.ny).flat_map(|y| (0..g.nx).map(move |x| (x, y)));
+        self.run(g, texels, out)
+    }
+
+    fn pointwise(&self) -> bool {
+        self.phase.pointwise()
+    }
+
+    fn produce_texels(
+        &self,
+        g: &TileGrid,
+        texels: &[u32],
+        out: &mut [f32],
+    ) -> Result<(), ProducerError> {
+        self.run(g, texels.iter().map(|&t| (t % g.nx, t / g.nx)), out)
     }
 }

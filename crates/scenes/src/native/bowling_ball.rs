@@ -59,6 +59,11 @@ impl BowlingBallStatic {
 }
 
 impl StaticPhase for BowlingBallStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "bowling_ball_static"
     }

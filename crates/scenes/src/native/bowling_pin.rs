@@ -216,6 +216,11 @@ impl BowlingPinStatic {
 }
 
 impl StaticPhase for BowlingPinStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "bowling_pin_static"
     }

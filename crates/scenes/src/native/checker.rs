@@ -32,6 +32,11 @@ impl CheckerStatic {
 }
 
 impl StaticPhase for CheckerStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "checker"
     }

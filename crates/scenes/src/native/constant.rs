@@ -17,6 +17,11 @@ pub struct ConstantStatic {
 }
 
 impl StaticPhase for ConstantStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "constant"
     }

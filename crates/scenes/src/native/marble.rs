@@ -118,6 +118,11 @@ impl MarbleStatic {
 }
 
 impl StaticPhase for MarbleStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         match self.polish {
             Some(_) => "marble_static",

@@ -175,6 +175,11 @@ impl OakplankStatic {
 }
 
 impl StaticPhase for OakplankStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "oakplank_static"
     }

@@ -89,6 +89,11 @@ impl PaintedStatic {
 }
 
 impl StaticPhase for PaintedStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "paintedplastic_static"
     }

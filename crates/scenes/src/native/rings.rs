@@ -32,6 +32,11 @@ impl Default for RingsStatic {
 pub const RINGS_CHANNELS: &[&str] = &["dist", "Ci.r", "Ci.g", "Ci.b"];
 
 impl StaticPhase for RingsStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "rings_static"
     }

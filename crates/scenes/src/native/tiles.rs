@@ -64,6 +64,11 @@ impl Default for TilesStatic {
 }
 
 impl StaticPhase for TilesStatic {
+    /// Each point shaded from its own inputs alone.
+    fn pointwise(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &str {
         "tiles_static"
     }

@@ -29,7 +29,7 @@ use sl::interp::{
     EnvironmentLookup, HostError, RunStats, RuntimeError, ShadingBatch, ShadingHost, TextureLookup,
     Value,
 };
-use sl::ir::analysis::shadermap_layout;
+use sl::ir::analysis::{differences_grid, shadermap_layout};
 use sl::ir::ShaderKind;
 use sl::CompiledShader;
 use std::sync::Arc;
@@ -118,6 +118,11 @@ impl StaticPhase for SlStaticPhase {
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {
         self.eval_batch(std::slice::from_ref(x), out);
+    }
+
+    /// Unless it differences its batch's grid (`Du`, `area`, `texture()`).
+    fn pointwise(&self) -> bool {
+        !differences_grid(&self.program.shader.ir)
     }
 
     fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {

@@ -5,6 +5,10 @@
 //! `shadermap_store` calls; [`shadermap_lookups`] lists what a dynamic phase reads, and
 //! [`check_compatible`] holds the two to each other so a mismatch is found before rendering.
 //!
+//! [`differences_grid`] tells whether a shader reads neighbouring points of its batch (`Du`,
+//! `area`, a `texture()` lowered to its `Du`/`Dv` axes): a shader that does not shades each point
+//! from its own inputs alone, so a shadermap tile may copy its texels from neighbouring tiles.
+//!
 //! Invariants: channels are reported in increasing index order; a float channel is one f32,
 //! a triple three; a channel stored with two different types, or with a non-constant index,
 //! is a [`LayoutError`].
@@ -195,6 +199,14 @@ fn store_calls(b: &Block, out: &mut Vec<Handle<Expr>>) {
             _ => {}
         }
     }
+}
+
+/// Whether `s` calls a built-in that differences its batch's grid ([`Builtin::is_grid_op`]);
+/// such built-ins have no output arguments, so they are all expressions.
+pub fn differences_grid(s: &Shader) -> bool {
+    s.exprs
+        .iter()
+        .any(|(_, e)| matches!(e, Expr::Call(b, _) if b.is_grid_op()))
 }
 
 /// The layouts of the shadermaps a static phase stores into.
