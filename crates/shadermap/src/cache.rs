@@ -376,8 +376,10 @@ impl TileCache {
         }))
     }
 
-    /// The resident tiles left of, right of, above and below `id` at its level (across a
-    /// periodic edge, not across a clamped one).
+    /// The tiles left of, right of, above and below `id` at its level (across a periodic edge,
+    /// not across a clamped one) that were produced in an earlier frame and are resident. Not
+    /// this frame's: which of those are resident yet depends on the threads' order, and a
+    /// tile's count of static evaluations must not.
     fn resident_neighbours(&self, id: TileId) -> Vec<Neighbour> {
         let entry = &self.maps[id.map as usize];
         let pyr = &entry.desc.pyramid;
@@ -394,12 +396,12 @@ impl TileCache {
                     step(id.ty, dy, h, pyr.wrap_v)?,
                 ))
             });
-        let channels = entry.desc.channels.len();
+        let (channels, frame) = (entry.desc.channels.len(), self.frame());
         at.filter(|&(tx, ty)| (tx, ty) != (id.tx, id.ty))
             .filter_map(|(tx, ty)| {
                 let n = TileId { tx, ty, ..id };
                 match lock(self.shard(n)).get(&n) {
-                    Some(Slot::Ready(t)) => Some(t.clone()),
+                    Some(Slot::Ready(t)) if t.frame < frame => Some(t.clone()),
                     _ => None,
                 }
                 .map(|t| (TileGrid::of_tile(pyr, id.level, (tx, ty), channels), t))

@@ -9,6 +9,11 @@
 //! level produced whole that is 16² texels a tile instead of 17² (11 % fewer). At a clamped level edge the apron repeats
 //! the tile's own last column or row, which is copied within the tile.
 //!
+//! The cache copies only from neighbours produced in an earlier frame (`TileCache::produce`):
+//! which of this frame's tiles are resident when another is produced depends on the threads'
+//! order, and the count of static evaluations (paper Table 1) must not. A tile produced beside
+//! this frame's other new tiles evaluates the texels it shares with them, as before.
+//!
 //! [`SharePlan`] sorts each texel of a grid into one of three: copied from a neighbour (its
 //! level index is in that neighbour's grid), copied from another texel of the same grid (an
 //! alias), or produced. Only the grid's border can be in a neighbour, since tiles partition their

@@ -132,10 +132,23 @@ impl Producer for PointwiseWaves {
 fn shared_texels_are_the_texels_a_producer_would_write() {
     let waves = Waves::new(3, 6, RES as f64);
     let fps = footprints();
-    let filter = Filter::Feline(FelineParams::default());
+    // Frame 0 reads the left part of the map, frame 1 all of it: frame 1's tiles have
+    // neighbours from frame 0 to copy from.
+    let frames = |cache: &TileCache, map, threads| {
+        let left: Vec<Footprint> = fps.iter().filter(|fp| fp.u < 0.4).copied().collect();
+        cache.set_frame(0);
+        let mut out = render(cache, map, &filter(), &left, threads);
+        cache.set_frame(1);
+        out.extend(render(cache, map, &filter(), &fps, threads));
+        out
+    };
+    fn filter() -> Filter {
+        Filter::Feline(FelineParams::default())
+    }
     let (cache, map) = waves_cache(&waves, RES, 16, None);
-    let reference = render(&cache, map, &filter, &fps, 1);
+    let reference = frames(&cache, map, 1);
     let full = cache.stats().total;
+    let mut counts = Vec::new();
     for (threads, budget) in [(1, None), (4, None), (3, Some(12 * 17 * 17 * 4))] {
         let mut shared = TileCache::new(CacheConfig {
             budget_bytes: budget,
@@ -145,18 +158,21 @@ fn shared_texels_are_the_texels_a_producer_would_write() {
             .register(desc, PointwiseWaves(waves.clone()))
             .unwrap();
         assert_eq!(
-            render(&shared, smap, &filter, &fps, threads),
+            frames(&shared, smap, threads),
             reference,
             "{threads} threads, budget {budget:?}"
         );
         let st = shared.stats().total;
         assert!(st.texels_shared > 0, "{st:?}");
         if budget.is_none() {
-            // The same tiles, each of its texels either produced or copied.
+            // The same tiles, each of its texels either produced or copied, whatever the
+            // threads' order.
             assert_eq!(st.tiles(), full.tiles());
             assert_eq!(st.texels() + st.texels_shared, full.texels());
+            counts.push((st.texels(), st.texels_shared));
         }
     }
+    assert_eq!(counts[0], counts[1]);
 }
 
 #[test]
