@@ -287,7 +287,8 @@ impl Lookups for Single<'_> {
 }
 
 impl Lookups for Batch<'_> {
-    /// In order, until one fails; counted once.
+    /// In order, until one fails; counted once. On the fast path FELINE plans four lookups at
+    /// a time ([`ProbeLine::feline_lanes`]: the scalar plans to the bit).
     #[inline(always)]
     fn run<'c, S: Sum, const AGE: bool, const FAST: bool>(
         self,
@@ -297,23 +298,48 @@ impl Lookups for Batch<'_> {
     ) {
         let now = sampler.at_frame();
         let failed_before = sampler.error.is_some();
+        let (n, stride) = (self.fps.len(), self.stride);
         let mut probes = 0u64;
         let mut done = 0;
-        let outs = self.out.chunks_mut(self.stride).zip(self.ages.iter_mut());
-        for (fp, (out, age)) in self.fps.iter().zip(outs) {
-            let out = &mut out[..g.channels];
-            let (p, a) = sampler.run::<S, AGE, FAST>(g, filter, fp, now, out);
+        let mut finish = |sampler: &Sampler<'c>, (p, a): (u32, f32), age: &mut f32| {
             probes += u64::from(p);
             *age = a;
             done += 1;
-            if !failed_before && sampler.error.is_some() {
-                break;
+            failed_before || sampler.error.is_none()
+        };
+        match filter {
+            Filter::Feline(params) if FAST => {
+                // The batch's plans take the weights the memo's plan left in lane 0.
+                sampler.memo = None;
+                'batch: for first in (0..n).step_by(4) {
+                    let group = &self.fps[first..(first + 4).min(n)];
+                    let lanes = std::array::from_fn(|k| &group[k.min(group.len() - 1)]);
+                    let lines = ProbeLine::feline_lanes(g.pyr, lanes, params, &mut sampler.halves);
+                    for (k, line) in lines.iter().enumerate().take(group.len()) {
+                        let levels = g.levels.probe(line.lod, params.level_blend());
+                        let i = first + k;
+                        let out = &mut self.out[i * stride..][..g.channels];
+                        let r = sampler.run_line::<S, AGE, FAST>(g, line, &levels, k, now, out);
+                        if !finish(sampler, r, &mut self.ages[i]) {
+                            break 'batch;
+                        }
+                    }
+                }
+            }
+            _ => {
+                let outs = self.out.chunks_mut(stride).zip(self.ages.iter_mut());
+                for (fp, (out, age)) in self.fps.iter().zip(outs) {
+                    let out = &mut out[..g.channels];
+                    let r = sampler.run::<S, AGE, FAST>(g, filter, fp, now, out);
+                    if !finish(sampler, r, age) {
+                        break;
+                    }
+                }
             }
         }
         // The buffers hold `n` lookups (checked), so the lookups that did not run are in them.
-        let n = self.fps.len();
         zero(
-            &mut self.out[done * self.stride..n * self.stride],
+            &mut self.out[done * stride..n * stride],
             &mut self.ages[done..n],
         );
         let s = &mut sampler.stats[g.map as usize];
@@ -360,10 +386,11 @@ pub struct Sampler<'c> {
     victim: usize,
     /// Slot of the last tile read (checked first).
     last: usize,
-    /// The current lookup's distinct probe weights ([`ProbeLine`]), written in place.
-    half: [f32; HALF_PROBES],
+    /// The distinct probe weights ([`ProbeLine`]) of the current lookup (lane 0), or of a
+    /// batch's four lookups planned together (lanes 0 to 3), written in place.
+    halves: [[f32; HALF_PROBES]; 4],
     /// The last FELINE plan, for the next lookup of the same map and filter with the same
-    /// derivatives ([`PlanMemo`]); its weights are those in `half`.
+    /// derivatives ([`PlanMemo`]); its weights are those in lane 0 of `halves`.
     memo: Option<PlanMemo<'c>>,
     /// Slot of the fast path's last read of a coarser level: where the next lookup's coarser
     /// reads look first (checked by key, like every hint).
@@ -395,7 +422,7 @@ impl<'c> Sampler<'c> {
             ages_at: 0,
             victim: 0,
             last: 0,
-            half: [0.0; HALF_PROBES],
+            halves: [[0.0; HALF_PROBES]; 4],
             memo: None,
             coarse_slot: 0,
             stats: vec![Stats::default(); cache.map_count()],
@@ -604,21 +631,43 @@ impl<'c> Sampler<'c> {
         now: u32,
         out: &mut [f32],
     ) -> (u32, f32) {
-        let mut acc = Accum::<S, AGE>::new(out.len(), now);
-        let probes = match filter {
-            Filter::Point => self.point(g, fp, &mut acc),
+        match filter {
             Filter::Trilinear => {
                 self.memo = None;
-                let line = ProbeLine::trilinear(g.pyr, fp, &mut self.half);
+                let line = ProbeLine::trilinear(g.pyr, fp, &mut self.halves[0]);
                 let levels = g.levels.probe(line.lod, 1.0);
-                self.probe_line::<S, AGE, FAST>(g, &line, &levels, &mut acc)
+                self.run_line::<S, AGE, FAST>(g, &line, &levels, 0, now, out)
             }
             Filter::Feline(p) => {
                 let (line, levels) = self.feline_plan(g, fp, p);
-                self.probe_line::<S, AGE, FAST>(g, &line, &levels, &mut acc)
+                self.run_line::<S, AGE, FAST>(g, &line, &levels, 0, now, out)
             }
-            Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
-        };
+            Filter::Point | Filter::Ewa(_) => {
+                let mut acc = Accum::<S, AGE>::new(out.len(), now);
+                let probes = match filter {
+                    Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
+                    _ => self.point(g, fp, &mut acc),
+                };
+                acc.sum.write(out);
+                (probes, acc.age)
+            }
+        }
+    }
+
+    /// The probes of a planned `line` at `levels`, its weights in lane `lane`, into `out`;
+    /// returns (probes, age).
+    #[inline(always)]
+    fn run_line<S: Sum, const AGE: bool, const FAST: bool>(
+        &mut self,
+        g: &MapGeom<'c>,
+        line: &ProbeLine,
+        levels: &ProbeLevels<'c>,
+        lane: usize,
+        now: u32,
+        out: &mut [f32],
+    ) -> (u32, f32) {
+        let mut acc = Accum::<S, AGE>::new(out.len(), now);
+        let probes = self.probe_line::<S, AGE, FAST>(g, line, levels, lane, &mut acc);
         acc.sum.write(out);
         (probes, acc.age)
     }
@@ -644,7 +693,7 @@ impl<'c> Sampler<'c> {
                 return (line, m.levels);
             }
         }
-        let line = ProbeLine::feline(g.pyr, fp, p, &mut self.half);
+        let line = ProbeLine::feline(g.pyr, fp, p, &mut self.halves[0]);
         let levels = g.levels.probe(line.lod, p.level_blend());
         self.memo = Some(PlanMemo { key, line, levels });
         (line, levels)
@@ -792,12 +841,13 @@ impl<'c> Sampler<'c> {
         g: &MapGeom,
         line: &ProbeLine,
         levels: &ProbeLevels,
+        lane: usize,
         acc: &mut Accum<S, AGE>,
     ) -> u32 {
         let (fine, coarse) = if FAST {
-            self.probes_fast(g, levels, line, acc.cleared())
+            self.probes_fast(g, levels, line, lane, acc.cleared())
         } else {
-            self.probes_reference(g, levels, line, acc.cleared())
+            self.probes_reference(g, levels, line, lane, acc.cleared())
         };
         acc.add_scaled(&fine, levels.wf * line.inv_sum);
         acc.add_scaled(&coarse, (1.0 - levels.wf) * line.inv_sum);
@@ -811,6 +861,7 @@ impl<'c> Sampler<'c> {
         g: &MapGeom,
         levels: &ProbeLevels,
         line: &ProbeLine,
+        lane: usize,
         empty: Accum<S, AGE>,
     ) -> (Accum<S, AGE>, Accum<S, AGE>) {
         let (mut fine, mut coarse) = (empty, empty);
@@ -821,7 +872,7 @@ impl<'c> Sampler<'c> {
             if k > 0 {
                 (xf, yf, xc, yc) = (xf + dxf, yf + dyf, xc + dxc, yc + dyc);
             }
-            let w = line.weight(&self.half, k);
+            let w = line.weight(&self.halves[lane], k);
             self.bilinear(g, levels.fine, (xf, yf), w, &mut fine);
             if let Some(c) = levels.coarse {
                 self.bilinear(g, c, (xc, yc), w, &mut coarse);
@@ -855,9 +906,9 @@ impl<'c> Sampler<'c> {
         let coarsest = g.pyr.coarsest();
         let Some(ellipse) = EwaEllipse::new(fp.texel_jacobian(w0, h0), params) else {
             self.memo = None;
-            let line = ProbeLine::single(fp, coarsest as f32, &mut self.half);
+            let line = ProbeLine::single(fp, coarsest as f32, &mut self.halves[0]);
             let levels = g.levels.probe(line.lod, 1.0);
-            return self.probe_line::<S, AGE, false>(g, &line, &levels, acc);
+            return self.probe_line::<S, AGE, false>(g, &line, &levels, 0, acc);
         };
         let l0 = ellipse.lod.floor();
         if l0 >= coarsest as f32 {

@@ -1,5 +1,8 @@
 //! Cheap, deterministic `log2` and `exp2` for FELINE's plan (DESIGN.md §5 steps 5 and 7).
 //!
+//! [`log2_lanes`] and [`exp2_lanes`] are the same functions on four lanes, the same IEEE
+//! operations in the same order, so lane `k` is the scalar function of input `k`, to the bit.
+//!
 //! Both split the float into exponent bits and a mantissa and evaluate a degree-5 polynomial
 //! (least-squares minimax fits) in plain IEEE single arithmetic, so they return the same bits on
 //! every machine and thread, unlike libm calls whose implementation may vary.
@@ -10,6 +13,9 @@
 //!   levels by at most 2e-5.
 //! - [`exp2`]: relative error ≤ 5e-7 for inputs in [−126, 0]; 0 below −126. It sets the Gaussian
 //!   falloff of the probe weights, which are normalized afterwards.
+
+use bytemuck::cast;
+use wide::{f32x4, i32x4, CmpGt, CmpLt};
 
 /// Coefficients of `log2(1 + y) ≈ y·(c1 + y·(c2 + …))` on `y ∈ [0, 1)`.
 const LOG2: [f32; 5] = [
@@ -61,6 +67,35 @@ pub(crate) fn exp2(x: f32) -> f32 {
     scale * (1.0 + horner(&EXP2, f))
 }
 
+/// [`horner`] on four lanes.
+#[inline(always)]
+fn horner_lanes(k: &[f32; 5], y: f32x4) -> f32x4 {
+    let c = |i: usize| f32x4::splat(k[i]);
+    y * (c(0) + y * (c(1) + y * (c(2) + y * (c(3) + y * c(4)))))
+}
+
+/// [`log2`] of each lane.
+#[inline(always)]
+pub(crate) fn log2_lanes(x: f32x4) -> f32x4 {
+    let bits: i32x4 = cast(x);
+    let exponent: i32x4 = ((bits >> 23_i32) & i32x4::splat(0xff)) - i32x4::splat(127);
+    let mantissa: f32x4 = cast((bits & i32x4::splat(0x007f_ffff)) | i32x4::splat(0x3f80_0000));
+    exponent.round_float() + horner_lanes(&LOG2, mantissa - f32x4::ONE)
+}
+
+/// [`exp2`] of each lane.
+#[inline(always)]
+pub(crate) fn exp2_lanes(x: f32x4) -> f32x4 {
+    let zero = x.is_nan() | x.cmp_lt(f32x4::splat(-126.0));
+    let x = x.min(f32x4::ZERO);
+    let t = x.trunc_int();
+    // A true comparison is all ones, -1 as an integer: t + mask is t − 1 where t > x.
+    let i = t + cast::<f32x4, i32x4>(t.round_float().cmp_gt(x));
+    let f = x - i.round_float();
+    let scale: f32x4 = cast((i + i32x4::splat(127)) << 23_i32);
+    zero.blend(f32x4::ZERO, scale * (f32x4::ONE + horner_lanes(&EXP2, f)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,6 +119,18 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn lanes_are_the_scalar_functions_to_the_bit(
+            a in proptest::num::f32::ANY, b in -200.0f32..1e30, c in 1e-30f32..1e30, d in -130.0f32..=0.0,
+        ) {
+            let x = [a, b, c, d];
+            let (l, e) = (log2_lanes(f32x4::from(x)).to_array(), exp2_lanes(f32x4::from(x)).to_array());
+            for k in 0..4 {
+                prop_assert_eq!(l[k].to_bits(), log2(x[k]).to_bits(), "log2 {}", x[k]);
+                prop_assert_eq!(e[k].to_bits(), exp2(x[k]).to_bits(), "exp2 {}", x[k]);
+            }
+        }
+
         #[test]
         fn log2_within_2e_5_of_libm(x in 6e-8f32..1.6e7) {
             prop_assert!((log2(x) - x.log2()).abs() <= 2e-5, "{x}: {} vs {}", log2(x), x.log2());

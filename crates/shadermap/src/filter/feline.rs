@@ -203,7 +203,7 @@ fn position(centre: (f32, f32), step: (f32, f32), n: u32, k: u32) -> (f32, f32) 
 /// normalizes them, applied once to the lookup's sum. Computed in place (the weights go into
 /// the caller's array and only the `⌈n/2⌉` used are written), with [`approx`](super::approx)'s
 /// `log2` and `exp2` instead of libm.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ProbeLine {
     pub(crate) probes: u32,
     pub(crate) lod: f32,
@@ -306,18 +306,7 @@ impl ProbeLine {
         // the largest weight is 1 and the sum is at least 1.
         let c = spacing / major;
         let q = approx::exp2(-params.alpha * std::f32::consts::LOG2_E * c * c);
-        let q2 = q * q;
-        let distinct = n.div_ceil(2) as usize;
-        let (mut w, mut r) = (1.0f32, if n % 2 == 1 { q } else { q2 });
-        let mut sum = 0.0f32;
-        for h in &mut half[..distinct.min(HALF_PROBES)] {
-            *h = w;
-            sum += w;
-            w *= r;
-            r *= q2;
-        }
-        // Every distinct weight stands for two probes except the centre of an odd run.
-        let sum = 2.0 * sum - if n % 2 == 1 { 1.0 } else { 0.0 };
+        let sum = half_weights(n, q, q * q, half);
         ProbeLine {
             probes: n,
             lod,
@@ -340,6 +329,23 @@ impl ProbeLine {
     pub(crate) fn weight(&self, half: &[f32; HALF_PROBES], k: u32) -> f32 {
         half[self.weight_index(k)]
     }
+}
+
+/// The distinct weights of `n` probes with falloff `q` (`q2 = q²`) into `half` (step 7's
+/// recurrence); returns the sum of all `n` weights.
+#[inline(always)]
+pub(crate) fn half_weights(n: u32, q: f32, q2: f32, half: &mut [f32; HALF_PROBES]) -> f32 {
+    let distinct = n.div_ceil(2) as usize;
+    let (mut w, mut r) = (1.0f32, if n % 2 == 1 { q } else { q2 });
+    let mut sum = 0.0f32;
+    for h in &mut half[..distinct.min(HALF_PROBES)] {
+        *h = w;
+        sum += w;
+        w *= r;
+        r *= q2;
+    }
+    // Every distinct weight stands for two probes except the centre of an odd run.
+    2.0 * sum - if n % 2 == 1 { 1.0 } else { 0.0 }
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ mod approx;
 pub mod ellipse;
 pub mod ewa;
 pub mod feline;
+mod feline_lanes;
 
 pub use ellipse::Ellipse;
 pub use ewa::EwaParams;

@@ -76,7 +76,7 @@ impl<const G: usize> Sum for Lanes<G> {
 }
 
 impl Sampler<'_> {
-    /// The probes of `line` at `levels`: per probe, both levels' positions in one vector pass,
+    /// The probes of `line` (its weights in lane `lane` of the sampler's) at `levels`: per probe, both levels' positions in one vector pass,
     /// then each level's read (hinted tile and lerp); returns both levels' sums.
     #[inline(always)]
     pub(super) fn probes_fast<S: Sum, const AGE: bool>(
@@ -84,6 +84,7 @@ impl Sampler<'_> {
         g: &MapGeom,
         levels: &ProbeLevels,
         line: &ProbeLine,
+        lane: usize,
         empty: Accum<S, AGE>,
     ) -> (Accum<S, AGE>, Accum<S, AGE>) {
         let (mut fine, mut coarse) = (empty, empty);
@@ -102,7 +103,7 @@ impl Sampler<'_> {
             if k > 0 {
                 x += dx;
             }
-            let w = line.weight(&self.half, k);
+            let w = line.weight(&self.halves[lane], k);
             let reads = levels.pair.reads(x);
             let [hf, hc] = &mut hints;
             fine = self.read_fast(g, levels.fine, &reads, 0, w, hf, fine);
