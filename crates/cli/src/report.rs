@@ -99,6 +99,8 @@ pub struct CacheJson {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
+    /// Texels copied from neighbouring tiles instead of produced.
+    pub texels_shared: u64,
 }
 
 /// `stats.json`.
@@ -224,6 +226,7 @@ impl Stats {
                 evictions: cache.evictions,
                 reproductions: cache.reproductions,
                 micro_hit_rate: cache.micro_hit_rate,
+                texels_shared: cache.texels_shared,
             },
             nonfinite: report
                 .nonfinite()

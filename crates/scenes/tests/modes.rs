@@ -51,6 +51,7 @@ fn threads_and_cache_budget_never_change_a_bit() {
         &frames,
     );
     let full = r.cache().stats();
+    assert!(full.total.texels_shared > 0, "{full}");
     for (threads, budget) in [(2, None), (1, Some(64 * 1024)), (3, Some(64 * 1024))] {
         let (images, r) = render(
             scenes::builtin::rings::scene(),
@@ -62,6 +63,13 @@ fn threads_and_cache_budget_never_change_a_bit() {
         let st = r.cache().stats();
         if budget.is_some() {
             assert!(st.total.evictions > 0 && st.total.reproductions > 0, "{st}");
+        } else {
+            // Static evaluations are exact whatever the threads' order, texels copied from
+            // neighbouring tiles included (they are copied from earlier frames' tiles only).
+            assert_eq!(
+                (st.total.texels(), st.total.texels_shared),
+                (full.total.texels(), full.total.texels_shared)
+            );
         }
         assert_eq!(st.total.lookups, full.total.lookups);
     }

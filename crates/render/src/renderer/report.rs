@@ -252,6 +252,9 @@ pub struct CacheSummary {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
+    /// Texels of produced tiles copied from neighbouring tiles instead of produced (not
+    /// static evaluations; `shadermap::Stats::texels_shared`).
+    pub texels_shared: u64,
 }
 
 /// Everything a run measured, per object, per group and in total.
