@@ -318,14 +318,14 @@ impl TileCache {
         let mut data = vec![0.0f32; len + lane_padding(channels)].into_boxed_slice();
         let frame = self.frame();
         let start = Instant::now();
-        let neighbours = match entry.producer.pointwise() {
-            true => self.resident_neighbours(id),
-            false => Vec::new(),
+        // A pointwise producer's tile copies what its neighbours of earlier frames hold.
+        let (neighbours, plan) = if entry.producer.pointwise() {
+            let neighbours = self.resident_neighbours(id);
+            let plan = SharePlan::new(&grid, &neighbours);
+            (neighbours, Some(plan))
+        } else {
+            (Vec::new(), None)
         };
-        let plan = entry
-            .producer
-            .pointwise()
-            .then(|| SharePlan::new(&grid, &neighbours));
         let outcome = catch_unwind(AssertUnwindSafe(|| match &plan {
             Some(plan) if plan.shared() > 0 => {
                 let mut produced = vec![0.0f32; plan.produce.len() * channels];

@@ -11,7 +11,9 @@
 //!
 //! The cache copies only from neighbours produced in an earlier frame (`TileCache::produce`):
 //! which of this frame's tiles are resident when another is produced depends on the threads'
-//! order, and the count of static evaluations (paper Table 1) must not. A tile produced beside
+//! order, and the count of static evaluations (paper Table 1) must not (without a memory
+//! budget; under one, which old tiles are still resident depends on the order of evictions,
+//! as re-productions already do). A tile produced beside
 //! this frame's other new tiles evaluates the texels it shares with them, as before.
 //!
 //! [`SharePlan`] sorts each texel of a grid into one of three: copied from a neighbour (its
