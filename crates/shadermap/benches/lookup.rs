@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the shadermap core, single thread, 4 channels (issue 2's figures):
-//! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), the
+//! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), one by
+//! one and as the renderer's batch (`Sampler::lookup_batch_with_age`), the
 //! scalar reference path of the same lookups (`Sampler::lookup_reference`), the
 //! reference filters, and the cache's overhead per produced tile against the producer alone.
 
@@ -95,6 +96,21 @@ fn lookups(c: &mut Criterion) {
                 })
             });
             if name == "feline" {
+                // The renderer's call: the footprints as one batch (plans four at a time).
+                let (mut rows, mut ages) = (vec![0.0f32; 4 * fps.len()], vec![0.0f32; fps.len()]);
+                group.bench_function(format!("feline_batch/aniso_{aniso}"), |b| {
+                    b.iter(|| {
+                        s.lookup_batch_with_age(
+                            map,
+                            &filter,
+                            black_box(&fps),
+                            &mut rows,
+                            4,
+                            &mut ages,
+                        );
+                        black_box(rows[0])
+                    })
+                });
                 // The scalar reference path, for before/after in one run.
                 group.bench_function(format!("feline_reference/aniso_{aniso}"), |b| {
                     b.iter(|| {

@@ -51,6 +51,14 @@ fn peer(c: &mut Criterion) {
             black_box(out)
         })
     });
+    // The renderer's call: the footprints as one batch (plans four at a time).
+    let (mut rows, mut ages) = (vec![0.0f32; 4 * fps.len()], vec![0.0f32; fps.len()]);
+    group.bench_function("feline_batch", |b| {
+        b.iter(|| {
+            s.lookup_batch_with_age(map, &feline, black_box(&fps), &mut rows, 4, &mut ages);
+            black_box(rows[0])
+        })
+    });
     group.bench_function("feline_reference", |b| {
         b.iter(|| {
             for fp in &fps {
