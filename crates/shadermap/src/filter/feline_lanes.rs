@@ -3,9 +3,9 @@
 //!
 //! A plan is a chain of dependent square roots, divisions and polynomials (the ellipse, the
 //! probe count, the level, the direction, the falloff) with little else to do beside it, so
-//! one plan at a time waits on its own latency: about 50 ns of a 30 ns isotropic lookup's
-//! 80 (`examples/lookup_cost`, planned afresh against a reused plan). Four plans in four lanes
-//! wait on that chain once.
+//! one plan at a time waits on its own latency: an isotropic lookup on hot tiles takes about
+//! 83 ns planned afresh against 35 ns with a reused plan (`examples/lookup_cost`). Four plans
+//! in four lanes wait on that chain once: 67 ns a lookup, batched.
 //!
 //! Lane `k` does [`ProbeLine::feline`]'s IEEE operations in the same order (f64 where it
 //! works in f64, no fused multiply-add, [`approx`](super::approx)'s lane functions), so its plan
