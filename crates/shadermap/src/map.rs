@@ -10,8 +10,9 @@
 //! function of that texel alone (its level and index), not of the tile around it — true of a
 //! static phase that band-limits itself by the texel spacing, false of one that differences
 //! neighbouring grid points (RSL's `Du`, `area`). The cache then copies the texels a tile shares
-//! with resident neighbours (its first column and row are their aprons, its apron their first
-//! column and row) and asks the producer for the rest alone ([`Producer::produce_texels`]).
+//! with resident neighbours produced in earlier frames (its first column and row are their
+//! aprons, its apron their first column and row) and asks the producer for the rest alone
+//! ([`Producer::produce_texels`]).
 //!
 //! Architecture invariant: a tile's content is a pure function of (producer, level, tx, ty); the
 //! cache may call the producer for any tile at any time, on any thread, again after eviction. For
