@@ -70,7 +70,11 @@ impl<const G: usize> Sum for Lanes<G> {
     #[inline(always)]
     fn write(&self, out: &mut [f32]) {
         for (o, v) in out.chunks_mut(4).zip(&self.0) {
-            o.copy_from_slice(&v.as_array_ref()[..o.len()]);
+            match <&mut [f32; 4]>::try_from(&mut *o) {
+                // A whole vector: one store, not a copy of a length known only at run time.
+                Ok(whole) => *whole = v.to_array(),
+                Err(_) => o.copy_from_slice(&v.as_array_ref()[..o.len()]),
+            }
         }
     }
 }
