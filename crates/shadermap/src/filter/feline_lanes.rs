@@ -34,15 +34,8 @@ impl ProbeLine {
         // scalar plan below).
         let j = fps.map(|fp| fp.texel_jacobian(w0, h0));
         let finite = j.map(|j| j.iter().all(|x| x.is_finite()));
-        let entry = |c: usize| {
-            f64x4::from(std::array::from_fn(|k| {
-                if finite[k] {
-                    j[k][c] as f64
-                } else {
-                    0.0
-                }
-            }))
-        };
+        let j: [[f32; 4]; 4] = std::array::from_fn(|k| if finite[k] { j[k] } else { [0.0; 4] });
+        let entry = |c: usize| f64x4::from(j.map(|j| j[c] as f64));
         let (ux, vx, uy, vy) = (entry(0), entry(1), entry(2), entry(3));
         let p = ((ux + vy) * (ux + vy) + (uy - vx) * (uy - vx)).sqrt();
         let q = ((ux - vy) * (ux - vy) + (uy + vx) * (uy + vx)).sqrt();
