@@ -99,7 +99,7 @@ pub struct CacheJson {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
-    /// Texels copied from neighbouring tiles instead of produced.
+    /// Texels of produced tiles copied instead of produced (`shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
 }
 

@@ -631,31 +631,27 @@ impl<'c> Sampler<'c> {
         now: u32,
         out: &mut [f32],
     ) -> (u32, f32) {
-        match filter {
+        let mut acc = Accum::<S, AGE>::new(out.len(), now);
+        let probes = match filter {
+            Filter::Point => self.point(g, fp, &mut acc),
             Filter::Trilinear => {
                 self.memo = None;
                 let line = ProbeLine::trilinear(g.pyr, fp, &mut self.halves[0]);
                 let levels = g.levels.probe(line.lod, 1.0);
-                self.run_line::<S, AGE, FAST>(g, &line, &levels, 0, now, out)
+                self.probe_line::<S, AGE, FAST>(g, &line, &levels, 0, &mut acc)
             }
             Filter::Feline(p) => {
                 let (line, levels) = self.feline_plan(g, fp, p);
-                self.run_line::<S, AGE, FAST>(g, &line, &levels, 0, now, out)
+                self.probe_line::<S, AGE, FAST>(g, &line, &levels, 0, &mut acc)
             }
-            Filter::Point | Filter::Ewa(_) => {
-                let mut acc = Accum::<S, AGE>::new(out.len(), now);
-                let probes = match filter {
-                    Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
-                    _ => self.point(g, fp, &mut acc),
-                };
-                acc.sum.write(out);
-                (probes, acc.age)
-            }
-        }
+            Filter::Ewa(p) => self.ewa(g, fp, p, &mut acc),
+        };
+        acc.sum.write(out);
+        (probes, acc.age)
     }
 
     /// The probes of a planned `line` at `levels`, its weights in lane `lane`, into `out`;
-    /// returns (probes, age).
+    /// returns (probes, age): a batched lookup planned with three others.
     #[inline(always)]
     fn run_line<S: Sum, const AGE: bool, const FAST: bool>(
         &mut self,

@@ -28,8 +28,9 @@ pub struct Stats {
     pub tiles_produced: [u64; MAX_LEVELS],
     /// Texels produced (static-phase evaluations), per level.
     pub texels_produced: [u64; MAX_LEVELS],
-    /// Texels of produced tiles copied from resident neighbours instead of produced (pointwise
-    /// producers only; see [`crate::Producer::pointwise`]).
+    /// Texels of produced tiles copied instead of produced: from neighbouring tiles of earlier
+    /// frames, or within the tile where a clamped edge's apron repeats its last column or row
+    /// (pointwise producers only; see [`crate::Producer::pointwise`]).
     pub texels_shared: u64,
     /// Tiles produced again after having been evicted.
     pub reproductions: u64,

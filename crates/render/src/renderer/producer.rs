@@ -46,8 +46,8 @@ pub(super) struct StaticProducer {
 }
 
 impl StaticProducer {
-    /// The static phase at the grid texels `texels` (indices `y * nx + x`), into `out` (a row
-    /// per texel), timed as G and O.
+    /// The static phase at the grid texels `texels` (column, row), into `out` (a row per
+    /// texel), timed as G and O.
     fn run(
         &self,
         g: &TileGrid,

@@ -252,8 +252,8 @@ pub struct CacheSummary {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
-    /// Texels of produced tiles copied from neighbouring tiles instead of produced (not
-    /// static evaluations; `shadermap::Stats::texels_shared`).
+    /// Texels of produced tiles copied instead of produced (not static evaluations;
+    /// `shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
 }
 

@@ -39,6 +39,9 @@ pub struct SlStaticPhase {
     program: SlProgram,
     offsets: ChannelOffsets,
     textures: Option<Arc<SlTextures>>,
+    /// Whether its IR calls no grid built-in (`Du`, `area`, `texture()`): each texel from its
+    /// own inputs alone ([`StaticPhase::pointwise`]).
+    pointwise: bool,
 }
 
 impl std::fmt::Debug for SlStaticPhase {
@@ -58,10 +61,12 @@ impl SlStaticPhase {
             "shadermap_shader",
         )?;
         let offsets = ChannelOffsets::of_phase(&program.shader.ir, shadermap_layout)?;
+        let pointwise = !differences_grid(&program.shader.ir);
         Ok(SlStaticPhase {
             program,
             offsets,
             textures: None,
+            pointwise,
         })
     }
 
@@ -122,7 +127,7 @@ impl StaticPhase for SlStaticPhase {
 
     /// Unless it differences its batch's grid (`Du`, `area`, `texture()`).
     fn pointwise(&self) -> bool {
-        !differences_grid(&self.program.shader.ir)
+        self.pointwise
     }
 
     fn eval_batch(&self, xs: &[StaticInputs], out: &mut [f32]) {

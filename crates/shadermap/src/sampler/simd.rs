@@ -80,8 +80,9 @@ impl<const G: usize> Sum for Lanes<G> {
 }
 
 impl Sampler<'_> {
-    /// The probes of `line` (its weights in lane `lane` of the sampler's) at `levels`: per probe, both levels' positions in one vector pass,
-    /// then each level's read (hinted tile and lerp); returns both levels' sums.
+    /// The probes of `line` (its weights in the sampler's lane `lane`) at `levels`: per probe,
+    /// both levels' positions in one vector pass, then each level's read (hinted tile and
+    /// lerp); returns both levels' sums.
     #[inline(always)]
     pub(super) fn probes_fast<S: Sum, const AGE: bool>(
         &mut self,
