@@ -10,7 +10,7 @@ use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{
     count_static_flops, use_auto_factored_shaders, use_sl_shaders, ShaderPath,
 };
-use shadermap::{EwaParams, FelineParams, Filter, ProbeSpacing};
+use shadermap::{EwaParams, FelineParams, Filter, ProbeSpacing, TexelPrecision};
 use std::path::PathBuf;
 
 /// Shading mode flag.
@@ -159,6 +159,28 @@ impl LookupRateArg {
     }
 }
 
+/// Texel precision flag: how shadermap tiles store their texels.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum PrecisionArg {
+    /// Each static phase's own.
+    Auto,
+    /// IEEE single, 4 bytes a channel.
+    Float,
+    /// IEEE half, 2 bytes a channel.
+    Half,
+}
+
+impl PrecisionArg {
+    /// The renderer's override (`None`: each static phase's own).
+    pub fn precision(self) -> Option<TexelPrecision> {
+        match self {
+            PrecisionArg::Auto => None,
+            PrecisionArg::Float => Some(TexelPrecision::Float),
+            PrecisionArg::Half => Some(TexelPrecision::Half),
+        }
+    }
+}
+
 /// Binding flag: how objects' static phases reach their dynamic phases in shadermap mode.
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum BindingArg {
@@ -236,6 +258,11 @@ pub struct ShadingArgs {
     /// shared by its samples there, or at every sample (the paper's).
     #[arg(long, value_enum, default_value_t = LookupRateArg::Pixel)]
     pub lookup_rate: LookupRateArg,
+    /// How shadermap tiles store their texels: auto (each static phase's choice: half for
+    /// colours, float otherwise), float (the static phase's values exactly) or half (half the
+    /// memory and memory traffic, 11 significant bits, at most ±65504).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::Auto)]
+    pub texel_precision: PrecisionArg,
 }
 
 impl ShadingArgs {
@@ -453,6 +480,7 @@ impl RenderArgs {
             mode: self.mode.mode(),
             filter: self.filter.with_feline(self.feline.params()?),
             tile_size: self.tile_size,
+            texel_precision: self.shading.texel_precision.precision(),
             cache_budget_bytes,
             pixel_filter: PixelFilter::GAUSSIAN,
             binding: Some(binding),
@@ -605,6 +633,8 @@ pub struct CompareConfig {
     pub shading_rate: f32,
     /// How often the shadermap runs' lookups run.
     pub lookup_rate: LookupRate,
+    /// How the shadermap runs' tiles store their texels (`None`: each static phase's own).
+    pub texel_precision: Option<TexelPrecision>,
     /// Binding of the shadermap runs.
     pub binding: Binding,
     /// Samples per pixel of the direct reference.
@@ -664,6 +694,7 @@ impl CompareConfig {
             spp: a.spp,
             shading_rate,
             lookup_rate: a.shading.lookup_rate.rate(),
+            texel_precision: a.shading.texel_precision.precision(),
             binding,
             reference_spp: a.reference_spp,
             reference_frames: a.reference_frames,

@@ -3,7 +3,7 @@
 use crate::paper;
 use render::renderer::{ObjectCounts, Renderer, Tally};
 use serde::Serialize;
-use shadermap::Filter;
+use shadermap::{Filter, TexelPrecision};
 
 /// One row of Table 1 (a report group: an object, or all patches of the teapot).
 #[derive(Debug, Serialize)]
@@ -24,6 +24,9 @@ pub struct ObjectRow {
     pub direct_objects: usize,
     /// Why (the binding decision of the row's first object).
     pub binding: String,
+    /// How the row's first object's shadermap stores its texels (`float`, `half`; none for
+    /// the totals).
+    pub texel_precision: Option<&'static str>,
     /// Share of the run's shader evaluations.
     pub share: f64,
     /// Static-phase evaluations with a non-finite channel.
@@ -48,6 +51,7 @@ impl ObjectRow {
         total: &ObjectCounts,
         direct_objects: usize,
         binding: String,
+        texel_precision: Option<&'static str>,
     ) -> Self {
         let paper = paper::row_of(scene, &name);
         let c = &t.counts;
@@ -55,6 +59,7 @@ impl ObjectRow {
             mean_data_age_frames: t.mean_age(),
             direct_objects,
             binding,
+            texel_precision,
             share: c.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64,
             paper_object: paper.map(|r| r.object),
             paper_share: paper.and_then(paper::share),
@@ -132,6 +137,9 @@ pub struct Stats {
     pub shading_rate: f32,
     /// How often shadermap lookups run: `pixel` (per pixel and stretch of surface) or `sample`.
     pub lookup_rate: &'static str,
+    /// How shadermap tiles store their texels: `auto` (each static phase's own, per row),
+    /// `float` or `half`.
+    pub texel_precision: &'static str,
     /// Worker threads.
     pub threads: usize,
     /// Wall-clock seconds for all frames.
@@ -187,6 +195,10 @@ impl Stats {
             spp: report.spp,
             shading_rate: report.shading_rate,
             lookup_rate: r.settings().lookup_rate.name(),
+            texel_precision: r
+                .settings()
+                .texel_precision
+                .map_or("auto", TexelPrecision::name),
             threads,
             wall_s: t.wall_s,
             shading_s: p.shading_s(),
@@ -208,6 +220,7 @@ impl Stats {
                         &total.counts,
                         g.direct_objects,
                         g.decision.clone(),
+                        Some(g.precision.name()),
                     )
                 })
                 .collect(),
@@ -218,6 +231,7 @@ impl Stats {
                 &total.counts,
                 report.groups.iter().map(|g| g.direct_objects).sum(),
                 String::new(),
+                None,
             ),
             paper_mean_probes: paper::mean_probes(&report.scene),
             cache: CacheJson {

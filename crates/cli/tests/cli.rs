@@ -63,6 +63,38 @@ fn a_tiny_render_writes_frames_ages_and_stats() {
         .sum();
     assert_eq!(stats["totals"]["dynamic_evals"].as_u64().unwrap(), total);
     assert!(stats["wall_s"].as_f64().unwrap() > 0.0 && stats["shading_s"].as_f64().unwrap() > 0.0);
+    // The rings phase keeps float tiles; `--texel-precision half` stores the same tiles in half
+    // the bytes.
+    assert_eq!(stats["texel_precision"], "auto");
+    assert!(objects.iter().all(|o| o["texel_precision"] == "float"));
+    let dir_half = scratch("half");
+    let o = shadermaps(&[
+        "render",
+        "rings",
+        "--frames",
+        "3..5",
+        "--size",
+        "48x27",
+        "--spp",
+        "1",
+        "--texel-precision",
+        "half",
+        "--out",
+        dir_half.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let half: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir_half.join("stats.json")).unwrap())
+            .unwrap();
+    assert_eq!(half["texel_precision"], "half");
+    assert!(half["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|o| o["texel_precision"] == "half"));
+    let peak = |s: &serde_json::Value| s["cache"]["peak_bytes"].as_u64().unwrap();
+    assert_eq!(2 * peak(&half), peak(&stats));
+    let _ = std::fs::remove_dir_all(dir_half);
 
     // Direct mode, EXR: no data-age images.
     let dir2 = scratch("direct");

@@ -10,6 +10,7 @@
 
 use crate::shading::{ShadingError, StaticInputs, StaticPhase, MAX_STATIC_CHANNELS};
 use glam::Vec3;
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use std::sync::Arc;
 
@@ -80,6 +81,11 @@ impl StaticPhase for Replicated {
     /// Its phase's: each copy reads the point's own inputs, shifted.
     fn pointwise(&self) -> bool {
         self.phase.pointwise()
+    }
+
+    /// Its phase's: the copies' mean lies within their range.
+    fn texel_precision(&self) -> TexelPrecision {
+        self.phase.texel_precision()
     }
 
     fn eval(&self, x: &StaticInputs, out: &mut [f32]) {

@@ -15,6 +15,7 @@
 use crate::surface::Surface;
 use crate::transform::Transform;
 use glam::{Vec2, Vec3};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use sl::stdlib::LightSample;
 
@@ -109,6 +110,14 @@ pub trait StaticPhase: Send + Sync {
     /// not.
     fn pointwise(&self) -> bool {
         false
+    }
+
+    /// How a shadermap of this phase stores its channels: `Float` unless a phase says its
+    /// channels suit IEEE half (finite, well inside ±65504, needing no more than 11
+    /// significant bits: colours, weights, indices in [0, 1]; half the memory and the bytes a
+    /// lookup reads). A phase whose channels hold positions or large values must not.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Float
     }
 
     /// [`eval_batch`](Self::eval_batch) for shaders that can fail at run time (interpreted

@@ -23,7 +23,7 @@ use render::image::Image;
 use render::renderer::binding::PROBE_FLOPS_PER_CHANNEL;
 use shadermap::{
     CacheConfig, ChannelLayout, Filter, Footprint, MapId, Producer, ProducerError, Pyramid,
-    Sampler, ShadermapDesc, TileCache, TileGrid, Wrap,
+    Sampler, ShadermapDesc, TexelPrecision, TileCache, TileGrid, Wrap,
 };
 use std::path::{Path, PathBuf};
 
@@ -160,6 +160,7 @@ pub fn register_texture(
         name: name.into(),
         channels: ChannelLayout::new(names.iter().copied())?,
         pyramid: Pyramid::new(map.width, map.height, 16, wrap.0, wrap.1)?,
+        precision: TexelPrecision::Float,
     };
     Ok(cache.register(desc, map)?)
 }

@@ -1,7 +1,8 @@
 //! The same scene in {direct, shadermap} × {1 thread, 2 threads} × {unlimited, tiny cache}
 //! (issue 3): thread count and cache budget never change a bit of the image; shadermap quality
 //! against a 64-spp direct reference is no worse than direct's at the same spp; a static view
-//! produces no new tiles on its second frame; a constant shader renders the constant.
+//! produces no new tiles on its second frame; a constant shader renders the constant; half
+//! tiles take half the memory and leave the image within half's rounding.
 
 use glam::Vec3;
 use render::animation::Animated;
@@ -13,6 +14,7 @@ use render::scene::Scene;
 use render::shading::FactoredShader;
 use render::transform::Transform;
 use scenes::native::{ConstantDynamic, ConstantStatic};
+use shadermap::TexelPrecision;
 use std::sync::Arc;
 
 fn settings(mode: Mode, spp: u32, budget: Option<usize>) -> RenderSettings {
@@ -86,6 +88,47 @@ fn threads_and_cache_budget_never_change_a_bit() {
         &frames,
     );
     assert!(d1 == d2, "direct mode depends on the thread count");
+}
+
+#[test]
+fn half_tiles_halve_the_memory_and_keep_the_image() {
+    let frames = [0, 20];
+    let with = |precision, threads| {
+        let s = RenderSettings {
+            texel_precision: Some(precision),
+            ..settings(Mode::Shadermap, 4, None)
+        };
+        render(scenes::builtin::rings::scene(), s, threads, &frames)
+    };
+    // The rings phase keeps its "dist" channel in float unless told otherwise.
+    let (auto, ra) = render(
+        scenes::builtin::rings::scene(),
+        settings(Mode::Shadermap, 4, None),
+        1,
+        &frames,
+    );
+    assert!(ra
+        .report()
+        .objects
+        .iter()
+        .all(|o| o.precision == TexelPrecision::Float));
+    let (float, rf) = with(TexelPrecision::Float, 1);
+    assert!(auto == float);
+    let (half, rh) = with(TexelPrecision::Half, 1);
+    let (half2, _) = with(TexelPrecision::Half, 2);
+    assert!(half == half2, "half tiles depend on the thread count");
+    let (sf, sh) = (rf.cache().stats(), rh.cache().stats());
+    // The same tiles, produced from the same evaluations, in half the bytes.
+    assert_eq!(sh.resident_tiles, sf.resident_tiles);
+    assert_eq!(sh.total.texels(), sf.total.texels());
+    assert_eq!(2 * sh.current_bytes, sf.current_bytes);
+    for (h, f) in half.iter().zip(&float) {
+        // 11 significant bits against 8-bit sRGB output: the images differ by rounding only
+        // (measured 96 dB here); a wrong texel or channel would cost tens of dB.
+        let p = psnr(h, f, Space::Srgb).unwrap();
+        eprintln!("half against float: {p:.1} dB");
+        assert!(p > 50.0, "half against float: {p} dB");
+    }
 }
 
 #[test]
@@ -197,14 +240,27 @@ fn a_constant_shader_renders_the_constant() {
         o.binding.shader_from_object = Transform::IDENTITY;
     }
     for mode in [Mode::Direct, Mode::Shadermap] {
-        let (images, _) = render(scene.clone(), settings(mode, 4, None), 2, &[0]);
+        let (images, r) = render(scene.clone(), settings(mode, 4, None), 2, &[0]);
+        // A colour phase's shadermap stores halves (its own choice, the default `auto`): the
+        // constant rounded once, to 11 significant bits.
+        let tolerance = match mode {
+            Mode::Direct => Vec3::splat(1e-5),
+            Mode::Shadermap => {
+                let report = r.report();
+                assert!(report
+                    .objects
+                    .iter()
+                    .all(|o| o.precision == TexelPrecision::Half));
+                c * 2f32.powi(-11) + 1e-5
+            }
+        };
         // The floor fills the bottom rows: every pixel there is the constant.
         let img = &images[0];
         for y in 30..36 {
             for x in 0..64 {
                 let p = img.get(x, y);
                 assert!(
-                    (p - c).abs().max_element() < 1e-5,
+                    (p - c).abs().cmple(tolerance).all(),
                     "{mode:?} ({x},{y}) = {p}"
                 );
             }

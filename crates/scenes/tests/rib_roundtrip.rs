@@ -8,6 +8,7 @@ use render::renderer::{Mode, RenderSettings, Renderer};
 use scenes::rib::export::export_rib;
 use scenes::rib::RibAnimation;
 use scenes::sl_adapter::{use_sl_shaders, ShaderPath};
+use shadermap::TexelPrecision;
 
 /// The built-in scene through the SL twins of its phases (what the exported RIB names) and
 /// its native standard lights (what the RIB's `LightSource`s read back as).
@@ -163,7 +164,12 @@ fn the_paper_scenes_round_trip_bit_for_bit_against_their_native_shaders() {
         ("walking", 50),
     ] {
         for mode in [Mode::Shadermap, Mode::Direct] {
-            let s = RenderSettings::new(24, 14, 1, mode);
+            // Both in float: the native phases store their colours as halves by default, their
+            // SL twins in float (an SL phase does not say what its channels hold).
+            let s = RenderSettings {
+                texel_precision: Some(TexelPrecision::Float),
+                ..RenderSettings::new(24, 14, 1, mode)
+            };
             let scene = (scenes::find(name).unwrap().build)();
             let native = Renderer::new(scene, s)
                 .unwrap()

@@ -17,9 +17,16 @@ use render::metrics::{psnr, Space};
 use render::renderer::{Mode, RenderSettings, Renderer};
 use render::scene::Scene;
 use scenes::sl_adapter::{use_sl_shaders, ShaderPath};
+use shadermap::TexelPrecision;
 
+/// Frame `frame` of `scene`, its shadermaps in float whatever the phases' own precision (the
+/// native phases store colours as halves, their SL twins in float).
 fn render(scene: Scene, mode: Mode, frame: u32) -> Image {
-    let mut r = Renderer::new(scene, RenderSettings::new(64, 36, 4, mode)).unwrap();
+    let s = RenderSettings {
+        texel_precision: Some(TexelPrecision::Float),
+        ..RenderSettings::new(64, 36, 4, mode)
+    };
+    let mut r = Renderer::new(scene, s).unwrap();
     r.render_frame(frame).unwrap().image
 }
 

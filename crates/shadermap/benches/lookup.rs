@@ -33,6 +33,7 @@ fn cache_with(tile: u32, producer: ProducerFn) -> (TileCache, MapId) {
         name: "bench".into(),
         channels: ChannelLayout::new(["a", "b", "c", "d"]).unwrap(),
         pyramid: Pyramid::new(RES, RES, tile, Wrap::Periodic, Wrap::Periodic).unwrap(),
+        precision: TexelPrecision::Float,
     };
     let map = cache.register(desc, producer).unwrap();
     (cache, map)

@@ -27,6 +27,7 @@ fn main() {
         name: "constant".into(),
         channels: ChannelLayout::new(["a", "b", "c", "d"]).expect("valid channels"),
         pyramid: Pyramid::new(RES, RES, 16, Wrap::Periodic, Wrap::Periodic).expect("valid pyramid"),
+        precision: TexelPrecision::Float,
     };
     let map = cache
         .register(desc, |_: &TileGrid, out: &mut [f32]| {

@@ -24,6 +24,7 @@ use crate::map::{Producer, ShadermapDesc, TileGrid};
 use crate::pyramid::Wrap;
 use crate::share::{Neighbour, SharePlan};
 use crate::stats::{CacheStats, Stats};
+use crate::texels::Texels;
 use crate::tile::{lane_padding, Tile};
 use crate::tile_id::{TileId, MAX_MAPS};
 use rustc_hash::{FxHashMap, FxHashSet, FxHasher};
@@ -311,7 +312,7 @@ impl TileCache {
         let pyr = entry.desc.pyramid;
         let channels = entry.desc.channels.len();
         let grid = TileGrid::of_tile(&pyr, id.level, (id.tx, id.ty), channels);
-        let bytes = pyr.tile_bytes(id.level, channels);
+        let bytes = pyr.tile_bytes(id.level, channels, entry.desc.precision);
         self.reserve(bytes, per_map);
         let stats = &mut per_map[id.map as usize];
         let len = grid.texels() * channels;
@@ -372,7 +373,7 @@ impl TileCache {
             channels,
             frame,
             used: Default::default(),
-            data,
+            data: Texels::store(entry.desc.precision, data),
         }))
     }
 

@@ -16,6 +16,7 @@
 //!     name: "rings".into(),
 //!     channels: ChannelLayout::new(["dist", "r", "g", "b"])?,
 //!     pyramid,
+//!     precision: TexelPrecision::Float,
 //! };
 //! let map = cache.register(desc, |grid: &TileGrid, out: &mut [f32]| {
 //!     for (k, (u, v)) in grid.centres().enumerate() {
@@ -43,6 +44,7 @@ mod pyramid;
 mod sampler;
 mod share;
 mod stats;
+mod texels;
 mod tile;
 mod tile_id;
 
@@ -53,5 +55,6 @@ pub use map::{ChannelLayout, Producer, ShadermapDesc, TileGrid, MAX_CHANNELS};
 pub use pyramid::{Pyramid, Texel, Wrap};
 pub use sampler::{Sampler, MICRO_CACHE_TILES};
 pub use stats::{CacheStats, Stats};
+pub use texels::TexelPrecision;
 pub use tile::Tile;
 pub use tile_id::{TileId, MAX_LEVELS, MAX_LOG2_RESOLUTION};

@@ -21,6 +21,7 @@
 
 use crate::error::{Error, ProducerError};
 use crate::pyramid::Pyramid;
+use crate::texels::TexelPrecision;
 
 /// Most channels one shadermap can carry.
 pub const MAX_CHANNELS: usize = 64;
@@ -86,6 +87,8 @@ pub struct ShadermapDesc {
     pub channels: ChannelLayout,
     /// Pyramid geometry.
     pub pyramid: Pyramid,
+    /// How its tiles store their texels.
+    pub precision: TexelPrecision,
 }
 
 /// The texel grid of one tile, handed to the producer: the tile's texels and, as its last

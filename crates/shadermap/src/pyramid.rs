@@ -12,6 +12,7 @@
 //! been wrapped into `[0, W_L) × [0, H_L)`, so `(tile, texel-in-tile)` is always valid.
 
 use crate::error::Error;
+use crate::texels::TexelPrecision;
 use crate::tile_id::MAX_LOG2_RESOLUTION;
 
 /// How texel indices outside `[0, W_L)` are brought back into the level.
@@ -142,11 +143,11 @@ impl Pyramid {
         (self.width(level).min(t), self.height(level).min(t))
     }
 
-    /// Bytes of one full tile of `channels` f32 channels at `level`, its apron included (one
-    /// more column and row: see [`crate::Tile`]).
-    pub fn tile_bytes(&self, level: u32, channels: usize) -> usize {
+    /// Bytes of one full tile of `channels` channels stored in `precision` at `level`, its
+    /// apron included (one more column and row: see [`crate::Tile`]).
+    pub fn tile_bytes(&self, level: u32, channels: usize, precision: TexelPrecision) -> usize {
         let (nx, ny) = self.tile_extent(level);
-        (nx as usize + 1) * (ny as usize + 1) * channels * std::mem::size_of::<f32>()
+        (nx as usize + 1) * (ny as usize + 1) * channels * precision.bytes()
     }
 
     /// The texel of `level` whose cell contains `(u, v)`, after wrapping.

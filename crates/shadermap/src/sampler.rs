@@ -26,8 +26,12 @@ use crate::level::{LevelGeom, MapLevels, ProbeLevels};
 use crate::map::MAX_CHANNELS;
 use crate::pyramid::Pyramid;
 use crate::stats::Stats;
+#[cfg(target_arch = "x86_64")]
+use crate::texels::HalfF16c;
+use crate::texels::{Float, Half, Storage, TexelPrecision, Texels};
 use crate::tile::Tile;
 use crate::tile_id::TileId;
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 mod simd;
@@ -40,46 +44,55 @@ pub const MICRO_CACHE_TILES: usize = 8;
 /// Key of an empty micro-cache slot (no packed [`TileId`] has all bits set).
 const EMPTY: u64 = u64::MAX;
 
-/// A running weighted sum of texels. Fixed channel counts keep the sum in registers (the output
-/// slice may alias nothing, but the compiler cannot know that); other counts use a stack array.
+/// A running weighted sum of texels read through storage [`Sum::P`]. Fixed channel counts
+/// keep the sum in registers (the output slice may alias nothing, but the compiler cannot know
+/// that); other counts use a stack array. A tile of another precision than `P`'s (never: every
+/// tile has its map's) adds nothing.
 trait Sum: Copy {
+    type P: Storage;
     fn zero(channels: usize) -> Self;
     fn cleared(&self) -> Self;
-    /// Add the texel starting at `at` in `data`, weighted `w`.
-    fn add_at(&mut self, data: &[f32], at: usize, w: f32);
+    /// Add the texel starting at `at` in `t`, weighted `w`.
+    fn add_at(&mut self, t: &Texels, at: usize, w: f32);
     /// Add, weighted `w`, the bilinear lerp at (`fx`, `fy`) of the texels at `at`, `at + ch`
-    /// (the next one across), `at + row` and `at + row + ch` of `data` (`ch` channels each):
+    /// (the next one across), `at + row` and `at + row + ch` of `t` (`ch` channels each):
     /// per channel `top = a + fx·(b − a)`, `bottom = c + fx·(d − c)`,
     /// `sum += w·(top + fy·(bottom − top))`, in that order on every implementation.
     #[allow(clippy::too_many_arguments)]
-    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32);
+    fn bilerp(&mut self, t: &Texels, at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32);
     fn add_scaled(&mut self, other: &Self, scale: f32);
     fn write(&self, out: &mut [f32]);
 }
 
 #[derive(Clone, Copy)]
-struct Fixed<const N: usize>([f32; N]);
+struct Fixed<const N: usize, P>([f32; N], PhantomData<P>);
 
-impl<const N: usize> Sum for Fixed<N> {
+impl<const N: usize, P: Storage> Sum for Fixed<N, P> {
+    type P = P;
     #[inline(always)]
     fn zero(_: usize) -> Self {
-        Fixed([0.0; N])
+        Fixed([0.0; N], PhantomData)
     }
     #[inline(always)]
     fn cleared(&self) -> Self {
-        Fixed([0.0; N])
+        Self::zero(N)
     }
     #[inline(always)]
-    fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
-        for (s, &t) in self.0.iter_mut().zip(&data[at..at + N]) {
-            *s += w * t;
+    fn add_at(&mut self, t: &Texels, at: usize, w: f32) {
+        let Some(v) = P::values(t) else { return };
+        let texel = &v[at..at + N];
+        for (k, s) in self.0.iter_mut().enumerate() {
+            *s += w * P::get(texel, k);
         }
     }
     #[inline(always)]
-    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
-        let (r0, r1) = (&data[at..at + ch + N], &data[at + row..at + row + ch + N]);
+    fn bilerp(&mut self, t: &Texels, at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+        let Some(v) = P::values(t) else { return };
+        let (r0, r1) = (&v[at..at + ch + N], &v[at + row..at + row + ch + N]);
         for k in 0..N {
-            self.0[k] += w * bilerp(r0[k], r0[ch + k], r1[k], r1[ch + k], fx, fy);
+            let (a, b) = (P::get(r0, k), P::get(r0, ch + k));
+            let (c, d) = (P::get(r1, k), P::get(r1, ch + k));
+            self.0[k] += w * bilerp(a, b, c, d, fx, fy);
         }
     }
     #[inline(always)]
@@ -95,32 +108,39 @@ impl<const N: usize> Sum for Fixed<N> {
 }
 
 #[derive(Clone, Copy)]
-struct Dynamic {
+struct Dynamic<P> {
     sum: [f32; MAX_CHANNELS],
     channels: usize,
+    storage: PhantomData<P>,
 }
 
-impl Sum for Dynamic {
+impl<P: Storage> Sum for Dynamic<P> {
+    type P = P;
     fn zero(channels: usize) -> Self {
         Dynamic {
             sum: [0.0; MAX_CHANNELS],
             channels,
+            storage: PhantomData,
         }
     }
     fn cleared(&self) -> Self {
         Dynamic::zero(self.channels)
     }
     #[inline(always)]
-    fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
-        let texel = &data[at..at + self.channels];
-        for (s, &t) in self.sum[..self.channels].iter_mut().zip(texel) {
-            *s += w * t;
+    fn add_at(&mut self, t: &Texels, at: usize, w: f32) {
+        let Some(v) = P::values(t) else { return };
+        let texel = &v[at..at + self.channels];
+        for (k, s) in self.sum[..self.channels].iter_mut().enumerate() {
+            *s += w * P::get(texel, k);
         }
     }
-    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
-        let (r0, r1) = (&data[at..at + 2 * ch], &data[at + row..at + row + 2 * ch]);
+    fn bilerp(&mut self, t: &Texels, at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+        let Some(v) = P::values(t) else { return };
+        let (r0, r1) = (&v[at..at + 2 * ch], &v[at + row..at + row + 2 * ch]);
         for (k, s) in self.sum[..ch].iter_mut().enumerate() {
-            *s += w * bilerp(r0[k], r0[ch + k], r1[k], r1[ch + k], fx, fy);
+            let (a, b) = (P::get(r0, k), P::get(r0, ch + k));
+            let (c, d) = (P::get(r1, k), P::get(r1, ch + k));
+            *s += w * bilerp(a, b, c, d, fx, fy);
         }
     }
     fn add_scaled(&mut self, other: &Self, scale: f32) {
@@ -213,6 +233,7 @@ struct MapGeom<'c> {
     map: u32,
     pyr: &'c Pyramid,
     channels: usize,
+    precision: TexelPrecision,
     levels: &'c MapLevels,
 }
 
@@ -597,26 +618,64 @@ impl<'c> Sampler<'c> {
             map: map.0,
             pyr: &entry.desc.pyramid,
             channels,
+            precision: entry.desc.precision,
             levels: &entry.levels,
         })
     }
 
-    /// The lookups `l` on map `g` with the accumulator its channel count takes.
+    /// The lookups `l` on map `g` with the accumulator its channel count and texel precision
+    /// take; half tiles on the fast path go through [`Sampler::dispatch_f16c`] on CPUs with
+    /// F16C.
     #[inline(always)]
+    // The one call that needs it: into code compiled for F16C, after detecting F16C.
+    #[allow(unsafe_code)]
     fn dispatch<const AGE: bool, const FAST: bool, L: Lookups>(
         &mut self,
         g: &MapGeom<'c>,
         filter: &Filter,
         l: L,
     ) {
+        match g.precision {
+            TexelPrecision::Float => self.dispatch_in::<Float, AGE, FAST, L>(g, filter, l),
+            #[cfg(target_arch = "x86_64")]
+            TexelPrecision::Half if FAST && std::arch::is_x86_feature_detected!("f16c") => {
+                // SAFETY: `dispatch_f16c` is compiled for F16C and the AVX it implies; the
+                // detection reports F16C only where the CPU has it and the OS enables AVX.
+                unsafe { self.dispatch_f16c::<AGE, L>(g, filter, l) }
+            }
+            TexelPrecision::Half => self.dispatch_in::<Half, AGE, FAST, L>(g, filter, l),
+        }
+    }
+
+    /// [`Sampler::dispatch_in`] on the fast path for half tiles, compiled for F16C so that
+    /// [`HalfF16c`]'s widening is one instruction in the inlined probe loop.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "f16c")]
+    fn dispatch_f16c<const AGE: bool, L: Lookups>(
+        &mut self,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+        l: L,
+    ) {
+        self.dispatch_in::<HalfF16c, AGE, true, L>(g, filter, l)
+    }
+
+    /// The lookups `l` with storage `P` and the accumulator `g`'s channel count takes.
+    #[inline(always)]
+    fn dispatch_in<P: Storage, const AGE: bool, const FAST: bool, L: Lookups>(
+        &mut self,
+        g: &MapGeom<'c>,
+        filter: &Filter,
+        l: L,
+    ) {
         match g.channels {
-            1..=4 if FAST => l.run::<Lanes<1>, AGE, true>(self, g, filter),
-            5..=8 if FAST => l.run::<Lanes<2>, AGE, true>(self, g, filter),
-            1 => l.run::<Fixed<1>, AGE, false>(self, g, filter),
-            2 => l.run::<Fixed<2>, AGE, false>(self, g, filter),
-            3 => l.run::<Fixed<3>, AGE, false>(self, g, filter),
-            4 => l.run::<Fixed<4>, AGE, false>(self, g, filter),
-            _ => l.run::<Dynamic, AGE, false>(self, g, filter),
+            1..=4 if FAST => l.run::<Lanes<1, P>, AGE, true>(self, g, filter),
+            5..=8 if FAST => l.run::<Lanes<2, P>, AGE, true>(self, g, filter),
+            1 => l.run::<Fixed<1, P>, AGE, false>(self, g, filter),
+            2 => l.run::<Fixed<2, P>, AGE, false>(self, g, filter),
+            3 => l.run::<Fixed<3, P>, AGE, false>(self, g, filter),
+            4 => l.run::<Fixed<4, P>, AGE, false>(self, g, filter),
+            _ => l.run::<Dynamic<P>, AGE, false>(self, g, filter),
         }
     }
 

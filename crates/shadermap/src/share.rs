@@ -87,8 +87,10 @@ impl SharePlan {
             data[t as usize * c..][..c].copy_from_slice(texel);
         }
         for &(t, n, at) in &self.copies {
-            data[t as usize * c..][..c]
-                .copy_from_slice(&neighbours[n].1.data[at as usize * c..][..c]);
+            neighbours[n]
+                .1
+                .data
+                .read(at as usize * c, &mut data[t as usize * c..][..c]);
         }
         for &(t, from) in &self.aliases {
             data.copy_within(from as usize * c..(from as usize + 1) * c, t as usize * c);
@@ -100,6 +102,7 @@ impl SharePlan {
 mod tests {
     use super::*;
     use crate::pyramid::{Pyramid, Wrap};
+    use crate::texels::{TexelPrecision, Texels};
     use crate::tile_id::TileId;
 
     /// A pointwise grid's texels: each holds its level index, i + 1000 j.
@@ -123,7 +126,7 @@ mod tests {
             channels: 1,
             frame: 0,
             used: Default::default(),
-            data,
+            data: Texels::store(TexelPrecision::Float, data),
         };
         (g, Arc::new(t))
     }

@@ -7,10 +7,12 @@
 //! of its first texel, at `at`, `at + channels`, `at + row` and `at + row + channels`, with no
 //! edge or wrap to test (DESIGN.md §5). Texels are stored texel-major with channels
 //! interleaved, so one texel's channels are contiguous for the filters:
-//! `data[(y * (nx + 1) + x) * channels + c]`. The data ends with [`lane_padding`] zeros, so the
-//! fast path can load any texel's channels as whole 4-wide vectors (the lanes past the texel's
-//! channels read its neighbour or the padding, and are discarded).
+//! `data[(y * (nx + 1) + x) * channels + c]`, in the map's [`crate::TexelPrecision`]. The data
+//! ends with [`lane_padding`] zeros, so the fast path can load any texel's channels as whole
+//! 4-wide vectors (the lanes past the texel's channels read its neighbour or the padding, and
+//! are discarded).
 
+use crate::texels::Texels;
 use crate::tile_id::TileId;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -30,7 +32,7 @@ pub struct Tile {
     pub(crate) channels: usize,
     pub(crate) frame: u32,
     pub(crate) used: AtomicBool,
-    pub(crate) data: Box<[f32]>,
+    pub(crate) data: Texels,
 }
 
 impl Tile {
@@ -46,14 +48,8 @@ impl Tile {
 
     /// Bytes of texel data, the apron included (the lane padding is not counted).
     pub fn bytes(&self) -> usize {
-        (self.data.len() - lane_padding(self.channels)) * std::mem::size_of::<f32>()
-    }
-
-    /// The channels of texel (`x`, `y`) of the tile (`x == nx` or `y == ny`: the apron's).
-    #[inline(always)]
-    pub fn texel(&self, x: u32, y: u32) -> &[f32] {
-        let at = self.offset(x, y);
-        &self.data[at..at + self.channels]
+        self.data
+            .bytes_of(self.data.len() - lane_padding(self.channels))
     }
 
     /// Where texel (`x`, `y`)'s channels start in the data.

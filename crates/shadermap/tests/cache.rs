@@ -187,6 +187,7 @@ fn no_tile_is_produced_twice_while_resident_under_contention() {
                 name: "slow".into(),
                 channels: ChannelLayout::new(["x"]).unwrap(),
                 pyramid,
+                precision: TexelPrecision::Float,
             },
             move |g: &TileGrid, out: &mut [f32]| {
                 *c.lock().unwrap().entry((g.level, g.x0, g.y0)).or_default() += 1;
@@ -263,6 +264,7 @@ fn a_panicking_producer_poisons_only_its_tile() {
                 name: "fragile".into(),
                 channels: ChannelLayout::new(["x"]).unwrap(),
                 pyramid,
+                precision: TexelPrecision::Float,
             },
             move |g: &TileGrid, out: &mut [f32]| {
                 if g.level == 0 && (g.x0, g.y0) == (8, 8) {
@@ -332,6 +334,7 @@ fn failed_tiles_fail_once() {
                 name: "spins".into(),
                 channels: ChannelLayout::new(["x", "y", "z", "w"]).unwrap(),
                 pyramid,
+                precision: TexelPrecision::Float,
             },
             move |g: &TileGrid, _: &mut [f32]| {
                 *c.lock().unwrap().entry((g.level, g.x0, g.y0)).or_default() += 1;

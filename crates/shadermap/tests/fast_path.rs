@@ -1,6 +1,7 @@
 //! The fast path (`Sampler::lookup`, SIMD) against the scalar reference
 //! (`Sampler::lookup_reference`): same values, same data age, same counters, for random
-//! footprints, wrap modes, tile sizes and channel counts 1 to 8, across tile edges.
+//! footprints, wrap modes, tile sizes, texel precisions and channel counts 1 to 8, across tile
+//! edges; and a half map against a float map holding the same values rounded to half.
 //!
 //! Tolerance: none. For 1 to 8 channels the two paths do the same IEEE operations in the same
 //! order per channel (the same plan, the same interior/general split, the same lerps), so they
@@ -9,13 +10,15 @@
 use proptest::prelude::*;
 use shadermap::*;
 
-/// A map whose texel (level, i, j, channel) holds a hash of those four, in [0, 1): any wrong
-/// texel, level or channel shows.
+/// A map whose texel (level, i, j, channel) holds a hash of those four, in [0, 1) (24 bits,
+/// rounded to half first if `rounded`): any wrong texel, level or channel shows.
 fn hashed_cache(
     channels: usize,
     res: (u32, u32),
     tile: u32,
     wrap: (Wrap, Wrap),
+    precision: TexelPrecision,
+    rounded: bool,
 ) -> (TileCache, MapId) {
     let mut cache = TileCache::new(CacheConfig::default());
     let names: Vec<String> = (0..channels).map(|c| format!("c{c}")).collect();
@@ -23,6 +26,7 @@ fn hashed_cache(
         name: "hashed".into(),
         channels: ChannelLayout::new(names).unwrap(),
         pyramid: Pyramid::new(res.0, res.1, tile, wrap.0, wrap.1).unwrap(),
+        precision,
     };
     let map = cache
         .register(desc, move |g: &TileGrid, out: &mut [f32]| {
@@ -33,12 +37,19 @@ fn hashed_cache(
                     h = (h ^ c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
                     h ^= h >> 29;
                     *o = (h >> 40) as f32 / (1u64 << 24) as f32;
+                    if rounded {
+                        *o = half::f16::from_f32(*o).to_f32();
+                    }
                 }
             }
             Ok(())
         })
         .unwrap();
     (cache, map)
+}
+
+fn precision() -> impl Strategy<Value = TexelPrecision> {
+    prop_oneof![Just(TexelPrecision::Float), Just(TexelPrecision::Half)]
 }
 
 fn wrap() -> impl Strategy<Value = Wrap> {
@@ -78,11 +89,12 @@ proptest! {
         (lw, lh) in (3u32..9, 3u32..9),
         tile in prop_oneof![Just(8u32), Just(16u32)],
         wrap in (wrap(), wrap()),
+        precision in precision(),
         filter in filter(),
         fps in prop::collection::vec(footprint(), 1..12),
     ) {
         let res = (1 << lw, 1 << lh);
-        let (cache, map) = hashed_cache(channels, res, tile, wrap);
+        let (cache, map) = hashed_cache(channels, res, tile, wrap, precision, false);
         let (mut fast, mut reference) = (cache.sampler(), cache.sampler());
         for (u, v, minor, aniso, angle) in fps {
             let (c, s) = (angle.cos(), angle.sin());
@@ -107,6 +119,41 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
+    /// A half map is its producer's values rounded once to half: its lookups (fast path and
+    /// reference) return, to the bit, what a float map of the rounded values returns, and its
+    /// tiles take half the bytes.
+    #[test]
+    fn a_half_map_reads_its_values_rounded_once(
+        channels in 1usize..=8,
+        wrap in (wrap(), wrap()),
+        filter in filter(),
+        fps in prop::collection::vec(footprint(), 1..8),
+    ) {
+        let res = (64, 32);
+        let (half, hmap) = hashed_cache(channels, res, 16, wrap, TexelPrecision::Half, false);
+        let (float, fmap) = hashed_cache(channels, res, 16, wrap, TexelPrecision::Float, true);
+        let (mut h, mut f) = (half.sampler(), float.sampler());
+        for (u, v, minor, aniso, angle) in fps {
+            let (c, s) = (angle.cos(), angle.sin());
+            let (major, w0, h0) = (minor * aniso, res.0 as f32, res.1 as f32);
+            let fp = Footprint::new(u, v, major * c / w0, major * s / h0, -minor * s / w0, minor * c / h0);
+            let (mut a, mut b, mut r) = ([0.0f32; 8], [0.0f32; 8], [0.0f32; 8]);
+            h.lookup(hmap, &filter, &fp, &mut a[..channels]);
+            h.lookup_reference(hmap, &filter, &fp, &mut r[..channels]);
+            f.lookup(fmap, &filter, &fp, &mut b[..channels]);
+            prop_assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{:?} {:?}", filter, fp);
+            prop_assert_eq!(r.map(f32::to_bits), b.map(f32::to_bits));
+        }
+        drop((h, f));
+        let (sh, sf) = (half.stats(), float.stats());
+        prop_assert_eq!(sh.resident_tiles, sf.resident_tiles);
+        prop_assert_eq!(2 * sh.current_bytes, sf.current_bytes);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
     /// A sampler reuses the last FELINE plan for a lookup with the same map, parameters and
     /// derivatives (the samples of one pixel on one triangle): the reuse must return what a
     /// fresh plan returns, to the bit, whatever came in between.
@@ -118,7 +165,7 @@ proptest! {
         centres in prop::collection::vec((-0.3f32..1.3, -0.3f32..1.3), 1..5),
     ) {
         let res = (64, 128);
-        let (cache, map) = hashed_cache(4, res, 16, wrap);
+        let (cache, map) = hashed_cache(4, res, 16, wrap, TexelPrecision::Float, false);
         let mut reusing = cache.sampler();
         let (w0, h0) = (res.0 as f32, res.1 as f32);
         for (k, (_, _, minor, aniso, angle)) in fps.into_iter().enumerate() {
@@ -151,12 +198,13 @@ proptest! {
         channels in 1usize..=8,
         extra in 0usize..3,
         wrap in (wrap(), wrap()),
+        precision in precision(),
         filter in filter(),
         fps in prop::collection::vec(footprint(), 1..12),
         repeats in 1usize..4,
     ) {
         let res = (128, 64);
-        let (cache, map) = hashed_cache(channels, res, 16, wrap);
+        let (cache, map) = hashed_cache(channels, res, 16, wrap, precision, false);
         let (w0, h0) = (res.0 as f32, res.1 as f32);
         // Each footprint `repeats` times at nearby centres: the samples of one pixel.
         let fps: Vec<Footprint> = fps
@@ -198,7 +246,14 @@ proptest! {
 /// channels, is refused with a typed error and writes nothing but zeros.
 #[test]
 fn a_batch_that_does_not_fit_its_buffers_is_refused() {
-    let (cache, map) = hashed_cache(3, (64, 64), 16, (Wrap::Periodic, Wrap::Periodic));
+    let (cache, map) = hashed_cache(
+        3,
+        (64, 64),
+        16,
+        (Wrap::Periodic, Wrap::Periodic),
+        TexelPrecision::Float,
+        false,
+    );
     let mut s = cache.sampler();
     let fps = [Footprint::new(0.5, 0.5, 0.01, 0.0, 0.0, 0.01); 2];
     let filter = Filter::default();
@@ -237,6 +292,7 @@ fn a_failed_lookup_ends_its_batch_with_zeros() {
         name: "half fails".into(),
         channels: ChannelLayout::new(["a", "b"]).unwrap(),
         pyramid: Pyramid::new(64, 64, 16, Wrap::Clamp, Wrap::Clamp).unwrap(),
+        precision: TexelPrecision::Float,
     };
     // Tiles on the left half of level 0 produce 0.25; every other tile fails.
     let map = cache

@@ -15,6 +15,7 @@ fn constant_cache(w: u32, h: u32, tile: u32) -> (TileCache, MapId) {
         name: "constant".into(),
         channels: ChannelLayout::new(["a", "b", "c", "d"]).unwrap(),
         pyramid,
+        precision: TexelPrecision::Float,
     };
     let map = cache
         .register(desc, |_: &TileGrid, out: &mut [f32]| {
@@ -160,6 +161,7 @@ fn level_cache(res: u32) -> (TileCache, MapId) {
         name: "levels".into(),
         channels: ChannelLayout::new(["level"]).unwrap(),
         pyramid: Pyramid::new(res, res, 16, Wrap::Clamp, Wrap::Clamp).unwrap(),
+        precision: TexelPrecision::Float,
     };
     let map = cache
         .register(desc, |g: &TileGrid, out: &mut [f32]| {

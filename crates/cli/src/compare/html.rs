@@ -11,6 +11,7 @@ use super::{Comparison, Run};
 use crate::paper;
 use render::renderer::Costs;
 use serde_json::{json, Value};
+use shadermap::TexelPrecision;
 use std::fmt::Write;
 
 fn sum(v: &[f64]) -> f64 {
@@ -105,6 +106,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         "spp": c.spp,
         "shading_rate": c.shading_rate,
         "lookup_rate": c.lookup_rate.name(),
+        "texel_precision": c.texel_precision.map_or("auto", TexelPrecision::name),
         "reference_spp": c.reference_spp,
         "objects": objects,
         "totals": {
@@ -255,11 +257,12 @@ body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{
 td,th{{border:1px solid #ccc;padding:4px 8px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}\
 img{{image-rendering:pixelated;max-width:100%}}figure{{display:inline-block;margin:4px}}figcaption{{font-size:12px;text-align:center}}\
 .note{{color:#666;font-size:13px}}</style></head><body><h1>shadermaps — {0}</h1>\
-<p>{1} frames at {2}×{3}, {4} spp, shading rate {14}, lookups per {15}; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
+<p>{1} frames at {2}×{3}, {4} spp, shading rate {14}, lookups per {15}, texel precision {16}; reference {5} spp. Direct {6:.2} s, shadermap {7:.2} s (<b>{8:.2}× faster</b>), \
 warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over direct time less its static phase: the speedup of a \
 shadermap mode whose own costs were free): {12:.0}% of it reached.{13}</p>",
         esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
-        top, 100.0 * d / s / top, best_of(c), c.shading_rate, c.lookup_rate.name()
+        top, 100.0 * d / s / top, best_of(c), c.shading_rate, c.lookup_rate.name(),
+        c.texel_precision.map_or("auto", TexelPrecision::name)
     );
 
     // Table 1.

@@ -19,7 +19,7 @@ use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport, Ta
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
-use shadermap::{FelineParams, Filter};
+use shadermap::{FelineParams, Filter, TexelPrecision};
 use std::io::Write;
 use std::sync::Arc;
 
@@ -177,6 +177,8 @@ pub struct Comparison {
     pub shading_rate: f32,
     /// How often the shadermap runs' lookups run.
     pub lookup_rate: LookupRate,
+    /// How the shadermap runs' tiles store their texels (`None`: each static phase's own).
+    pub texel_precision: Option<TexelPrecision>,
     /// Reference spp.
     pub reference_spp: u32,
     /// Worker threads of every run.
@@ -278,6 +280,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         filter: a.filter,
         shading_rate: a.shading_rate,
         lookup_rate: a.lookup_rate,
+        texel_precision: a.texel_precision,
         binding: Some(a.binding),
         ..RenderSettings::new(width, height, a.spp, Mode::Shadermap)
     };
@@ -450,6 +453,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         spp: a.spp,
         shading_rate: a.shading_rate,
         lookup_rate: a.lookup_rate,
+        texel_precision: a.texel_precision,
         reference_spp: a.reference_spp,
         threads: *threads,
         direct,

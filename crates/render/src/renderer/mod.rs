@@ -232,17 +232,16 @@ impl Renderer {
                 let (g, overhead) = self.clocks[k].seconds();
                 let ns = |n: u64| n as f64 * 1e-9;
                 let st = &o.binding.shader.static_phase;
+                let desc =
+                    (self.cache.desc(self.maps[k])).expect("every object's map is registered");
                 ObjectReport {
                     name: o.name.clone(),
                     group: o.group.clone(),
                     static_phase: st.name().into(),
                     dynamic_phase: o.binding.shader.dynamic_phase.name().into(),
                     channels: st.channels().len(),
-                    pyramid: self
-                        .cache
-                        .desc(self.maps[k])
-                        .expect("every object's map is registered")
-                        .pyramid,
+                    pyramid: desc.pyramid,
+                    precision: desc.precision,
                     finest_level: m
                         .tiles_produced
                         .iter()
@@ -481,6 +480,9 @@ fn register(
         name: o.name.clone(),
         channels: ChannelLayout::new(st.channels().iter().copied())?,
         pyramid: Pyramid::new(sm.width, sm.height, tile, sm.wrap_u, sm.wrap_v)?,
+        precision: settings
+            .texel_precision
+            .unwrap_or_else(|| st.texel_precision()),
     };
     let clock = Arc::new(ProducerClock::default());
     let producer = StaticProducer {

@@ -7,7 +7,7 @@
 
 use super::{BindingDecision, Mode};
 use crate::scene::Binding;
-use shadermap::Pyramid;
+use shadermap::{Pyramid, TexelPrecision};
 
 /// Exact counts for one object (or a group, or a run) over the frames rendered so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -201,6 +201,8 @@ pub struct ObjectReport {
     pub channels: usize,
     /// The object's shadermap geometry.
     pub pyramid: Pyramid,
+    /// How its shadermap's tiles store their texels.
+    pub precision: TexelPrecision,
     /// Finest shadermap level produced (`None`: no tile produced).
     pub finest_level: Option<u32>,
     /// Its binding policy.
@@ -220,6 +222,8 @@ pub struct GroupReport {
     pub static_phase: String,
     /// Its channels.
     pub channels: usize,
+    /// How the first object's shadermap stores its texels.
+    pub precision: TexelPrecision,
     /// Objects in the group.
     pub objects: usize,
     /// Of them, shaded directly at the end of the run.
@@ -336,6 +340,7 @@ impl RunReport {
                         name: o.group.clone(),
                         static_phase: o.static_phase.clone(),
                         channels: o.channels,
+                        precision: o.precision,
                         objects: 0,
                         direct_objects: 0,
                         decision: o.decision.reason.clone(),

@@ -3,7 +3,7 @@
 
 use crate::film::PixelFilter;
 use crate::scene::Binding;
-use shadermap::Filter;
+use shadermap::{Filter, TexelPrecision};
 
 /// Screen tile side in pixels (the shading batch).
 pub const SCREEN_TILE: u32 = 16;
@@ -73,6 +73,9 @@ pub struct RenderSettings {
     pub filter: Filter,
     /// Override every object's shadermap tile size.
     pub tile_size: Option<u32>,
+    /// Override how every shadermap's tiles store their texels (`None`: each static phase's
+    /// own, [`crate::shading::StaticPhase::texel_precision`]).
+    pub texel_precision: Option<TexelPrecision>,
     /// Shadermap memory budget in bytes (`None`: unlimited).
     pub cache_budget_bytes: Option<usize>,
     /// Pixel filter.
@@ -95,6 +98,7 @@ impl RenderSettings {
             mode,
             filter: Filter::default(),
             tile_size: None,
+            texel_precision: None,
             cache_budget_bytes: None,
             pixel_filter: PixelFilter::GAUSSIAN,
             binding: None,

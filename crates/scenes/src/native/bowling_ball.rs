@@ -18,6 +18,7 @@
 use super::domain::clamp_domain;
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use sl::stdlib::{
     ambient, diffuse_specular, faceforward, filteredsnoise, specular, spline_vec3, turbulence,
@@ -62,6 +63,11 @@ impl StaticPhase for BowlingBallStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Its spline index lies in [0, 1]: half keeps it finer than the spline's 8-bit colours.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

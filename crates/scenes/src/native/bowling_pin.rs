@@ -27,6 +27,7 @@ use crate::texture::{texture_dir, ImageTexture, TextureError};
 use glam::Vec3;
 use render::image::Image;
 use render::shading::{StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use shadermap::{Footprint, Sampler, Wrap};
 use sl::interp::Value;
 use sl::stdlib::{filterstep, mix_vec3};
@@ -219,6 +220,11 @@ impl StaticPhase for BowlingPinStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Colours in [0, 1]: half keeps them finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

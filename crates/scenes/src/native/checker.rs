@@ -5,6 +5,7 @@
 
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use sl::stdlib::{filteredpulsetrain, mix_vec3};
 
@@ -35,6 +36,11 @@ impl StaticPhase for CheckerStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Colours in [0, 1]: half keeps them finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

@@ -7,6 +7,7 @@
 
 use glam::Vec3;
 use render::shading::{DynamicInputs, DynamicPhase, StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 
 /// A constant colour.
@@ -20,6 +21,11 @@ impl StaticPhase for ConstantStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// A colour (within half's ±65504): half keeps it finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

@@ -17,6 +17,7 @@
 use super::domain::clamp_domain;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use sl::stdlib::{sincbox, spline_vec3, turbulence, OctaveSchedule};
 use std::f32::consts::TAU;
@@ -121,6 +122,11 @@ impl StaticPhase for MarbleStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Colours and a specular weight in [0, 1]: half keeps them finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

@@ -45,6 +45,7 @@
 use super::domain::clamp_domain;
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use sl::interp::Value;
 use sl::stdlib::{
     cellnoise2, fbm, filteredpulsetrain, filteredsnoise, hsl_to_rgb, mix_vec3, rgb_to_hsl, sincbox,
@@ -178,6 +179,11 @@ impl StaticPhase for OakplankStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Colours and a specular weight in [0, 1]: half keeps them finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

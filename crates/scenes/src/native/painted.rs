@@ -17,6 +17,7 @@
 use crate::texture::{ImageTexture, TextureError};
 use glam::Vec3;
 use render::shading::{StaticInputs, StaticPhase};
+use shadermap::TexelPrecision;
 use shadermap::{Footprint, Sampler, Wrap};
 use sl::interp::Value;
 use std::path::Path;
@@ -92,6 +93,11 @@ impl StaticPhase for PaintedStatic {
     /// Each point shaded from its own inputs alone.
     fn pointwise(&self) -> bool {
         true
+    }
+
+    /// Colours in [0, 1]: half keeps them finer than 8-bit output.
+    fn texel_precision(&self) -> TexelPrecision {
+        TexelPrecision::Half
     }
 
     fn name(&self) -> &str {

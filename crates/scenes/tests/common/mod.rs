@@ -6,10 +6,17 @@ use render::image::Image;
 use render::metrics::{psnr, Space};
 use render::renderer::{Mode, RenderError, RenderSettings, Renderer};
 use render::scene::Scene;
+use shadermap::TexelPrecision;
 
-/// `frames` of `scene` at 64×36, 4 spp, in `mode`, with one renderer (tiles carry over).
+/// `frames` of `scene` at 64×36, 4 spp, in `mode`, with one renderer (tiles carry over), its
+/// shadermaps in float whatever the phases' own precision (the native phases store colours as
+/// halves, their SL twins in float).
 pub fn render(scene: Scene, mode: Mode, frames: &[u32]) -> Result<Vec<Image>, RenderError> {
-    let mut r = Renderer::new(scene, RenderSettings::new(64, 36, 4, mode))?;
+    let s = RenderSettings {
+        texel_precision: Some(TexelPrecision::Float),
+        ..RenderSettings::new(64, 36, 4, mode)
+    };
+    let mut r = Renderer::new(scene, s)?;
     frames
         .iter()
         .map(|&f| r.render_frame(f).map(|o| o.image))

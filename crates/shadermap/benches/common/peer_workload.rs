@@ -41,6 +41,7 @@ pub fn peer_cache() -> (TileCache, MapId) {
         name: "testtex".into(),
         channels: ChannelLayout::new(["r", "g", "b", "a"]).expect("valid channels"),
         pyramid: Pyramid::new(RES, RES, 64, Wrap::Periodic, Wrap::Periodic).expect("valid pyramid"),
+        precision: TexelPrecision::Float,
     };
     let map = cache.register(desc, pattern).expect("registered");
     (cache, map)

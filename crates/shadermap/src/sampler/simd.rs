@@ -13,48 +13,44 @@
 
 use super::{Accum, Hint, LevelGeom, MapGeom, ProbeLevels, ProbeLine, Sampler, Sum};
 use crate::level::PairReads;
+use crate::texels::{Storage, Texels};
+use std::marker::PhantomData;
 use wide::f32x4;
 
-/// A running weighted sum of up to `4 * G` channels, in `G` vectors. The lanes past the map's
-/// channels carry whatever a 4-wide load read beyond the texel (its neighbour, or the tile's
-/// lane padding), and are never written out.
+/// A running weighted sum of up to `4 * G` channels, in `G` vectors, read through storage `P`.
+/// The lanes past the map's channels carry whatever a 4-wide load read beyond the texel (its
+/// neighbour, or the tile's lane padding), and are never written out.
 #[derive(Clone, Copy)]
-pub(super) struct Lanes<const G: usize>([f32x4; G]);
+pub(super) struct Lanes<const G: usize, P>([f32x4; G], PhantomData<P>);
 
-impl<const G: usize> Lanes<G> {
-    /// The 4-wide vector at `data[at..at + 4]`; the tile's lane padding keeps it in bounds.
-    #[inline(always)]
-    fn load(data: &[f32], at: usize) -> f32x4 {
-        let v: [f32; 4] = data[at..at + 4].try_into().unwrap_or([0.0; 4]);
-        f32x4::from(v)
-    }
-}
-
-impl<const G: usize> Sum for Lanes<G> {
+impl<const G: usize, P: Storage> Sum for Lanes<G, P> {
+    type P = P;
     #[inline(always)]
     fn zero(_: usize) -> Self {
-        Lanes([f32x4::ZERO; G])
+        Lanes([f32x4::ZERO; G], PhantomData)
     }
     #[inline(always)]
     fn cleared(&self) -> Self {
-        Lanes([f32x4::ZERO; G])
+        Self::zero(4 * G)
     }
     #[inline(always)]
-    fn add_at(&mut self, data: &[f32], at: usize, w: f32) {
+    fn add_at(&mut self, t: &Texels, at: usize, w: f32) {
+        let Some(v) = P::values(t) else { return };
         let w = f32x4::splat(w);
         for (g, s) in self.0.iter_mut().enumerate() {
-            *s += w * Self::load(data, at + 4 * g);
+            *s += w * P::load4(v, at + 4 * g);
         }
     }
     #[inline(always)]
-    fn bilerp(&mut self, data: &[f32], at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+    fn bilerp(&mut self, t: &Texels, at: usize, row: usize, ch: usize, fx: f32, fy: f32, w: f32) {
+        let Some(v) = P::values(t) else { return };
         // One bounds check for both rows; the rows and the loads inside are within it.
-        let both = &data[at..at + row + ch + 4 * G];
+        let both = &v[at..at + row + ch + 4 * G];
         let (r0, r1) = (&both[..ch + 4 * G], &both[row..]);
         let (fx, fy, w) = (f32x4::splat(fx), f32x4::splat(fy), f32x4::splat(w));
         for (g, s) in self.0.iter_mut().enumerate() {
-            let (a, b) = (Self::load(r0, 4 * g), Self::load(r0, ch + 4 * g));
-            let (c, d) = (Self::load(r1, 4 * g), Self::load(r1, ch + 4 * g));
+            let (a, b) = (P::load4(r0, 4 * g), P::load4(r0, ch + 4 * g));
+            let (c, d) = (P::load4(r1, 4 * g), P::load4(r1, ch + 4 * g));
             let top = a + fx * (b - a);
             let bottom = c + fx * (d - c);
             *s += w * (top + fy * (bottom - top));

@@ -106,6 +106,7 @@ pub fn waves_cache(
         name: "waves".into(),
         channels: ChannelLayout::new(["value"]).unwrap(),
         pyramid,
+        precision: TexelPrecision::Float,
     };
     let w = waves.clone();
     let map = cache
