@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the shadermap core, single thread, 4 channels (issue 2's figures):
 //! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), one by
-//! one and as the renderer's batch (`Sampler::lookup_batch_with_age`), the
+//! one and as the renderer's batch (`Sampler::lookup_batch_with_age`, on float and on half
+//! tiles), the
 //! scalar reference path of the same lookups (`Sampler::lookup_reference`), the
 //! reference filters, and the cache's overhead per produced tile against the producer alone.
 
@@ -27,13 +28,13 @@ fn gradient_producer(g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError>
     Ok(())
 }
 
-fn cache_with(tile: u32, producer: ProducerFn) -> (TileCache, MapId) {
+fn cache_with(tile: u32, producer: ProducerFn, precision: TexelPrecision) -> (TileCache, MapId) {
     let mut cache = TileCache::new(CacheConfig::default());
     let desc = ShadermapDesc {
         name: "bench".into(),
         channels: ChannelLayout::new(["a", "b", "c", "d"]).unwrap(),
         pyramid: Pyramid::new(RES, RES, tile, Wrap::Periodic, Wrap::Periodic).unwrap(),
-        precision: TexelPrecision::Float,
+        precision,
     };
     let map = cache.register(desc, producer).unwrap();
     (cache, map)
@@ -62,8 +63,10 @@ fn footprints(aniso: f32) -> Vec<Footprint> {
 }
 
 fn lookups(c: &mut Criterion) {
-    let (cache, map) = cache_with(16, constant_producer);
+    let (cache, map) = cache_with(16, constant_producer, TexelPrecision::Float);
     let mut s = cache.sampler();
+    let (half_cache, half_map) = cache_with(16, constant_producer, TexelPrecision::Half);
+    let mut h = half_cache.sampler();
     let mut group = c.benchmark_group("lookup_4ch");
     let filters = [
         ("feline", Filter::Feline(FelineParams::default())),
@@ -103,6 +106,21 @@ fn lookups(c: &mut Criterion) {
                     b.iter(|| {
                         s.lookup_batch_with_age(
                             map,
+                            &filter,
+                            black_box(&fps),
+                            &mut rows,
+                            4,
+                            &mut ages,
+                        );
+                        black_box(rows[0])
+                    })
+                });
+                // The same batch on half tiles (resident after one warm batch).
+                h.lookup_batch_with_age(half_map, &filter, &fps, &mut rows, 4, &mut ages);
+                group.bench_function(format!("feline_batch_half/aniso_{aniso}"), |b| {
+                    b.iter(|| {
+                        h.lookup_batch_with_age(
+                            half_map,
                             &filter,
                             black_box(&fps),
                             &mut rows,
@@ -170,7 +188,7 @@ fn production(c: &mut Criterion) {
         group.throughput(Throughput::Elements(1024 * 17 * 17));
         group.bench_function(format!("{name}/through_cache"), |b| {
             b.iter_batched(
-                || cache_with(16, producer),
+                || cache_with(16, producer, TexelPrecision::Float),
                 |(cache, map)| {
                     let mut s = cache.sampler();
                     let mut out = [0.0f32; 4];
