@@ -106,6 +106,8 @@ pub struct CacheJson {
     pub micro_hit_rate: f64,
     /// Texels of produced tiles copied instead of produced (`shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
+    /// Finite static channels half tiles stored as ±∞ (`shadermap::Stats::half_overflows`).
+    pub half_overflows: u64,
 }
 
 /// `stats.json`.
@@ -241,6 +243,7 @@ impl Stats {
                 reproductions: cache.reproductions,
                 micro_hit_rate: cache.micro_hit_rate,
                 texels_shared: cache.texels_shared,
+                half_overflows: cache.half_overflows,
             },
             nonfinite: report
                 .nonfinite()

@@ -367,13 +367,15 @@ impl TileCache {
         if self.budget.is_some() && !lock(&self.ever_produced).insert(id) {
             stats.reproductions += 1;
         }
+        let (data, overflows) = Texels::store(entry.desc.precision, data);
+        stats.half_overflows += overflows;
         Ok(Arc::new(Tile {
             id,
             stride: grid.nx,
             channels,
             frame,
             used: Default::default(),
-            data: Texels::store(entry.desc.precision, data),
+            data,
         }))
     }
 

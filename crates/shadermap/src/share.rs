@@ -126,7 +126,7 @@ mod tests {
             channels: 1,
             frame: 0,
             used: Default::default(),
-            data: Texels::store(TexelPrecision::Float, data),
+            data: Texels::store(TexelPrecision::Float, data).0,
         };
         (g, Arc::new(t))
     }

@@ -32,6 +32,9 @@ pub struct Stats {
     /// frames, or within the tile where a clamped edge's apron repeats its last column or row
     /// (pointwise producers only; see [`crate::Producer::pointwise`]).
     pub texels_shared: u64,
+    /// Finite channel values a half map's tiles stored as ±∞ (beyond half's ±65504: such a
+    /// map's static phase wants float; see [`crate::TexelPrecision`]).
+    pub half_overflows: u64,
     /// Tiles produced again after having been evicted.
     pub reproductions: u64,
     /// Tiles evicted to stay within the memory budget.
@@ -54,6 +57,7 @@ impl Default for Stats {
             tiles_produced: [0; MAX_LEVELS],
             texels_produced: [0; MAX_LEVELS],
             texels_shared: 0,
+            half_overflows: 0,
             reproductions: 0,
             evictions: 0,
             producer_failures: 0,
@@ -76,6 +80,7 @@ impl Stats {
             self.texels_produced[l] += o.texels_produced[l];
         }
         self.texels_shared += o.texels_shared;
+        self.half_overflows += o.half_overflows;
         self.reproductions += o.reproductions;
         self.evictions += o.evictions;
         self.producer_failures += o.producer_failures;
@@ -177,6 +182,13 @@ impl fmt::Display for CacheStats {
             "  Evictions: {}   re-productions after eviction: {}   producer failures: {}",
             t.evictions, t.reproductions, t.producer_failures
         )?;
+        if t.half_overflows > 0 {
+            writeln!(
+                f,
+                "  Half tiles: {} channel values beyond ±65504 stored as ±inf (store those maps in float)",
+                t.half_overflows
+            )?;
+        }
         let budget = match self.budget_bytes {
             Some(b) => format!("{:.1} MB", mb(b)),
             None => "unlimited".to_string(),

@@ -55,14 +55,21 @@ pub(crate) enum Texels {
 }
 
 impl Texels {
-    /// `data` stored in `precision`.
-    pub(crate) fn store(precision: TexelPrecision, data: Box<[f32]>) -> Self {
+    /// `data` stored in `precision`, and how many of its finite values that made infinite
+    /// (beyond half's ±65504).
+    pub(crate) fn store(precision: TexelPrecision, data: Box<[f32]>) -> (Self, u64) {
         match precision {
-            TexelPrecision::Float => Texels::Float(data),
+            TexelPrecision::Float => (Texels::Float(data), 0),
             TexelPrecision::Half => {
-                let mut bits = vec![f16::ZERO; data.len()];
-                bits.convert_from_f32_slice(&data);
-                Texels::Half(bits.into_iter().map(f16::to_bits).collect())
+                let mut halves = vec![f16::ZERO; data.len()];
+                halves.convert_from_f32_slice(&data);
+                let overflows = data
+                    .iter()
+                    .zip(&halves)
+                    .filter(|(x, h)| x.is_finite() && h.is_infinite())
+                    .count();
+                let bits = halves.into_iter().map(f16::to_bits).collect();
+                (Texels::Half(bits), overflows as u64)
             }
         }
     }
@@ -200,15 +207,16 @@ mod tests {
 
     #[test]
     fn half_storage_rounds_once_and_widens_exactly() {
-        let data: Box<[f32]> = [0.1f32, 1.0, -2.5, 65504.0, 1e5, 6e-8, 0.0, 0.0].into();
-        let t = Texels::store(TexelPrecision::Half, data.clone());
+        let data: Box<[f32]> = [0.1f32, 1.0, -2.5, 65504.0, 1e5, 6e-8, f32::INFINITY, 0.0].into();
+        let (t, overflows) = Texels::store(TexelPrecision::Half, data.clone());
+        assert_eq!(overflows, 1, "1e5 overflows; ±∞ stays what it was");
         assert_eq!((t.len(), t.bytes_of(t.len())), (8, 16));
         let mut out = [0.0f32; 8];
         t.read(0, &mut out);
         for (&o, &x) in out.iter().zip(data.iter()) {
             assert_eq!(o, f16::from_f32(x).to_f32());
         }
-        assert_eq!(out[5..], [f16::from_f32(6e-8).to_f32(), 0.0, 0.0]);
+        assert_eq!(out[5..], [f16::from_f32(6e-8).to_f32(), f32::INFINITY, 0.0]);
         assert!(out[4].is_infinite(), "beyond ±65504 a half is infinite");
         assert!((out[0] - 0.1).abs() <= 0.1 * 2f32.powi(-11));
     }
@@ -216,7 +224,8 @@ mod tests {
     #[test]
     fn float_storage_is_the_producers_values() {
         let data: Box<[f32]> = [0.1f32, f32::MAX, -0.0, 1e-40].into();
-        let t = Texels::store(TexelPrecision::Float, data.clone());
+        let (t, overflows) = Texels::store(TexelPrecision::Float, data.clone());
+        assert_eq!(overflows, 0);
         let mut out = [1.0f32; 4];
         t.read(0, &mut out);
         assert_eq!(

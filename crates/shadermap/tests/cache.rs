@@ -146,33 +146,52 @@ fn shared_texels_are_the_texels_a_producer_would_write() {
         Filter::Feline(FelineParams::default())
     }
     let (cache, map) = waves_cache(&waves, RES, 16, None);
-    let reference = frames(&cache, map, 1);
-    let full = cache.stats().total;
-    let mut counts = Vec::new();
-    for (threads, budget) in [(1, None), (4, None), (3, Some(12 * 17 * 17 * 4))] {
-        let mut shared = TileCache::new(CacheConfig {
-            budget_bytes: budget,
-        });
-        let desc = cache.desc(map).unwrap().clone();
-        let smap = shared
-            .register(desc, PointwiseWaves(waves.clone()))
+    for precision in [TexelPrecision::Float, TexelPrecision::Half] {
+        // The reference: every texel produced (half tiles: rounded once, as copies are).
+        let desc = ShadermapDesc {
+            precision,
+            ..cache.desc(map).unwrap().clone()
+        };
+        let mut plain = TileCache::new(CacheConfig::default());
+        let pmap = plain
+            .register(desc.clone(), Produced(PointwiseWaves(waves.clone())))
             .unwrap();
-        assert_eq!(
-            frames(&shared, smap, threads),
-            reference,
-            "{threads} threads, budget {budget:?}"
-        );
-        let st = shared.stats().total;
-        assert!(st.texels_shared > 0, "{st:?}");
-        if budget.is_none() {
-            // The same tiles, each of its texels either produced or copied, whatever the
-            // threads' order.
-            assert_eq!(st.tiles(), full.tiles());
-            assert_eq!(st.texels() + st.texels_shared, full.texels());
-            counts.push((st.texels(), st.texels_shared));
+        let reference = frames(&plain, pmap, 1);
+        let full = plain.stats().total;
+        let mut counts = Vec::new();
+        for (threads, budget) in [(1, None), (4, None), (3, Some(12 * 17 * 17 * 4))] {
+            let mut shared = TileCache::new(CacheConfig {
+                budget_bytes: budget,
+            });
+            let smap = shared
+                .register(desc.clone(), PointwiseWaves(waves.clone()))
+                .unwrap();
+            assert_eq!(
+                frames(&shared, smap, threads),
+                reference,
+                "{precision:?}, {threads} threads, budget {budget:?}"
+            );
+            let st = shared.stats().total;
+            assert!(st.texels_shared > 0, "{st:?}");
+            if budget.is_none() {
+                // The same tiles, each of its texels either produced or copied, whatever the
+                // threads' order.
+                assert_eq!(st.tiles(), full.tiles());
+                assert_eq!(st.texels() + st.texels_shared, full.texels());
+                counts.push((st.texels(), st.texels_shared));
+            }
         }
+        assert_eq!(counts[0], counts[1]);
     }
-    assert_eq!(counts[0], counts[1]);
+}
+
+/// A producer whose every texel is produced (it does not say it is pointwise).
+struct Produced(PointwiseWaves);
+
+impl Producer for Produced {
+    fn produce(&self, g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
+        self.0.produce(g, out)
+    }
 }
 
 #[test]
@@ -445,5 +464,42 @@ fn tiles_record_their_frame_and_lookups_report_data_age() {
     assert!(
         text.contains("Lookups: 5") && text.contains("waves"),
         "{text}"
+    );
+}
+
+#[test]
+fn half_tiles_count_the_values_beyond_their_range() {
+    let mut cache = TileCache::new(CacheConfig::default());
+    let desc = ShadermapDesc {
+        name: "large".into(),
+        channels: ChannelLayout::new(["large", "small"]).unwrap(),
+        pyramid: Pyramid::new(64, 64, 16, Wrap::Clamp, Wrap::Clamp).unwrap(),
+        precision: TexelPrecision::Half,
+    };
+    let map = cache
+        .register(desc, |_: &TileGrid, out: &mut [f32]| {
+            for texel in out.chunks_exact_mut(2) {
+                texel.copy_from_slice(&[1e5, 0.5]);
+            }
+            Ok(())
+        })
+        .unwrap();
+    let mut s = cache.sampler();
+    let mut out = [0.0f32; 2];
+    s.lookup(
+        map,
+        &Filter::Point,
+        &Footprint::new(0.1, 0.1, 0.0, 0.0, 0.0, 0.0),
+        &mut out,
+    );
+    assert!(s.take_error().is_none());
+    drop(s);
+    // One 16² tile and its apron: 17² values of the first channel beyond ±65504.
+    assert!(out[0].is_infinite() && out[1] == 0.5, "{out:?}");
+    let st = cache.stats();
+    assert_eq!((st.total.tiles(), st.total.half_overflows), (1, 17 * 17));
+    assert!(
+        st.to_string().contains("289 channel values beyond ±65504"),
+        "{st}"
     );
 }

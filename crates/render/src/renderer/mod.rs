@@ -281,6 +281,7 @@ impl Renderer {
                 reproductions: total.reproductions,
                 micro_hit_rate: total.micro_hits as f64 / total.tile_requests().max(1) as f64,
                 texels_shared: total.texels_shared,
+                half_overflows: total.half_overflows,
             },
         }
     }

@@ -259,6 +259,8 @@ pub struct CacheSummary {
     /// Texels of produced tiles copied instead of produced (not static evaluations;
     /// `shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
+    /// Finite static channels that half tiles stored as ±∞ (`shadermap::Stats::half_overflows`).
+    pub half_overflows: u64,
 }
 
 /// Everything a run measured, per object, per group and in total.
