@@ -86,6 +86,7 @@ pub fn summary_json(c: &Comparison) -> Value {
                 "static_evals": k.static_evals,
                 "ratio": k.ratio(),
                 "tiles_produced": k.tiles_produced,
+                "texel_precision": g.precision.name(),
                 "mean_probes": k.mean_probes(),
                 "share": k.dynamic_evals as f64 / sm_total.dynamic_evals.max(1) as f64,
                 "paper_object": paper::row_of(&c.scene, &g.name).map(|r| r.object),
@@ -268,24 +269,24 @@ shadermap mode whose own costs were free): {12:.0}% of it reached.{13}</p>",
     // Table 1.
     let total = c.shadermap.report.total().counts;
     let pct = |x: f64| format!("{:.0}%", 100.0 * x);
-    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>share</th><th>paper share</th><th>static evaluations</th><th>ratio U</th><th>paper U</th><th>tiles</th><th>mean probes A</th><th>binding</th></tr>";
+    h += "<h2>Table 1 — shader and static-phase evaluations</h2><table><tr><th>object</th><th>shader evaluations</th><th>share</th><th>paper share</th><th>static evaluations</th><th>ratio U</th><th>paper U</th><th>tiles</th><th>texels</th><th>mean probes A</th><th>binding</th></tr>";
     for group in &c.shadermap.report.groups {
         let (g, k) = (&group.name, &group.tally.counts);
         let paper = paper::row_of(&c.scene, g);
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
+            "<tr><td>{}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{:.3e}</td><td>{:.1}:1</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
             esc(g), k.dynamic_evals as f64,
             pct(k.dynamic_evals as f64 / total.dynamic_evals.max(1) as f64),
             paper.map_or("—".into(), |r| format!("{} {}", r.object, paper::share(r).map_or("—".into(), pct))),
             k.static_evals as f64, k.ratio(),
-            paper.map_or("—".into(), |r| format!("{}:1", r.ratio)), k.tiles_produced, k.mean_probes(),
-            esc(&group.decision)
+            paper.map_or("—".into(), |r| format!("{}:1", r.ratio)), k.tiles_produced,
+            group.precision.name(), k.mean_probes(), esc(&group.decision)
         );
     }
     let _ = write!(
         h,
-        "<tr><td><b>total</b></td><td>{:.3e}</td><td>100%</td><td></td><td>{:.3e}</td><td>{:.1}:1</td><td></td><td>{}</td><td>{:.2}{}</td><td></td></tr></table>",
+        "<tr><td><b>total</b></td><td>{:.3e}</td><td>100%</td><td></td><td>{:.3e}</td><td>{:.1}:1</td><td></td><td>{}</td><td></td><td>{:.2}{}</td><td></td></tr></table>",
         total.dynamic_evals as f64, total.static_evals as f64, total.ratio(), total.tiles_produced, total.mean_probes(),
         paper::mean_probes(&c.scene).map_or(String::new(), |a| format!(" (paper {a})"))
     );
