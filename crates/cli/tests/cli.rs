@@ -292,6 +292,17 @@ fn compare_writes_a_report_and_a_summary_with_the_promised_fields() {
         (&"pixel".into(), &"sample".into())
     );
     assert!(0.0 < l(0) && l(0) < 1.0 && l(1) == 1.0, "{rates:?}");
+    // The texel-precision study: the same frames in exactly half the peak bytes, within
+    // half's rounding of the float image.
+    let p = s["texel_precision_study"].as_array().unwrap();
+    assert_eq!(
+        (&p[0]["texel_precision"], &p[1]["texel_precision"]),
+        (&"float".into(), &"half".into())
+    );
+    let peak = |k: usize| p[k]["peak_bytes"].as_u64().unwrap();
+    assert_eq!(2 * peak(1), peak(0), "{p:?}");
+    let db = |k: usize| p[k]["psnr_db"].as_f64().unwrap();
+    assert!((db(0) - db(1)).abs() < 0.05, "{p:?}");
     // Every image the report shows is beside it.
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("Table 1") && html.contains("Table 3") && html.contains("<svg"));

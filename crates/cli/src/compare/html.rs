@@ -153,6 +153,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         "complexity_study": c.complexity,
         "probe_budget_study": c.probes,
         "lookup_rate_study": c.lookup_rates,
+        "texel_precision_study": c.precisions,
         "baking": c.baking,
     })
 }
@@ -519,6 +520,21 @@ Shares of shader evaluations and reuse ratios are the comparable figures; where 
                 h,
                 "<tr><td>{}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{:.4}</td></tr>",
                 r.lookup_rate, r.lookups_per_sample, r.ns_per_sample, r.psnr_db, r.flip
+            );
+        }
+        h += "</table>";
+    }
+    if !c.precisions.is_empty() {
+        h += "<h2>Texel-precision study — float or half tiles</h2><p class=\"note\">The reference frames in shadermap mode, every object through its shadermap and every map in the precision named, against the reference. Half tiles round each static channel once to 11 significant bits and take half the memory (a budget holds twice the tiles) and half the bytes per read. Reconstruction time per shader evaluation summed over threads.</p><table><tr><th>texels</th><th>ns per sample</th><th>peak MiB</th><th>PSNR dB</th><th>FLIP</th></tr>";
+        for p in &c.precisions {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{:.0}</td><td>{:.1}</td><td>{:.2}</td><td>{:.4}</td></tr>",
+                p.texel_precision,
+                p.ns_per_sample,
+                p.peak_bytes as f64 / 1048576.0,
+                p.psnr_db,
+                p.flip
             );
         }
         h += "</table>";

@@ -15,7 +15,7 @@ use render::complexity::Replicated;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
-use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport, Tally};
+use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
@@ -146,6 +146,21 @@ pub struct LookupRateStudy {
     pub flip: f64,
 }
 
+/// One point of the texel-precision study.
+#[derive(Debug, Serialize)]
+pub struct PrecisionStudy {
+    /// `float` or `half`: every map's.
+    pub texel_precision: &'static str,
+    /// Reconstruction nanoseconds per shader evaluation (R·A·L, summed over threads).
+    pub ns_per_sample: f64,
+    /// Peak resident shadermap bytes.
+    pub peak_bytes: usize,
+    /// Mean PSNR against the reference frames (dB, sRGB).
+    pub psnr_db: f64,
+    /// Mean FLIP against the reference frames.
+    pub flip: f64,
+}
+
 /// Baking every tile of every level down to the finest level used, against on demand.
 #[derive(Debug, Serialize)]
 pub struct Baking {
@@ -203,6 +218,8 @@ pub struct Comparison {
     pub probes: Vec<ProbeStudy>,
     /// Lookup-rate study.
     pub lookup_rates: Vec<LookupRateStudy>,
+    /// Texel-precision study.
+    pub precisions: Vec<PrecisionStudy>,
     /// Baking.
     pub baking: Option<Baking>,
     /// Images written, relative to the report.
@@ -404,8 +421,14 @@ pub fn run(a: CompareConfig) -> Result<()> {
         (scene.fps / step as f32).round() as u16,
     )?;
 
-    let (mut tiles, mut complexity, mut probes, mut lookup_rates, mut baking) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), None);
+    let (mut tiles, mut complexity, mut probes, mut lookup_rates, mut precisions, mut baking) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        None,
+    );
     if !a.no_studies {
         eprintln!("  tile-size study…");
         for t in [8, 16, 32, 64] {
@@ -428,6 +451,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         complexity = complexity_study(&pool, scene, &base, &frames, a.repeat)?;
         probes = probe_study(&pool, scene, &base, &ref_imgs)?;
         lookup_rates = lookup_rate_study(&pool, scene, &base, &ref_imgs)?;
+        precisions = texel_precision_study(&pool, scene, &base, &ref_imgs)?;
         baking = Some(bake_estimate(&shadermap));
     }
 
@@ -466,6 +490,7 @@ pub fn run(a: CompareConfig) -> Result<()> {
         complexity,
         probes,
         lookup_rates,
+        precisions,
         baking,
         figures,
         ages,
@@ -561,7 +586,8 @@ fn probe_study(
             ),
             ..*base
         };
-        let (total, psnr_db, flip) = study_run(pool, scene, s, references)?;
+        let (report, psnr_db, flip) = study_run(pool, scene, s, references)?;
+        let total = report.total();
         out.push(ProbeStudy {
             spacing: spacing.name(),
             max_probes,
@@ -590,12 +616,42 @@ fn lookup_rate_study(
             lookup_rate,
             ..*base
         };
-        let (total, psnr_db, flip) = study_run(pool, scene, s, references)?;
+        let (report, psnr_db, flip) = study_run(pool, scene, s, references)?;
+        let total = report.total();
         let samples = total.counts.dynamic_evals.max(1) as f64;
         out.push(LookupRateStudy {
             lookup_rate: lookup_rate.name(),
             lookups_per_sample: total.counts.lookups_per_evaluation(),
             ns_per_sample: total.seconds.reconstruct_s * 1e9 / samples,
+            psnr_db,
+            flip,
+        });
+    }
+    Ok(out)
+}
+
+/// Quality, reconstruction cost and memory of half tiles against float: the reference frames in
+/// shadermap mode (every object through its shadermap, every map in that precision).
+fn texel_precision_study(
+    pool: &rayon::ThreadPool,
+    scene: &Scene,
+    base: &RenderSettings,
+    references: &[KeptFrame],
+) -> Result<Vec<PrecisionStudy>> {
+    let mut out = Vec::new();
+    for precision in [TexelPrecision::Float, TexelPrecision::Half] {
+        eprintln!("  texel-precision study: {}…", precision.name());
+        let s = RenderSettings {
+            texel_precision: Some(precision),
+            ..*base
+        };
+        let (report, psnr_db, flip) = study_run(pool, scene, s, references)?;
+        let total = report.total();
+        let samples = total.counts.dynamic_evals.max(1) as f64;
+        out.push(PrecisionStudy {
+            texel_precision: precision.name(),
+            ns_per_sample: total.seconds.reconstruct_s * 1e9 / samples,
+            peak_bytes: report.cache.peak_bytes,
             psnr_db,
             flip,
         });
@@ -611,7 +667,7 @@ fn study_run(
     scene: &Scene,
     s: RenderSettings,
     references: &[KeptFrame],
-) -> Result<(Tally, f64, f64)> {
+) -> Result<(RunReport, f64, f64)> {
     let frames: Vec<u32> = references.iter().map(|(f, _, _)| *f).collect();
     let s = RenderSettings {
         binding: Some(Binding::Shadermap),
@@ -624,7 +680,7 @@ fn study_run(
         flip_sum += flip(reference, img)?;
     }
     let n = images.len().max(1) as f64;
-    Ok((run.report.total(), psnr_sum / n, flip_sum / n))
+    Ok((run.report, psnr_sum / n, flip_sum / n))
 }
 
 /// What baking every tile down to the finest level each map used would cost.
