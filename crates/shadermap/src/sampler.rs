@@ -12,7 +12,9 @@
 //! beyond one per texel), used by [`Sampler::lookup`], and the scalar *reference* here, used by
 //! [`Sampler::lookup_reference`], for more than 8 channels, and for EWA and point. The fast path
 //! is tested against the reference; for 1 to 4 channels it does the same arithmetic in the same
-//! order, so the two agree to the bit.
+//! order, so the two agree to the bit. Both read tiles of either precision through a
+//! [`Storage`] (`texels.rs`); on a CPU with F16C the fast path reads half tiles in code
+//! compiled for it ([`Sampler::dispatch_f16c`]).
 //!
 //! Architecture invariant: the lookup path allocates nothing and takes a lock only on a
 //! micro-cache miss. The tiles held by the micro-cache are "in use" and cannot be evicted.
