@@ -54,11 +54,17 @@ impl SharePlan {
                         continue;
                     }
                 }
+                // Only the border can be in a neighbour.
                 let border = x == 0 || y == 0 || x + 1 == grid.nx || y + 1 == grid.ny;
-                let from = neighbours.iter().enumerate().find_map(|(n, (g, _))| {
-                    let (nx, ny) = g.position(i, j).filter(|_| border)?;
-                    Some((n, ny * g.nx + nx))
-                });
+                let from =
+                    neighbours
+                        .iter()
+                        .enumerate()
+                        .filter(|_| border)
+                        .find_map(|(n, (g, _))| {
+                            let (nx, ny) = g.position(i, j)?;
+                            Some((n, ny * g.nx + nx))
+                        });
                 match from {
                     Some((n, at)) => plan.copies.push((t, n, at)),
                     None => plan.produce.push(t),

@@ -15,7 +15,7 @@
 //! for F16C after detecting it at run time (`sampler.rs`).
 
 use half::f16;
-use half::slice::HalfFloatSliceExt;
+use half::slice::{HalfBitsSliceExt, HalfFloatSliceExt};
 use wide::f32x4;
 
 /// How a map's tiles store their texels.
@@ -61,14 +61,14 @@ impl Texels {
         match precision {
             TexelPrecision::Float => (Texels::Float(data), 0),
             TexelPrecision::Half => {
-                let mut halves = vec![f16::ZERO; data.len()];
-                halves.convert_from_f32_slice(&data);
+                let mut bits = vec![0u16; data.len()].into_boxed_slice();
+                bits.reinterpret_cast_mut::<f16>()
+                    .convert_from_f32_slice(&data);
                 let overflows = data
                     .iter()
-                    .zip(&halves)
-                    .filter(|(x, h)| x.is_finite() && h.is_infinite())
+                    .zip(&bits)
+                    .filter(|(x, &b)| x.is_finite() && f16::from_bits(b).is_infinite())
                     .count();
-                let bits = halves.into_iter().map(f16::to_bits).collect();
                 (Texels::Half(bits), overflows as u64)
             }
         }

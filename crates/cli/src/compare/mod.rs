@@ -15,7 +15,7 @@ use render::complexity::Replicated;
 use render::image::{GrayImage, Image};
 use render::image_io;
 use render::metrics::{difference_image, flip, psnr, ssim, Space};
-use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport};
+use render::renderer::{LookupRate, Mode, RenderSettings, Renderer, RunReport, Tally};
 use render::scene::{Binding, Scene};
 use scenes::sl_adapter::{static_phase_flops, ShaderPath};
 use serde::Serialize;
@@ -618,11 +618,10 @@ fn lookup_rate_study(
         };
         let (report, psnr_db, flip) = study_run(pool, scene, s, references)?;
         let total = report.total();
-        let samples = total.counts.dynamic_evals.max(1) as f64;
         out.push(LookupRateStudy {
             lookup_rate: lookup_rate.name(),
             lookups_per_sample: total.counts.lookups_per_evaluation(),
-            ns_per_sample: total.seconds.reconstruct_s * 1e9 / samples,
+            ns_per_sample: reconstruct_ns_per_sample(&total),
             psnr_db,
             flip,
         });
@@ -646,17 +645,20 @@ fn texel_precision_study(
             ..*base
         };
         let (report, psnr_db, flip) = study_run(pool, scene, s, references)?;
-        let total = report.total();
-        let samples = total.counts.dynamic_evals.max(1) as f64;
         out.push(PrecisionStudy {
             texel_precision: precision.name(),
-            ns_per_sample: total.seconds.reconstruct_s * 1e9 / samples,
+            ns_per_sample: reconstruct_ns_per_sample(&report.total()),
             peak_bytes: report.cache.peak_bytes,
             psnr_db,
             flip,
         });
     }
     Ok(out)
+}
+
+/// Reconstruction nanoseconds per shader evaluation of a study's run (summed over threads).
+fn reconstruct_ns_per_sample(total: &Tally) -> f64 {
+    total.seconds.reconstruct_s * 1e9 / total.counts.dynamic_evals.max(1) as f64
 }
 
 /// The reference frames rendered in shadermap mode at `s` with every object through its

@@ -12,8 +12,8 @@
 //! the surface evaluation, is paid by both sides in this renderer (direct mode shades the exact
 //! surface too). The rule is the one that holds over a whole animation, where the reuse U is
 //! large: **shade directly when R·A·L ≥ G** — reconstruction alone costs more than the static
-//! phase (constants, the paper's pins). The (G + O)/U term is not judged from the counts so far: early U (shader
-//! evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
+//! phase (constants, the paper's pins). The (G + O)/U term is not judged from the counts so
+//! far: early U (shader evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
 //! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
 //! 12 over the animation), and would send expensive shaders to direct shading for good.
 //!

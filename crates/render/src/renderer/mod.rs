@@ -232,8 +232,10 @@ impl Renderer {
                 let (g, overhead) = self.clocks[k].seconds();
                 let ns = |n: u64| n as f64 * 1e-9;
                 let st = &o.binding.shader.static_phase;
-                let desc =
-                    (self.cache.desc(self.maps[k])).expect("every object's map is registered");
+                let desc = self
+                    .cache
+                    .desc(self.maps[k])
+                    .expect("every object's map is registered");
                 ObjectReport {
                     name: o.name.clone(),
                     group: o.group.clone(),

@@ -46,23 +46,18 @@ pub(super) struct StaticProducer {
 }
 
 impl StaticProducer {
-    /// The static phase at the grid texels `texels` (column, row), into `out` (a row per
-    /// texel), timed as G and O.
+    /// The static phase at the texel centres `uvs` of grid `g`, into `out` (a row per texel),
+    /// timed as G and O.
     fn run(
         &self,
         g: &TileGrid,
-        texels: impl Iterator<Item = (u32, u32)>,
+        uvs: impl Iterator<Item = (f32, f32)>,
         out: &mut [f32],
     ) -> Result<(), ProducerError> {
         let t0 = Instant::now();
-        let xs: Vec<StaticInputs> = texels
-            .map(|(x, y)| {
-                StaticInputs::on_surface(
-                    &*self.surface,
-                    &self.shader_from_object,
-                    (g.u(x), g.v(y)),
-                    (g.du, g.dv),
-                )
+        let xs: Vec<StaticInputs> = uvs
+            .map(|uv| {
+                StaticInputs::on_surface(&*self.surface, &self.shader_from_object, uv, (g.du, g.dv))
             })
             .collect();
         let t1 = Instant::now();
@@ -85,8 +80,7 @@ impl StaticProducer {
 
 impl Producer for StaticProducer {
     fn produce(&self, g: &TileGrid, out: &mut [f32]) -> Result<(), ProducerError> {
-        let texels = (0..g.ny).flat_map(|y| (0..g.nx).map(move |x| (x, y)));
-        self.run(g, texels, out)
+        self.run(g, g.centres(), out)
     }
 
     fn pointwise(&self) -> bool {
@@ -99,6 +93,7 @@ impl Producer for StaticProducer {
         texels: &[u32],
         out: &mut [f32],
     ) -> Result<(), ProducerError> {
-        self.run(g, texels.iter().map(|&t| (t % g.nx, t / g.nx)), out)
+        let uvs = texels.iter().map(|&t| (g.u(t % g.nx), g.v(t / g.nx)));
+        self.run(g, uvs, out)
     }
 }
