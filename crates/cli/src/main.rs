@@ -9,6 +9,7 @@ mod compare;
 mod config;
 mod export_cmd;
 mod filtertest;
+mod heap;
 mod paper;
 mod render_cmd;
 mod report;
@@ -44,6 +45,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    heap::keep_freed_memory();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         // Usage errors are one line and exit 2 like every other error.

@@ -3,7 +3,8 @@
 //!
 //! Owns [`FrameRaster`], [`RasterObject`], [`RasterConfig`] and [`FrameStats`].
 //!
-//! Pipeline: `FrameRaster::new` (parallel over runs of triangles, allocates) → `rasterize_tile`
+//! Pipeline: `FrameRaster::new` or, for the next frame, `set_up` (parallel over runs of
+//! triangles; `set_up` refills the last frame's buffers) → `rasterize_tile`
 //! (per tile, allocation-free once the [`TileSamples`] buffer has grown, callable from many
 //! threads at once).
 //! 1. Each object's [`TriMesh`] is taken to world space by its `world_from_object`, then to camera
@@ -125,6 +126,16 @@ pub struct FrameRaster {
     tiles_x: u32,
     bins: Vec<Vec<u32>>,
     stats: FrameStats,
+    scratch: SetupScratch,
+}
+
+/// Set-up's intermediate buffers, kept for the next frame's [`FrameRaster::set_up`].
+#[derive(Debug, Clone, Default)]
+struct SetupScratch {
+    /// Each object's posed vertices.
+    posed: Vec<PosedMesh>,
+    /// Each run's screen triangles and counts, in object then triangle order.
+    runs: Vec<(Vec<ScreenTriangle>, FrameStats)>,
 }
 
 const NO_TRIANGLE: u32 = u32::MAX;
@@ -142,7 +153,38 @@ impl FrameRaster {
         objects: &[RasterObject<'_>],
         config: RasterConfig,
     ) -> Result<Self, RasterError> {
-        let strata = stratum_count(config.spp).ok_or(RasterError::BadSpp(config.spp))?;
+        let mut frame = Self {
+            camera: *camera,
+            config,
+            strata: 1,
+            triangles: Vec::new(),
+            tiles: Vec::new(),
+            tiles_x: 0,
+            bins: Vec::new(),
+            stats: FrameStats::default(),
+            scratch: SetupScratch::default(),
+        };
+        frame.set_up(camera, objects, config)?;
+        Ok(frame)
+    }
+
+    /// Sets up the next frame in place: as [`FrameRaster::new`], into the buffers of the last
+    /// (an animation's frames need about the same sizes, so once grown they are not allocated
+    /// again, nor their pages faulted in afresh). On an error the frame is left empty.
+    pub fn set_up(
+        &mut self,
+        camera: &CameraFrame,
+        objects: &[RasterObject<'_>],
+        config: RasterConfig,
+    ) -> Result<(), RasterError> {
+        self.triangles.clear();
+        self.tiles.clear();
+        // The bins keep their buffers too: emptied, not dropped.
+        self.bins.iter_mut().for_each(Vec::clear);
+        self.stats = FrameStats::default();
+        self.camera = *camera;
+        self.config = config;
+        self.strata = stratum_count(config.spp).ok_or(RasterError::BadSpp(config.spp))?;
         let rate = config.shading_rate;
         if !(rate > 0.0 && rate <= MAX_SHADING_RATE) {
             return Err(RasterError::BadShadingRate(rate));
@@ -153,35 +195,39 @@ impl FrameRaster {
         // Objects' vertices, then runs of their triangles, in parallel; the runs are merged in
         // object then triangle order, so the triangle list is the serial loop's whatever the
         // thread count.
-        let posed: Vec<PosedMesh> = objects
-            .par_iter()
+        let SetupScratch { posed, runs } = &mut self.scratch;
+        posed.resize_with(objects.len(), PosedMesh::default);
+        posed
+            .par_iter_mut()
+            .zip(objects)
             .enumerate()
-            .map(|(index, obj)| pose_mesh(camera, index, obj))
-            .collect::<Result<_, _>>()?;
-        let runs: Vec<(Vec<ScreenTriangle>, FrameStats)> = posed
-            .par_iter()
+            .try_for_each(|(index, (posed, obj))| pose_mesh(camera, index, obj, posed))?;
+        let jobs: Vec<(usize, Range<usize>)> = objects
+            .iter()
             .enumerate()
-            .flat_map(|(index, posed)| {
-                let tris = &objects[index].mesh.triangles;
-                (0..tris.len().div_ceil(SETUP_RUN))
-                    .into_par_iter()
-                    .map(move |r| {
-                        let first = r * SETUP_RUN;
-                        let run = first..(first + SETUP_RUN).min(tris.len());
-                        setup_run(camera, index, &objects[index], posed, run)
-                    })
+            .flat_map(|(index, obj)| {
+                let n = obj.mesh.triangles.len();
+                (0..n.div_ceil(SETUP_RUN))
+                    .map(move |r| (index, r * SETUP_RUN..((r + 1) * SETUP_RUN).min(n)))
             })
             .collect();
-        let mut stats = FrameStats::default();
+        runs.resize_with(jobs.len(), Default::default);
+        runs.par_iter_mut()
+            .zip(&jobs)
+            .for_each(|((out, stats), (index, run))| {
+                let (obj, posed) = (&objects[*index], &posed[*index]);
+                *stats = setup_run(camera, *index, obj, posed, run.clone(), out);
+            });
         // Where each run starts in the merged list; the copy is parallel too.
         let mut starts = Vec::with_capacity(runs.len());
         let mut total = 0;
-        for (out, s) in &runs {
+        let mut stats = FrameStats::default();
+        for (out, s) in runs.iter() {
             starts.push(total);
             total += out.len();
             stats += *s;
         }
-        let mut triangles = Vec::with_capacity(total);
+        let runs = &*runs;
         (0..total)
             .into_par_iter()
             .with_min_len(SETUP_RUN)
@@ -189,16 +235,15 @@ impl FrameRaster {
                 let r = starts.partition_point(|&s| s <= k) - 1;
                 runs[r].0[k - starts[r]]
             })
-            .collect_into_vec(&mut triangles);
-        stats.screen_triangles = triangles.len();
+            .collect_into_vec(&mut self.triangles);
+        stats.screen_triangles = self.triangles.len();
 
         let ts = config.tile_size;
         let tiles_x = camera.width.div_ceil(ts);
         let tiles_y = camera.height.div_ceil(ts);
-        let mut tiles = Vec::with_capacity((tiles_x * tiles_y) as usize);
         for ty in 0..tiles_y {
             for tx in 0..tiles_x {
-                tiles.push(TileRect {
+                self.tiles.push(TileRect {
                     x0: tx * ts,
                     y0: ty * ts,
                     x1: ((tx + 1) * ts).min(camera.width),
@@ -206,29 +251,22 @@ impl FrameRaster {
                 });
             }
         }
-        let mut bins = vec![Vec::new(); tiles.len()];
-        for (k, t) in triangles.iter().enumerate() {
+        self.bins.resize_with(self.tiles.len(), Vec::new);
+        for (k, t) in self.triangles.iter().enumerate() {
             let [x0, y0, x1, y1] = t.bbox;
             if x1 <= x0 || y1 <= y0 {
                 continue;
             }
             for ty in y0 / ts..=(y1 - 1) / ts {
                 for tx in x0 / ts..=(x1 - 1) / ts {
-                    bins[(ty * tiles_x + tx) as usize].push(k as u32);
+                    self.bins[(ty * tiles_x + tx) as usize].push(k as u32);
                     stats.bin_entries += 1;
                 }
             }
         }
-        Ok(Self {
-            camera: *camera,
-            config,
-            strata,
-            triangles,
-            tiles,
-            tiles_x,
-            bins,
-            stats,
-        })
+        self.tiles_x = tiles_x;
+        self.stats = stats;
+        Ok(())
     }
 
     /// The camera of this frame.
@@ -387,6 +425,7 @@ impl FrameRaster {
 
 /// An object's vertices this frame: in world space, and in camera space (f64), and its vertex
 /// normals in world space.
+#[derive(Debug, Clone, Default)]
 struct PosedMesh {
     world: Vec<Vec3>,
     cam: Vec<DVec3>,
@@ -396,55 +435,57 @@ struct PosedMesh {
 /// Triangles set up per parallel task of frame setup.
 const SETUP_RUN: usize = 2048;
 
-/// Object `index`'s mesh, checked, with its vertices in world and camera space.
+/// Object `index`'s mesh, checked, with its vertices in world and camera space, into `posed`.
 fn pose_mesh(
     camera: &CameraFrame,
     index: usize,
     obj: &RasterObject<'_>,
-) -> Result<PosedMesh, RasterError> {
+    posed: &mut PosedMesh,
+) -> Result<(), RasterError> {
     obj.mesh
         .validate()
         .map_err(|message| RasterError::BadMesh {
             object: index,
             message,
         })?;
-    let world: Vec<Vec3> = obj
-        .mesh
+    let PosedMesh {
+        world,
+        cam,
+        normals,
+    } = posed;
+    obj.mesh
         .positions
         .par_iter()
         .with_min_len(SETUP_RUN)
         .map(|&p| obj.world_from_object.transform_point(p))
-        .collect();
-    let cam = world
+        .collect_into_vec(world);
+    world
         .par_iter()
         .with_min_len(SETUP_RUN)
         .map(|&p| camera.camera_from_world.transform_point(p).as_dvec3())
-        .collect();
-    let normals = obj
-        .mesh
+        .collect_into_vec(cam);
+    obj.mesh
         .normals
         .par_iter()
         .with_min_len(SETUP_RUN)
         .map(|&n| obj.world_from_object.transform_normal(n))
-        .collect();
-    Ok(PosedMesh {
-        world,
-        cam,
-        normals,
-    })
+        .collect_into_vec(normals);
+    Ok(())
 }
 
-/// Screen triangles of the triangles `run` of object `index` (posed as `posed`), in order.
+/// Screen triangles of the triangles `run` of object `index` (posed as `posed`), in order, into
+/// `out` (emptied first), and their counts.
 fn setup_run(
     camera: &CameraFrame,
     index: usize,
     obj: &RasterObject<'_>,
     posed: &PosedMesh,
     run: Range<usize>,
-) -> (Vec<ScreenTriangle>, FrameStats) {
+    out: &mut Vec<ScreenTriangle>,
+) -> FrameStats {
     let (world, cam, normals) = (&posed.world, &posed.cam, &posed.normals);
     let cull = obj.sidedness == Sidedness::Closed;
-    let mut out = Vec::with_capacity(run.len());
+    out.clear();
     let mut stats = FrameStats::default();
     for t in run {
         let tri = obj.mesh.triangles[t];
@@ -463,13 +504,13 @@ fn setup_run(
             .try_normalize()
             .or_else(|| (verts[0].n + verts[1].n + verts[2].n).try_normalize())
             .unwrap_or(Vec3::Z);
-        match setup_triangle(camera, index as u32, t as u32, verts, ng, cull, &mut out) {
+        match setup_triangle(camera, index as u32, t as u32, verts, ng, cull, out) {
             SetupOutcome::Emitted { clipped, .. } => stats.clipped_near += usize::from(clipped),
             SetupOutcome::Culled => stats.culled_back += 1,
             SetupOutcome::Rejected => stats.rejected += 1,
         }
     }
-    (out, stats)
+    stats
 }
 
 /// Triangle `ti`'s attributes at `pos` and its derivatives for the current pixel, whose

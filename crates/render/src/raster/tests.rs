@@ -435,6 +435,57 @@ fn results_do_not_depend_on_threads_tile_order_or_tile_size() {
     assert!(a.len() > 1000);
 }
 
+/// A frame set up in place, into the buffers of a frame with more objects, runs, tiles and
+/// samples, is the frame set up afresh: nothing of the last frame's set-up is left in it, and
+/// it can grow again.
+#[test]
+fn a_frame_set_up_in_place_is_a_fresh_frame() {
+    let fine = TessQuality {
+        min_segments: 80,
+        max_segments: 80,
+        ..TessQuality::default()
+    };
+    let sphere = Sphere::new(1.5).tessellate(fine);
+    let patch = BilinearPatch::parallelogram(
+        Vec3::new(-2.0, -1.0, -1.6),
+        Vec3::new(4.0, 0.0, 0.0),
+        Vec3::new(0.0, 4.0, 0.0),
+    )
+    .tessellate(TessQuality::default());
+    let obj = |m| RasterObject {
+        mesh: m,
+        world_from_object: Transform::IDENTITY,
+        sidedness: Sidedness::Closed,
+    };
+    let big = (
+        camera(Vec3::new(0.0, -5.0, 0.5), Vec3::ZERO, 64, 48),
+        vec![obj(&sphere), obj(&patch)],
+        config(4, 16),
+    );
+    let small = (
+        camera(Vec3::new(1.0, -4.0, 2.0), Vec3::ZERO, 40, 24),
+        vec![obj(&patch)],
+        config(1, 32),
+    );
+    let fresh = |(cam, objects, config): &(CameraFrame, Vec<RasterObject>, RasterConfig)| {
+        FrameRaster::new(cam, objects, *config).unwrap()
+    };
+    let mut frame = fresh(&big);
+    for next in [&small, &big, &small] {
+        frame.set_up(&next.0, &next.1, next.2).unwrap();
+        let expect = fresh(next);
+        assert_eq!(frame.stats(), expect.stats());
+        assert_eq!(frame.tiles(), expect.tiles());
+        assert_eq!(all_samples(&frame), all_samples(&expect));
+    }
+    // A failed set-up leaves an empty frame, which the next set-up fills.
+    let bad = RasterConfig { spp: 3, ..big.2 };
+    assert!(frame.set_up(&big.0, &big.1, bad).is_err());
+    assert!(all_samples(&frame).is_empty());
+    frame.set_up(&big.0, &big.1, big.2).unwrap();
+    assert_eq!(all_samples(&frame), all_samples(&fresh(&big)));
+}
+
 /// Frame setup runs in parallel over runs of an object's triangles: a sphere of many runs, with
 /// a second object hidden behind it, has no holes and nothing beyond its silhouette, and sets
 /// up the same screen triangles, bins and counts on any number of threads.

@@ -113,6 +113,9 @@ pub struct Renderer {
     judged_since: Vec<Option<ObjectCounts>>,
     /// The film, kept across frames (cleared at each) so that a frame allocates none of it.
     film: Film,
+    /// The last frame's set-up, whose buffers the next frame refills (`None` before the first
+    /// frame and after a failed set-up).
+    raster: Option<FrameRaster>,
     timing: Timing,
     frames_rendered: u32,
 }
@@ -182,6 +185,7 @@ impl Renderer {
             maps,
             clocks,
             film,
+            raster: None,
             timing: Timing::default(),
             frames_rendered: 0,
         })
@@ -397,7 +401,10 @@ impl Renderer {
             jitter: true,
             tile_size: SCREEN_TILE,
         };
-        let raster = FrameRaster::new(&camera, &objects, config)?;
+        let raster = match self.raster.take() {
+            Some(mut raster) => raster.set_up(&camera, &objects, config).map(|()| raster),
+            None => FrameRaster::new(&camera, &objects, config),
+        }?;
         let setup_s = setup.elapsed().as_secs_f64();
 
         let shade = ShadeFrame {
@@ -461,6 +468,7 @@ impl Renderer {
                 .collect()
         });
         let image = film.resolve();
+        self.raster = Some(raster);
         self.revise_bindings();
         self.frames_rendered += 1;
         self.timing.wall_s += wall.elapsed().as_secs_f64();
