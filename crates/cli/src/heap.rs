@@ -2,10 +2,10 @@
 //!
 //! glibc's allocator hands the free top of its heap back to the kernel once it exceeds 128 KiB
 //! and serves blocks from 128 KiB up with their own `mmap`, so the buffers a frame frees at its
-//! end were faulted in again, page by page, by the next frame: 66 000–190 000 page faults in one
-//! 96-frame render of bowling-approach at 320×180, about a tenth of a second of kernel time
-//! per thread-second of shading (MEASUREMENTS.md, fourteenth round). The command raises both
-//! thresholds once at start-up; a library leaves its host's allocator alone.
+//! end were faulted in again, page by page, by the next frame: 66 000–190 000 page faults and
+//! up to 0.8 s of kernel time in one 96-frame render of bowling-approach at 320×180
+//! (MEASUREMENTS.md, fourteenth round). The command raises both thresholds once at start-up; a
+//! library leaves its host's allocator alone.
 
 /// Raise glibc's trim and `mmap` thresholds (no-op where the C library is not glibc).
 pub fn keep_freed_memory() {
