@@ -114,7 +114,7 @@ pub struct Renderer {
     /// The film, kept across frames (cleared at each) so that a frame allocates none of it.
     film: Film,
     /// The last frame's set-up, whose buffers the next frame refills (`None` before the first
-    /// frame and after a failed set-up).
+    /// frame and after a frame that failed).
     raster: Option<FrameRaster>,
     timing: Timing,
     frames_rendered: u32,
