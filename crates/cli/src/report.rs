@@ -1,9 +1,10 @@
 //! Run statistics: `stats.json` and the paper's Table 1 printed at the end of a run.
 
 use crate::paper;
+use render::renderer::settings::texel_precision_name;
 use render::renderer::{ObjectCounts, Renderer, Tally};
 use serde::Serialize;
-use shadermap::{Filter, TexelPrecision};
+use shadermap::Filter;
 
 /// One row of Table 1 (a report group: an object, or all patches of the teapot).
 #[derive(Debug, Serialize)]
@@ -197,10 +198,7 @@ impl Stats {
             spp: report.spp,
             shading_rate: report.shading_rate,
             lookup_rate: r.settings().lookup_rate.name(),
-            texel_precision: r
-                .settings()
-                .texel_precision
-                .map_or("auto", TexelPrecision::name),
+            texel_precision: texel_precision_name(r.settings().texel_precision),
             threads,
             wall_s: t.wall_s,
             shading_s: p.shading_s(),

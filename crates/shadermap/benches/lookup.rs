@@ -1,8 +1,7 @@
 //! Criterion benchmarks of the shadermap core, single thread, 4 channels (issue 2's figures):
 //! FELINE lookups on resident tiles at anisotropy 1, 4 and 16 (so ns per extra probe), one by
 //! one and as the renderer's batch (`Sampler::lookup_batch_with_age`, on float and on half
-//! tiles), the
-//! scalar reference path of the same lookups (`Sampler::lookup_reference`), the
+//! tiles), the scalar reference path of the same lookups (`Sampler::lookup_reference`), the
 //! reference filters, and the cache's overhead per produced tile against the producer alone.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items

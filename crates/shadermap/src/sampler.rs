@@ -46,12 +46,11 @@ pub const MICRO_CACHE_TILES: usize = 8;
 /// Key of an empty micro-cache slot (no packed [`TileId`] has all bits set).
 const EMPTY: u64 = u64::MAX;
 
-/// A running weighted sum of texels read through storage [`Sum::P`]. Fixed channel counts
+/// A running weighted sum of texels read through a [`Storage`]. Fixed channel counts
 /// keep the sum in registers (the output slice may alias nothing, but the compiler cannot know
-/// that); other counts use a stack array. A tile of another precision than `P`'s (never: every
-/// tile has its map's) adds nothing.
+/// that); other counts use a stack array. A tile of another precision than the sum's storage
+/// (never: every tile has its map's) adds nothing.
 trait Sum: Copy {
-    type P: Storage;
     fn zero(channels: usize) -> Self;
     fn cleared(&self) -> Self;
     /// Add the texel starting at `at` in `t`, weighted `w`.
@@ -70,7 +69,6 @@ trait Sum: Copy {
 struct Fixed<const N: usize, P>([f32; N], PhantomData<P>);
 
 impl<const N: usize, P: Storage> Sum for Fixed<N, P> {
-    type P = P;
     #[inline(always)]
     fn zero(_: usize) -> Self {
         Fixed([0.0; N], PhantomData)
@@ -117,7 +115,6 @@ struct Dynamic<P> {
 }
 
 impl<P: Storage> Sum for Dynamic<P> {
-    type P = P;
     fn zero(channels: usize) -> Self {
         Dynamic {
             sum: [0.0; MAX_CHANNELS],

@@ -9,9 +9,9 @@
 use super::svg::{line_chart, Series};
 use super::{Comparison, Run};
 use crate::paper;
+use render::renderer::settings::texel_precision_name;
 use render::renderer::Costs;
 use serde_json::{json, Value};
-use shadermap::TexelPrecision;
 use std::fmt::Write;
 
 fn sum(v: &[f64]) -> f64 {
@@ -107,7 +107,7 @@ pub fn summary_json(c: &Comparison) -> Value {
         "spp": c.spp,
         "shading_rate": c.shading_rate,
         "lookup_rate": c.lookup_rate.name(),
-        "texel_precision": c.texel_precision.map_or("auto", TexelPrecision::name),
+        "texel_precision": texel_precision_name(c.texel_precision),
         "reference_spp": c.reference_spp,
         "objects": objects,
         "totals": {
@@ -264,7 +264,7 @@ warm {9:.2} s (cold/warm {10:.2}). Ceiling {11:.2}× (direct time over direct ti
 shadermap mode whose own costs were free): {12:.0}% of it reached.{13}</p>",
         esc(&c.scene), c.frames.len(), c.width, c.height, c.spp, c.reference_spp, d, s, d / s, w, s / w,
         top, 100.0 * d / s / top, best_of(c), c.shading_rate, c.lookup_rate.name(),
-        c.texel_precision.map_or("auto", TexelPrecision::name)
+        texel_precision_name(c.texel_precision)
     );
 
     // Table 1.

@@ -13,9 +13,10 @@
 //! surface too). The rule is the one that holds over a whole animation, where the reuse U is
 //! large: **shade directly when R·A·L ≥ G** — reconstruction alone costs more than the static
 //! phase (constants, the paper's pins). The (G + O)/U term is not judged from the counts so
-//! far: early U (shader evaluations over the texels made so far) underestimates the reuse of on-demand tiles, which
-//! are produced whole and serve later frames (measured on the spinning teapot: 1.8 in a frame,
-//! 12 over the animation), and would send expensive shaders to direct shading for good.
+//! far: early U (shader evaluations over the texels made so far) underestimates the reuse of
+//! on-demand tiles, which are produced whole and serve later frames (measured on the spinning
+//! teapot: 1.8 in a frame, 12 over the animation), and would send expensive shaders to direct
+//! shading for good.
 //!
 //! Before shading a FELINE-read group directly, `auto` tries [`ProbeSpacing::Minor`]: probes
 //! one minor diameter apart, about half as many on the anisotropic footprints that made A

@@ -105,3 +105,9 @@ impl RenderSettings {
         }
     }
 }
+
+/// A texel-precision override as the command line and the reports name it: `auto` (`None`:
+/// each static phase's own), `float` or `half`.
+pub fn texel_precision_name(precision: Option<TexelPrecision>) -> &'static str {
+    precision.map_or("auto", TexelPrecision::name)
+}

@@ -24,7 +24,6 @@ use wide::f32x4;
 pub(super) struct Lanes<const G: usize, P>([f32x4; G], PhantomData<P>);
 
 impl<const G: usize, P: Storage> Sum for Lanes<G, P> {
-    type P = P;
     #[inline(always)]
     fn zero(_: usize) -> Self {
         Lanes([f32x4::ZERO; G], PhantomData)
