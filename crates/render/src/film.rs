@@ -172,39 +172,46 @@ impl FilmBlock {
     /// Bytes a slot of a block holds: its position and its three colour floats.
     pub const SLOT_BYTES: usize = std::mem::size_of::<Vec2>() + 3 * std::mem::size_of::<f32>();
 
-    /// Store slot `slot` of the tile (`((y − y0)·width + (x − x0))·spp + k`, the raster's
-    /// order): its position and colour (a non-finite colour is stored black and counted).
-    /// Returns `false` (and stores nothing) if the tile has no such slot.
+    /// Store sample `k` of pixel (x, y): its position and colour (a non-finite colour is
+    /// stored black and counted). Returns `false` (and stores nothing) if the tile has no such
+    /// sample.
     #[inline]
-    pub fn set(&mut self, slot: usize, film: Vec2, color: Vec3) -> bool {
-        if slot >= self.positions.len() {
+    pub fn set_sample(&mut self, x: u32, y: u32, k: u32, film: Vec2, color: Vec3) -> bool {
+        let Some(r) = self.rect else {
+            return false;
+        };
+        if !(r.x0..r.x1).contains(&x) || !(r.y0..r.y1).contains(&y) || k as usize >= self.spp {
             return false;
         }
+        let pixel = ((y - r.y0) * r.width() + (x - r.x0)) as usize;
         let (positions, colors) = (&mut self.positions, &mut self.colors);
-        self.nonfinite += usize::from(store_slot(positions, colors, self.spp, slot, film, color));
+        let nonfinite = store_slot(positions, colors, self.spp, pixel, k as usize, film, color);
+        self.nonfinite += usize::from(nonfinite);
         true
     }
 }
 
-/// Store slot `slot` (sample `slot % spp` of pixel `slot / spp`) of slots in the film's layout
-/// (`positions`, and `colors` planar per pixel): the position where it is finite, the colour,
-/// or black for a non-finite one. Returns whether the colour was non-finite. `slot` is one of
-/// `positions`'.
+/// Store sample `k` of pixel `pixel` in the film's layout (`positions` a slot per sample,
+/// `colors` planar per pixel): the position where it is finite, the colour, or black for a
+/// non-finite one. Returns whether the colour was non-finite. The slot is one of
+/// `positions`'. (Pixel and sample, not the slot: a slot's pixel would take a division per
+/// sample.)
 #[inline(always)]
 fn store_slot(
     positions: &mut [Vec2],
     colors: &mut [f32],
     spp: usize,
-    slot: usize,
+    pixel: usize,
+    k: usize,
     film: Vec2,
     color: Vec3,
 ) -> bool {
     if film.is_finite() {
-        positions[slot] = film;
+        positions[pixel * spp + k] = film;
     }
     let finite = color.is_finite();
     let color = if finite { color } else { Vec3::ZERO };
-    let at = 3 * spp * (slot / spp) + slot % spp;
+    let at = 3 * spp * pixel + k;
     let c = &mut colors[at..=at + 2 * spp];
     (c[0], c[spp], c[2 * spp]) = (color.x, color.y, color.z);
     !finite
@@ -243,8 +250,15 @@ impl FilmBand<'_> {
             return false;
         }
         let (pixel, spp) = (((y - self.y0) * self.width + x) as usize, self.spp as usize);
-        let slot = pixel * spp + k as usize;
-        let nonfinite = store_slot(self.positions, self.colors, spp, slot, film, color);
+        let nonfinite = store_slot(
+            self.positions,
+            self.colors,
+            spp,
+            pixel,
+            k as usize,
+            film,
+            color,
+        );
         self.nonfinite += usize::from(nonfinite);
         true
     }
@@ -758,17 +772,15 @@ mod tests {
                 for (y, x) in (rect.y0..y1).flat_map(|y| (rect.x0..x1).map(move |x| (y, x))) {
                     for k in 0..spp {
                         if let Some((p, c)) = shaded(x, y, k) {
-                            let slot = ((y - rect.y0) * (x1 - rect.x0) + x - rect.x0) * spp + k;
-                            assert!(b.set(slot as usize, p, c));
+                            assert!(b.set_sample(x, y, k, p, c));
                             assert!(one.set_sample(x, y, k, p, c));
                         }
                     }
                 }
-                assert!(!b.set(
-                    ((x1 - rect.x0) * (y1 - rect.y0) * spp) as usize,
-                    Vec2::ZERO,
-                    bg
-                ));
+                // Outside the tile (past the film's edge too), and past its samples.
+                assert!(!b.set_sample(x1, rect.y0, 0, Vec2::ZERO, bg));
+                assert!(!b.set_sample(rect.x0, y1, 0, Vec2::ZERO, bg));
+                assert!(!b.set_sample(rect.x0, rect.y0, spp, Vec2::ZERO, bg));
                 blocks.push(b);
             }
         }

@@ -54,7 +54,7 @@ use crate::scene::{Binding, Object, Scene};
 use crate::shading::{first_layout_difference, MAX_STATIC_CHANNELS};
 use crate::surface::TriMesh;
 use crate::transform::Transform;
-use passes::{ObjectTileTally, ShadeFrame, TileShading, TileWork};
+use passes::{ObjectTileTally, PixelAge, ShadeFrame, TileShading, TileWork};
 use producer::{ProducerClock, StaticProducer};
 use rayon::prelude::*;
 use shadermap::{CacheConfig, ChannelLayout, MapId, Pyramid, ShadermapDesc, TileCache};
@@ -73,7 +73,7 @@ pub const MAX_FRAME_BYTES: u64 = 16 << 30;
 pub fn frame_bytes(settings: &RenderSettings) -> u64 {
     let s = settings;
     let pixels = s.width as u64 * s.height as u64;
-    let per_slot = (FilmBlock::SLOT_BYTES + std::mem::size_of::<(u32, f32)>()) as u64;
+    let per_slot = (FilmBlock::SLOT_BYTES + std::mem::size_of::<PixelAge>()) as u64;
     Film::peak_bytes(s.width, s.height, s.spp, s.pixel_filter)
         + pixels * s.spp as u64 * per_slot
         + pixels * 12
@@ -454,10 +454,10 @@ impl Renderer {
             .enumerate()
             .for_each(|(b, ((sums, counts), row))| {
                 let first = b * band_pixels;
-                for (pixel, age) in row.iter().flat_map(|r| &r.ages) {
-                    let i = *pixel as usize - first;
-                    sums[i] += age;
-                    counts[i] += 1;
+                for &(pixel, age, samples) in row.iter().flat_map(|r| &r.ages) {
+                    let i = pixel as usize - first;
+                    sums[i] += age * samples as f32;
+                    counts[i] += samples;
                 }
             });
         let ages = (s.mode == Mode::Shadermap).then(|| {

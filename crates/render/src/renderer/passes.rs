@@ -97,13 +97,17 @@ impl ObjectTileTally {
     }
 }
 
+/// (pixel index, data age, samples): a lookup's data age, read for that many of the pixel's
+/// samples.
+pub(super) type PixelAge = (u32, f32, u32);
+
 /// What shading one screen tile produced.
 #[derive(Default)]
 pub(super) struct TileShading {
     /// The tile's slots on their way to the film: shaded, or background.
     pub block: FilmBlock,
-    /// (pixel index, data age) per shadermap lookup.
-    pub ages: Vec<(u32, f32)>,
+    /// Per shadermap lookup, its pixel's age: the pixel's is the mean over its samples.
+    pub ages: Vec<PixelAge>,
     pub per_object: Vec<ObjectTileTally>,
     pub raster_ns: u64,
     /// The failure that stopped the tile (the frame is then an error).
@@ -138,18 +142,16 @@ impl ShadeFrame<'_> {
         let t0 = Instant::now();
         self.raster.rasterize_tile(index, &mut work.samples);
         work.hits.clear();
-        work.hits.extend(
-            work.samples
-                .samples
-                .iter()
-                .enumerate()
-                .filter_map(|(slot, s)| s.hit.map(|h| (slot as u32, h))),
-        );
+        for (slot, s) in work.samples.samples.iter().enumerate() {
+            if let Some(h) = &s.hit {
+                work.hits.push((slot as u32, *h));
+            }
+        }
         out.raster_ns = t0.elapsed().as_nanos() as u64;
         if let Some(rect) = work.samples.rect {
             out.block = self.renderer.film.block(rect);
         }
-        // Every covered sample leaves at most one data age.
+        // Every covered sample makes at most one lookup.
         out.ages.reserve_exact(work.hits.len());
 
         // The runs of one object, found once for both passes, and where their channels go.
@@ -250,12 +252,10 @@ impl ShadeFrame<'_> {
             return Err(e.into());
         }
         // Each sample's row and data age are its lookup's.
-        for (i, ((slot, _), &k)) in hits.iter().zip(&work.lookup_of).enumerate() {
-            let k = k as usize;
-            statics[i * stride..][..stride]
-                .copy_from_slice(&work.lookup_statics[k * stride..][..stride]);
-            let s = &work.samples.samples[*slot as usize];
-            out.ages.push((s.y * width + s.x, work.lookup_ages[k]));
+        spread_rows(statics, &work.lookup_statics, &work.lookup_of, stride);
+        for (c, &age) in work.centroids.iter().zip(&work.lookup_ages[..lookups]) {
+            let s = &work.samples.samples[hits[c.first].0 as usize];
+            out.ages.push((s.y * width + s.x, age, c.samples));
         }
         let finite = work.lookup_ages[..lookups].iter().filter(|a| a.is_finite());
         out.per_object[o].age_sum += finite.map(|&a| f64::from(a)).sum::<f64>();
@@ -340,8 +340,8 @@ impl ShadeFrame<'_> {
                     source,
                 })?;
             for ((slot, _), &color) in hits.iter().zip(&work.colors) {
-                let film = work.samples.samples[*slot as usize].film;
-                out.block.set(*slot as usize, film, color);
+                let s = &work.samples.samples[*slot as usize];
+                out.block.set_sample(s.x, s.y, s.index, s.film, color);
             }
             let tally = &mut out.per_object[o];
             tally.dynamic_nonfinite += work.colors.iter().filter(|c| !c.is_finite()).count() as u64;
@@ -402,10 +402,11 @@ fn pixel_lookups(
 ) {
     centroids.clear();
     lookup_of.clear();
-    let (mut pixel, mut pixel_first) = (u32::MAX, 0);
+    // The slots past the current pixel's, so that a pixel costs one division, not a sample.
+    let (mut pixel_end, mut pixel_first) = (0, 0);
     for (i, (slot, h)) in hits.iter().enumerate() {
-        if slot / spp != pixel {
-            pixel = slot / spp;
+        if *slot >= pixel_end {
+            pixel_end = (slot / spp + 1) * spp;
             pixel_first = centroids.len();
         }
         let same = centroids[pixel_first..]
@@ -431,6 +432,30 @@ fn pixel_lookups(
     }
 }
 
+/// Row `of[i]` of `from` into row `i` of `to`, for each row of `to` (rows of `stride` floats):
+/// a lookup's channels to each sample it serves. The shaders' widths (1 to 5 channels) are
+/// copied as arrays, a register move or two, not a call to `memcpy` per sample.
+fn spread_rows(to: &mut [f32], from: &[f32], of: &[u32], stride: usize) {
+    fn rows<const N: usize>(to: &mut [f32], from: &[f32], of: &[u32]) {
+        for (row, &k) in to.chunks_exact_mut(N).zip(of) {
+            row.copy_from_slice(&from[k as usize * N..][..N]);
+        }
+    }
+    match stride {
+        0 => {}
+        1 => rows::<1>(to, from, of),
+        2 => rows::<2>(to, from, of),
+        3 => rows::<3>(to, from, of),
+        4 => rows::<4>(to, from, of),
+        5 => rows::<5>(to, from, of),
+        _ => {
+            for (row, &k) in to.chunks_exact_mut(stride).zip(of) {
+                row.copy_from_slice(&from[k as usize * stride..][..stride]);
+            }
+        }
+    }
+}
+
 /// Producer time this sampler has seen on `map`.
 fn produce_ns(sampler: &Sampler<'_>, map: MapId) -> u64 {
     sampler.stats(map).map_or(0, |s| s.produce_ns)
@@ -451,6 +476,7 @@ fn direct_static_inputs(obj: &Object, h: &SurfaceHit) -> StaticInputs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shading::MAX_STATIC_CHANNELS;
 
     fn hit(object: u32) -> (u32, SurfaceHit) {
         let hit = SurfaceHit {
@@ -545,5 +571,21 @@ mod tests {
         let runs: Vec<_> = object_runs(&hits).collect();
         assert_eq!(runs, [(2, 0..2), (0, 2..5), (2, 5..6), (1, 6..7)]);
         assert_eq!(object_runs(&[]).count(), 0);
+    }
+
+    #[test]
+    fn each_sample_gets_its_lookups_row_at_every_width() {
+        let of = [2, 0, 0, 1, 2, 2];
+        for stride in 0..=MAX_STATIC_CHANNELS {
+            let from: Vec<f32> = (0..3 * stride).map(|i| i as f32 + 0.5).collect();
+            let mut to = vec![f32::NAN; of.len() * stride];
+            spread_rows(&mut to, &from, &of, stride);
+            let expected: Vec<f32> = of
+                .iter()
+                .flat_map(|&k| &from[k as usize * stride..][..stride])
+                .copied()
+                .collect();
+            assert_eq!(to, expected, "stride {stride}");
+        }
     }
 }
