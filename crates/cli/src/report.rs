@@ -105,6 +105,10 @@ pub struct CacheJson {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
+    /// Tile requests that waited for another thread's production.
+    pub waits: u64,
+    /// Wall time those requests waited, summed over threads, in seconds.
+    pub wait_s: f64,
     /// Texels of produced tiles copied instead of produced (`shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
     /// Finite static channels half tiles stored as ±∞ (`shadermap::Stats::half_overflows`).
@@ -240,6 +244,8 @@ impl Stats {
                 evictions: cache.evictions,
                 reproductions: cache.reproductions,
                 micro_hit_rate: cache.micro_hit_rate,
+                waits: cache.waits,
+                wait_s: cache.wait_s,
                 texels_shared: cache.texels_shared,
                 half_overflows: cache.half_overflows,
             },

@@ -271,8 +271,11 @@ impl TileCache {
                 Some(Slot::Pending(p)) => {
                     let p = p.clone();
                     drop(shard);
+                    let start = Instant::now();
+                    let result = p.wait();
                     stats.waits += 1;
-                    return p.wait();
+                    stats.wait_ns += start.elapsed().as_nanos() as u64;
+                    return result;
                 }
                 None => {
                     let p = Arc::new(Pending::default());

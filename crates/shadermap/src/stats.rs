@@ -22,6 +22,8 @@ pub struct Stats {
     pub cache_hits: u64,
     /// Tile requests that waited for another thread producing the same tile.
     pub waits: u64,
+    /// Wall time those requests waited, in nanoseconds: a thread idle on another's production.
+    pub wait_ns: u64,
     /// Tile requests that produced the tile (misses).
     pub misses: u64,
     /// Tiles produced, per level.
@@ -53,6 +55,7 @@ impl Default for Stats {
             micro_hits: 0,
             cache_hits: 0,
             waits: 0,
+            wait_ns: 0,
             misses: 0,
             tiles_produced: [0; MAX_LEVELS],
             texels_produced: [0; MAX_LEVELS],
@@ -74,6 +77,7 @@ impl Stats {
         self.micro_hits += o.micro_hits;
         self.cache_hits += o.cache_hits;
         self.waits += o.waits;
+        self.wait_ns += o.wait_ns;
         self.misses += o.misses;
         for l in 0..MAX_LEVELS {
             self.tiles_produced[l] += o.tiles_produced[l];
@@ -110,6 +114,11 @@ impl Stats {
     /// Time spent producing tiles.
     pub fn produce_time(&self) -> Duration {
         Duration::from_nanos(self.produce_ns)
+    }
+
+    /// Time tile requests spent waiting for other threads' production.
+    pub fn wait_time(&self) -> Duration {
+        Duration::from_nanos(self.wait_ns)
     }
 }
 
@@ -163,10 +172,11 @@ impl fmt::Display for CacheStats {
         let req = t.tile_requests();
         writeln!(
             f,
-            "  Tile requests: {req}   micro-cache hits {:.1}%   cache hits {:.1}%   waited {:.2}%   misses {:.2}%",
+            "  Tile requests: {req}   micro-cache hits {:.1}%   cache hits {:.1}%   waited {:.2}% ({:.3} s)   misses {:.2}%",
             percent(t.micro_hits, req),
             percent(t.cache_hits, req),
             percent(t.waits, req),
+            t.wait_time().as_secs_f64(),
             percent(t.misses, req)
         )?;
         writeln!(

@@ -246,6 +246,8 @@ fn no_tile_is_produced_twice_while_resident_under_contention() {
     assert_eq!(st.total.misses, calls.len() as u64);
     assert_eq!(st.total.tiles(), calls.len() as u64);
     assert!(st.total.waits > 0, "the test did not contend: {st}");
+    // A waiter waits for a producer that sleeps 2 ms, so the waits add up to real time.
+    assert!(st.total.wait_ns > 0, "{st}");
     assert_eq!(st.total.lookups, 256 * threads as u64);
 }
 

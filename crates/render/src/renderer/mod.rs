@@ -286,6 +286,8 @@ impl Renderer {
                 evictions: total.evictions,
                 reproductions: total.reproductions,
                 micro_hit_rate: total.micro_hits as f64 / total.tile_requests().max(1) as f64,
+                waits: total.waits,
+                wait_s: total.wait_time().as_secs_f64(),
                 texels_shared: total.texels_shared,
                 half_overflows: total.half_overflows,
             },

@@ -256,6 +256,10 @@ pub struct CacheSummary {
     pub reproductions: u64,
     /// Micro-cache hit rate over tile requests.
     pub micro_hit_rate: f64,
+    /// Tile requests that waited for another thread's production.
+    pub waits: u64,
+    /// Wall time those requests waited, summed over threads, in seconds.
+    pub wait_s: f64,
     /// Texels of produced tiles copied instead of produced (not static evaluations;
     /// `shadermap::Stats::texels_shared`).
     pub texels_shared: u64,
