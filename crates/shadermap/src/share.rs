@@ -56,14 +56,14 @@ impl SharePlan {
                 }
                 // Only the border can be in a neighbour.
                 let border = x == 0 || y == 0 || x + 1 == grid.nx || y + 1 == grid.ny;
-                let from = border
-                    .then(|| {
-                        neighbours.iter().enumerate().find_map(|(n, (g, _))| {
-                            let (nx, ny) = g.position(i, j)?;
-                            Some((n, ny * g.nx + nx))
-                        })
+                let from = if border {
+                    neighbours.iter().enumerate().find_map(|(n, (g, _))| {
+                        let (nx, ny) = g.position(i, j)?;
+                        Some((n, ny * g.nx + nx))
                     })
-                    .flatten();
+                } else {
+                    None
+                };
                 match from {
                     Some((n, at)) => plan.copies.push((t, n, at)),
                     None => plan.produce.push(t),

@@ -434,25 +434,23 @@ fn pixel_lookups(
 
 /// Row `of[i]` of `from` into row `i` of `to`, for each row of `to` (rows of `stride` floats):
 /// a lookup's channels to each sample it serves. The shaders' widths (1 to 5 channels) are
-/// copied as arrays, a register move or two, not a call to `memcpy` per sample.
+/// copied at a width the compiler knows, a register move or two, not a call to `memcpy` per
+/// sample.
 fn spread_rows(to: &mut [f32], from: &[f32], of: &[u32], stride: usize) {
-    fn rows<const N: usize>(to: &mut [f32], from: &[f32], of: &[u32]) {
-        for (row, &k) in to.chunks_exact_mut(N).zip(of) {
-            row.copy_from_slice(&from[k as usize * N..][..N]);
+    #[inline(always)]
+    fn rows(to: &mut [f32], from: &[f32], of: &[u32], n: usize) {
+        for (row, &k) in to.chunks_exact_mut(n).zip(of) {
+            row.copy_from_slice(&from[k as usize * n..][..n]);
         }
     }
     match stride {
         0 => {}
-        1 => rows::<1>(to, from, of),
-        2 => rows::<2>(to, from, of),
-        3 => rows::<3>(to, from, of),
-        4 => rows::<4>(to, from, of),
-        5 => rows::<5>(to, from, of),
-        _ => {
-            for (row, &k) in to.chunks_exact_mut(stride).zip(of) {
-                row.copy_from_slice(&from[k as usize * stride..][..stride]);
-            }
-        }
+        1 => rows(to, from, of, 1),
+        2 => rows(to, from, of, 2),
+        3 => rows(to, from, of, 3),
+        4 => rows(to, from, of, 4),
+        5 => rows(to, from, of, 5),
+        n => rows(to, from, of, n),
     }
 }
 
